@@ -1,0 +1,35 @@
+# One library for all rendering; each layer folder adds its own sources by glob so that a new
+# file needs no edit here.
+set(RAYGRID_LAYERS math scene geometry accel render io)
+set(RAYGRID_SOURCES)
+foreach(layer ${RAYGRID_LAYERS})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  list(APPEND RAYGRID_SOURCES ${layer_sources})
+endforeach()
+
+add_library(raygrid STATIC ${RAYGRID_SOURCES})
+target_include_directories(raygrid PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(raygrid PUBLIC fmt::fmt TBB::tbb Threads::Threads
+                      PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader)
+if(RAYGRID_EMBREE)
+  target_link_libraries(raygrid PUBLIC embree)
+  target_compile_definitions(raygrid PUBLIC RAYGRID_HAVE_EMBREE=1)
+endif()
+
+# The viewer is optional: a headless build leaves it out and 'raygrid view' says so.
+if(RAYGRID_VIEWER)
+  file(GLOB viewer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/*.cpp)
+endif()
+if(RAYGRID_VIEWER AND viewer_sources)
+  add_library(raygrid_viewer STATIC ${viewer_sources})
+  target_link_libraries(raygrid_viewer PUBLIC raygrid SDL2::SDL2)
+  target_compile_definitions(raygrid_viewer PUBLIC RAYGRID_HAVE_VIEWER=1)
+endif()
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+list(FILTER cli_sources EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(raygrid_cli_lib STATIC ${cli_sources})
+target_link_libraries(raygrid_cli_lib PUBLIC raygrid CLI11::CLI11)
+if(TARGET raygrid_viewer)
+  target_link_libraries(raygrid_cli_lib PUBLIC raygrid_viewer)
+endif()

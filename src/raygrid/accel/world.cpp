@@ -1,0 +1,185 @@
+#include "raygrid/accel/world.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace raygrid {
+
+namespace {
+
+double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
+
+int resolveMaterial(int m, int count) { return (m < 0 || m >= count) ? count : m; }
+
+}  // namespace
+
+World World::build(const SceneDesc& desc, const GridSettings& settings) {
+  World w;
+  w.m_materials = desc.materials;
+  const int defaultIndex = int(w.m_materials.size());
+  w.m_materials.push_back(defaultMaterial());
+  w.m_textures = desc.textures;
+  w.m_lights = desc.lights;
+  w.m_background = desc.background;
+  w.m_ambient = desc.ambient;
+
+  w.m_triangles.reserve(desc.triangles.size());
+  w.m_triangleShading.reserve(desc.triangles.size());
+  for (const auto& td : desc.triangles) {
+    const Triangle tri = Triangle::fromVertices(td.v[0].position, td.v[1].position, td.v[2].position);
+    TriangleShading sh;
+    const Vec3 face = tri.faceNormal();
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 n = td.v[k].normal;
+      sh.n[k] = lengthSquared(n) > 0 ? normalize(n) : face;
+      sh.uv[k] = td.v[k].uv;
+    }
+    sh.hasUv = td.hasUv;
+    sh.material = resolveMaterial(td.material, defaultIndex);
+    sh.offsetScale = std::max({maxAbs(td.v[0].position), maxAbs(td.v[1].position), maxAbs(td.v[2].position)});
+    w.m_triangles.push_back(tri);
+    w.m_triangleShading.push_back(sh);
+    w.m_bounds.extend(tri.bounds());
+  }
+  for (const auto& sd : desc.spheres) {
+    Sphere s;
+    s.center = sd.center;
+    s.radius = sd.radius;
+    s.ellipsoid = sd.ellipsoid;
+    if (sd.ellipsoid) {
+      // Inverse of the 3x3 linear part by cofactors; readers have rejected singular matrices.
+      const auto& a = sd.linear;
+      const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                         a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+      const double id = 1.0 / det;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) s.linear[i][j] = a[i][j];
+      s.inv[0][0] = (a[1][1] * a[2][2] - a[1][2] * a[2][1]) * id;
+      s.inv[0][1] = (a[0][2] * a[2][1] - a[0][1] * a[2][2]) * id;
+      s.inv[0][2] = (a[0][1] * a[1][2] - a[0][2] * a[1][1]) * id;
+      s.inv[1][0] = (a[1][2] * a[2][0] - a[1][0] * a[2][2]) * id;
+      s.inv[1][1] = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) * id;
+      s.inv[1][2] = (a[0][2] * a[1][0] - a[0][0] * a[1][2]) * id;
+      s.inv[2][0] = (a[1][0] * a[2][1] - a[1][1] * a[2][0]) * id;
+      s.inv[2][1] = (a[0][1] * a[2][0] - a[0][0] * a[2][1]) * id;
+      s.inv[2][2] = (a[0][0] * a[1][1] - a[0][1] * a[1][0]) * id;
+    }
+    w.m_spheres.push_back(s);
+    w.m_sphereMaterial.push_back(resolveMaterial(sd.material, defaultIndex));
+    w.m_bounds.extend(s.bounds());
+  }
+  for (const auto& pd : desc.planes) {
+    w.m_planes.push_back(Plane{pd.point, normalize(pd.normal)});
+    w.m_planeMaterial.push_back(resolveMaterial(pd.material, defaultIndex));
+  }
+  for (const auto& m : w.m_materials) w.m_anyTransmissive |= m.hasTransmission();
+  w.m_grid.build(w.m_triangles, w.m_spheres, settings);
+  return w;
+}
+
+void World::rebuildGrid(const GridSettings& settings) {
+  Grid g;
+  g.build(m_triangles, m_spheres, settings);  // may throw; the old grid stays valid then
+  m_grid = std::move(g);
+}
+
+std::optional<Hit> World::intersect(const Ray& r, double tmax, TraversalStats* stats) const {
+  if (stats) ++stats->rays;
+  std::optional<Hit> best = m_grid.intersect(r, tmax, stats);
+  if (best) tmax = best->t;
+  double t;
+  for (std::uint32_t i = 0; i < m_planes.size(); ++i)
+    if (intersectPlane(m_planes[i], r, 0, tmax, t)) {
+      tmax = t;
+      best = Hit{t, {PrimKind::Plane, i}, 0, 0};
+    }
+  if (stats) stats->primTests += m_planes.size();
+  return best;
+}
+
+bool World::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
+  if (stats) ++stats->rays;
+  double t;
+  for (const auto& p : m_planes)
+    if (intersectPlane(p, r, 0, tmax, t)) return true;
+  return m_grid.occluded(r, tmax, stats);
+}
+
+std::optional<Hit> World::intersectBruteForce(const Ray& r, double tmax) const {
+  std::optional<Hit> best;
+  double t, u, v;
+  for (std::uint32_t i = 0; i < m_triangles.size(); ++i)
+    if (intersectTriangle(m_triangles[i], r, 0, tmax, t, u, v)) {
+      tmax = t;
+      best = Hit{t, {PrimKind::Triangle, i}, u, v};
+    }
+  for (std::uint32_t i = 0; i < m_spheres.size(); ++i)
+    if (intersectSphere(m_spheres[i], r, 0, tmax, t)) {
+      tmax = t;
+      best = Hit{t, {PrimKind::Sphere, i}, 0, 0};
+    }
+  for (std::uint32_t i = 0; i < m_planes.size(); ++i)
+    if (intersectPlane(m_planes[i], r, 0, tmax, t)) {
+      tmax = t;
+      best = Hit{t, {PrimKind::Plane, i}, 0, 0};
+    }
+  return best;
+}
+
+SurfacePoint World::surface(const Ray& r, const Hit& h) const {
+  SurfacePoint sp;
+  switch (h.prim.kind) {
+    case PrimKind::Triangle: {
+      const Triangle& tri = m_triangles[h.prim.index];
+      const TriangleShading& sh = m_triangleShading[h.prim.index];
+      const double w = 1 - h.u - h.v;
+      sp.p = tri.p0 + tri.e1 * h.u + tri.e2 * h.v;
+      sp.ng = tri.faceNormal();
+      sp.ns = normalize(sh.n[0] * w + sh.n[1] * h.u + sh.n[2] * h.v);
+      if (lengthSquared(sp.ns) == 0 || !isFinite(sp.ns)) sp.ns = sp.ng;
+      sp.uv = sh.uv[0] * w + sh.uv[1] * h.u + sh.uv[2] * h.v;
+      sp.hasUv = sh.hasUv;
+      sp.material = sh.material;
+      sp.offsetScale = sh.offsetScale;
+      break;
+    }
+    case PrimKind::Sphere: {
+      const Sphere& s = m_spheres[h.prim.index];
+      sp.p = s.project(r.at(h.t));
+      sp.ng = s.normalAt(sp.p);
+      sp.ns = sp.ng;
+      // Spherical (longitude, latitude) coordinates around the local y axis.
+      const Vec3 local = s.ellipsoid ? Sphere::apply(s.inv, sp.p - s.center) : sp.p - s.center;
+      const Vec3 d = normalize(local);
+      sp.uv = {0.5 + std::atan2(d.x, d.z) / (2 * 3.14159265358979323846), 0.5 + std::asin(std::clamp(d.y, -1.0, 1.0)) / 3.14159265358979323846};
+      sp.hasUv = true;
+      sp.material = m_sphereMaterial[h.prim.index];
+      sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
+      break;
+    }
+    case PrimKind::Plane: {
+      const Plane& pl = m_planes[h.prim.index];
+      const Vec3 q = r.at(h.t);
+      sp.p = q - pl.normal * dot(q - pl.point, pl.normal);
+      sp.ng = pl.normal;
+      sp.ns = pl.normal;
+      const Frame f = pl.frame();
+      const Vec3 rel = sp.p - pl.point;
+      sp.uv = {dot(rel, f.s), dot(rel, f.t)};
+      sp.hasUv = true;
+      sp.material = m_planeMaterial[h.prim.index];
+      sp.offsetScale = maxAbs(pl.point);
+      break;
+    }
+  }
+  if (dot(sp.ns, sp.ng) < 0) sp.ns = -sp.ns;
+  return sp;
+}
+
+std::size_t World::geometryBytes() const {
+  return m_triangles.size() * (sizeof(Triangle) + sizeof(TriangleShading)) +
+         m_spheres.size() * (sizeof(Sphere) + sizeof(int)) + m_planes.size() * (sizeof(Plane) + sizeof(int));
+}
+
+}  // namespace raygrid

@@ -1,0 +1,91 @@
+// World: the scene laid out for intersection — triangles and spheres in flat arrays under a
+// uniform Grid, planes in a short list beside it, and read-only lights, materials, textures.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "raygrid/accel/grid.h"
+#include "raygrid/accel/traversal_stats.h"
+#include "raygrid/geometry/plane.h"
+#include "raygrid/geometry/sphere.h"
+#include "raygrid/geometry/triangle.h"
+#include "raygrid/scene/scene_desc.h"
+
+namespace raygrid {
+
+// What shading needs at the nearest hit, derived once from a Hit.
+struct SurfacePoint {
+  Vec3 p;              // on the surface (reconstructed, not origin + t·dir)
+  Vec3 ng;             // geometric normal, unit, in the primitive's own orientation
+  Vec3 ns;             // shading normal, unit, on the same side as ng
+  Vec2 uv;             // texture coordinates
+  bool hasUv = false;
+  int material = 0;    // index into World::materials() (never -1)
+  double offsetScale = 0;  // magnitude of the primitive's coordinates, for ray offsets
+};
+
+// Per-triangle data needed only for shading, kept apart from the hot intersection data.
+struct TriangleShading {
+  Vec3 n[3];  // unit vertex normals, already replaced by the face normal where absent
+  Vec2 uv[3];
+  bool hasUv = false;
+  int material = 0;
+  double offsetScale = 0;
+};
+
+// Move-only: the grid refers into the primitive arrays, which a move keeps in place.
+class World {
+ public:
+  World() = default;
+  World(World&&) = default;
+  World& operator=(World&&) = default;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // Builds from a scene. Throws std::runtime_error (clear message) if the requested grid
+  // would exceed settings.memoryLimitBytes.
+  static World build(const SceneDesc& desc, const GridSettings& settings = {});
+  // Rebuilds only the grid (the viewer's G key); the same errors as build.
+  void rebuildGrid(const GridSettings& settings);
+
+  [[nodiscard]] std::optional<Hit> intersect(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  [[nodiscard]] bool occluded(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  // Independent oracle: every primitive tested, no acceleration.
+  [[nodiscard]] std::optional<Hit> intersectBruteForce(const Ray& r, double tmax) const;
+
+  SurfacePoint surface(const Ray& r, const Hit& h) const;
+
+  const Grid& grid() const { return m_grid; }
+  std::span<const Triangle> triangles() const { return m_triangles; }
+  std::span<const Sphere> spheres() const { return m_spheres; }
+  std::span<const Plane> planes() const { return m_planes; }
+  const std::vector<MaterialDesc>& materials() const { return m_materials; }
+  const std::vector<TextureDesc>& textures() const { return m_textures; }
+  const std::vector<LightDesc>& lights() const { return m_lights; }
+  Color background() const { return m_background; }
+  Color ambient() const { return m_ambient; }
+  // Box of triangles and spheres (planes excluded); empty when there are none.
+  Box bounds() const { return m_bounds; }
+  bool anyTransmissive() const { return m_anyTransmissive; }
+  std::size_t geometryBytes() const;
+
+ private:
+  std::vector<Triangle> m_triangles;
+  std::vector<TriangleShading> m_triangleShading;
+  std::vector<Sphere> m_spheres;
+  std::vector<int> m_sphereMaterial;
+  std::vector<Plane> m_planes;
+  std::vector<int> m_planeMaterial;
+  std::vector<MaterialDesc> m_materials;  // the scene's, then the default material last
+  std::vector<TextureDesc> m_textures;
+  std::vector<LightDesc> m_lights;
+  Color m_background, m_ambient;
+  Box m_bounds;
+  bool m_anyTransmissive = false;
+  Grid m_grid;
+};
+
+}  // namespace raygrid

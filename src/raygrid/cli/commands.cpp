@@ -1,0 +1,5 @@
+#include "raygrid/cli/commands.h"
+
+namespace raygrid {
+int runCli(int, char**) { return 0; }
+}  // namespace raygrid

@@ -1,0 +1,27 @@
+// Reading textures (BMP, PNG, JPEG, PPM, TGA through stb_image) and writing renders
+// (PNG, PPM, PFM by extension), always through a temporary file renamed into place.
+#pragma once
+
+#include <string>
+
+#include "raygrid/scene/image.h"
+
+namespace raygrid {
+
+// Loads an image as linear values in [0, 1] (8-bit values / 255, as written; no gamma).
+// Throws std::runtime_error naming the path and the reason.
+Image loadImage(const std::string& path);
+
+struct ImageWriteOptions {
+  bool srgb = false;  // encode 8-bit output with the sRGB curve instead of writing values as is
+};
+
+// Writes by the extension of path: .png (8-bit, clamped), .ppm (binary P6, 8-bit), .pfm (linear
+// float, exact). Writes to a temporary file beside path and renames it, so an existing file is
+// never clobbered by a failure. Throws std::runtime_error on an unknown extension or I/O error.
+void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options = {});
+
+// Reads a PFM written by saveImage (for tests and regression references).
+Image loadPfm(const std::string& path);
+
+}  // namespace raygrid

@@ -1,0 +1,17 @@
+// Loads any supported scene file into a SceneDesc, choosing the reader by extension:
+// .ray, .nff and .nff.xz, .obj. Throws SceneError (located) or std::runtime_error.
+#pragma once
+
+#include <string>
+
+#include "raygrid/scene/scene_desc.h"
+
+namespace raygrid {
+
+struct LoadOptions {
+  Dialect dialect = Dialect::Auto;  // .ray only: force the Princeton or JHU/UVA conventions
+};
+
+SceneDesc loadScene(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace raygrid

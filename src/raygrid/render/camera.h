@@ -1,0 +1,38 @@
+// Pinhole camera with square pixels: pixel (x, y) from the top-left, x right, y down.
+// Centre ray: normalize(D + (2(x+0.5)/W − 1)·tanθ·(W/H)·R + (1 − 2(y+0.5)/H)·tanθ·U).
+#pragma once
+
+#include "raygrid/math/ray.h"
+#include "raygrid/scene/scene_desc.h"
+
+namespace raygrid {
+
+class Camera {
+ public:
+  Camera() = default;
+  Camera(const CameraDesc& desc, int width, int height);
+
+  // Ray through the continuous image point (fx, fy) in pixels: (x + 0.5, y + 0.5) is the
+  // centre of pixel (x, y). Direction is unit length.
+  Ray ray(double fx, double fy) const;
+  Ray pixelCentreRay(int x, int y) const { return ray(x + 0.5, y + 0.5); }
+
+  const CameraDesc& desc() const { return m_desc; }
+  int width() const { return m_width; }
+  int height() const { return m_height; }
+  Vec3 right() const { return m_r; }
+  Vec3 up() const { return m_u; }
+  Vec3 forward() const { return m_d; }
+
+ private:
+  CameraDesc m_desc;
+  int m_width = 1, m_height = 1;
+  Vec3 m_d{0, 0, -1}, m_r{1, 0, 0}, m_u{0, 1, 0};
+  double m_tanX = 1, m_tanY = 1;
+};
+
+// A camera that frames a box: looks along -z from in front of it, with the box filling the
+// vertical field of view (used when a scene has no #camera).
+CameraDesc frameBox(const Box& box, double halfAngle = 0.5);
+
+}  // namespace raygrid

@@ -1,0 +1,28 @@
+// A linear-RGB float image: the texel storage of textures and the output of the film.
+// Row 0 is the top row as displayed; (x, y) with y downward, like the camera's pixels.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "raygrid/math/vec3.h"
+
+namespace raygrid {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<Color> pixels;  // width * height, row-major from the top row
+
+  Image() = default;
+  Image(int w, int h, Color fill = {}) : width(w), height(h), pixels(std::size_t(w) * h, fill) {}
+  bool empty() const { return width <= 0 || height <= 0; }
+  Color& at(int x, int y) { return pixels[std::size_t(y) * width + x]; }
+  const Color& at(int x, int y) const { return pixels[std::size_t(y) * width + x]; }
+
+  // Bilinear lookup with wrap-around at texture coordinates (s, t): (0, 0) is the bottom-left
+  // of the image as displayed and (1, 1) the top-right; texel centres sit at half-integers.
+  Color bilinear(double s, double t) const;
+};
+
+}  // namespace raygrid

@@ -1,0 +1,14 @@
+# One test executable per test file, so that a file that fails to build stops only itself.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${test_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE raygrid_cli_lib GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RAYGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RAYGRID_SHARED_SCENES="${PROJECT_SOURCE_DIR}/../shared/scenes"
+    RAYGRID_BINARY="$<TARGET_FILE:raygrid_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
