@@ -1,5 +1,29 @@
 #include "raygrid/cli/commands.h"
 
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
 namespace raygrid {
-int runCli(int, char**) { return 0; }
+
+int runCli(int argc, char** argv) {
+  CLI::App app{"raygrid: a uniform-grid ray tracer (render, view, info, bench)"};
+  app.require_subcommand(1);
+  int exitCode = 0;
+  registerRenderCommand(app, exitCode);
+  registerInfoCommand(app, exitCode);
+  registerViewCommand(app, exitCode);
+  registerBenchCommand(app, exitCode);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "raygrid: error: {}\n", e.what());
+    return 1;
+  }
+  return exitCode;
+}
+
 }  // namespace raygrid

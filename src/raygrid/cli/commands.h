@@ -1,9 +1,19 @@
-// Entry point of the raygrid command line; subcommands parse options and call the library.
-// Returns the process exit status; never throws.
+// Entry point of the raygrid command line; each subcommand lives in its own file and registers
+// itself on the CLI11 app. Callbacks store the process exit status; nothing here throws out.
 #pragma once
+
+namespace CLI {
+class App;
+}
 
 namespace raygrid {
 
 int runCli(int argc, char** argv);
+
+// Each adds one subcommand whose callback writes the exit status into exitCode.
+void registerRenderCommand(CLI::App& app, int& exitCode);
+void registerInfoCommand(CLI::App& app, int& exitCode);
+void registerViewCommand(CLI::App& app, int& exitCode);
+void registerBenchCommand(CLI::App& app, int& exitCode);
 
 }  // namespace raygrid
