@@ -1,0 +1,245 @@
+// Image reading and writing: round trips per format, the atomic-write guarantee, and loading
+// every texture format from small files made here.
+#include "raygrid/io/image_io.h"
+
+#include <gtest/gtest.h>
+#include <stb/stb_image_write.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace raygrid {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageIoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    m_dir = fs::temp_directory_path() /
+            ("raygrid_image_io_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(m_dir);
+    fs::create_directories(m_dir);
+  }
+  void TearDown() override { fs::remove_all(m_dir); }
+  std::string file(const std::string& name) const { return (m_dir / name).string(); }
+
+  // Only the named files remain: no temporary left behind.
+  std::size_t entryCount() const {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(m_dir)) ++n;
+    return n;
+  }
+
+  fs::path m_dir;
+};
+
+// A gradient with distinct values per channel and per row, so flips and swaps show.
+Image testPattern(int w, int h) {
+  Image image(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      image.at(x, y) = Color((x + 0.5) / w, (y + 0.5) / h, ((x * 7 + y * 3) % 11) / 10.0);
+  return image;
+}
+
+void writeBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+}
+
+TEST_F(ImageIoTest, PfmRoundTripIsExactForFloatValues) {
+  Image image = testPattern(7, 5);
+  image.at(0, 0) = Color(-2.5, 1e6, 0.125);  // PFM keeps values outside [0, 1]
+  saveImage(image, file("a.pfm"));
+  const Image back = loadPfm(file("a.pfm"));
+  ASSERT_EQ(back.width, 7);
+  ASSERT_EQ(back.height, 5);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(back.pixels[i][c], double(float(image.pixels[i][c])));
+}
+
+TEST_F(ImageIoTest, PfmStoresRowsBottomToTopLittleEndian) {
+  Image image(1, 2);
+  image.at(0, 0) = Color(1, 1, 1);  // top row
+  image.at(0, 1) = Color(0, 0, 0);  // bottom row
+  saveImage(image, file("b.pfm"));
+  std::ifstream in(file("b.pfm"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = "PF\n1 2\n-1\n";
+  ASSERT_EQ(bytes.substr(0, header.size()), header);
+  ASSERT_EQ(bytes.size(), header.size() + 24);
+  // The first stored row is the bottom one (zeros); then 1.0f = 0x3f800000 little-endian.
+  EXPECT_EQ(bytes.substr(header.size(), 12), std::string(12, '\0'));
+  EXPECT_EQ(bytes.substr(header.size() + 12, 4), std::string("\x00\x00\x80\x3f", 4));
+}
+
+TEST_F(ImageIoTest, PngRoundTripWithinOneStep) {
+  const Image image = testPattern(9, 6);
+  saveImage(image, file("a.png"));
+  const Image back = loadImage(file("a.png"));
+  ASSERT_EQ(back.width, 9);
+  ASSERT_EQ(back.height, 6);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.pixels[i][c], image.pixels[i][c], 0.5 / 255 + 1e-9);
+}
+
+TEST_F(ImageIoTest, PngClampsOutOfRangeAndNan) {
+  Image image(3, 1);
+  image.at(0, 0) = Color(-1, 2, NAN);
+  image.at(1, 0) = Color(1, 0, 0.5);
+  saveImage(image, file("c.png"));
+  const Image back = loadImage(file("c.png"));
+  EXPECT_EQ(back.at(0, 0), Color(0, 1, 0));
+  EXPECT_NEAR(back.at(1, 0).z, 128.0 / 255, 1e-12);
+}
+
+TEST_F(ImageIoTest, SrgbOptionEncodesMidGrey) {
+  Image image(1, 1, Color(0.5, 0.5, 0.5));
+  saveImage(image, file("s.png"), ImageWriteOptions{.srgb = true});
+  const Image back = loadImage(file("s.png"));
+  EXPECT_NEAR(back.at(0, 0).x, 188.0 / 255, 1e-12);  // sRGB(0.5) = 0.7354
+}
+
+TEST_F(ImageIoTest, PpmRoundTripAndHeader) {
+  const Image image = testPattern(4, 3);
+  saveImage(image, file("a.ppm"));
+  std::ifstream in(file("a.ppm"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(bytes.substr(0, 11), "P6\n4 3\n255\n");
+  EXPECT_EQ(bytes.size(), 11u + 36u);
+  const Image back = loadImage(file("a.ppm"));
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.pixels[i][c], image.pixels[i][c], 0.5 / 255 + 1e-9);
+}
+
+TEST_F(ImageIoTest, UnknownExtensionLeavesExistingFileAlone) {
+  writeBytes(file("keep.exr"), "precious");
+  EXPECT_THROW(saveImage(testPattern(2, 2), file("keep.exr")), std::runtime_error);
+  std::ifstream in(file("keep.exr"));
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "precious");
+  EXPECT_EQ(entryCount(), 1u);
+}
+
+TEST_F(ImageIoTest, FailedRenameLeavesTargetAndNoTemporary) {
+  // A directory where the file should go: the rename fails after the temporary was written.
+  fs::create_directories(m_dir / "out.png" / "inside");
+  EXPECT_THROW(saveImage(testPattern(2, 2), file("out.png")), std::runtime_error);
+  EXPECT_TRUE(fs::is_directory(m_dir / "out.png" / "inside"));
+  EXPECT_EQ(entryCount(), 1u);
+}
+
+TEST_F(ImageIoTest, MissingFolderFailsNamingThePath) {
+  const std::string path = file("no/such/dir/x.png");
+  try {
+    saveImage(testPattern(2, 2), path);
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(entryCount(), 0u);
+}
+
+TEST_F(ImageIoTest, OverwriteReplacesExistingFile) {
+  saveImage(Image(2, 2, Color(1, 0, 0)), file("o.png"));
+  saveImage(Image(3, 1, Color(0, 1, 0)), file("o.png"));
+  const Image back = loadImage(file("o.png"));
+  EXPECT_EQ(back.width, 3);
+  EXPECT_EQ(back.at(0, 0), Color(0, 1, 0));
+  EXPECT_EQ(entryCount(), 1u);
+}
+
+TEST_F(ImageIoTest, EmptyImageIsRejected) {
+  EXPECT_THROW(saveImage(Image(), file("e.png")), std::runtime_error);
+  EXPECT_EQ(entryCount(), 0u);
+}
+
+// 2×2 with known texels: top-left red, top-right green, bottom-left blue, bottom-right white.
+const unsigned char kQuad[12] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255};
+
+void expectQuad(const Image& image, double tolerance) {
+  ASSERT_EQ(image.width, 2);
+  ASSERT_EQ(image.height, 2);
+  const Color want[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+  for (int i = 0; i < 4; ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.pixels[i][c], want[i][c], tolerance) << "texel " << i;
+}
+
+TEST_F(ImageIoTest, LoadsBmp) {
+  ASSERT_TRUE(stbi_write_bmp(file("q.bmp").c_str(), 2, 2, 3, kQuad));
+  expectQuad(loadImage(file("q.bmp")), 0);
+}
+
+TEST_F(ImageIoTest, LoadsTga) {
+  ASSERT_TRUE(stbi_write_tga(file("q.tga").c_str(), 2, 2, 3, kQuad));
+  expectQuad(loadImage(file("q.tga")), 0);
+}
+
+TEST_F(ImageIoTest, LoadsJpeg) {
+  // JPEG is lossy and subsamples chroma; a flat image survives nearly intact.
+  unsigned char flat[8 * 8 * 3];
+  for (int i = 0; i < 64; ++i) flat[3 * i] = 200, flat[3 * i + 1] = 100, flat[3 * i + 2] = 50;
+  ASSERT_TRUE(stbi_write_jpg(file("q.jpg").c_str(), 8, 8, 3, flat, 100));
+  const Image image = loadImage(file("q.jpg"));
+  ASSERT_EQ(image.width, 8);
+  EXPECT_NEAR(image.at(3, 3).x, 200.0 / 255, 3.0 / 255);
+  EXPECT_NEAR(image.at(3, 3).y, 100.0 / 255, 3.0 / 255);
+  EXPECT_NEAR(image.at(3, 3).z, 50.0 / 255, 3.0 / 255);
+}
+
+TEST_F(ImageIoTest, LoadsGreyscalePngAsGrey) {
+  const unsigned char grey[4] = {0, 51, 102, 255};
+  ASSERT_TRUE(stbi_write_png(file("g.png").c_str(), 2, 2, 1, grey, 2));
+  const Image image = loadImage(file("g.png"));
+  EXPECT_EQ(image.at(1, 0), Color(0.2, 0.2, 0.2));
+}
+
+TEST_F(ImageIoTest, LoadsBinaryP6) {
+  writeBytes(file("q.ppm"), std::string("P6\n# made by hand\n2 2\n255\n") +
+                                std::string(reinterpret_cast<const char*>(kQuad), 12));
+  expectQuad(loadImage(file("q.ppm")), 0);
+}
+
+TEST_F(ImageIoTest, LoadsAsciiP3WithCommentsAndMaxval) {
+  writeBytes(file("q.ppm"), "P3\n# a comment\n2 2 # inline\n15\n15 0 0  0 15 0\n0 0 15\n15 15 15\n");
+  expectQuad(loadImage(file("q.ppm")), 0);
+}
+
+TEST_F(ImageIoTest, LoadsAsciiP2AsGrey) {
+  writeBytes(file("g.pgm"), "P2 2 1 4 0 1\n");
+  const Image image = loadImage(file("g.pgm"));
+  EXPECT_EQ(image.at(1, 0), Color(0.25, 0.25, 0.25));
+}
+
+TEST_F(ImageIoTest, TruncatedAsciiP3IsAnError) {
+  writeBytes(file("t.ppm"), "P3\n2 2\n255\n1 2 3\n");
+  EXPECT_THROW(loadImage(file("t.ppm")), std::runtime_error);
+}
+
+TEST_F(ImageIoTest, MissingAndCorruptFilesNameThePath) {
+  for (const std::string name : {"missing.png", "corrupt.png"}) {
+    if (name == "corrupt.png") writeBytes(file(name), "not an image at all");
+    try {
+      loadImage(file(name));
+      FAIL() << "expected an exception for " << name;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file(name)), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(ImageIoTest, LoadImageReadsPfmToo) {
+  const Image image = testPattern(3, 2);
+  saveImage(image, file("l.pfm"));
+  const Image back = loadImage(file("l.pfm"));
+  EXPECT_NEAR(back.at(2, 1).y, image.at(2, 1).y, 1e-7);
+}
+
+}  // namespace
+}  // namespace raygrid
