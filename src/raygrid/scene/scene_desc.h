@@ -91,6 +91,9 @@ enum class Dialect : std::uint8_t { Auto, Princeton, Jhu };
 struct SceneDesc {
   std::string sourcePath;
   Dialect dialect = Dialect::Jhu;  // as detected or forced
+  // .ray: how the dialect was chosen, e.g. "dialect: jhu (detected from 18-number #material at
+  // scene.ray:6)", for the front ends to print. Empty for other formats.
+  std::string dialectNote;
   bool hasCamera = false;          // false: frame the bounding box
   CameraDesc camera;
   Color background{0, 0, 0};
