@@ -1,65 +1,143 @@
-// PLACEHOLDER: brute force behind the Grid interface until the real grid lands.
+// Grid queries: nearest hit and occlusion over the DDA walk, plus occupancy and memory figures.
 #include "raygrid/accel/grid.h"
 
-#include <charconv>
-#include <stdexcept>
+#include <algorithm>
+#include <cmath>
 
-#include <fmt/format.h>
+#include "raygrid/accel/grid_traverse.h"
 
 namespace raygrid {
 
-GridResolution GridResolution::parse(std::string_view text) {
-  if (text == "auto") return {};
-  auto num = [&](std::string_view s) {
-    int v = 0;
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || p != s.data() + s.size() || v <= 0)
-      throw std::invalid_argument(fmt::format("grid resolution '{}': expected auto, N or NXxNYxNZ with N > 0", text));
-    return v;
-  };
-  const auto x1 = text.find('x');
-  if (x1 == std::string_view::npos) {
-    const int n = num(text);
-    return {n, n, n};
+namespace {
+
+// Nearest hit with the brute force's answer on ties: among equal t the smallest reference key
+// (triangles before spheres, each by index) wins, as in a loop that accepts only t < best.
+struct NearestVisitor {
+  NearestVisitor(const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr, const Sphere* sp, const Ray& r,
+                 double tm)
+      : offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm), limit(tm) {}
+
+  const std::uint32_t* offsets;
+  const std::uint32_t* refs;
+  const Triangle* triangles;
+  const Sphere* spheres;
+  const Ray& ray;
+  double tmax;
+  double limit;  // exclusive bound for candidates: tmax, then just above the best t
+  bool found = false;
+  Hit best;
+  std::uint32_t bestKey = 0;
+  std::uint64_t cells = 0, tests = 0;
+  Mailbox mailbox;
+
+  void accept(double t, std::uint32_t key, PrimRef prim, double u, double v) {
+    // t < limit means t <= best.t; equal t goes to the smaller key.
+    if (found && t == best.t && key > bestKey) return;
+    found = true;
+    best = Hit{t, prim, u, v};
+    bestKey = key;
+    limit = std::nextafter(t, kInfinity);
   }
-  const auto x2 = text.find('x', x1 + 1);
-  if (x2 == std::string_view::npos)
-    throw std::invalid_argument(fmt::format("grid resolution '{}': expected auto, N or NXxNYxNZ", text));
-  return {num(text.substr(0, x1)), num(text.substr(x1 + 1, x2 - x1 - 1)), num(text.substr(x2 + 1))};
-}
 
-std::string GridResolution::str() const {
-  if (isAuto()) return "auto";
-  return fmt::format("{}x{}x{}", nx, ny, nz);
-}
+  bool operator()(std::ptrdiff_t cell, double tExit) {
+    ++cells;
+    for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
+      const std::uint32_t ref = refs[i];
+      if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
+      ++tests;
+      const std::uint32_t index = ref & gridref::kIndexMask;
+      double t, u, v;
+      if (ref & gridref::kSphereBit) {
+        if (intersectSphere(spheres[index], ray, 0, limit, t))
+          accept(t, gridref::key(ref), {PrimKind::Sphere, index}, 0, 0);
+      } else if (intersectTriangle(triangles[index], ray, 0, limit, t, u, v)) {
+        accept(t, gridref::key(ref), {PrimKind::Triangle, index}, u, v);
+      }
+    }
+    // Every primitive that could be hit before tExit overlaps a cell visited so far.
+    return (found ? best.t : tmax) <= tExit;
+  }
+};
 
-void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings&) {
-  m_triangles = triangles;
-  m_spheres = spheres;
-  m_bounds = {};
-  for (const auto& t : triangles) m_bounds.extend(t.bounds());
-  for (const auto& s : spheres) m_bounds.extend(s.bounds());
-}
+struct AnyVisitor {
+  AnyVisitor(const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr, const Sphere* sp, const Ray& r,
+             double tm)
+      : offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm) {}
+
+  const std::uint32_t* offsets;
+  const std::uint32_t* refs;
+  const Triangle* triangles;
+  const Sphere* spheres;
+  const Ray& ray;
+  double tmax;
+  bool hit = false;
+  std::uint64_t cells = 0, tests = 0;
+  Mailbox mailbox;
+
+  bool operator()(std::ptrdiff_t cell, double tExit) {
+    ++cells;
+    for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
+      const std::uint32_t ref = refs[i];
+      if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
+      ++tests;
+      const std::uint32_t index = ref & gridref::kIndexMask;
+      double t, u, v;
+      hit = (ref & gridref::kSphereBit) ? intersectSphere(spheres[index], ray, 0, tmax, t)
+                                        : intersectTriangle(triangles[index], ray, 0, tmax, t, u, v);
+      if (hit) return true;
+    }
+    return tmax <= tExit;
+  }
+};
+
+}  // namespace
 
 std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* stats) const {
-  std::optional<Hit> best;
-  double t, u, v;
-  for (std::uint32_t i = 0; i < m_triangles.size(); ++i)
-    if (intersectTriangle(m_triangles[i], r, 0, tmax, t, u, v)) {
-      tmax = t;
-      best = Hit{t, {PrimKind::Triangle, i}, u, v};
-    }
-  for (std::uint32_t i = 0; i < m_spheres.size(); ++i)
-    if (intersectSphere(m_spheres[i], r, 0, tmax, t)) {
-      tmax = t;
-      best = Hit{t, {PrimKind::Sphere, i}, 0, 0};
-    }
-  if (stats) stats->primTests += m_triangles.size() + m_spheres.size();
-  return best;
+  NearestVisitor visit(m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
+  walk(r, tmax, visit);
+  if (stats) {
+    stats->cellsVisited += visit.cells;
+    stats->primTests += visit.tests;
+  }
+  if (!visit.found) return std::nullopt;
+  return visit.best;
 }
 
-bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const { return intersect(r, tmax, stats).has_value(); }
+bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
+  AnyVisitor visit(m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
+  walk(r, tmax, visit);
+  if (stats) {
+    stats->cellsVisited += visit.cells;
+    stats->primTests += visit.tests;
+  }
+  return visit.hit;
+}
 
-std::size_t Grid::memoryBytes() const { return 0; }
+std::size_t Grid::memoryBytes() const {
+  return m_offsets.size() * sizeof(std::uint32_t) + m_refs.size() * sizeof(std::uint32_t);
+}
+
+GridStats Grid::occupancy() const {
+  GridStats s;
+  s.cells = cellCount();
+  s.totalRefs = m_refs.size();
+  s.multiCellPrims = m_multiCellPrims;
+  if (m_offsets.size() < 2) return s;
+  for (std::size_t c = 0; c + 1 < m_offsets.size(); ++c) {
+    const std::size_t n = m_offsets[c + 1] - m_offsets[c];
+    s.nonEmptyCells += n > 0;
+    s.maxRefsPerCell = std::max(s.maxRefsPerCell, n);
+  }
+  s.meanRefsPerCell = s.cells ? double(s.totalRefs) / double(s.cells) : 0;
+  s.meanRefsPerNonEmptyCell = s.nonEmptyCells ? double(s.totalRefs) / double(s.nonEmptyCells) : 0;
+  return s;
+}
+
+std::span<const std::uint32_t> Grid::cell(int x, int y, int z) const {
+  if (m_offsets.size() < 2 || x < 0 || y < 0 || z < 0 || x >= m_res.nx || y >= m_res.ny || z >= m_res.nz) return {};
+  const std::size_t c = (std::size_t(z) * m_res.ny + std::size_t(y)) * m_res.nx + std::size_t(x);
+  if (c + 1 >= m_offsets.size()) return {};
+  return std::span<const std::uint32_t>(m_refs).subspan(m_offsets[c], m_offsets[c + 1] - m_offsets[c]);
+}
 
 }  // namespace raygrid

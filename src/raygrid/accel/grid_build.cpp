@@ -1,0 +1,219 @@
+// Grid construction: bounds with a cushion, the resolution, then a counting pass and a fill
+// pass over the primitives (linear in the number of references), with exact overlap tests.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid_overlap.h"
+
+namespace raygrid {
+
+namespace {
+
+double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
+
+std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0)); }
+
+// Maps primitives to the cells they overlap. Cells are tested grown by a margin so that
+// rounding in the overlap tests, in the hit routines and in the DDA's cell boundaries can never
+// leave a primitive out of a cell the ray's computed hit lies in: the margin is a millionth of
+// a cell plus 1e-11 of the coordinates' magnitude, thousands of times the rounding error of
+// either, and costs only the rare extra reference for a primitive within it of a cell boundary.
+class Binner {
+ public:
+  Binner(const Box& bounds, GridResolution res) : m_lo(bounds.lo), m_n{res.nx, res.ny, res.nz} {
+    const Vec3 size = bounds.size();
+    for (int a = 0; a < 3; ++a) {
+      m_cell[a] = size[a] / m_n[a];
+      m_inv[a] = m_n[a] / size[a];
+    }
+    m_magnitude = std::max(maxAbs(bounds.lo), maxAbs(bounds.hi));
+  }
+
+  // Calls emit(linear cell index) once for every cell the triangle overlaps.
+  template <class Emit>
+  void triangle(const Triangle& t, Emit&& emit) const {
+    const Vec3 a = t.vertex(0), b = t.vertex(1), c = t.vertex(2);
+    Box box = t.bounds();
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return;  // NaN or infinite: never hit
+    const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
+    int lo[3], hi[3];
+    if (range(box, margin, lo, hi) == 1) {
+      emit(linear(lo[0], lo[1], lo[2]));
+      return;
+    }
+    const Vec3 half = m_cell * 0.5 + margin;
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x)
+          if (triangleOverlapsBoxSat(a, b, c, centre(x, y, z), half)) emit(linear(x, y, z));
+  }
+
+  template <class Emit>
+  void sphere(const Sphere& s, Emit&& emit) const {
+    const Box box = s.bounds();
+    if (!isFinite(box.lo) || !isFinite(box.hi) || !std::isfinite(s.radius)) return;
+    const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
+    int lo[3], hi[3];
+    if (range(box, margin, lo, hi) == 1) {
+      emit(linear(lo[0], lo[1], lo[2]));
+      return;
+    }
+    const double radius = boundingRadius(s);
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) {
+          const Vec3 c = centre(x, y, z);
+          const Box cellBox{c - m_cell * 0.5 - margin, c + m_cell * 0.5 + margin};
+          if (sphereOverlapsBox(s.center, radius, cellBox)) emit(linear(x, y, z));
+        }
+  }
+
+ private:
+  Vec3 marginFor(double primMagnitude) const {
+    const double absolute = 1e-11 * std::max(m_magnitude, primMagnitude);
+    return m_cell * 1e-6 + Vec3(absolute);
+  }
+
+  // Cells overlapping the grown box, clamped to the grid; returns how many.
+  std::size_t range(const Box& box, const Vec3& margin, int lo[3], int hi[3]) const {
+    std::size_t count = 1;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = index(box.lo[a] - margin[a], a);
+      hi[a] = index(box.hi[a] + margin[a], a);
+      count *= std::size_t(hi[a] - lo[a] + 1);
+    }
+    return count;
+  }
+  int index(double coord, int a) const {
+    const double f = std::floor((coord - m_lo[a]) * m_inv[a]);
+    return int(std::clamp(f, 0.0, double(m_n[a] - 1)));
+  }
+  Vec3 centre(int x, int y, int z) const {
+    return {m_lo.x + (x + 0.5) * m_cell.x, m_lo.y + (y + 0.5) * m_cell.y, m_lo.z + (z + 0.5) * m_cell.z};
+  }
+  std::size_t linear(int x, int y, int z) const {
+    return (std::size_t(z) * m_n[1] + std::size_t(y)) * m_n[0] + std::size_t(x);
+  }
+
+  Vec3 m_lo, m_cell, m_inv;
+  int m_n[3];
+  double m_magnitude = 0;
+};
+
+[[noreturn]] void refuse(GridResolution res, double cells, double refs, bool atLeast, std::size_t limit) {
+  throw std::runtime_error(fmt::format(
+      "grid resolution {} needs {}{} ({:.0f} cells, {:.0f} references), over the memory limit of {}; "
+      "choose a coarser resolution or raise the limit",
+      res.str(), atLeast ? "at least " : "", mib((cells + 1 + refs) * sizeof(std::uint32_t)), cells, refs,
+      mib(double(limit))));
+}
+
+}  // namespace
+
+void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  if (triangles.size() > gridref::kMaxIndex || spheres.size() > gridref::kMaxIndex)
+    throw std::runtime_error(fmt::format("grid: {} triangles and {} spheres; at most {} of each can be referenced",
+                                         triangles.size(), spheres.size(), gridref::kMaxIndex));
+  Box primitives;
+  for (const auto& t : triangles) primitives.extend(t.bounds());
+  for (const auto& s : spheres) primitives.extend(s.bounds());
+  const Box bounds = cushionedBounds(primitives);
+
+  GridResolution res{1, 1, 1};
+  if (!bounds.empty()) {
+    const std::size_t count = triangles.size() + spheres.size();
+    if (settings.resolution.isAuto()) {
+      // Auto never refuses: it lowers λ until the cells alone take at most half the limit.
+      double lambda = kAutoLambda;
+      res = autoResolution(bounds, count, lambda);
+      while (lambda > 1e-3 &&
+             gridMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0) > settings.memoryLimitBytes / 2) {
+        lambda /= 2;
+        res = autoResolution(bounds, count, lambda);
+      }
+    } else {
+      res = settings.resolution;
+      if (res.nx <= 0 || res.ny <= 0 || res.nz <= 0)
+        throw std::runtime_error(fmt::format("grid resolution {}: every axis needs at least one cell", res.str()));
+    }
+  }
+  const double cellsEstimate = double(res.nx) * res.ny * res.nz;
+  if ((cellsEstimate + 1) * sizeof(std::uint32_t) > double(settings.memoryLimitBytes))
+    refuse(res, cellsEstimate, 0, true, settings.memoryLimitBytes);
+
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> refs;
+  std::size_t multiCell = 0;
+  if (!bounds.empty()) {
+    const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
+    const Binner binner(bounds, res);
+    offsets.assign(cells + 1, 0);
+    // Count pass: per-cell counts, and which primitives span several cells (only those need
+    // the traversal's mailbox).
+    std::vector<std::uint8_t> multi(triangles.size() + spheres.size(), 0);
+    std::size_t total = 0;
+    const std::size_t refLimit =
+        std::min<std::size_t>(settings.memoryLimitBytes / sizeof(std::uint32_t) - (cells + 1), 0xffffffffu);
+    auto account = [&](std::size_t prim, std::size_t n) {
+      total += n;
+      multi[prim] = n > 1;
+      multiCell += n > 1;
+      if (total > refLimit) {
+        if (total > 0xffffffffu && gridMemoryBytes(cells, total) <= settings.memoryLimitBytes)
+          throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
+        refuse(res, double(cells), double(total), true, settings.memoryLimitBytes);
+      }
+    };
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      std::size_t n = 0;
+      binner.triangle(triangles[i], [&](std::size_t c) { ++offsets[c], ++n; });
+      account(i, n);
+    }
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+      std::size_t n = 0;
+      binner.sphere(spheres[i], [&](std::size_t c) { ++offsets[c], ++n; });
+      account(triangles.size() + i, n);
+    }
+    // Offsets become the end of each cell; the fill pass walks the primitives backwards and
+    // decrements, which leaves every cell's start in place and its references in ascending order.
+    std::uint32_t running = 0;
+    for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
+    offsets[cells] = running;
+    refs.resize(total);
+    for (std::size_t i = spheres.size(); i-- > 0;) {
+      const std::uint32_t ref = gridref::kSphereBit | (multi[triangles.size() + i] ? gridref::kMultiCellBit : 0) |
+                                std::uint32_t(i);
+      binner.sphere(spheres[i], [&](std::size_t c) { refs[--offsets[c]] = ref; });
+    }
+    for (std::size_t i = triangles.size(); i-- > 0;) {
+      const std::uint32_t ref = (multi[i] ? gridref::kMultiCellBit : 0) | std::uint32_t(i);
+      binner.triangle(triangles[i], [&](std::size_t c) { refs[--offsets[c]] = ref; });
+    }
+  } else {
+    offsets.assign(2, 0);
+  }
+
+  // Commit only now, so that a refused build leaves the grid as it was.
+  m_triangles = triangles;
+  m_spheres = spheres;
+  m_res = res;
+  m_bounds = bounds;
+  const Vec3 size = bounds.empty() ? Vec3(1) : bounds.size();
+  for (int a = 0; a < 3; ++a) {
+    const int n = a == 0 ? res.nx : (a == 1 ? res.ny : res.nz);
+    m_cellSize[a] = size[a] / n;
+    m_invCellSize[a] = n / size[a];
+  }
+  m_offsets = std::move(offsets);
+  m_refs = std::move(refs);
+  m_multiCellPrims = multiCell;
+  m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace raygrid
