@@ -1,13 +1,107 @@
-// PLACEHOLDER: the 'view' subcommand.
-#include <CLI/CLI.hpp>
+// The 'view' subcommand: parses the viewer's options and hands them to runViewer; a build
+// without SDL2 says so and exits 1.
+#include <charconv>
+#include <stdexcept>
+#include <string>
 
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "raygrid/accel/grid.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/scene/scene_desc.h"
+
+#ifdef RAYGRID_HAVE_VIEWER
+#include "raygrid/viewer/viewer.h"
+#endif
 
 namespace raygrid {
 
+namespace {
+
+struct ViewArgs {
+  std::string scene;
+  std::string res = "128x128";
+  int scale = 4;
+  int refreshMs = 100;
+  std::string grid = "auto";
+  int spp = 16;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  std::string script;
+  std::string dumpDir;
+  std::string dialect = "auto";
+};
+
+// "WxH" with positive integers; throws std::invalid_argument naming the option.
+void parseResolution(const std::string& text, int& w, int& h) {
+  const auto x = text.find('x');
+  auto number = [&](std::string_view part) {
+    int v = 0;
+    const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (part.empty() || ec != std::errc() || p != part.data() + part.size() || v <= 0)
+      throw std::invalid_argument(fmt::format("--res '{}': expected WIDTHxHEIGHT with positive integers", text));
+    return v;
+  };
+  if (x == std::string::npos) throw std::invalid_argument(fmt::format("--res '{}': expected WIDTHxHEIGHT", text));
+  const std::string_view all(text);
+  w = number(all.substr(0, x));
+  h = number(all.substr(x + 1));
+}
+
+Dialect parseDialect(const std::string& text) {
+  if (text == "auto") return Dialect::Auto;
+  if (text == "princeton") return Dialect::Princeton;
+  if (text == "jhu") return Dialect::Jhu;
+  throw std::invalid_argument(fmt::format("--dialect '{}': expected auto, princeton or jhu", text));
+}
+
+int runView(const ViewArgs& a) {
+#ifdef RAYGRID_HAVE_VIEWER
+  ViewerOptions o;
+  try {
+    o.scenePath = a.scene;
+    parseResolution(a.res, o.width, o.height);
+    o.grid = GridResolution::parse(a.grid);
+    o.dialect = parseDialect(a.dialect);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "raygrid view: {}\n", e.what());
+    return 1;
+  }
+  o.scale = a.scale;
+  o.refreshMs = a.refreshMs;
+  o.spp = a.spp;
+  o.seed = a.seed;
+  o.threads = a.threads;
+  o.scriptPath = a.script;
+  o.dumpDir = a.dumpDir;
+  return runViewer(o);
+#else
+  (void)a;
+  fmt::print(stderr, "raygrid view: this build has no viewer (SDL2 was not found when it was configured)\n");
+  return 1;
+#endif
+}
+
+}  // namespace
+
 void registerViewCommand(CLI::App& app, int& exitCode) {
-  auto* cmd = app.add_subcommand("view", "not implemented yet");
-  cmd->callback([&exitCode] { exitCode = 2; });
+  auto* cmd = app.add_subcommand("view", "open an interactive window whose picture refines progressively");
+  auto args = std::make_shared<ViewArgs>();
+  cmd->add_option("scene", args->scene, "scene file (.ray, .nff, .obj)")->required();
+  cmd->add_option("--res", args->res, "film resolution WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--scale", args->scale, "window pixels per film pixel")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--refresh-ms", args->refreshMs, "screen refresh period in ms")
+      ->check(CLI::Range(1, 60000))
+      ->capture_default_str();
+  cmd->add_option("--grid", args->grid, "grid resolution: auto, N or NXxNYxNZ")->capture_default_str();
+  cmd->add_option("--spp", args->spp, "samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();
+  cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "render threads (0: every core)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--script", args->script, "replay timed input events from FILE (see docs/viewer.md)");
+  cmd->add_option("--dump-frames", args->dumpDir, "write every displayed frame as PNG into DIR, with index.tsv");
+  cmd->add_option("--dialect", args->dialect, ".ray conventions: auto, princeton or jhu")->capture_default_str();
+  cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 
 }  // namespace raygrid

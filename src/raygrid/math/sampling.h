@@ -71,3 +71,27 @@ inline Vec2 stratified2D(std::uint32_t i, std::uint32_t n, double u1, double u2)
 }
 
 }  // namespace raygrid
+
+namespace raygrid {
+
+// A pseudo-random permutation of [0, n) keyed by `key` (cycle-walking a bijection on the next
+// power of two). Gives each pixel its own order of strata, so that the first samples of a
+// progressive render are spread over the pixel instead of sitting in one corner.
+inline std::uint32_t permuteIndex(std::uint32_t i, std::uint32_t n, std::uint64_t key) {
+  if (n <= 1) return 0;
+  std::uint32_t bits = 1;
+  while ((1u << bits) < n) ++bits;
+  const std::uint32_t mask = (1u << bits) - 1;
+  const std::uint32_t k1 = std::uint32_t(key) | 1u, k2 = std::uint32_t(key >> 32);
+  std::uint32_t x = i;
+  do {
+    x = (x * (k1 * 2 + 1)) & mask;  // odd multiplier: bijective mod 2^bits
+    x = (x + k2) & mask;
+    x ^= x >> ((bits + 1) / 2);     // xorshift right: bijective
+    x = (x * 0x2C1B3C6Du) & mask;   // 0x2C1B3C6D is odd
+    x ^= x >> ((bits + 1) / 2);
+  } while (x >= n);
+  return x;
+}
+
+}  // namespace raygrid

@@ -2,7 +2,9 @@
 // Centre ray: normalize(D + (2(x+0.5)/W − 1)·tanθ·(W/H)·R + (1 − 2(y+0.5)/H)·tanθ·U).
 #pragma once
 
+#include "raygrid/math/box.h"
 #include "raygrid/math/ray.h"
+#include "raygrid/math/sampling.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {

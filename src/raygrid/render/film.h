@@ -31,6 +31,14 @@ class Film {
   int tileCount() const { return tilesX() * tilesY(); }
 
  private:
+  struct TileRect {
+    int x0, y0, w, h;
+  };
+  TileRect tileRect(int tileIndex) const;
+  // Calls f(pixelIndex, tileLocalIndex) for every pixel of a tile, under the tile's lock.
+  template <class F>
+  void forTilePixels(int tileIndex, F&& f) const;
+
   int m_width, m_height;
   std::vector<Color> m_colour;
   std::vector<double> m_weight;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "raygrid/accel/world.h"
 #include "raygrid/render/camera.h"
@@ -17,6 +18,8 @@
 #include "raygrid/render/render_stats.h"
 
 namespace raygrid {
+
+class Shader;
 
 struct RenderProgress {
   std::uint64_t samplesDone = 0;   // eye samples whose ray trees are complete
@@ -62,22 +65,29 @@ class Renderer {
   RenderStats stats() const;
 
  private:
-  struct Job;
-  void runPasses(std::uint64_t generation);
-  void renderTile(const struct Tile& tile, int pass, std::uint64_t generation, RenderStats& stats);
+  struct Pass {
+    int firstSample, endSample;
+  };
+  void runPasses();
+  // Renders samples [pass.firstSample, pass.endSample) of every pixel of one tile and commits
+  // them to the film unless the render was cancelled meanwhile.
+  void renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats);
+  void launch();
+  void resetProgress();
   void joinWorker();
 
   const World* m_world;
   RenderSettings m_settings;
   Camera m_camera;
   std::unique_ptr<Film> m_film;
+  std::vector<Pass> m_passes;
   std::atomic<bool> m_cancel{false};
   std::atomic<std::uint64_t> m_generation{0};
   std::atomic<std::uint64_t> m_samplesDone{0};
   std::atomic<int> m_passesDone{0};
   std::atomic<bool> m_finished{false};
-  int m_passesTotal = 0;
   std::thread m_worker;
+  std::mutex m_controlMutex;  // serializes start/restart/stop from different threads
   mutable std::mutex m_statsMutex;
   RenderStats m_stats;
 };

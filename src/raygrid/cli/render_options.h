@@ -1,0 +1,42 @@
+// Options shared by 'render', 'view' and 'bench': resolution, sampling, grid, dialect.
+// One definition, so that every subcommand spells and defaults them alike.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "raygrid/render/render_settings.h"
+#include "raygrid/scene/scene_desc.h"
+
+namespace CLI {
+class App;
+}
+
+namespace raygrid {
+
+struct RenderOptions {
+  std::string scene;
+  std::string output = "out.png";
+  std::string resolution;  // empty: the scene's own, else 512x512
+  std::string grid = "auto";
+  std::string dialect = "auto";
+  std::string aov = "color";
+  int spp = 16;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  int maxDepth = 5;
+  double lightRadius = -1;
+  double gloss = -1;
+  int shadowRays = 1;
+  int glossyRays = 1;
+  bool srgb = false;
+  bool stats = false;
+  bool quiet = false;
+
+  // The settings for this scene (its own resolution applies when none was given).
+  RenderSettings settings(const SceneDesc& desc) const;
+};
+
+void addRenderOptions(CLI::App& cmd, RenderOptions& opt);
+
+}  // namespace raygrid

@@ -1,0 +1,43 @@
+#include "raygrid/render/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace raygrid {
+
+Camera::Camera(const CameraDesc& desc, int width, int height) : m_desc(desc), m_width(width), m_height(height) {
+  m_d = normalize(desc.dir);
+  m_r = normalize(cross(m_d, desc.up));
+  if (lengthSquared(m_r) == 0 || !isFinite(m_r)) {
+    // Up parallel to the view direction: pick any perpendicular so the camera still works.
+    m_r = Frame::fromZ(m_d).s;
+  }
+  m_u = cross(m_r, m_d);
+  double tanHalf = std::tan(desc.halfAngle);
+  // NFF measures the angle between the centres of the first and last rows, so the edge
+  // of the image lies half a pixel further out.
+  if (desc.angleSpansPixelCentres && height > 1) tanHalf /= (1.0 - 1.0 / height);
+  m_tanY = tanHalf;
+  m_tanX = tanHalf * double(width) / double(height);
+}
+
+Ray Camera::ray(double fx, double fy) const {
+  const double sx = (2.0 * fx / m_width - 1.0) * m_tanX;
+  const double sy = (1.0 - 2.0 * fy / m_height) * m_tanY;
+  return Ray{m_desc.eye, normalize(m_d + m_r * sx + m_u * sy)};
+}
+
+CameraDesc frameBox(const Box& box, double halfAngle) {
+  CameraDesc c;
+  c.halfAngle = halfAngle;
+  if (box.empty()) return c;
+  const Vec3 centre = box.center();
+  const double radius = std::max(length(box.size()) * 0.5, 1e-6);
+  const double distance = radius / std::sin(halfAngle);
+  c.eye = centre + Vec3(0, 0, distance);
+  c.dir = Vec3(0, 0, -1);
+  c.up = Vec3(0, 1, 0);
+  return c;
+}
+
+}  // namespace raygrid

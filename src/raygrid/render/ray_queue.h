@@ -1,0 +1,50 @@
+// The ray queue of the seed: every ray carries its pixel, the fraction of the pixel's colour it
+// computes (its weight), its depth and random stream; rendering is popping rays until empty.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "raygrid/math/random.h"
+#include "raygrid/math/ray.h"
+#include "raygrid/render/render_stats.h"
+
+namespace raygrid {
+
+struct QueuedRay {
+  Ray ray;
+  double tmax = kInfinity;
+  Color weight;              // filter weight × every reflectance, transmission, texture above it;
+                             // for a shadow ray, the whole contribution it adds if unoccluded
+  RandomStream rng;
+  std::uint64_t pixelKey = 0;  // the same for every sample of a pixel: keys its stratum orders
+  std::uint32_t pixel = 0;   // index into the tile being rendered
+  std::uint32_t sample = 0;  // sample index within the pixel (stratum selection)
+  std::uint8_t depth = 0;    // 0 for eye rays
+  RayKind kind = RayKind::Eye;
+};
+
+// FIFO of one worker: rays are processed in the order they are generated. Each worker owns one,
+// so pushing and popping take no lock; the eye rays that feed it are generated lazily per tile.
+class RayQueue {
+ public:
+  void push(const QueuedRay& r) { m_rays.push_back(r); }
+  bool empty() const { return m_head == m_rays.size(); }
+  QueuedRay pop() {
+    QueuedRay r = m_rays[m_head++];
+    if (m_head == m_rays.size()) clear();  // reuse storage: the queue never grows past one tree
+    return r;
+  }
+  // Drops every queued ray (a flush).
+  void clear() {
+    m_rays.clear();
+    m_head = 0;
+  }
+  std::size_t size() const { return m_rays.size() - m_head; }
+
+ private:
+  std::vector<QueuedRay> m_rays;
+  std::size_t m_head = 0;
+};
+
+}  // namespace raygrid

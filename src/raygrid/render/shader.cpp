@@ -1,0 +1,192 @@
+#include "raygrid/render/shader.h"
+
+#include <cmath>
+
+#include "raygrid/geometry/ray_offset.h"
+#include "raygrid/math/sampling.h"
+#include "raygrid/render/light_sample.h"
+
+namespace raygrid {
+
+namespace {
+
+// Random dimensions of one object ray's stream. Children get their own streams.
+constexpr std::uint32_t kDimLight = 0;     // 2 per (light, shadow ray)
+constexpr std::uint32_t kDimGloss = 1024;  // 2 per glossy ray
+
+// A shadow ray passes at most this many transmissive surfaces before it is given up as dark.
+constexpr int kMaxShadowCrossings = 64;
+
+double maxChannel(const Color& c) { return maxComponent(c); }
+
+// Keeps a direction on the side of the facing geometric normal: shading normals and gloss
+// can tilt a reflection below the surface, where it would only hit the surface itself.
+Vec3 keepAbove(Vec3 dir, const Vec3& facingNg) {
+  const double below = dot(dir, facingNg);
+  if (below < 0) dir = normalize(dir - 2 * below * facingNg);
+  return dir;
+}
+
+}  // namespace
+
+Shader::Shader(const World& world, const RenderSettings& settings) : m_world(world), m_settings(settings) {
+  m_ambient = world.ambient();
+  for (const auto& l : world.lights()) {
+    m_ambient += l.ambient;
+    double r = settings.lightRadius >= 0 ? settings.lightRadius : l.radius;
+    if (!settings.softShadows || l.kind == LightKind::Directional) r = 0;
+    m_lightRadius.push_back(r);
+  }
+  for (const auto& m : world.materials()) {
+    double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
+    if (!settings.glossy) g = 0;
+    m_gloss.push_back(g);
+  }
+}
+
+Color Shader::textureAt(const MaterialDesc& m, const SurfacePoint& sp) const {
+  if (m.texture < 0 || !sp.hasUv || m.texture >= int(m_world.textures().size())) return Color(1.0);
+  return m_world.textures()[std::size_t(m.texture)].image.bilinear(sp.uv.x, sp.uv.y);
+}
+
+void Shader::process(const QueuedRay& r, RayQueue& q, Color& pixelSum, double cutoff, RenderStats& stats) const {
+  ++stats.rays[int(r.kind)];
+  if (r.kind == RayKind::Shadow) {
+    traceShadow(r, pixelSum, stats);
+    return;
+  }
+  const auto hit = m_world.intersect(r.ray, r.tmax, &stats.traversal);
+  if (!hit) {
+    pixelSum += r.weight * m_world.background();
+    return;
+  }
+  shadeHit(r, *hit, q, pixelSum, cutoff, stats);
+}
+
+void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
+  if (!m_world.anyTransmissive()) {
+    if (!m_world.occluded(r.ray, r.tmax, &stats.traversal)) pixelSum += r.weight;
+    return;
+  }
+  // Transmissive occluders attenuate by their transmission at every surface crossed.
+  Ray ray = r.ray;
+  double tmax = r.tmax;
+  Color w = r.weight;
+  const Vec3 target = std::isfinite(tmax) ? ray.at(tmax) : Vec3{};
+  for (int i = 0; i < kMaxShadowCrossings; ++i) {
+    const auto hit = m_world.intersect(ray, tmax, &stats.traversal);
+    if (!hit) {
+      pixelSum += w;
+      return;
+    }
+    const SurfacePoint sp = m_world.surface(ray, *hit);
+    const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
+    if (!m.hasTransmission()) return;
+    w *= m.transmission * textureAt(m, sp);
+    if (maxChannel(w) <= 0) return;
+    ray.origin = offsetRayOrigin(sp.p, sp.ng, ray.dir, sp.offsetScale);
+    if (std::isfinite(tmax)) tmax = dot(target - ray.origin, ray.dir);
+  }
+}
+
+void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
+                      RenderStats& stats) const {
+  (void)stats;
+  const SurfacePoint sp = m_world.surface(r.ray, h);
+  const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
+  const Vec3 d = r.ray.dir;
+  const bool entering = dot(d, sp.ng) < 0;
+  const Vec3 ngFacing = entering ? sp.ng : -sp.ng;
+  const Vec3 n = entering ? sp.ns : -sp.ns;
+  const Vec3 v = -d;
+  const Color w = r.weight * textureAt(m, sp);
+
+  pixelSum += w * (m.emissive + m.ambient * m_ambient);
+
+  const auto spp = std::uint32_t(std::max(1, m_settings.spp));
+  const auto& lights = m_world.lights();
+  const int shadowRays = std::max(1, m_settings.shadowRaysPerLight);
+  for (std::size_t k = 0; k < lights.size(); ++k) {
+    for (int j = 0; j < shadowRays; ++j) {
+      Vec2 u{0.5, 0.5};
+      if (m_lightRadius[k] > 0) {
+        // Strata over the pixel's samples (and this light's shadow rays), in a per-pixel order.
+        const std::uint32_t n = spp * std::uint32_t(shadowRays);
+        const std::uint32_t stratum =
+            permuteIndex(r.sample * std::uint32_t(shadowRays) + std::uint32_t(j), n,
+                         mix64(r.pixelKey ^ (k + 1) * 0x9E3779B97F4A7C15ull ^ r.depth));
+        const std::uint32_t dim = kDimLight + 2 * std::uint32_t(k * shadowRays + j);
+        u = stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
+      }
+      const LightSample ls = sampleLight(lights[k], sp.p, m_lightRadius[k], u);
+      if (!ls.valid) continue;
+      const double ndotl = dot(n, ls.dir);
+      if (ndotl <= 0) continue;
+      Color c = m.diffuse * ls.diffuse * ndotl;
+      const double rv = dot(reflect(-ls.dir, n), v);
+      if (rv > 0 && maxChannel(m.specular) > 0) c += m.specular * ls.specular * std::pow(rv, m.shininess);
+      c = w * c / double(shadowRays);
+      if (maxChannel(c) <= 0) continue;
+      QueuedRay s = r;
+      s.kind = RayKind::Shadow;
+      s.ray = Ray{offsetRayOrigin(sp.p, sp.ng, ls.dir, sp.offsetScale), ls.dir};
+      s.tmax = ls.distance;
+      s.weight = c;
+      q.push(s);
+    }
+  }
+
+  if (r.depth >= m_settings.maxDepth) return;
+
+  auto pushChild = [&](RayKind kind, const Vec3& dir, const Color& weight, std::uint32_t childIndex) {
+    if (maxChannel(weight) < cutoff) return;
+    QueuedRay c = r;
+    c.kind = kind;
+    c.ray = Ray{offsetRayOrigin(sp.p, sp.ng, dir, sp.offsetScale), dir};
+    c.tmax = kInfinity;
+    c.weight = weight;
+    c.depth = std::uint8_t(r.depth + 1);
+    c.rng = r.rng.child(childIndex);
+    q.push(c);
+  };
+
+  const Vec3 mirror = keepAbove(reflect(d, n), ngFacing);
+  if (m.hasReflection()) {
+    const double gloss = m_gloss[std::size_t(sp.material)];
+    if (gloss > 0) {
+      // Gloss g is the tangent of the cone's half-angle: rays spread over a disk of radius g at
+      // unit distance along the mirror direction, uniformly in solid angle, stratified per pixel.
+      const int count = std::max(1, m_settings.glossyRaysPerHit);
+      const double cosMax = 1.0 / std::sqrt(1.0 + gloss * gloss);
+      const Frame f = Frame::fromZ(mirror);
+      const std::uint32_t n = spp * std::uint32_t(count);
+      for (int j = 0; j < count; ++j) {
+        const std::uint32_t stratum = permuteIndex(r.sample * std::uint32_t(count) + std::uint32_t(j), n,
+                                                   mix64(r.pixelKey ^ 0xD1B54A32D192ED03ull ^ r.depth));
+        const std::uint32_t dim = kDimGloss + 2 * std::uint32_t(j);
+        const Vec2 u = stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
+        const Vec3 dir = keepAbove(f.toWorld(sampleConeUniform(u.x, u.y, cosMax)), ngFacing);
+        pushChild(RayKind::Glossy, dir, w * m.specular / double(count), 1 + std::uint32_t(j));
+      }
+    } else {
+      pushChild(RayKind::Reflection, mirror, w * m.specular, 0);
+    }
+  }
+
+  if (m.hasTransmission()) {
+    // Snell's law with the shading normal; entering or leaving by the geometric normal.
+    const double eta = entering ? 1.0 / m.ior : m.ior;
+    const double cosI = std::min(1.0, std::max(0.0, dot(v, n)));
+    const double k = 1 - eta * eta * (1 - cosI * cosI);
+    const Color tw = w * m.transmission;
+    if (k < 0) {
+      pushChild(RayKind::Reflection, mirror, tw, 100);  // total internal reflection
+    } else {
+      Vec3 dir = normalize(d * eta + n * (eta * cosI - std::sqrt(k)));
+      if (dot(dir, ngFacing) > 0) dir = d;  // a shading normal bent it back out: go straight on
+      pushChild(RayKind::Refraction, dir, tw, 101);
+    }
+  }
+}
+
+}  // namespace raygrid

@@ -1,0 +1,33 @@
+// Shader: what happens to a ray popped off the queue. An object ray is traced and its hit asks
+// for shadow, reflection and refraction children; a shadow ray that reaches its light adds its colour.
+#pragma once
+
+#include <vector>
+
+#include "raygrid/accel/world.h"
+#include "raygrid/render/ray_queue.h"
+#include "raygrid/render/render_settings.h"
+
+namespace raygrid {
+
+class Shader {
+ public:
+  Shader(const World& world, const RenderSettings& settings);
+
+  // Processes one ray: adds what it contributes to `pixelSum` and pushes its children onto q.
+  // cutoff: rays whose weight (max channel) falls below it are not queued.
+  void process(const QueuedRay& r, RayQueue& q, Color& pixelSum, double cutoff, RenderStats& stats) const;
+
+ private:
+  void shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff, RenderStats& stats) const;
+  void traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const;
+  Color textureAt(const MaterialDesc& m, const SurfacePoint& sp) const;
+
+  const World& m_world;
+  RenderSettings m_settings;
+  Color m_ambient;                    // scene ambient plus every light's own ambient term
+  std::vector<double> m_lightRadius;  // per light, overrides and the soft-shadow switch applied
+  std::vector<double> m_gloss;        // per material, likewise
+};
+
+}  // namespace raygrid

@@ -1,0 +1,86 @@
+// Small scenes built in code for the renderer's tests: planes, spheres, quads, lights, with
+// materials that isolate one shading term at a time so results can be compared with closed forms.
+#pragma once
+
+#include "raygrid/accel/world.h"
+#include "raygrid/render/renderer.h"
+#include "raygrid/scene/scene_desc.h"
+
+namespace raygrid::test {
+
+// A material with only a diffuse term (no ambient, no specular, no reflection).
+inline MaterialDesc diffuseOnly(Color kd) {
+  MaterialDesc m;
+  m.ambient = {};
+  m.diffuse = kd;
+  m.specular = {};
+  m.shininess = 1;
+  return m;
+}
+
+inline MaterialDesc mirror(Color ks) {
+  MaterialDesc m;
+  m.ambient = {};
+  m.diffuse = {};
+  m.specular = ks;
+  m.shininess = 1e6;  // a highlight too narrow to matter
+  return m;
+}
+
+inline MaterialDesc emissive(Color e) {
+  MaterialDesc m;
+  m.ambient = {};
+  m.diffuse = {};
+  m.specular = {};
+  m.emissive = e;
+  return m;
+}
+
+inline LightDesc pointLight(Vec3 p, Color c, double ca = 1, double la = 0, double qa = 0) {
+  LightDesc l;
+  l.kind = LightKind::Point;
+  l.position = p;
+  l.diffuse = c;
+  l.specular = c;
+  l.constantAtten = ca;
+  l.linearAtten = la;
+  l.quadraticAtten = qa;
+  return l;
+}
+
+inline void addQuad(SceneDesc& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int material) {
+  TriangleDesc t1, t2;
+  t1.v[0].position = a;
+  t1.v[1].position = b;
+  t1.v[2].position = c;
+  t2.v[0].position = a;
+  t2.v[1].position = c;
+  t2.v[2].position = d;
+  t1.v[0].uv = {0, 0};
+  t1.v[1].uv = {1, 0};
+  t1.v[2].uv = {1, 1};
+  t2.v[0].uv = {0, 0};
+  t2.v[1].uv = {1, 1};
+  t2.v[2].uv = {0, 1};
+  t1.hasUv = t2.hasUv = true;
+  t1.material = t2.material = material;
+  s.triangles.push_back(t1);
+  s.triangles.push_back(t2);
+}
+
+inline CameraDesc lookAt(Vec3 eye, Vec3 target, double halfAngle, Vec3 up = {0, 1, 0}) {
+  CameraDesc c;
+  c.eye = eye;
+  c.dir = normalize(target - eye);
+  c.up = up;
+  c.halfAngle = halfAngle;
+  return c;
+}
+
+inline Image renderImage(const World& w, const CameraDesc& cam, RenderSettings s) {
+  Renderer r(w, s);
+  r.render(Camera(cam, s.width, s.height));
+  return r.snapshot();
+}
+
+}  // namespace raygrid::test
