@@ -1,0 +1,314 @@
+// Grid unit tests: resolution text, the automatic rule, memory refusal, degenerate scenes,
+// mailboxing, early termination, statistics and occupancy.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "grid_test_scenes.h"
+#include "raygrid/accel/grid.h"
+#include "raygrid/accel/world.h"
+
+namespace raygrid {
+namespace {
+
+TEST(GridResolution, ParsesTheThreeForms) {
+  EXPECT_TRUE(GridResolution::parse("auto").isAuto());
+  EXPECT_EQ(GridResolution::parse("8"), (GridResolution{8, 8, 8}));
+  EXPECT_EQ(GridResolution::parse("7x3x11"), (GridResolution{7, 3, 11}));
+  EXPECT_EQ(GridResolution::parse("7x3x11").str(), "7x3x11");
+  EXPECT_EQ(GridResolution{}.str(), "auto");
+  EXPECT_EQ(GridResolution::parse(GridResolution{5, 6, 7}.str()), (GridResolution{5, 6, 7}));
+}
+
+TEST(GridResolution, RejectsMalformedTextWithTheTextInTheMessage) {
+  for (const char* bad : {"", "0", "-3", "3x4", "3x4x", "x4x5", "axbxc", "3x4x5x6", "1e3", " 3", "3 ", "4x0x4",
+                          "99999999999", "Auto", "3X4X5", "2.5"}) {
+    try {
+      (void)GridResolution::parse(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      if (*bad) {
+        EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
+TEST(GridAutoResolution, SpreadsAboutLambdaNCellsOverTheBoxAspect) {
+  const Box cube{{0, 0, 0}, {1, 1, 1}};
+  const GridResolution r = autoResolution(cube, 1000, 4.0);
+  EXPECT_EQ(r.nx, r.ny);
+  EXPECT_EQ(r.ny, r.nz);
+  EXPECT_NEAR(double(r.nx) * r.ny * r.nz, 4000, 4000 * 0.3);
+
+  const Box slab{{0, 0, 0}, {4, 1, 2}};
+  const GridResolution s = autoResolution(slab, 1000, 4.0);
+  EXPECT_NEAR(double(s.nx) / s.ny, 4, 0.5);
+  EXPECT_NEAR(double(s.nz) / s.ny, 2, 0.5);
+}
+
+TEST(GridAutoResolution, GivesAFlatBoxOneCellAcrossAndTheCountToTheOtherAxes) {
+  const Box quad = cushionedBounds(Box{{0, 0, 0}, {1, 0, 1}});
+  const GridResolution r = autoResolution(quad, 1000, 4.0);
+  EXPECT_EQ(r.ny, 1);
+  EXPECT_NEAR(double(r.nx) * r.nz, 4000, 4000 * 0.2);
+  const Box line = cushionedBounds(Box{{0, 0, 0}, {0, 0, 10}});
+  const GridResolution l = autoResolution(line, 100, 4.0);
+  EXPECT_EQ(l.nx, 1);
+  EXPECT_EQ(l.ny, 1);
+  EXPECT_EQ(l.nz, 400);
+}
+
+TEST(GridAutoResolution, ClampsEveryAxis) {
+  const GridResolution r = autoResolution(Box{{0, 0, 0}, {1, 1, 1}}, 1'000'000'000, 8.0, 100);
+  EXPECT_EQ(r, (GridResolution{100, 100, 100}));
+  EXPECT_EQ(autoResolution(Box{}, 10), (GridResolution{1, 1, 1}));
+  EXPECT_EQ(autoResolution(Box{{0, 0, 0}, {1, 1, 1}}, 0), (GridResolution{1, 1, 1}));
+}
+
+TEST(GridBounds, CushionGrowsEveryAxisIncludingFlatOnes) {
+  const Box b = cushionedBounds(Box{{0, 2, 0}, {10, 2, 10}});
+  EXPECT_LT(b.lo.y, 2);
+  EXPECT_GT(b.hi.y, 2);
+  EXPECT_LT(b.lo.x, 0);
+  EXPECT_LT(b.hi.x - 10, 1e-3);
+  const Box point = cushionedBounds(Box{{0, 0, 0}, {0, 0, 0}});
+  EXPECT_GT(minComponent(point.size()), 0);
+  const Box far = cushionedBounds(Box{{1e5, 1e5, 1e5}, {1e5, 1e5, 1e5}});
+  EXPECT_GT(minComponent(far.size()), 0);
+}
+
+TEST(GridMemory, RefusesAResolutionOverTheLimitNamingItAndTheNumbers) {
+  const auto scene = testing::randomTriangles(100, 0.05, 1);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{{4, 4, 4}});
+  const GridResolution before = grid.resolution();
+  try {
+    grid.build(scene.triangles, scene.spheres, GridSettings{{2000, 2000, 2000}, std::size_t(1) << 30});
+    ADD_FAILURE() << "a 32 GB grid was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("2000x2000x2000"), std::string::npos) << m;
+    EXPECT_NE(m.find("1024.0 MiB"), std::string::npos) << m;
+    EXPECT_NE(m.find("limit"), std::string::npos) << m;
+  }
+  // A refused build leaves the previous grid in place and usable.
+  EXPECT_EQ(grid.resolution(), before);
+  EXPECT_EQ(grid.cellCount(), 64u);
+}
+
+TEST(GridMemory, CountsReferencesTowardsTheLimit) {
+  // A quad filling a 100x100x1 grid: the 40 kB of offsets fit, the references on top do not.
+  const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 0, 0}, {0, 1, 0}),
+                                   Triangle::fromVertices({1, 1, 0}, {1, 0, 0}, {0, 1, 0})};
+  Grid grid;
+  EXPECT_THROW(grid.build(tris, {}, GridSettings{{100, 100, 1}, 70'000}), std::runtime_error);
+  grid.build(tris, {}, GridSettings{{100, 100, 1}, 200'000});
+  EXPECT_LE(grid.memoryBytes(), 200'000u);
+  EXPECT_EQ(grid.memoryBytes(), gridMemoryBytes(grid.cellCount(), grid.occupancy().totalRefs));
+}
+
+TEST(GridMemory, AutoLowersItsResolutionInsteadOfRefusing) {
+  const auto scene = testing::randomTriangles(5000, 0.01, 2);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{{}, 64 * 1024});
+  EXPECT_LE(grid.memoryBytes(), 64u * 1024);
+}
+
+TEST(GridMemory, WorldBuildAndRebuildReportRefusalAndKeepTheOldGrid) {
+  SceneDesc desc;
+  TriangleDesc td;
+  td.v[1].position = {1, 0, 0};
+  td.v[2].position = {0, 1, 0};
+  desc.triangles.push_back(td);
+  EXPECT_THROW((void)World::build(desc, GridSettings{{5000, 5000, 5000}}), std::runtime_error);
+  World w = World::build(desc, GridSettings{{3, 3, 3}});
+  EXPECT_THROW(w.rebuildGrid(GridSettings{{5000, 5000, 5000}}), std::runtime_error);
+  EXPECT_EQ(w.grid().resolution(), (GridResolution{3, 3, 3}));
+  EXPECT_TRUE(w.intersect(Ray{{0.2, 0.2, 1}, {0, 0, -1}}, kInfinity).has_value());
+}
+
+TEST(GridDegenerate, ZeroPrimitivesNeverHit) {
+  Grid grid;
+  grid.build({}, {}, GridSettings{});
+  EXPECT_EQ(grid.cellCount(), 1u);
+  TraversalStats stats;
+  EXPECT_FALSE(grid.intersect(Ray{{0, 0, 0}, {1, 0, 0}}, kInfinity, &stats));
+  EXPECT_FALSE(grid.occluded(Ray{{0, 0, 0}, {1, 0, 0}}, kInfinity, &stats));
+  EXPECT_EQ(stats.primTests, 0u);
+  EXPECT_EQ(grid.occupancy().totalRefs, 0u);
+  grid.build({}, {}, GridSettings{{8, 8, 8}});
+  EXPECT_FALSE(grid.intersect(Ray{{0, 0, 0}, {1, 0, 0}}, kInfinity, nullptr));
+}
+
+TEST(GridDegenerate, OnePrimitiveAndAllPrimitivesAtOnePoint) {
+  Sphere s;
+  s.center = {3, 4, 5};
+  s.radius = 0.5;
+  const std::vector<Sphere> one{s};
+  for (GridResolution res : {GridResolution{}, GridResolution{1, 1, 1}, GridResolution{9, 9, 9}}) {
+    Grid grid;
+    grid.build({}, one, GridSettings{res});
+    const auto h = grid.intersect(Ray{{3, 4, 0}, {0, 0, 1}}, kInfinity, nullptr);
+    ASSERT_TRUE(h) << res.str();
+    EXPECT_EQ(h->t, 4.5);
+    EXPECT_TRUE(grid.occluded(Ray{{3, 4, 0}, {0, 0, 1}}, 5, nullptr));
+    EXPECT_FALSE(grid.occluded(Ray{{3, 4, 0}, {0, 0, 1}}, 4.5, nullptr));  // t must be < tmax
+  }
+  // Zero-area triangles at one point and zero-radius spheres there: a valid grid, and the
+  // same answers as brute force (a ray exactly through a zero-radius sphere touches it).
+  const std::vector<Triangle> points(10, Triangle::fromVertices({1, 1, 1}, {1, 1, 1}, {1, 1, 1}));
+  Sphere dot;
+  dot.center = {1, 1, 1};
+  dot.radius = 0;
+  const std::vector<Sphere> dots(3, dot);
+  for (GridResolution res : {GridResolution{}, GridResolution{4, 4, 4}}) {
+    Grid grid;
+    grid.build(points, dots, GridSettings{res});
+    EXPECT_GT(minComponent(grid.bounds().size()), 0);
+    for (const Ray& r : {Ray{{0, 0, 0}, {1, 1, 1}}, Ray{{1, 1, 0}, {0, 0, 1}}, Ray{{0, 0, 0}, {1, 1, 1.1}}}) {
+      const auto expected = testing::bruteForce(points, dots, r, kInfinity);
+      const auto got = grid.intersect(r, kInfinity, nullptr);
+      ASSERT_EQ(expected.has_value(), got.has_value());
+      if (got) {
+        EXPECT_EQ(got->prim, expected->prim);
+      }
+    }
+    EXPECT_FALSE(grid.intersect(Ray{{0, 0, 0}, {1, 1, 1.1}}, kInfinity, nullptr));
+  }
+}
+
+TEST(GridDegenerate, SingleQuadGetsOneCellAcrossItsPlane) {
+  const std::vector<Triangle> quad{Triangle::fromVertices({0, 2, 0}, {10, 2, 0}, {10, 2, 10}),
+                                   Triangle::fromVertices({0, 2, 0}, {10, 2, 10}, {0, 2, 10})};
+  Grid grid;
+  grid.build(quad, {}, GridSettings{});
+  EXPECT_EQ(grid.resolution().ny, 1);
+  const auto h = grid.intersect(Ray{{3, 5, 7}, {0, -1, 0}}, kInfinity, nullptr);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->t, 3);
+  // Grazing: in the quad's plane the determinant is zero and nothing is hit.
+  EXPECT_FALSE(grid.intersect(Ray{{-1, 2, 5}, {1, 0, 0}}, kInfinity, nullptr));
+}
+
+TEST(GridDegenerate, NonFiniteRaysAndTmaxMissQuietly) {
+  const auto scene = testing::randomTriangles(50, 0.2, 3);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(grid.intersect(Ray{{0.5, 0.5, 0.5}, {nan, 0, 1}}, kInfinity, nullptr));
+  EXPECT_FALSE(grid.intersect(Ray{{nan, 0.5, 0.5}, {0, 0, 1}}, kInfinity, nullptr));
+  EXPECT_FALSE(grid.intersect(Ray{{0.5, 0.5, 0.5}, {0, 0, 1}}, nan, nullptr));
+  EXPECT_FALSE(grid.intersect(Ray{{0.5, 0.5, 0.5}, {0, 0, 0}}, kInfinity, nullptr));
+  EXPECT_FALSE(grid.occluded(Ray{{0.5, 0.5, 0.5}, {0, 0, 1}}, 0, nullptr));
+}
+
+TEST(GridMailbox, APrimitiveSpanningManyCellsIsTestedOncePerRay) {
+  // One huge triangle and one big sphere in a 64^3 grid; rays that cross hundreds of cells.
+  Sphere big;
+  big.center = {0.5, 0.5, 0.5};
+  big.radius = 0.45;
+  const std::vector<Sphere> spheres{big};
+  const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 0, 1}, {0, 1, 1})};
+  Grid grid;
+  grid.build(tris, spheres, GridSettings{{64, 64, 64}});
+  EXPECT_EQ(grid.occupancy().multiCellPrims, 2u);
+  testing::Draw d(4);
+  for (int i = 0; i < 500; ++i) {
+    const Ray r{grid.bounds().center() + d.direction() * 3, d.direction()};
+    TraversalStats stats;
+    (void)grid.intersect(r, kInfinity, &stats);
+    EXPECT_LE(stats.primTests, 2u);
+    TraversalStats occ;
+    (void)grid.occluded(r, kInfinity, &occ);
+    EXPECT_LE(occ.primTests, 2u);
+  }
+  // A ray in the triangle's plane (so it never hits it), visiting many cells that hold it.
+  Grid alone;
+  alone.build(tris, {}, GridSettings{{64, 64, 64}});
+  TraversalStats stats;
+  (void)alone.intersect(Ray{{0.01, 0.5, 0.51}, {1, 0, 1}}, kInfinity, &stats);
+  EXPECT_GT(stats.cellsVisited, 50u);
+  EXPECT_LE(stats.primTests, 2u);
+}
+
+TEST(GridMailbox, StaysExactWhenARayMeetsHundredsOfMultiCellPrimitives) {
+  // 690 long thin triangles along x, each in all 200 cells; a ray along x just beside them
+  // meets every one in every cell and must test each once (the table grows past 40 entries).
+  std::vector<Triangle> tris;
+  for (int i = 0; i < 690; ++i) {
+    const double y = 0.5 + 1e-4 * (i % 30), z = 0.5 + 1e-4 * (i / 30);
+    tris.push_back(Triangle::fromVertices({0, y, z}, {1, y + 1e-3, z}, {1, y, z + 1e-3}));
+  }
+  Grid grid;
+  grid.build(tris, {}, GridSettings{{200, 1, 1}});
+  TraversalStats stats;
+  const double below = grid.bounds().lo.y * 0.5 + 0.5 * 0.5;  // inside the cushion, under every triangle
+  EXPECT_FALSE(grid.intersect(Ray{{-1, below, below}, {1, 0, 0}}, kInfinity, &stats));
+  EXPECT_EQ(stats.primTests, 690u);
+  EXPECT_EQ(stats.cellsVisited, 200u);
+}
+
+TEST(GridTraversal, StopsInTheCellOfTheNearestHit) {
+  const auto scene = testing::teapotInStadium(40, 1e3);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{});
+  TraversalStats stats;
+  const auto h = grid.intersect(Ray{{0, 10, 0}, {0, -1, 0}}, kInfinity, &stats);
+  ASSERT_TRUE(h);
+  EXPECT_LT(h->t, 9);  // the top of the object, not the floor
+  // Straight down a column: the column's cells, not the whole grid.
+  EXPECT_LE(stats.cellsVisited, std::uint64_t(grid.resolution().ny) + 1);
+  TraversalStats all;
+  (void)grid.intersect(Ray{{0, 10, 0}, {0, -1, 0}}, 0.5, &all);
+  EXPECT_LE(all.cellsVisited, 2u);  // tmax inside the first cell's reach
+}
+
+TEST(GridTraversal, CountsOnlyWhatHappened) {
+  const auto scene = testing::randomTriangles(500, 0.05, 5);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{{10, 10, 10}});
+  TraversalStats stats;
+  (void)grid.intersect(Ray{{-5, -5, -5}, {-1, 0, 0}}, kInfinity, &stats);  // misses the box
+  EXPECT_EQ(stats.cellsVisited, 0u);
+  EXPECT_EQ(stats.primTests, 0u);
+  (void)grid.intersect(Ray{{0.55, 0.55, -1}, {0, 0, 1}}, kInfinity, &stats);
+  EXPECT_GE(stats.cellsVisited, 1u);
+  EXPECT_LE(stats.cellsVisited, 10u);
+}
+
+TEST(GridOccupancy, SumsAgreeWithTheCells) {
+  const auto scene = testing::awkwardMix(6);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{{7, 3, 11}});
+  const GridStats s = grid.occupancy();
+  std::size_t total = 0, nonEmpty = 0, maxRefs = 0;
+  for (int z = 0; z < 11; ++z)
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 7; ++x) {
+        const auto c = grid.cell(x, y, z);
+        total += c.size();
+        nonEmpty += !c.empty();
+        maxRefs = std::max(maxRefs, c.size());
+        for (std::size_t i = 1; i < c.size(); ++i)
+          EXPECT_LT(gridref::key(c[i - 1]), gridref::key(c[i]));  // ascending, no duplicates
+      }
+  EXPECT_EQ(s.cells, 231u);
+  EXPECT_EQ(s.totalRefs, total);
+  EXPECT_EQ(s.nonEmptyCells, nonEmpty);
+  EXPECT_EQ(s.maxRefsPerCell, maxRefs);
+  EXPECT_DOUBLE_EQ(s.meanRefsPerCell, double(total) / 231);
+  EXPECT_GE(grid.buildSeconds(), 0);
+}
+
+TEST(GridBinning, BigDiagonalTriangleDoesNotFillItsWholeBox) {
+  const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 1, 0}, {0, 1, 1}),
+                                   Triangle::fromVertices({1, 0, 1}, {1, 1, 0}, {0, 0, 0})};
+  Grid grid;
+  grid.build(tris, {}, GridSettings{{32, 32, 32}});
+  // A plane cuts about 3·n² of n³ cells; the bounding boxes would give 2·n³.
+  EXPECT_LT(grid.occupancy().totalRefs, std::size_t(2 * 5 * 32 * 32));
+}
+
+}  // namespace
+}  // namespace raygrid
