@@ -1,0 +1,187 @@
+#include "raygrid/io/obj_reader.h"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "raygrid/io/image_io.h"
+#include "raygrid/io/polygon_triangulation.h"
+#include "raygrid/io/scene_error.h"
+
+namespace raygrid {
+namespace {
+
+namespace fs = std::filesystem;
+
+// tinyobjloader reports problems as free text, some ending in "(line N.)"; pull N out so that
+// the message can be located like every other scene error.
+int lineNumberIn(const std::string& message) {
+  static const std::regex kLine(R"(line (\d+))");
+  std::smatch m;
+  if (std::regex_search(message, m, kLine)) return std::stoi(m[1].str());
+  return 0;
+}
+
+std::vector<std::string> nonEmptyLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
+  return lines;
+}
+
+Color color3(const tinyobj::real_t* c) { return Color(c[0], c[1], c[2]); }
+
+// Converts the .mtl materials; textures are shared between materials that name the same file.
+void convertMaterials(const std::vector<tinyobj::material_t>& materials, const fs::path& mtlDir,
+                      const std::string& objPath, SceneDesc& scene) {
+  std::map<std::string, int> textureIndex;
+  for (const tinyobj::material_t& src : materials) {
+    MaterialDesc m;
+    m.name = src.name;
+    m.ambient = color3(src.ambient);
+    m.diffuse = color3(src.diffuse);
+    m.specular = color3(src.specular);
+    m.emissive = color3(src.emission);
+    m.shininess = src.shininess;
+    // d (or 1 − Tr, which tinyobjloader folds into dissolve) is opacity; what does not stay
+    // passes through, bent by Ni.
+    const double opacity = std::clamp(double(src.dissolve), 0.0, 1.0);
+    m.transmission = Color(1.0 - opacity);
+    m.ior = src.ior > 0 ? src.ior : 1.0;
+    if (!src.diffuse_texname.empty()) {
+      const fs::path texPath = fs::path(src.diffuse_texname).is_absolute() ? fs::path(src.diffuse_texname)
+                                                                            : mtlDir / src.diffuse_texname;
+      const std::string key = texPath.lexically_normal().string();
+      auto found = textureIndex.find(key);
+      if (found == textureIndex.end()) {
+        try {
+          TextureDesc tex;
+          tex.path = key;
+          tex.image = loadImage(key);
+          found = textureIndex.emplace(key, int(scene.textures.size())).first;
+          scene.textures.push_back(std::move(tex));
+        } catch (const std::runtime_error& e) {
+          scene.warnings.push_back(formatLocated(SourceLocation{objPath, 0, 0}, "warning",
+                                                 "material '" + src.name + "': map_Kd not loaded, untextured: " +
+                                                     e.what()));
+          textureIndex.emplace(key, -1);
+          found = textureIndex.find(key);
+        }
+      }
+      m.texture = found->second;
+    }
+    scene.materials.push_back(std::move(m));
+  }
+}
+
+class MeshConverter {
+ public:
+  MeshConverter(const tinyobj::attrib_t& attrib, SceneDesc& scene) : m_attrib(attrib), m_scene(scene) {}
+
+  void convert(const tinyobj::shape_t& shape) {
+    const tinyobj::mesh_t& mesh = shape.mesh;
+    std::size_t offset = 0;
+    for (std::size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+      const int n = mesh.num_face_vertices[f];
+      const int material = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      addFace(&mesh.indices[offset], n, material < int(m_scene.materials.size()) ? material : -1);
+      offset += std::size_t(n);
+    }
+  }
+
+  std::size_t degenerateFaces() const { return m_degenerate; }
+
+ private:
+  VertexDesc vertex(const tinyobj::index_t& i, bool& hasUv) const {
+    VertexDesc v;
+    const auto& a = m_attrib;
+    v.position = Vec3(a.vertices[3 * i.vertex_index], a.vertices[3 * i.vertex_index + 1],
+                      a.vertices[3 * i.vertex_index + 2]);
+    if (i.normal_index >= 0)
+      v.normal = normalize(Vec3(a.normals[3 * i.normal_index], a.normals[3 * i.normal_index + 1],
+                                a.normals[3 * i.normal_index + 2]));
+    if (i.texcoord_index >= 0)
+      v.uv = Vec2{a.texcoords[2 * i.texcoord_index], a.texcoords[2 * i.texcoord_index + 1]};
+    else
+      hasUv = false;
+    return v;
+  }
+
+  void addFace(const tinyobj::index_t* corners, int n, int material) {
+    if (n < 3) return;
+    m_face.clear();
+    m_positions.clear();
+    bool hasUv = true;
+    for (int k = 0; k < n; ++k) {
+      m_face.push_back(vertex(corners[k], hasUv));
+      m_positions.push_back(m_face.back().position);
+    }
+    auto add = [&](int a, int b, int c) {
+      TriangleDesc t;
+      t.v[0] = m_face[a], t.v[1] = m_face[b], t.v[2] = m_face[c];
+      t.material = material;
+      t.hasUv = hasUv;
+      m_scene.triangles.push_back(t);
+    };
+    if (n == 3) {
+      add(0, 1, 2);
+      return;
+    }
+    const auto triangles = triangulatePolygon(m_positions);
+    if (triangles.empty()) ++m_degenerate;
+    for (const auto& t : triangles) add(t[0], t[1], t[2]);
+  }
+
+  const tinyobj::attrib_t& m_attrib;
+  SceneDesc& m_scene;
+  std::vector<VertexDesc> m_face;
+  std::vector<Vec3> m_positions;
+  std::size_t m_degenerate = 0;
+};
+
+}  // namespace
+
+SceneDesc readObjFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw std::runtime_error("cannot open scene '" + path + "': no such file");
+
+  const fs::path objDir = fs::path(path).parent_path();
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = false;  // ours handles concave faces; tinyobjloader's fan does not
+  config.vertex_color = false;
+  config.mtl_search_path = objDir.empty() ? std::string("./") : objDir.string() + "/";
+
+  tinyobj::ObjReader reader;
+  const bool ok = reader.ParseFromFile(path, config);
+  if (!ok) {
+    const std::vector<std::string> lines = nonEmptyLines(reader.Error());
+    const std::string message = lines.empty() ? std::string("tinyobjloader could not read the file") : lines.front();
+    throw SceneError(SourceLocation{path, lineNumberIn(message), 0}, message);
+  }
+
+  SceneDesc scene;
+  scene.sourcePath = path;
+  scene.hasCamera = false;
+  for (const std::string& w : nonEmptyLines(reader.Warning() + reader.Error()))
+    scene.warnings.push_back(formatLocated(SourceLocation{path, lineNumberIn(w), 0}, "warning", w));
+
+  // tinyobjloader looks for .mtl files in the .obj's folder, so that is the .mtl folder too.
+  convertMaterials(reader.GetMaterials(), objDir, path, scene);
+  MeshConverter converter(reader.GetAttrib(), scene);
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) converter.convert(shape);
+  if (converter.degenerateFaces() > 0)
+    scene.warnings.push_back(formatLocated(SourceLocation{path, 0, 0}, "warning",
+                                           std::to_string(converter.degenerateFaces()) +
+                                               " degenerate face(s) with no area skipped"));
+  return scene;
+}
+
+}  // namespace raygrid
