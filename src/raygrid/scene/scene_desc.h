@@ -48,6 +48,9 @@ struct MaterialDesc {
   double ior = 1.0;
   int texture = -1;               // index into SceneDesc::textures, or -1
   double gloss = 0;               // radius of the glossy-reflection cone (0 = mirror)
+  // false: `specular` shapes the Phong highlight only and spawns no mirror ray (OBJ illum 0–2,
+  // where Ks is a highlight colour). The shader reflects when hasReflection() && specularReflects.
+  bool specularReflects = true;
   // Reflection uses `specular` unless this says otherwise (NFF's Ks weights both).
   bool hasReflection() const { return maxComponent(specular) > 0; }
   bool hasTransmission() const { return maxComponent(transmission) > 0; }
