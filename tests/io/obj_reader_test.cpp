@@ -78,6 +78,7 @@ newmtl glass
 Kd 0.1 0.1 0.1
 d 0.25
 Ni 1.5
+illum 7
 )";
 
 TEST_F(ObjReaderTest, CubeWithNormalsUvsAndMaterials) {
@@ -104,6 +105,7 @@ TEST_F(ObjReaderTest, CubeWithNormalsUvsAndMaterials) {
   EXPECT_NEAR(painted.emissive.z, 0.03, 1e-6);
   EXPECT_EQ(painted.shininess, 40);
   EXPECT_EQ(painted.transmission, Color(0, 0, 0));
+  EXPECT_FALSE(painted.specularReflects);  // no illum 3: Ks is only a highlight
   ASSERT_EQ(painted.texture, 0);
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_EQ(s.textures[0].image.width, 2);
@@ -114,6 +116,7 @@ TEST_F(ObjReaderTest, CubeWithNormalsUvsAndMaterials) {
   EXPECT_NEAR(glass.transmission.x, 0.75, 1e-6);
   EXPECT_NEAR(glass.ior, 1.5, 1e-6);
   EXPECT_EQ(glass.texture, -1);
+  EXPECT_TRUE(glass.specularReflects);
 
   // Faces 0-1 painted, 2-5 glass; every quad splits into two triangles.
   for (int i = 0; i < 12; ++i) EXPECT_EQ(s.triangles[i].material, i < 4 ? 0 : 1) << i;

@@ -51,6 +51,9 @@ void convertMaterials(const std::vector<tinyobj::material_t>& materials, const f
     m.specular = color3(src.specular);
     m.emissive = color3(src.emission);
     m.shininess = src.shininess;
+    // Ks is a highlight colour; only the illumination models with ray-traced reflection
+    // (illum 3 and up) make it a mirror too.
+    m.specularReflects = src.illum >= 3;
     // d (or 1 − Tr, which tinyobjloader folds into dissolve) is opacity; what does not stay
     // passes through, bent by Ni.
     const double opacity = std::clamp(double(src.dissolve), 0.0, 1.0);
