@@ -206,6 +206,25 @@ TEST_F(ImageIoTest, LoadsBinaryP6) {
   expectQuad(loadImage(file("q.ppm")), 0);
 }
 
+TEST_F(ImageIoTest, Loads16BitP6WithFullPrecision) {
+  writeBytes(file("w.ppm"), std::string("P6\n1 1\n65535\n\x12\x34\x56\x78\x9a\xbc", 19));
+  const Image image = loadImage(file("w.ppm"));
+  EXPECT_NEAR(image.at(0, 0).x, 0x1234 / 65535.0, 1e-12);
+  EXPECT_NEAR(image.at(0, 0).z, 0x9abc / 65535.0, 1e-12);
+}
+
+TEST_F(ImageIoTest, LoadsBinaryP5WithSmallMaxval) {
+  writeBytes(file("g.pgm"), std::string("P5 2 1 15\n\x00\x0f", 12));
+  const Image image = loadImage(file("g.pgm"));
+  EXPECT_EQ(image.at(0, 0), Color(0, 0, 0));
+  EXPECT_EQ(image.at(1, 0), Color(1, 1, 1));
+}
+
+TEST_F(ImageIoTest, TruncatedBinaryPpmIsAnError) {
+  writeBytes(file("t.ppm"), "P6\n2 2\n255\nabc");
+  EXPECT_THROW(loadImage(file("t.ppm")), std::runtime_error);
+}
+
 TEST_F(ImageIoTest, LoadsAsciiP3WithCommentsAndMaxval) {
   writeBytes(file("q.ppm"), "P3\n# a comment\n2 2 # inline\n15\n15 0 0  0 15 0\n0 0 15\n15 15 15\n");
   expectQuad(loadImage(file("q.ppm")), 0);

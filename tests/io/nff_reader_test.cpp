@@ -7,10 +7,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include "raygrid/io/polygon_triangulation.h"
@@ -406,6 +409,47 @@ TEST(SpdScenes, LoadWithReadmeCounts) {
 TEST(SpdScenesLarge, LoadWithReadmeCounts) {
   if (!fs::exists(fs::path(RAYGRID_SHARED_SCENES) / "spd")) GTEST_SKIP() << "no shared scenes";
   for (const SpdCase& c : kSpdLarge) checkSpd(c);
+}
+
+// The SPD's gear faces are the concave polygons that matter: each must give n − 2 triangles
+// that keep the polygon's winding, lie inside it and add up to its area.
+TEST(SpdScenes, GearFacesAreEarClippedExactly) {
+  const fs::path path = fs::path(RAYGRID_SHARED_SCENES) / "spd" / "gears_size4.nff.xz";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " is absent";
+  std::FILE* pipe = ::popen(("xz -dc '" + path.string() + "'").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string text;
+  char buf[65536];
+  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, pipe)) > 0;) text.append(buf, got);
+  ASSERT_EQ(::pclose(pipe), 0);
+
+  std::istringstream in(text);
+  int faces = 0;
+  for (std::string word; in >> word;) {
+    if (word != "p") continue;
+    int n = 0;
+    in >> n;
+    std::vector<Vec3> poly(n);
+    for (Vec3& v : poly) in >> v.x >> v.y >> v.z;
+    if (n < 100) continue;
+    ++faces;
+    const Vec3 normal = newellNormal(poly);
+    const auto tris = triangulatePolygon(poly);
+    ASSERT_EQ(tris.size(), std::size_t(n - 2)) << "face " << faces;
+    // Gear faces lie in planes z = const, so the xy crossing test applies.
+    ASSERT_GT(std::abs(normal.z), 0.999 * length(normal));
+    double area = 0;
+    for (const auto& t : tris) {
+      const Vec3 &a = poly[t[0]], &b = poly[t[1]], &c = poly[t[2]];
+      const Vec3 g = cross(b - a, c - a);
+      ASSERT_GT(dot(g, normal), 0) << "face " << faces;
+      area += length(g) / 2;
+      const Vec3 centroid = (a + b + c) / 3;
+      ASSERT_TRUE(insideXy(poly, centroid.x, centroid.y)) << "face " << faces;
+    }
+    EXPECT_NEAR(area, length(normal) / 2, 1e-9 * area) << "face " << faces;
+  }
+  EXPECT_EQ(faces, 128);
 }
 
 TEST(SpdScenes, BallsCameraAndMaterials) {

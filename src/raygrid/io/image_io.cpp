@@ -61,6 +61,8 @@ class PnmScanner {
     return value;
   }
 
+  std::size_t position() const { return m_pos; }
+
  private:
   void skipSpaceAndComments() {
     while (m_pos < m_bytes.size()) {
@@ -79,21 +81,41 @@ class PnmScanner {
   std::size_t m_pos = 2;  // after the magic number
 };
 
-// stb_image reads only binary PNM (P5/P6), so the ASCII forms P2 (grey) and P3 (RGB) are ours.
-Image loadAsciiPnm(const std::vector<unsigned char>& bytes, const std::string& path) {
-  const bool rgb = bytes[1] == '3';
+// Netpbm is read here rather than by stb_image: stb reads no ASCII (P2/P3), and this Debian
+// version byte-swaps 16-bit samples (Netpbm stores the most significant byte first).
+Image loadPnm(const std::vector<unsigned char>& bytes, const std::string& path) {
+  const char kind = char(bytes[1]);
+  const bool rgb = kind == '3' || kind == '6';
+  const bool ascii = kind == '2' || kind == '3';
   PnmScanner scan(bytes, path);
   const long w = scan.next("width"), h = scan.next("height"), maxval = scan.next("maxval");
   if (w <= 0 || h <= 0 || w * h > (1L << 28)) fail(path, "malformed PNM: bad size");
   if (maxval <= 0 || maxval > 65535) fail(path, "malformed PNM: maxval must be in 1..65535");
   Image image(static_cast<int>(w), static_cast<int>(h));
   const double inv = 1.0 / double(maxval);
+  const int channels = rgb ? 3 : 1;
+
+  std::size_t pos = scan.position() + 1;  // one whitespace byte ends the header
+  const std::size_t sampleBytes = maxval > 255 ? 2 : 1;
+  if (!ascii && bytes.size() < pos + image.pixels.size() * channels * sampleBytes) fail(path, "truncated PNM data");
+  auto sample = [&]() -> double {
+    long v = 0;
+    if (ascii) {
+      v = scan.next("a sample");
+    } else if (sampleBytes == 2) {
+      v = (long(bytes[pos]) << 8) | bytes[pos + 1];
+      pos += 2;
+    } else {
+      v = bytes[pos++];
+    }
+    return double(std::min(v, maxval)) * inv;
+  };
   for (auto& px : image.pixels) {
     if (rgb) {
-      const long r = scan.next("red sample"), g = scan.next("green sample"), b = scan.next("blue sample");
-      px = Color(double(std::min(r, maxval)), double(std::min(g, maxval)), double(std::min(b, maxval))) * inv;
+      const double r = sample(), g = sample();
+      px = Color(r, g, sample());
     } else {
-      px = Color(double(std::min(scan.next("grey sample"), maxval)) * inv);
+      px = Color(sample());
     }
   }
   return image;
@@ -196,7 +218,8 @@ void writeAtomically(const std::string& path, const std::vector<unsigned char>& 
 
 Image loadImage(const std::string& path) {
   const std::vector<unsigned char> bytes = readAll(path);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '2' || bytes[1] == '3')) return loadAsciiPnm(bytes, path);
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '2' && bytes[1] <= '6' && bytes[1] != '4')
+    return loadPnm(bytes, path);
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) return loadPfm(path);
   if (bytes.size() > size_t(INT32_MAX)) fail(path, "file too large");
 
