@@ -263,14 +263,14 @@ TEST(NffReaderErrors, TooSmallPolygonCount) {
 
 TEST(NffReaderErrors, TruncatedPolygon) {
   const std::string e = errorOf("p 4\n0 0 0\n1 0 0\n1 1 0\n");
-  EXPECT_NE(e.find("unexpected end of file"), std::string::npos) << e;
+  EXPECT_NE(e.find("unexpected end of file: the polygon has 3 of its 4 vertices"), std::string::npos) << e;
   EXPECT_NE(e.find("test.nff:5:1:"), std::string::npos) << e;  // the end of the file
 }
 
 TEST(NffReaderErrors, PolygonCutShortByTheNextCommand) {
   const std::string e = errorOf("p 4\n0 0 0\n1 0 0\n1 1 0\ns 0 0 0 1\n");
   EXPECT_NE(e.find("test.nff:5:1:"), std::string::npos) << e;
-  EXPECT_NE(e.find("found 's'"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected 4 vertices, found 3"), std::string::npos) << e;
 }
 
 TEST(NffReaderErrors, UnknownCommand) {
@@ -289,6 +289,8 @@ TEST(NffReaderErrors, BadValues) {
   EXPECT_NE(errorOf("s 0 0 0 -1\n").find("radius"), std::string::npos);
   EXPECT_NE(errorOf("f 1 1 1 1 0 10 0\n").find("unexpected end of file"), std::string::npos);
   EXPECT_NE(errorOf("v\nfrom 0 0 0\nat 0 0 1\nup 0 1 0\nangle 190\n").find("test.nff:5:7:"), std::string::npos);
+  EXPECT_NE(errorOf("v\nfrom 0 0 0\nat 0 0 1\nup 0 0 2\nangle 40\nhither 1\nresolution 5 5\n").find("test.nff:4:1:"),
+            std::string::npos);
   EXPECT_NE(errorOf("v\nfrom 0 0 0\nat 0 0 1\nup 0 1 0\nangle 40\nhither 1\nresolution 0 5\n").find("image width"),
             std::string::npos);
 }

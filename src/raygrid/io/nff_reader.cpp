@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
-#include <cmath>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <exception>
+#include <filesystem>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -206,7 +206,7 @@ class NffParser {
     const Vec3 from = vec3("a 'from' coordinate");
     const Token atToken = keyword("at");
     const Vec3 at = vec3("an 'at' coordinate");
-    keyword("up");
+    const Token upToken = keyword("up");
     const Vec3 up = vec3("an 'up' coordinate");
     keyword("angle");
     const Token angleToken = m_lex.next();
@@ -220,6 +220,8 @@ class NffParser {
     m_scene.imageHeight = integer("the image height", 1);
 
     if (lengthSquared(at - from) == 0) m_lex.error(atToken, "'at' equals 'from': the view has no direction");
+    if (lengthSquared(cross(at - from, up)) == 0)
+      m_lex.error(upToken, "'up' is zero or parallel to the view direction");
     m_scene.hasCamera = true;
     m_scene.camera.eye = from;
     m_scene.camera.dir = normalize(at - from);
@@ -285,11 +287,20 @@ class NffParser {
 
   void readPolygon(bool withNormals) {
     const int n = integer(withNormals ? "the vertex count of a 'pp' polygon" : "the vertex count of a 'p' polygon", 3);
-    m_points.resize(n);
-    m_normals.resize(n);
+    // Grown as vertices arrive, so that a corrupt count fails on the missing vertices instead
+    // of allocating for them.
+    m_points.clear();
+    m_normals.clear();
     for (int i = 0; i < n; ++i) {
-      m_points[i] = vec3("a polygon vertex coordinate (the polygon has fewer vertices than its count)");
-      m_normals[i] = withNormals ? normalize(vec3("a vertex normal component")) : Vec3();
+      // A polygon cut short usually runs into the next command; say so rather than complain
+      // about a number.
+      const int ch = m_lex.peekChar();
+      if (ch < 0)
+        m_lex.errorAtEnd(fmt::format("unexpected end of file: the polygon has {} of its {} vertices", i, n));
+      if (std::isalpha(ch))
+        m_lex.error(m_lex.next(), fmt::format("polygon cut short: expected {} vertices, found {}", n, i));
+      m_points.push_back(vec3("a polygon vertex coordinate"));
+      m_normals.push_back(withNormals ? normalize(vec3("a vertex normal component")) : Vec3());
     }
     auto add = [&](int a, int b, int c) {
       TriangleDesc t;
