@@ -28,7 +28,7 @@ std::string materialName(std::string_view token) {
 
 void RayFileParser::onCamera(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 10, "px py pz  dx dy dz  ux uy uz  ha");
+  expectCount(cmd, 10, "px py pz dx dy dz ux uy uz ha");
   const RayToken& kw = keywordOf(cmd);
   if (!m_topLevel) {
     warn(kw, "ignored in an included file (only the top file's camera counts)");
@@ -116,7 +116,7 @@ void RayFileParser::onLightDir(const RayCommand& cmd) {
     light.specular = vec(v, 6);
     at = 9;
   } else {
-    failCount(cmd, "6 numbers (r g b  dx dy dz) or 12 (ambient, diffuse, specular colours, direction)");
+    failCount(cmd, "6 numbers (r g b dx dy dz) or 12 (ambient, diffuse, specular colours, direction)");
   }
   if (lengthSquared(vec(v, at)) == 0) fail(keywordOf(cmd), "the direction is zero");
   light.direction = normalize(vec(v, at));
@@ -137,7 +137,7 @@ void RayFileParser::onLightPoint(const RayCommand& cmd) {
     light.specular = vec(v, 6);
     at = 9;
   } else {
-    failCount(cmd, "9 numbers (r g b  px py pz  ca la qa) or 15 (ambient, diffuse, specular colours, position, "
+    failCount(cmd, "9 numbers (r g b px py pz ca la qa) or 15 (ambient, diffuse, specular colours, position, "
                    "attenuation), either with an optional radius");
   }
   light.position = vec(v, at);
@@ -167,7 +167,7 @@ void RayFileParser::onLightSpot(const RayCommand& cmd) {
     light.specular = vec(v, 6);
     at = 9;
   } else {
-    failCount(cmd, "14 numbers (r g b  px py pz  dx dy dz  ca la qa  sc sd) or 20 (ambient, diffuse, specular "
+    failCount(cmd, "14 numbers (r g b px py pz dx dy dz ca la qa sc sd) or 20 (ambient, diffuse, specular "
                    "colours, then the rest), either with an optional radius");
   }
   const RayToken& kw = keywordOf(cmd);
@@ -286,7 +286,7 @@ void RayFileParser::onMaterial(const RayCommand& cmd) {
 
 void RayFileParser::onVertex(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 8, "px py pz  nx ny nz  s t");
+  expectCount(cmd, 8, "px py pz nx ny nz s t");
   VertexDesc vertex;
   vertex.position = vec(v, 0);
   vertex.normal = normalize(vec(v, 3));  // stays zero when zero: use the face normal

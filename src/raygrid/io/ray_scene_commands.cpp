@@ -22,7 +22,7 @@ bool isAffineRow(const Mat4& m) {
 
 void RayFileParser::onSphere(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 5, "m  cx cy cz  r");
+  expectCount(cmd, 5, "m cx cy cz r");
   const int material = materialIndex(cmd, v[0]);
   const double r = v[4];
   if (r < 0) fail(keywordOf(cmd), fmt::format("negative radius {}", r));
@@ -36,7 +36,7 @@ void RayFileParser::onSphere(const RayCommand& cmd) {
 
 void RayFileParser::onTriangle(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 4, "m  i j k");
+  expectCount(cmd, 4, "m i j k");
   TriangleDesc tri;
   tri.material = materialIndex(cmd, v[0]);
   bool anyUv = false;
@@ -56,7 +56,7 @@ void RayFileParser::onTriangle(const RayCommand& cmd) {
 
 void RayFileParser::onBox(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 7, "m  cx cy cz  lx ly lz");
+  expectCount(cmd, 7, "m cx cy cz lx ly lz");
   const int material = materialIndex(cmd, v[0]);
   const Vec3 size = vec(v, 4);
   if (minComponent(size) < 0) fail(keywordOf(cmd), "negative side length");
@@ -86,7 +86,7 @@ void RayFileParser::onRoundSolid(const RayCommand& cmd, bool cone) {
     solid.radius = v[7];
     solid.halfLength = v[8];
   } else {
-    failCount(cmd, "6 numbers (m  cx cy cz  r h) or 9 (m  cx cy cz  ax ay az  r h)");
+    failCount(cmd, "6 numbers (m cx cy cz r h) or 9 (m cx cy cz ax ay az r h)");
   }
   const int material = materialIndex(cmd, v[0]);
   if (solid.radius < 0) fail(kw, fmt::format("negative radius {}", solid.radius));
@@ -103,7 +103,7 @@ void RayFileParser::onRoundSolid(const RayCommand& cmd, bool cone) {
 
 void RayFileParser::onPlane(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 7, "m  px py pz  nx ny nz");
+  expectCount(cmd, 7, "m px py pz nx ny nz");
   PlaneDesc plane;
   plane.material = materialIndex(cmd, v[0]);
   plane.point = vec(v, 1);
@@ -176,9 +176,11 @@ void RayFileParser::onUnknown(const RayCommand& cmd) {
   const RayToken& kw = keywordOf(cmd);
   // A Rayshade file run through cpp starts with #include or #define and then its own words.
   for (std::size_t i = 0; i < cmd.argCount && i < 256; ++i)
-    if (arg(cmd, i).text == "eyep" || arg(cmd, i).text == "lookp")
+    if (arg(cmd, i).text == "eyep" || arg(cmd, i).text == "lookp") {
+      m_current = nullptr;  // the message is about the file, not the command
       fail(arg(cmd, i), fmt::format("this is a Rayshade scene ('{}' is a Rayshade keyword), not a .ray scene-graph file",
                                     arg(cmd, i).text));
+    }
   if (m_state.warnedOnce.insert("unknown:" + std::string(kw.text)).second)
     warn(kw, fmt::format("unknown command, skipped with its {} argument{}", cmd.argCount, cmd.argCount == 1 ? "" : "s"));
 }
