@@ -102,6 +102,9 @@ double ViewerApp::nowMs() const {
 }
 
 int ViewerApp::run() {
+  // The first draw maps the window and sets up its surface (a few hundred ms under Xvfb); it
+  // happens before the clock starts so that script times and timings count from a live window.
+  m_window->present(Image(m_settings.width, m_settings.height), m_options.scale);
   m_start = std::chrono::steady_clock::now();
   m_renderer->start(Camera(m_controller.camera(), m_settings.width, m_settings.height));
   m_view = 1;
@@ -344,7 +347,10 @@ void ViewerApp::togglePause() {
 }
 
 void ViewerApp::startGridRebuild(bool finer) {
-  if (m_rebuilding) return;
+  if (m_rebuilding) {
+    m_queuedGridSteps += finer ? 1 : -1;  // taken up when the running rebuild is done
+    return;
+  }
   if (m_world.triangles().empty() && m_world.spheres().empty()) {
     showMessage("no triangles or spheres: there is no grid to change");
     return;
@@ -388,6 +394,11 @@ void ViewerApp::finishGridRebuild() {
   std::fflush(stdout);
   showMessage(text, 5000);
   viewChanged();
+  if (m_queuedGridSteps != 0) {
+    const bool finer = m_queuedGridSteps > 0;
+    m_queuedGridSteps += finer ? -1 : 1;
+    startGridRebuild(finer);
+  }
 }
 
 void ViewerApp::printCamera() const {

@@ -101,6 +101,7 @@ class ViewerApp {
   double m_gridSeconds = 0;
   bool m_rebuilding = false;
   GridResolution m_rebuildTarget;
+  int m_queuedGridSteps = 0;  // G (+1) and Shift-G (−1) pressed during a rebuild
   double m_firstCompleteMs = -1;
   // Last: a pending rebuild is waited for before the world and renderer go away.
   std::future<RebuildResult> m_rebuild;
