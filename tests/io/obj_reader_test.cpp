@@ -180,6 +180,17 @@ TEST_F(ObjReaderTest, MissingMtlAndTextureAreWarnings) {
   EXPECT_TRUE(textureWarning);
 }
 
+TEST_F(ObjReaderTest, TexturesResolveAgainstAnMtlInASubfolder) {
+  fs::create_directories(m_dir / "materials" / "maps");
+  saveImage(Image(1, 1, Color(0, 1, 0)), (m_dir / "materials" / "maps" / "green.ppm").string());
+  write("materials/m.mtl", "newmtl m\nKd 1 1 1\nmap_Kd maps\\green.ppm\n");  // a Windows-style name
+  const std::string path = write("s.obj", "mtllib materials/m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+  const SceneDesc s = readObjFile(path);
+  ASSERT_EQ(s.materials.size(), 1u);
+  ASSERT_EQ(s.materials[0].texture, 0);
+  EXPECT_EQ(s.textures[0].image.at(0, 0), Color(0, 1, 0));
+}
+
 TEST_F(ObjReaderTest, BadFaceIndexIsLocated) {
   const std::string path = write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 0\n");
   try {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -39,9 +40,54 @@ std::vector<std::string> nonEmptyLines(const std::string& text) {
 
 Color color3(const tinyobj::real_t* c) { return Color(c[0], c[1], c[2]); }
 
+// Texture names are relative to the .mtl that holds them. tinyobjloader does not say which
+// .mtl that was, and nearly always it sits beside the .obj; only when the name does not resolve
+// there are the folders of the file's mtllib lines tried (a scan of the .obj, so only then).
+// Names written with Windows separators are tried with '/' as well.
+class TextureFinder {
+ public:
+  TextureFinder(const std::string& objPath) : m_objPath(objPath), m_objDir(fs::path(objPath).parent_path()) {}
+
+  fs::path resolve(const std::string& name) {
+    std::string slashed = name;
+    std::replace(slashed.begin(), slashed.end(), '\\', '/');
+    if (fs::path(slashed).is_absolute()) return fs::path(slashed);
+    std::error_code ec;
+    for (const std::string& n : {name, slashed})
+      if (fs::exists(m_objDir / n, ec)) return m_objDir / n;
+    for (const fs::path& dir : mtlDirs())
+      for (const std::string& n : {name, slashed})
+        if (fs::exists(dir / n, ec)) return dir / n;
+    return m_objDir / slashed;  // absent: the warning names where it was expected first
+  }
+
+ private:
+  const std::vector<fs::path>& mtlDirs() {
+    if (m_scanned) return m_mtlDirs;
+    m_scanned = true;
+    std::ifstream in(m_objPath);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("mtllib", 0) != 0) continue;
+      std::istringstream words(line.substr(6));
+      for (std::string file; words >> file;) {
+        std::replace(file.begin(), file.end(), '\\', '/');
+        const fs::path dir = (m_objDir / file).parent_path();
+        if (std::find(m_mtlDirs.begin(), m_mtlDirs.end(), dir) == m_mtlDirs.end()) m_mtlDirs.push_back(dir);
+      }
+    }
+    return m_mtlDirs;
+  }
+
+  std::string m_objPath;
+  fs::path m_objDir;
+  bool m_scanned = false;
+  std::vector<fs::path> m_mtlDirs;
+};
+
 // Converts the .mtl materials; textures are shared between materials that name the same file.
-void convertMaterials(const std::vector<tinyobj::material_t>& materials, const fs::path& mtlDir,
-                      const std::string& objPath, SceneDesc& scene) {
+void convertMaterials(const std::vector<tinyobj::material_t>& materials, const std::string& objPath,
+                      SceneDesc& scene) {
+  TextureFinder finder(objPath);
   std::map<std::string, int> textureIndex;
   for (const tinyobj::material_t& src : materials) {
     MaterialDesc m;
@@ -60,8 +106,7 @@ void convertMaterials(const std::vector<tinyobj::material_t>& materials, const f
     m.transmission = Color(1.0 - opacity);
     m.ior = src.ior > 0 ? src.ior : 1.0;
     if (!src.diffuse_texname.empty()) {
-      const fs::path texPath = fs::path(src.diffuse_texname).is_absolute() ? fs::path(src.diffuse_texname)
-                                                                            : mtlDir / src.diffuse_texname;
+      const fs::path texPath = finder.resolve(src.diffuse_texname);
       const std::string key = texPath.lexically_normal().string();
       auto found = textureIndex.find(key);
       if (found == textureIndex.end()) {
@@ -176,8 +221,7 @@ SceneDesc readObjFile(const std::string& path) {
   for (const std::string& w : nonEmptyLines(reader.Warning() + reader.Error()))
     scene.warnings.push_back(formatLocated(SourceLocation{path, lineNumberIn(w), 0}, "warning", w));
 
-  // tinyobjloader looks for .mtl files in the .obj's folder, so that is the .mtl folder too.
-  convertMaterials(reader.GetMaterials(), objDir, path, scene);
+  convertMaterials(reader.GetMaterials(), path, scene);
   MeshConverter converter(reader.GetAttrib(), scene);
   for (const tinyobj::shape_t& shape : reader.GetShapes()) converter.convert(shape);
   if (converter.degenerateFaces() > 0)
