@@ -326,6 +326,37 @@ TEST_F(NffFiles, ReadsPlainAndXzFilesThroughLoadScene) {
   EXPECT_EQ(b.sourcePath, plain + ".xz");
 }
 
+TEST_F(NffFiles, ErrorsFarIntoALargeFileKeepLineAndText) {
+  // Several read chunks of input, so tokens and the quoted line straddle buffer refills.
+  std::string text;
+  const int count = 150000;
+  for (int i = 0; i < count; ++i) text += "s " + std::to_string(i) + " 0.5 -0.25 1\n";
+  text += "s 1 2 3 oops\n";
+  const std::string path = write("large.nff", text);
+  try {
+    readNffFile(path);
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.where().line, count + 1);
+    EXPECT_EQ(e.where().column, 9);
+    EXPECT_NE(std::string(e.what()).find("\n  s 1 2 3 oops"), std::string::npos) << e.what();
+  }
+  text.resize(text.size() - 13);
+  const SceneDesc s = readNffFile(write("large_ok.nff", text));
+  ASSERT_EQ(s.spheres.size(), std::size_t(count));
+  EXPECT_EQ(s.spheres.back().center, Vec3(count - 1, 0.5, -0.25));
+}
+
+TEST(NffReader, NumberSpellingsAndCrLf) {
+  const SceneDesc s = parse("s +1 1e-1 -.5 2E0\r\nb 1. 0 0\r\n");
+  ASSERT_EQ(s.spheres.size(), 1u);
+  EXPECT_EQ(s.spheres[0].center, Vec3(1, 0.1, -0.5));
+  EXPECT_EQ(s.spheres[0].radius, 2);
+  EXPECT_EQ(s.background, Color(1, 0, 0));
+  EXPECT_NE(errorOf("s 0 0 0 nan\n").find("test.nff:1:9:"), std::string::npos);
+  EXPECT_NE(errorOf("s 0 0 0 1,5\n").find("'1,5'"), std::string::npos);
+}
+
 TEST_F(NffFiles, ErrorsInsideXzNameTheArchive) {
   const std::string plain = write("bad.nff", "s 0 0 0 1\ns 0 0 zero 1\n");
   ASSERT_EQ(std::system(("xz -f \"" + plain + "\"").c_str()), 0);
