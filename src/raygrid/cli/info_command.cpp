@@ -1,13 +1,74 @@
-// PLACEHOLDER: the 'info' subcommand.
+// The 'info' subcommand: what a scene contains and how the grid holds it, without rendering.
+#include <exception>
+
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/scene_setup.h"
 
 namespace raygrid {
 
+namespace {
+
+struct InfoOptions {
+  std::string scene;
+  std::string grid = "auto";
+  std::string dialect = "auto";
+};
+
+std::string vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }
+
+int runInfo(const InfoOptions& opt) {
+  const SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
+  GridSettings gs;
+  gs.resolution = GridResolution::parse(opt.grid);
+  const World world = World::build(desc, gs);
+  for (const auto& w : desc.warnings) fmt::print("{}\n", w);
+  fmt::print("scene: {}\n", desc.sourcePath);
+  if (!desc.dialectNote.empty()) fmt::print("{}\n", desc.dialectNote);
+  std::size_t ellipsoids = 0;
+  for (const auto& s : desc.spheres) ellipsoids += s.ellipsoid;
+  fmt::print("counts: {} triangles, {} spheres ({} ellipsoids), {} planes, {} lights, {} materials, {} textures\n",
+             desc.triangles.size(), desc.spheres.size(), ellipsoids, desc.planes.size(), desc.lights.size(),
+             desc.materials.size(), desc.textures.size());
+  const Box b = world.bounds();
+  if (b.empty())
+    fmt::print("bounds: empty (no triangles or spheres)\n");
+  else
+    fmt::print("bounds: {} to {} (size {})\n", vec(b.lo), vec(b.hi), vec(b.size()));
+  const CameraDesc cam = sceneCamera(desc, world);
+  fmt::print("camera: {} eye {} dir {} up {} vertical half-angle {:.6g} rad\n", desc.hasCamera ? "scene" : "framed",
+             vec(cam.eye), vec(cam.dir), vec(cam.up), cam.halfAngle);
+  const Grid& g = world.grid();
+  const GridStats o = g.occupancy();
+  fmt::print("grid: {} = {} cells over {} to {}, built in {:.3f} s, {:.2f} MiB\n", g.resolution().str(), g.cellCount(),
+             vec(g.bounds().lo), vec(g.bounds().hi), g.buildSeconds(), double(g.memoryBytes()) / (1024.0 * 1024.0));
+  fmt::print("occupancy: {} non-empty cells ({:.1f} %), {} references, {:.2f} per cell, {:.2f} per non-empty cell, max {}, "
+             "{} primitives in more than one cell\n",
+             o.nonEmptyCells, o.cells ? 100.0 * double(o.nonEmptyCells) / double(o.cells) : 0.0, o.totalRefs,
+             o.meanRefsPerCell, o.meanRefsPerNonEmptyCell, o.maxRefsPerCell, o.multiCellPrims);
+  return 0;
+}
+
+}  // namespace
+
 void registerInfoCommand(CLI::App& app, int& exitCode) {
-  auto* cmd = app.add_subcommand("info", "not implemented yet");
-  cmd->callback([&exitCode] { exitCode = 2; });
+  auto* cmd = app.add_subcommand("info", "print a scene's dialect, counts, bounds, camera, grid resolution and occupancy");
+  auto opt = std::make_shared<InfoOptions>();
+  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--grid", opt->grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
+  cmd->add_option("--dialect", opt->dialect, ".ray conventions: auto, princeton or jhu")
+      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
+      ->default_val("auto");
+  cmd->callback([opt, &exitCode] {
+    try {
+      exitCode = runInfo(*opt);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "{}\n", e.what());
+      exitCode = 1;
+    }
+  });
 }
 
 }  // namespace raygrid

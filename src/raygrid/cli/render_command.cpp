@@ -28,12 +28,16 @@ extern "C" void onSigint(int) { g_interrupted = true; }
 
 int runRender(const RenderOptions& opt) {
   using Clock = std::chrono::steady_clock;
+  checkOutputPath(opt.output);
   const auto t0 = Clock::now();
   SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
   const auto t1 = Clock::now();
   if (!opt.quiet) {
     for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);
     if (!desc.dialectNote.empty()) fmt::print(stderr, "{}\n", desc.dialectNote);
+    if (desc.lights.empty())
+      fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
+                 desc.sourcePath);
   }
   GridSettings grid;
   grid.resolution = GridResolution::parse(opt.grid);

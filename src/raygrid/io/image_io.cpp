@@ -241,10 +241,17 @@ Image loadImage(const std::string& path) {
   return image;
 }
 
-void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options) {
+void checkOutputPath(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".ppm" && ext != ".pfm")
     fail(path, "unknown output extension '" + ext + "' (supported: .png, .ppm, .pfm)");
+  const auto folder = std::filesystem::path(path).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder)) fail(path, "the folder '" + folder.string() + "' does not exist");
+}
+
+void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options) {
+  checkOutputPath(path);
+  const std::string ext = lowerExtension(path);
   if (image.empty() || image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
     fail(path, "image is empty or its pixel count does not match its size");
 

@@ -21,6 +21,10 @@ struct ImageWriteOptions {
 // never clobbered by a failure. Throws std::runtime_error on an unknown extension or I/O error.
 void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options = {});
 
+// Throws what saveImage would throw for an unsupported extension or a missing folder, so that a
+// command can refuse a bad output path before spending time on a render.
+void checkOutputPath(const std::string& path);
+
 // Reads a PFM written by saveImage (for tests and regression references).
 Image loadPfm(const std::string& path);
 

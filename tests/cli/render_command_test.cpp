@@ -1,0 +1,160 @@
+// The raygrid command end to end: images written atomically, errors that write nothing,
+// determinism across runs and thread counts, depth AOV against brute force, Ctrl-C.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "raygrid/accel/world.h"
+#include "raygrid/io/image_io.h"
+#include "raygrid/io/scene_loader.h"
+#include "raygrid/render/camera.h"
+
+namespace fs = std::filesystem;
+using namespace raygrid;
+
+namespace {
+
+const std::string kBinary = RAYGRID_BINARY;
+const std::string kDefaultScene = std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";
+
+fs::path tempDir() {
+  const fs::path d = fs::temp_directory_path() / ("raygrid_cli_" + std::to_string(getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+// Runs a shell command, returns its exit status.
+int run(const std::string& cmd) {
+  const int status = std::system((cmd + " 2>/tmp/raygrid_cli_stderr_" + std::to_string(getpid())).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string lastStderr() {
+  std::ifstream f("/tmp/raygrid_cli_stderr_" + std::to_string(getpid()));
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string readBytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(RenderCommand, RendersTheDefaultSceneToPng) {
+  const fs::path out = tempDir() / "default.png";
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 64x48 --spp 2 -q -o " + out.string()), 0) << lastStderr();
+  const Image img = loadImage(out.string());
+  EXPECT_EQ(img.width, 64);
+  EXPECT_EQ(img.height, 48);
+  double sum = 0;
+  for (const auto& p : img.pixels) sum += p.x + p.y + p.z;
+  EXPECT_GT(sum / img.pixels.size(), 0.1);  // lit, not black
+}
+
+TEST(RenderCommand, SceneErrorExitsNonZeroAndLeavesTheOutputUntouched) {
+  const fs::path dir = tempDir();
+  const fs::path scene = dir / "bad.ray";
+  std::ofstream(scene) << "#camera 0 0 5  0 0 -1  0 1 0  0.5\n#vertex 0 0 0 0 0 0 0 0\n#shape_triangle -1 0 0 7\n";
+  const fs::path out = dir / "keep.png";
+  std::ofstream(out) << "previous contents";
+  EXPECT_NE(run(kBinary + " render " + scene.string() + " -o " + out.string()), 0);
+  const std::string err = lastStderr();
+  EXPECT_NE(err.find("bad.ray:3:"), std::string::npos) << err;
+  EXPECT_NE(err.find("out of range"), std::string::npos) << err;
+  EXPECT_EQ(readBytes(out), "previous contents");
+  // No temporary file is left behind.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string().find("keep.png") != std::string::npos;
+  EXPECT_EQ(files, 1);
+}
+
+TEST(RenderCommand, UnknownOutputExtensionFailsClearly) {
+  const fs::path out = tempDir() / "x.gif";
+  EXPECT_NE(run(kBinary + " render " + kDefaultScene + " --res 8 --spp 1 -q -o " + out.string()), 0);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(lastStderr().find("gif"), std::string::npos) << lastStderr();
+}
+
+TEST(RenderCommand, SameSeedGivesTheSameBytesForAnyThreadCount) {
+  const fs::path dir = tempDir();
+  const std::string base = kBinary + " render " + kDefaultScene + " --res 48x36 --spp 4 --seed 3 -q";
+  ASSERT_EQ(run(base + " --threads 1 -o " + (dir / "t1.pfm").string()), 0);
+  ASSERT_EQ(run(base + " --threads 2 -o " + (dir / "t2.pfm").string()), 0);
+  ASSERT_EQ(run(base + " --threads 0 -o " + (dir / "t0.pfm").string()), 0);
+  const std::string a = readBytes(dir / "t1.pfm");
+  EXPECT_GT(a.size(), 48u * 36u * 12u);
+  EXPECT_EQ(a, readBytes(dir / "t2.pfm"));
+  EXPECT_EQ(a, readBytes(dir / "t0.pfm"));
+}
+
+TEST(RenderCommand, DepthAovMatchesBruteForceOnEveryPixel) {
+  const fs::path out = tempDir() / "depth.pfm";
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 80x60 --aov depth -q -o " + out.string()), 0) << lastStderr();
+  const Image depth = loadPfm(out.string());
+  const SceneDesc desc = loadScene(kDefaultScene);
+  const World world = World::build(desc);
+  const Camera cam(desc.camera, 80, 60);
+  int hits = 0;
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x) {
+      const auto h = world.intersectBruteForce(cam.pixelCentreRay(x, y), kInfinity);
+      const float got = float(depth.at(x, y).x);
+      if (!h) {
+        EXPECT_TRUE(std::isinf(got)) << x << "," << y;
+        continue;
+      }
+      ++hits;
+      EXPECT_EQ(got, float(h->t)) << x << "," << y;  // PFM stores float: compare at float precision
+    }
+  EXPECT_GT(hits, 80 * 60 / 2);
+}
+
+TEST(RenderCommand, InterruptWritesThePartialImageAndExitsNonZero) {
+  const fs::path out = tempDir() / "partial.png";
+  fs::remove(out);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(kBinary.c_str(), kBinary.c_str(), "render", kDefaultScene.c_str(), "--res", "400x300", "--spp", "4096", "-q", "-o",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  ASSERT_TRUE(fs::exists(out));
+  const Image img = loadImage(out.string());
+  EXPECT_EQ(img.width, 400);
+}
+
+TEST(RenderCommand, EveryPublicSceneRenders) {
+  const fs::path dir = fs::path(RAYGRID_SHARED_SCENES) / "public";
+  if (!fs::exists(dir)) GTEST_SKIP() << "no shared scenes at " << dir;
+  int count = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".ray") continue;
+    const fs::path out = tempDir() / (e.path().stem().string() + ".png");
+    EXPECT_EQ(run(kBinary + " render " + e.path().string() + " --res 64x48 --spp 2 -q -o " + out.string()), 0)
+        << e.path() << ": " << lastStderr();
+    EXPECT_TRUE(fs::exists(out)) << e.path();
+    ++count;
+  }
+  EXPECT_GE(count, 5);
+}
+
+}  // namespace
