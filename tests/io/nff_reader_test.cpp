@@ -378,6 +378,14 @@ TEST_F(NffFiles, CorruptArchiveBlamesXz) {
   }
 }
 
+TEST_F(NffFiles, LoadSceneDispatchesByExtensionWhateverTheCase) {
+  EXPECT_EQ(loadScene(write("UPPER.NFF", "s 0 0 0 1\n")).spheres.size(), 1u);
+  EXPECT_EQ(loadScene(write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).triangles.size(), 1u);
+  // A .ray file goes to the .ray reader: NFF text there is not valid .ray.
+  EXPECT_THROW(loadScene(write("not.ray", "s 0 0 0 1\n")), std::runtime_error);
+  EXPECT_THROW(loadScene(m_dir.string()), std::runtime_error);  // a directory
+}
+
 TEST_F(NffFiles, MissingFileAndUnknownExtension) {
   try {
     loadScene((m_dir / "nope.nff").string());

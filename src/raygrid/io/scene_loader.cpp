@@ -8,10 +8,7 @@
 
 #include "raygrid/io/nff_reader.h"
 #include "raygrid/io/obj_reader.h"
-#if __has_include("raygrid/io/ray_reader.h")
 #include "raygrid/io/ray_reader.h"
-#define RAYGRID_HAVE_RAY_READER 1
-#endif
 
 namespace raygrid {
 namespace {
@@ -42,14 +39,9 @@ SceneDesc loadScene(const std::string& path, const LoadOptions& options) {
   if (endsWith(name, ".nff") || endsWith(name, ".nff.xz")) return readNffFile(path);
   if (endsWith(name, ".obj")) return readObjFile(path);
   if (endsWith(name, ".ray")) {
-#ifdef RAYGRID_HAVE_RAY_READER
     RayReadOptions rayOptions;
     rayOptions.dialect = options.dialect;
     return readRayFile(path, rayOptions);
-#else
-    (void)options;
-    throw std::runtime_error("cannot read scene '" + path + "': this build has no .ray reader");
-#endif
   }
   const std::string ext = std::filesystem::path(name).extension().string();
   throw std::runtime_error("cannot read scene '" + path + "': unknown extension '" + ext +
