@@ -47,12 +47,12 @@ struct MaterialDesc {
   Color transmission{0, 0, 0};    // per-channel transmission of refracted light
   double ior = 1.0;
   int texture = -1;               // index into SceneDesc::textures, or -1
-  double gloss = 0;               // radius of the glossy-reflection cone (0 = mirror)
+  double gloss = 0;               // glossy cone: tangent of its half-angle (0 = mirror)
   // false: `specular` shapes the Phong highlight only and spawns no mirror ray (OBJ illum 0–2,
-  // where Ks is a highlight colour). The shader reflects when hasReflection() && specularReflects.
+  // where Ks is a highlight colour). hasReflection() includes it.
   bool specularReflects = true;
   // Reflection uses `specular` unless this says otherwise (NFF's Ks weights both).
-  bool hasReflection() const { return maxComponent(specular) > 0; }
+  bool hasReflection() const { return specularReflects && maxComponent(specular) > 0; }
   bool hasTransmission() const { return maxComponent(transmission) > 0; }
 };
 
