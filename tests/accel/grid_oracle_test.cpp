@@ -28,7 +28,11 @@ int expectMatchesBruteForce(const GeneratedScene& scene, GridResolution res, int
   grid.build(scene.triangles, scene.spheres, GridSettings{res});
   const GridResolution r = grid.resolution();
   int hits = 0, mismatches = 0;
-  for (const auto& [ray, tmax] : adversarialRays(grid.bounds(), r.nx, r.ny, r.nz, rayCount, seed)) {
+  // Rays aimed at the grid's cells, and rays over the whole scene (outliers lie outside the grid).
+  auto rays = adversarialRays(grid.bounds(), r.nx, r.ny, r.nz, rayCount, seed);
+  for (const auto& extra : adversarialRays(cushionedBounds(scene.bounds()), 5, 5, 5, rayCount / 4, seed + 100))
+    rays.push_back(extra);
+  for (const auto& [ray, tmax] : rays) {
     const auto expected = bruteForce(scene.triangles, scene.spheres, ray, tmax);
     TraversalStats stats;
     const auto got = grid.intersect(ray, tmax, &stats);

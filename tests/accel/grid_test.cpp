@@ -301,6 +301,31 @@ TEST(GridOccupancy, SumsAgreeWithTheCells) {
   EXPECT_GE(grid.buildSeconds(), 0);
 }
 
+TEST(GridOutliers, AHugeFloorStaysOutOfTheCellsAndIsStillHit) {
+  const auto scene = testing::teapotInStadium(30, 1e3);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{});
+  ASSERT_EQ(grid.outliers().size(), 2u);
+  EXPECT_EQ(grid.occupancy().outliers, 2u);
+  EXPECT_EQ(grid.outliers()[0], scene.triangles.size() - 2);
+  EXPECT_LT(grid.bounds().hi.x, 2);  // the grid covers the object, not the floor
+  TraversalStats stats;
+  const auto floor = grid.intersect(Ray{{500, 5, 500}, {0, -1, 0}}, kInfinity, &stats);
+  ASSERT_TRUE(floor);
+  EXPECT_EQ(floor->t, 5);
+  EXPECT_EQ(stats.cellsVisited, 0u);  // misses the grid, tests only the outliers
+  EXPECT_EQ(stats.primTests, 2u);
+  EXPECT_TRUE(grid.occluded(Ray{{500, 5, 500}, {0, -1, 0}}, 6, nullptr));
+  EXPECT_FALSE(grid.occluded(Ray{{500, 5, 500}, {0, -1, 0}}, 5, nullptr));
+  // An ordinary scene has none, and neither has a tiny one.
+  const auto mesh = testing::denseMesh(20, 0);
+  grid.build(mesh.triangles, mesh.spheres, GridSettings{});
+  EXPECT_TRUE(grid.outliers().empty());
+  const auto few = testing::teapotInStadium(3, 1e3);
+  grid.build(few.triangles, few.spheres, GridSettings{});
+  EXPECT_TRUE(grid.outliers().empty());
+}
+
 TEST(GridBinning, BigDiagonalTriangleDoesNotFillItsWholeBox) {
   const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 1, 0}, {0, 1, 1}),
                                    Triangle::fromVertices({1, 0, 1}, {1, 1, 0}, {0, 0, 0})};

@@ -39,22 +39,26 @@ struct NearestVisitor {
     limit = std::nextafter(t, kInfinity);
   }
 
+  void test(std::uint32_t ref) {
+    ++tests;
+    const std::uint32_t index = ref & gridref::kIndexMask;
+    double t, u, v;
+    if (ref & gridref::kSphereBit) {
+      if (intersectSphere(spheres[index], ray, 0, limit, t)) accept(t, gridref::key(ref), {PrimKind::Sphere, index}, 0, 0);
+    } else if (intersectTriangle(triangles[index], ray, 0, limit, t, u, v)) {
+      accept(t, gridref::key(ref), {PrimKind::Triangle, index}, u, v);
+    }
+  }
+
   bool operator()(std::ptrdiff_t cell, double tExit) {
     ++cells;
     for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
       const std::uint32_t ref = refs[i];
       if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-      ++tests;
-      const std::uint32_t index = ref & gridref::kIndexMask;
-      double t, u, v;
-      if (ref & gridref::kSphereBit) {
-        if (intersectSphere(spheres[index], ray, 0, limit, t))
-          accept(t, gridref::key(ref), {PrimKind::Sphere, index}, 0, 0);
-      } else if (intersectTriangle(triangles[index], ray, 0, limit, t, u, v)) {
-        accept(t, gridref::key(ref), {PrimKind::Triangle, index}, u, v);
-      }
+      test(ref);
     }
-    // Every primitive that could be hit before tExit overlaps a cell visited so far.
+    // Every primitive that could be hit before tExit overlaps a cell visited so far (or is an
+    // outlier, all tested before the walk).
     return (found ? best.t : tmax) <= tExit;
   }
 };
@@ -74,17 +78,21 @@ struct AnyVisitor {
   std::uint64_t cells = 0, tests = 0;
   Mailbox mailbox;
 
+  bool test(std::uint32_t ref) {
+    ++tests;
+    const std::uint32_t index = ref & gridref::kIndexMask;
+    double t, u, v;
+    hit = (ref & gridref::kSphereBit) ? intersectSphere(spheres[index], ray, 0, tmax, t)
+                                      : intersectTriangle(triangles[index], ray, 0, tmax, t, u, v);
+    return hit;
+  }
+
   bool operator()(std::ptrdiff_t cell, double tExit) {
     ++cells;
     for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
       const std::uint32_t ref = refs[i];
       if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-      ++tests;
-      const std::uint32_t index = ref & gridref::kIndexMask;
-      double t, u, v;
-      hit = (ref & gridref::kSphereBit) ? intersectSphere(spheres[index], ray, 0, tmax, t)
-                                        : intersectTriangle(triangles[index], ray, 0, tmax, t, u, v);
-      if (hit) return true;
+      if (test(ref)) return true;
     }
     return tmax <= tExit;
   }
@@ -94,6 +102,8 @@ struct AnyVisitor {
 
 std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* stats) const {
   NearestVisitor visit(m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
+  if (!(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return std::nullopt;
+  for (std::uint32_t ref : m_outliers) visit.test(ref);
   walk(r, tmax, visit);
   if (stats) {
     stats->cellsVisited += visit.cells;
@@ -105,7 +115,10 @@ std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* st
 
 bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
   AnyVisitor visit(m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
-  walk(r, tmax, visit);
+  if (!(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return false;
+  for (std::uint32_t ref : m_outliers)
+    if (visit.test(ref)) break;
+  if (!visit.hit) walk(r, tmax, visit);
   if (stats) {
     stats->cellsVisited += visit.cells;
     stats->primTests += visit.tests;
@@ -114,7 +127,7 @@ bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
 }
 
 std::size_t Grid::memoryBytes() const {
-  return m_offsets.size() * sizeof(std::uint32_t) + m_refs.size() * sizeof(std::uint32_t);
+  return (m_offsets.size() + m_refs.size() + m_outliers.size()) * sizeof(std::uint32_t);
 }
 
 GridStats Grid::occupancy() const {
@@ -122,6 +135,7 @@ GridStats Grid::occupancy() const {
   s.cells = cellCount();
   s.totalRefs = m_refs.size();
   s.multiCellPrims = m_multiCellPrims;
+  s.outliers = m_outliers.size();
   if (m_offsets.size() < 2) return s;
   for (std::size_t c = 0; c + 1 < m_offsets.size(); ++c) {
     const std::size_t n = m_offsets[c + 1] - m_offsets[c];

@@ -41,6 +41,7 @@ struct GridStats {
   double meanRefsPerCell = 0;         // over all cells
   double meanRefsPerNonEmptyCell = 0;
   std::size_t multiCellPrims = 0;     // primitives referenced from more than one cell
+  std::size_t outliers = 0;           // huge primitives kept out of the cells, tested on every ray
 };
 
 // Cell references are 32 bits: the kind, whether the primitive lies in more than one cell (only
@@ -62,7 +63,7 @@ constexpr int kAutoMaxPerAxis = 1024;
 GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, double lambda = kAutoLambda,
                               int maxPerAxis = kAutoMaxPerAxis);
 
-// Grid bounds for a box of primitives: the box grown on every side by a cushion relative to its
+// Grid bounds for a box of primitives (outliers excluded): the box grown on every side by a cushion relative to its
 // largest extent, so that a flat box (one planar quad) still has thickness on every axis.
 Box cushionedBounds(const Box& primitives);
 
@@ -88,6 +89,9 @@ class Grid {
 
   // Raw cell contents, for tests and statistics: references of cell (x, y, z).
   std::span<const std::uint32_t> cell(int x, int y, int z) const;
+  // Primitives far larger than the rest (a floor under a small object), kept out of the cells
+  // so that the grid covers the object; they are tested on every ray.
+  std::span<const std::uint32_t> outliers() const { return m_outliers; }
 
  private:
   template <class Visitor>
@@ -101,6 +105,7 @@ class Grid {
   Vec3 m_invCellSize{1, 1, 1};
   std::vector<std::uint32_t> m_offsets;  // cellCount() + 1 entries; cell c is [m_offsets[c], m_offsets[c+1])
   std::vector<std::uint32_t> m_refs;
+  std::vector<std::uint32_t> m_outliers;  // references (no multi-cell bit), ascending
   std::size_t m_multiCellPrims = 0;
   double m_buildSeconds = 0;
 };

@@ -2,8 +2,10 @@
 // pass over the primitives (linear in the number of references), with exact overlap tests.
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -105,6 +107,69 @@ class Binner {
   double m_magnitude = 0;
 };
 
+constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2;
+
+double surfaceArea(const Box& b) {
+  const Vec3 s = b.size();
+  return 2 * (s.x * s.y + s.y * s.z + s.z * s.x);
+}
+
+// The "teapot in a stadium": a few primitives (a floor polygon) far larger than the rest
+// stretch the grid over empty space, and the object that matters lands in a handful of cells.
+// Such outliers are kept out of the grid and tested on every ray, like planes. Candidates are
+// the kMaxOutliers largest primitives (by bounding-box extent), only in scenes of at least
+// kMinPrimsPerOutlier primitives per candidate. Taking them back from the smallest up, a
+// candidate rejoins the grid when it grows the box's surface area by less than half; the rest
+// are outliers, provided that removing them at least halves the area.
+constexpr std::size_t kMaxOutliers = 16, kMinPrimsPerOutlier = 64;
+
+template <class PrimBox>
+std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, std::vector<std::uint8_t>& role) {
+  const std::size_t k = std::min(kMaxOutliers, count / kMinPrimsPerOutlier);
+  if (k == 0) return {};
+  auto extent = [&](std::size_t i) {
+    const Box b = primBox(i);
+    const double e = maxComponent(b.size());
+    return std::isfinite(e) ? e : -1.0;
+  };
+  std::vector<std::pair<double, std::uint32_t>> order;  // (extent, index), largest first
+  order.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) order.emplace_back(extent(i), std::uint32_t(i));
+  std::nth_element(order.begin(), order.begin() + std::ptrdiff_t(k - 1), order.end(), std::greater<>());
+  order.resize(k);
+  std::sort(order.begin(), order.end());  // smallest candidate first
+  for (const auto& [e, i] : order) role[i] = kOutlier;
+  Box core;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Box b = primBox(i);
+    if (role[i] != kOutlier && isFinite(b.lo) && isFinite(b.hi)) core.extend(b);
+  }
+  Box all = core;
+  std::vector<std::uint32_t> outliers;
+  for (const auto& [e, i] : order) {
+    const Box b = primBox(i);
+    if (e < 0) {
+      role[i] = kInGrid;  // non-finite: the binner skips it, and it can never be hit
+      continue;
+    }
+    Box grown = core;
+    grown.extend(b);
+    all.extend(b);
+    if (!core.empty() && surfaceArea(grown) <= 1.5 * surfaceArea(core)) {
+      core = grown;
+      role[i] = kInGrid;
+    } else {
+      outliers.push_back(i);
+    }
+  }
+  if (outliers.empty() || core.empty() || !(surfaceArea(core) <= 0.5 * surfaceArea(all))) {
+    for (std::uint32_t i : outliers) role[i] = kInGrid;
+    return {};
+  }
+  std::sort(outliers.begin(), outliers.end());
+  return outliers;
+}
+
 [[noreturn]] void refuse(GridResolution res, double cells, double refs, bool atLeast, std::size_t limit) {
   throw std::runtime_error(fmt::format(
       "grid resolution {} needs {}{} ({:.0f} cells, {:.0f} references), over the memory limit of {}; "
@@ -120,14 +185,22 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   if (triangles.size() > gridref::kMaxIndex || spheres.size() > gridref::kMaxIndex)
     throw std::runtime_error(fmt::format("grid: {} triangles and {} spheres; at most {} of each can be referenced",
                                          triangles.size(), spheres.size(), gridref::kMaxIndex));
+  const std::size_t nt = triangles.size();
+  auto primBox = [&](std::size_t i) { return i < nt ? triangles[i].bounds() : spheres[i - nt].bounds(); };
+  // Per primitive: kInGrid, kMultiCell (set by the count pass) or kOutlier.
+  std::vector<std::uint8_t> role(nt + spheres.size(), kInGrid);
+  std::vector<std::uint32_t> outliers = chooseOutliers(role.size(), primBox, role);
+  for (std::uint32_t& o : outliers) o = o < nt ? o : (gridref::kSphereBit | std::uint32_t(o - nt));
   Box primitives;
-  for (const auto& t : triangles) primitives.extend(t.bounds());
-  for (const auto& s : spheres) primitives.extend(s.bounds());
+  for (std::size_t i = 0; i < role.size(); ++i) {
+    const Box b = primBox(i);
+    if (role[i] != kOutlier && isFinite(b.lo) && isFinite(b.hi)) primitives.extend(b);
+  }
   const Box bounds = cushionedBounds(primitives);
 
   GridResolution res{1, 1, 1};
   if (!bounds.empty()) {
-    const std::size_t count = triangles.size() + spheres.size();
+    const std::size_t count = role.size() - outliers.size();
     if (settings.resolution.isAuto()) {
       // Auto never refuses: it lowers λ until the cells alone take at most half the limit.
       double lambda = kAutoLambda;
@@ -156,13 +229,12 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     offsets.assign(cells + 1, 0);
     // Count pass: per-cell counts, and which primitives span several cells (only those need
     // the traversal's mailbox).
-    std::vector<std::uint8_t> multi(triangles.size() + spheres.size(), 0);
     std::size_t total = 0;
     const std::size_t refLimit =
         std::min<std::size_t>(settings.memoryLimitBytes / sizeof(std::uint32_t) - (cells + 1), 0xffffffffu);
     auto account = [&](std::size_t prim, std::size_t n) {
       total += n;
-      multi[prim] = n > 1;
+      if (n > 1) role[prim] = kMultiCell;
       multiCell += n > 1;
       if (total > refLimit) {
         if (total > 0xffffffffu && gridMemoryBytes(cells, total) <= settings.memoryLimitBytes)
@@ -171,11 +243,13 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
       }
     };
     for (std::size_t i = 0; i < triangles.size(); ++i) {
+      if (role[i] == kOutlier) continue;
       std::size_t n = 0;
       binner.triangle(triangles[i], [&](std::size_t c) { ++offsets[c], ++n; });
       account(i, n);
     }
     for (std::size_t i = 0; i < spheres.size(); ++i) {
+      if (role[nt + i] == kOutlier) continue;
       std::size_t n = 0;
       binner.sphere(spheres[i], [&](std::size_t c) { ++offsets[c], ++n; });
       account(triangles.size() + i, n);
@@ -187,12 +261,14 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     offsets[cells] = running;
     refs.resize(total);
     for (std::size_t i = spheres.size(); i-- > 0;) {
-      const std::uint32_t ref = gridref::kSphereBit | (multi[triangles.size() + i] ? gridref::kMultiCellBit : 0) |
-                                std::uint32_t(i);
+      if (role[nt + i] == kOutlier) continue;
+      const std::uint32_t ref =
+          gridref::kSphereBit | (role[nt + i] == kMultiCell ? gridref::kMultiCellBit : 0) | std::uint32_t(i);
       binner.sphere(spheres[i], [&](std::size_t c) { refs[--offsets[c]] = ref; });
     }
     for (std::size_t i = triangles.size(); i-- > 0;) {
-      const std::uint32_t ref = (multi[i] ? gridref::kMultiCellBit : 0) | std::uint32_t(i);
+      if (role[i] == kOutlier) continue;
+      const std::uint32_t ref = (role[i] == kMultiCell ? gridref::kMultiCellBit : 0) | std::uint32_t(i);
       binner.triangle(triangles[i], [&](std::size_t c) { refs[--offsets[c]] = ref; });
     }
   } else {
@@ -212,6 +288,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   }
   m_offsets = std::move(offsets);
   m_refs = std::move(refs);
+  m_outliers = std::move(outliers);
   m_multiCellPrims = multiCell;
   m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
