@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -40,7 +41,8 @@ class NffLexer {
 
   NffLexer(std::FILE* file, std::string fileName) : m_file(file), m_fileName(std::move(fileName)) {}
   NffLexer(std::string_view text, std::string fileName)
-      : m_buf(text.begin(), text.end()), m_end(m_buf.size()), m_eof(true), m_fileName(std::move(fileName)) {}
+      : m_buf(text.begin(), text.end()), m_end(m_buf.size()), m_total(m_buf.size()), m_eof(true),
+        m_fileName(std::move(fileName)) {}
 
   // Skips blanks and comments; the first byte of the next token, or -1 at the end of input.
   int peekChar() {
@@ -90,6 +92,10 @@ class NffLexer {
   }
   const std::string& fileName() const { return m_fileName; }
   bool atEnd() const { return m_eof && m_pos == m_end; }
+  // Bytes of input consumed so far, and the whole input's size when known (0 if not).
+  std::uint64_t bytesRead() const { return m_dropped + m_pos; }
+  std::uint64_t totalBytes() const { return m_total; }
+  void setTotalBytes(std::uint64_t total) { m_total = total; }
 
  private:
   std::string currentLineText() const {
@@ -107,6 +113,7 @@ class NffLexer {
     if (keep > 0) {
       std::memmove(m_buf.data(), m_buf.data() + keep, m_end - keep);
       m_end -= keep;
+      m_dropped += keep;
       m_pos -= keep;
       m_lineStart -= keep;
       if (tokenStart) *tokenStart -= keep;
@@ -125,6 +132,7 @@ class NffLexer {
   std::FILE* m_file = nullptr;
   std::vector<char> m_buf;
   std::size_t m_pos = 0, m_end = 0, m_lineStart = 0;
+  std::uint64_t m_dropped = 0, m_total = 0;
   bool m_eof = false;
   int m_line = 1;
   std::string m_fileName;
@@ -173,6 +181,22 @@ class NffParser {
   }
 
  private:
+  // Growing a vector of a million 200-byte triangles costs more than parsing them (copies and
+  // page faults), so the first primitive of each kind reserves for the rest of the input at
+  // the densest spelling the SPD uses; an overestimate only reserves untouched address space.
+  template <typename T>
+  void reserveOnce(bool& done, std::vector<T>& items, double itemsPerByte) {
+    if (done) return;
+    done = true;
+    const std::uint64_t total = m_lex.totalBytes(), read = m_lex.bytesRead();
+    if (total <= read) return;
+    try {
+      items.reserve(items.size() + std::size_t(double(total - read) * itemsPerByte));
+    } catch (const std::exception&) {
+      // Only a hint (xz's index may lie): the vector grows as usual.
+    }
+  }
+
   double number(const char* what) { return parseToken(m_lex.next(), what); }
 
   int integer(const char* what, int minimum) {
@@ -276,6 +300,7 @@ class NffParser {
   }
 
   void readSphere() {
+    reserveOnce(m_reservedSpheres, m_scene.spheres, 1.0 / 40);  // "s x y z r" lines
     SphereDesc s;
     s.center = vec3("a sphere centre coordinate");
     const Token r = m_lex.next();
@@ -286,6 +311,7 @@ class NffParser {
   }
 
   void readPolygon(bool withNormals) {
+    reserveOnce(m_reservedPolygons, m_scene.triangles, 1.0 / 80);  // "p 3" and three vertex lines
     const int n = integer(withNormals ? "the vertex count of a 'pp' polygon" : "the vertex count of a 'p' polygon", 3);
     // Grown as vertices arrive, so that a corrupt count fails on the missing vertices instead
     // of allocating for them.
@@ -340,6 +366,7 @@ class NffParser {
       return normalize(h * (cs[0] * u + cs[1] * v) - (r1 - r0) * w);
     };
     const int segments = static_cast<int>(m_ring.size());
+    reserveOnce(m_reservedCones, m_scene.triangles, 2.0 * segments / 50);  // one line per cone
     for (int i = 0; i < segments; ++i) {
       const auto& c0 = m_ring[i];
       const auto& c1 = m_ring[(i + 1) % segments];
@@ -368,6 +395,7 @@ class NffParser {
   NffLexer& m_lex;
   SceneDesc m_scene;
   int m_material = -1;
+  bool m_reservedSpheres = false, m_reservedPolygons = false, m_reservedCones = false;
   std::size_t m_degenerate = 0;
   std::vector<std::size_t> m_uncolouredLights;
   std::vector<Vec3> m_points, m_normals;
@@ -378,6 +406,25 @@ std::string shellQuote(const std::string& s) {
   std::string out = "'";
   for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return out + "'";
+}
+
+// The uncompressed size from the archive's index (`xz --robot --list`), or 0 if unknown; only a
+// hint for reserving memory.
+std::uint64_t xzUncompressedSize(const std::string& path) {
+  const std::string command = "xz --robot --list -- " + shellQuote(path) + " 2>/dev/null";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return 0;
+  std::uint64_t size = 0;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe)) {
+    // totals <streams> <blocks> <compressed> <uncompressed> ...
+    if (std::strncmp(line, "totals\t", 7) != 0) continue;
+    const char* field = line;
+    for (int tabs = 0; tabs < 4 && field; ++tabs) field = std::strchr(field, '\t') ? std::strchr(field, '\t') + 1 : nullptr;
+    if (field) std::from_chars(field, line + std::strlen(line), size);
+  }
+  ::pclose(pipe);
+  return size;
 }
 
 bool endsWith(const std::string& s, std::string_view suffix) {
@@ -402,6 +449,8 @@ SceneDesc readNffFile(const std::string& path, const NffReadOptions& options) {
     if (!file) throw std::runtime_error("cannot open scene '" + path + "': " + std::strerror(errno));
     try {
       NffLexer lexer(file, path);
+      const std::uintmax_t size = std::filesystem::file_size(path, ec);
+      lexer.setTotalBytes(ec ? 0 : size);
       SceneDesc scene = NffParser(lexer, options).run();
       std::fclose(file);
       return scene;
@@ -415,6 +464,7 @@ SceneDesc readNffFile(const std::string& path, const NffReadOptions& options) {
   std::FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) throw std::runtime_error("cannot run '" + command + "': " + std::strerror(errno));
   NffLexer lexer(pipe, path);
+  lexer.setTotalBytes(xzUncompressedSize(path));
   std::optional<SceneDesc> scene;
   std::exception_ptr parseError;
   try {
