@@ -60,7 +60,9 @@ TEST(ViewerScript, MoveFlushesTheOldViewAndResizeChangesTheFilm) {
   for (const auto& f : r.frames)
     if (f.view == 2) moved.push_back(&f);
   ASSERT_FALSE(moved.empty());
-  EXPECT_LE(moved.front()->timeMs, dragMs + 100 + 100) << "first frame of the new view came late";
+  // Within one refresh (100 ms) of the last frame of the old view, with slack for a busy machine.
+  EXPECT_LE(moved.front()->timeMs - lastOld->timeMs, 100 + 60) << "first frame of the new view came late";
+  EXPECT_GE(moved.front()->timeMs, dragMs);
   for (const FrameRecord* f : moved) {
     const ColourCount c = countColours(frameImage(dir, *f));
     EXPECT_EQ(c.red, 0) << f->file << " shows the old view";

@@ -65,8 +65,11 @@ struct TempDir {
 // Runs a shell script under a private Xvfb with a 24-bit screen; returns the script's status.
 // The timeout keeps a hung viewer from hanging the test suite.
 inline int runUnderXvfb(const fs::path& script, int timeoutSeconds = 40) {
-  const std::string cmd = "timeout " + std::to_string(timeoutSeconds) +
-                          " xvfb-run -a -s '-screen 0 1024x768x24' sh '" + script.string() + "'";
+  // ctest runs tests in parallel: starting the search for a free display at a number taken
+  // from the process id keeps two xvfb-run -a from racing for the same one.
+  const int firstDisplay = 100 + int(::getpid() % 800);
+  const std::string cmd = "timeout " + std::to_string(timeoutSeconds) + " xvfb-run -a -n " +
+                          std::to_string(firstDisplay) + " -s '-screen 0 1024x768x24' sh '" + script.string() + "'";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
