@@ -6,8 +6,8 @@
 #include <random>
 #include <sstream>
 
-#include "raygrid/io/ray_reader.h"
 #include "ray_test_support.h"
+#include "raygrid/io/ray_reader.h"
 
 namespace raygrid {
 namespace {
@@ -40,8 +40,7 @@ TEST(RayErrors, WrongArgumentCount) {
   expectError("#light_point 1 1 1 0 0 0 1 0\n", "1:1", "#light_point: expected 9 numbers");
   expectError("#shape_cylinder -1 0 0 0 1\n", "1:1", "#shape_cylinder: expected 6 numbers (m cx cy cz r h) or 9");
   expectError("#material 1 2 3 !x!\n", "1:1", "#material: expected 16 numbers (Princeton");
-  expectError("#group_begin 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0\n#group_end\n", "1:1",
-              "#group_begin: expected 16 numbers");
+  expectError("#group_begin 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0\n#group_end\n", "1:1", "#group_begin: expected 16 numbers");
   expectError("#texture\n#shape_sphere -1 0 0 0 1\n", "1:1", "#texture: expected 1 file name, got 0 words");
 }
 
@@ -69,7 +68,8 @@ TEST(RayErrors, IndicesOutOfRange) {
   expectError("#shape_sphere -2 0 0 0 1\n", "1:1", "material index -2 out of range");
   expectError("#material 0 0 0 0 0 0 1 1 1 0 0 0 1 0 0 0 1 3 !!\n", "1:1",
               "#material: texture index 3 out of range (0 textures defined");
-  expectError("#ray_file_instance 0\n", "1:1", "#ray_file_instance: ray file index 0 out of range (0 ray files defined)");
+  expectError("#ray_file_instance 0\n", "1:1",
+              "#ray_file_instance: ray file index 0 out of range (0 ray files defined)");
 }
 
 TEST(RayErrors, NegativeSizes) {
@@ -95,7 +95,8 @@ TEST(RayErrors, BadGeometry) {
   expectError("#camera 0 0 0  0 0 -1  0 1 0  60\n", "1:1", "#camera: the angle ha = 60 is too wide");
   expectError("#light_dir 1 1 1 0 0 0\n", "1:1", "#light_dir: the direction is zero");
   expectError("#shape_plane -1 0 0 0 0 0 0\n", "1:1", "#shape_plane: the normal is zero");
-  expectError("#light_point 1 1 1 0 0 0 -1 0 0\n", "1:1", "#light_point: attenuation coefficients must not be negative");
+  expectError("#light_point 1 1 1 0 0 0 -1 0 0\n", "1:1",
+              "#light_point: attenuation coefficients must not be negative");
 }
 
 TEST(RayErrors, MissingFiles) {
@@ -148,7 +149,9 @@ TEST(RayErrors, TruncatedAndMangledInputNeverCrashes) {
   ScratchDir dir;
   std::mt19937 rng(42);
   int rejected = 0, accepted = 0;
-  const char alphabet[] = "#0123456789.-+e !/\n\t\x01\xff" "abcxyz";
+  const char alphabet[] =
+      "#0123456789.-+e !/\n\t\x01\xff"
+      "abcxyz";
   for (int round = 0; round < 400; ++round) {
     std::string t = text.substr(0, rng() % (text.size() + 1));
     if (round % 2 == 1 && !t.empty())

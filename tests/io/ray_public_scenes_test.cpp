@@ -6,8 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "raygrid/io/ray_reader.h"
 #include "ray_test_support.h"
+#include "raygrid/io/ray_reader.h"
 
 namespace raygrid {
 namespace {
@@ -15,8 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::publicScenesDir;
 
-#define SKIP_WITHOUT_PUBLIC_SCENES()                                                \
-  do {                                                                              \
+#define SKIP_WITHOUT_PUBLIC_SCENES()                                                      \
+  do {                                                                                    \
     if (!fs::is_directory(publicScenesDir())) GTEST_SKIP() << "no " << publicScenesDir(); \
   } while (0)
 

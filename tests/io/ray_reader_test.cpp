@@ -1,12 +1,13 @@
 // The .ray reader's header commands: dialect detection, both material layouts, both camera
 // conventions, every light form, textures, vertices, counts and the first-wins rules.
+#include "raygrid/io/ray_reader.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "raygrid/io/ray_file_parser.h"
-#include "raygrid/io/ray_reader.h"
 #include "ray_test_support.h"
+#include "raygrid/io/ray_file_parser.h"
 
 namespace raygrid {
 namespace {
@@ -23,7 +24,8 @@ void expectVec(const Vec3& got, const Vec3& want, double eps = kEps) {
   EXPECT_NEAR(got.z, want.z, eps);
 }
 
-const char* kJhuMaterial = "#material 0.01 0.02 0.03  0.1 0.2 0.3  0.4 0.5 0.6  0.7 0.8 0.9  50  0.25 0.5 0.75  1.33 -1 !jhu!\n";
+const char* kJhuMaterial =
+    "#material 0.01 0.02 0.03  0.1 0.2 0.3  0.4 0.5 0.6  0.7 0.8 0.9  50  0.25 0.5 0.75  1.33 -1 !jhu!\n";
 
 TEST(RayReader, PrincetonFileIsDetectedFromSixteenNumberMaterials) {
   const SceneDesc s = readRayFile((rayDataDir() / "princeton.ray").string());
@@ -65,8 +67,7 @@ TEST(RayReader, JhuMaterialLayoutAndFullCameraAngle) {
   const std::string path = dir.write("jhu.ray", std::string("#camera 0 0 5  0 0 -1  0 2 0  1.2\n") + kJhuMaterial);
   const SceneDesc s = readRayFile(path);
   EXPECT_EQ(s.dialect, Dialect::Jhu);
-  EXPECT_NE(s.dialectNote.find("dialect: jhu (detected from 18-number #material at " + path + ":2)"),
-            std::string::npos)
+  EXPECT_NE(s.dialectNote.find("dialect: jhu (detected from 18-number #material at " + path + ":2)"), std::string::npos)
       << s.dialectNote;
   EXPECT_DOUBLE_EQ(s.camera.halfAngle, 0.6);  // the camera came before the material that decided
   expectVec(s.camera.up, {0, 1, 0});          // normalized
@@ -290,9 +291,9 @@ TEST(RayReader, CommentsAndArgumentsAcrossLines) {
 
 TEST(RayReader, GlossExtensionFollowsTheMaterialName) {
   ScratchDir dir;
-  const SceneDesc s =
-      readRayFile(dir.write("gloss.ray", "#material 0 0 0 0 0 0 1 1 1 0.5 0.5 0.5 20 0 0 0 1 -1 !brushed! 0.05\n"
-                                         "#material 0 0 0 0 0 0 1 1 1 0.5 0.5 0.5 0.2 0 1 -1 plain 0.1\n"));
+  const SceneDesc s = readRayFile(dir.write("gloss.ray",
+                                            "#material 0 0 0 0 0 0 1 1 1 0.5 0.5 0.5 20 0 0 0 1 -1 !brushed! 0.05\n"
+                                            "#material 0 0 0 0 0 0 1 1 1 0.5 0.5 0.5 0.2 0 1 -1 plain 0.1\n"));
   ASSERT_EQ(s.materials.size(), 2u);
   EXPECT_EQ(s.materials[0].name, "brushed");
   EXPECT_DOUBLE_EQ(s.materials[0].gloss, 0.05);
@@ -302,8 +303,9 @@ TEST(RayReader, GlossExtensionFollowsTheMaterialName) {
 
 TEST(RayReader, GluedKeywordsFromConcatenatedFilesAreSplit) {
   ScratchDir dir;
-  const SceneDesc s = readRayFile(dir.write("glued.ray", "#group_begin 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n"
-                                                         "#group_end#shape_sphere -1 0 0 0 1\n"));
+  const SceneDesc s = readRayFile(dir.write("glued.ray",
+                                            "#group_begin 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n"
+                                            "#group_end#shape_sphere -1 0 0 0 1\n"));
   EXPECT_EQ(s.spheres.size(), 1u);
   EXPECT_TRUE(s.warnings.empty()) << ::testing::PrintToString(s.warnings);
 }

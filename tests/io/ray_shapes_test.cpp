@@ -1,16 +1,15 @@
 // The .ray reader's scene commands: group transform math, spheres becoming ellipsoids,
 // normals by the inverse transpose, tessellated solids, planes, and sub-scene includes.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include <fmt/format.h>
-
+#include "ray_test_support.h"
 #include "raygrid/io/ray_reader.h"
 #include "raygrid/io/tessellate.h"
-#include "ray_test_support.h"
 
 namespace raygrid {
 namespace {
@@ -37,9 +36,9 @@ SceneDesc readText(const std::string& text) {
 TEST(RayShapes, NestedGroupsComposeOuterTimesInner) {
   // Outer translates by +1 in x, inner scales by 2: the point (1,0,0) goes to 2, then to 3.
   // Applied the other way round it would land at 4.
-  const SceneDesc s = readText(group("1 0 0 1  0 1 0 0  0 0 1 0  0 0 0 1") +
-                               group("2 0 0 0  0 2 0 0  0 0 2 0  0 0 0 1") +
-                               "#shape_sphere -1 1 0 0 1\n#group_end\n#group_end\n#shape_sphere -1 1 0 0 1\n");
+  const SceneDesc s =
+      readText(group("1 0 0 1  0 1 0 0  0 0 1 0  0 0 0 1") + group("2 0 0 0  0 2 0 0  0 0 2 0  0 0 0 1") +
+               "#shape_sphere -1 1 0 0 1\n#group_end\n#group_end\n#shape_sphere -1 1 0 0 1\n");
   ASSERT_EQ(s.spheres.size(), 2u);
   expectVec(s.spheres[0].center, {3, 0, 0});
   EXPECT_FALSE(s.spheres[0].ellipsoid);
@@ -49,7 +48,8 @@ TEST(RayShapes, NestedGroupsComposeOuterTimesInner) {
 }
 
 TEST(RayShapes, NonUniformScaleMakesAnEllipsoid) {
-  const SceneDesc s = readText(group("0.5 0 0 0  0 1 0 2.5  0 0 0.5 0  0 0 0 1") + "#shape_sphere -1 0 0 0 1.5\n#group_end\n");
+  const SceneDesc s =
+      readText(group("0.5 0 0 0  0 1 0 2.5  0 0 0.5 0  0 0 0 1") + "#shape_sphere -1 0 0 0 1.5\n#group_end\n");
   ASSERT_EQ(s.spheres.size(), 1u);
   const SphereDesc& e = s.spheres[0];
   EXPECT_TRUE(e.ellipsoid);
@@ -63,8 +63,9 @@ TEST(RayShapes, NonUniformScaleMakesAnEllipsoid) {
 
 TEST(RayShapes, RotationAndUniformScaleKeepAPlainSphere) {
   const double c = std::cos(0.3) * 3, sn = std::sin(0.3) * 3;
-  const SceneDesc s = readText(group(num(c) + " " + num(-sn) + " 0 1  " + num(sn) + " " + num(c) + " 0 0  0 0 3 0  0 0 0 1") +
-                               "#shape_sphere -1 0 0 0 2\n#group_end\n");
+  const SceneDesc s =
+      readText(group(num(c) + " " + num(-sn) + " 0 1  " + num(sn) + " " + num(c) + " 0 0  0 0 3 0  0 0 0 1") +
+               "#shape_sphere -1 0 0 0 2\n#group_end\n");
   ASSERT_EQ(s.spheres.size(), 1u);
   EXPECT_FALSE(s.spheres[0].ellipsoid);
   EXPECT_NEAR(s.spheres[0].radius, 6, 1e-9);
@@ -84,7 +85,8 @@ TEST(RayShapes, NormalsTransformByTheInverseTranspose) {
 }
 
 TEST(RayShapes, PlaneIsPlacedByTheGroup) {
-  const SceneDesc s = readText(group("1 0 0 0  0 1 0 3  0 0 1 0  0 0 0 1") + "#shape_plane -1 0 0 0  0 5 0\n#group_end\n");
+  const SceneDesc s =
+      readText(group("1 0 0 0  0 1 0 3  0 0 1 0  0 0 0 1") + "#shape_plane -1 0 0 0  0 5 0\n#group_end\n");
   ASSERT_EQ(s.planes.size(), 1u);
   expectVec(s.planes[0].point, {0, 3, 0});
   expectVec(s.planes[0].normal, {0, 1, 0});
@@ -189,7 +191,8 @@ TEST(RayShapes, SubSceneMaterialsAreRenumbered) {
 TEST(RayShapes, InstanceUnderNonUniformScaleMakesEllipsoids) {
   ScratchDir dir;
   dir.write("ball.ray", "#shape_sphere -1 0 0 0 1\n");
-  const SceneDesc s = readRayFile(dir.write("top.ray", "#ray_file ball.ray\n" + kScale2x + "#ray_file_instance 0\n#group_end\n"));
+  const SceneDesc s =
+      readRayFile(dir.write("top.ray", "#ray_file ball.ray\n" + kScale2x + "#ray_file_instance 0\n#group_end\n"));
   ASSERT_EQ(s.spheres.size(), 1u);
   EXPECT_TRUE(s.spheres[0].ellipsoid);
   EXPECT_DOUBLE_EQ(s.spheres[0].linear[0][0], 2);

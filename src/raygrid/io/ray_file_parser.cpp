@@ -1,5 +1,7 @@
 #include "raygrid/io/ray_file_parser.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -8,8 +10,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-
-#include <fmt/format.h>
 
 namespace raygrid {
 namespace {
@@ -94,8 +94,9 @@ void RayFileParser::rejectOtherFormats() {
   const auto& toks = *m_tokens;
   const RayToken& first = toks[0];
   if (first.text == "SBT-raytracer")
-    fail(first, "this is an SBT-raytracer scene (the University of Washington CSE 457 format), not the .ray "
-                "scene-graph format raygrid reads");
+    fail(first,
+         "this is an SBT-raytracer scene (the University of Washington CSE 457 format), not the .ray "
+         "scene-graph format raygrid reads");
   for (std::size_t i = 0; i < leading; ++i)
     if (isRayshadeWord(toks[i].text))
       fail(toks[i], fmt::format("this is a Rayshade scene ('{}' is a Rayshade keyword), not a .ray scene-graph file",
@@ -117,8 +118,8 @@ void RayFileParser::chooseDialect() {
     const std::size_t n = numbersBeforeName(*m_tokens, cmd);
     if (n != 16 && n != 18) continue;  // reported when the command itself is read
     m_dialect = n == 16 ? Dialect::Princeton : Dialect::Jhu;
-    m_dialectNote = fmt::format("dialect: {} (detected from {}-number #material at {}:{})", dialectName(m_dialect),
-                                n, m_path, keywordOf(cmd).line);
+    m_dialectNote = fmt::format("dialect: {} (detected from {}-number #material at {}:{})", dialectName(m_dialect), n,
+                                m_path, keywordOf(cmd).line);
     return;
   }
   if (m_inherited != Dialect::Auto) {

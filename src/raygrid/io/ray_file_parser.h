@@ -30,12 +30,12 @@ struct RayGeometry {
 // What all files of one include tree share.
 struct RayReadState {
   Dialect forced = Dialect::Auto;
-  SceneDesc* scene = nullptr;                  // materials, textures, lights, warnings go here
-  std::vector<std::string> openFiles;          // canonical paths, outermost first: cycle check
-  std::vector<std::string> openNames;          // the same files as named to the user
-  std::vector<SourceLocation> includedFrom;    // the #ray_file commands, outermost first
+  SceneDesc* scene = nullptr;                          // materials, textures, lights, warnings go here
+  std::vector<std::string> openFiles;                  // canonical paths, outermost first: cycle check
+  std::vector<std::string> openNames;                  // the same files as named to the user
+  std::vector<SourceLocation> includedFrom;            // the #ray_file commands, outermost first
   std::unordered_map<std::string, int> textureByPath;  // one load per image file
-  std::unordered_set<std::string> warnedOnce;  // keys of warnings given once per scene
+  std::unordered_set<std::string> warnedOnce;          // keys of warnings given once per scene
 };
 
 // Whether a token is meant as a number (it may still be malformed): the first token that is not
@@ -99,6 +99,7 @@ class RayFileParser {
   void onLightPoint(const RayCommand& cmd);
   void onLightSpot(const RayCommand& cmd);
   void addLight(const RayCommand& cmd, LightDesc light);
+  void readAttenuation(const RayCommand& cmd, const std::vector<double>& v, std::size_t i, LightDesc& light);
   void onTexture(const RayCommand& cmd);
   void onMaterial(const RayCommand& cmd);
   void onVertex(const RayCommand& cmd);

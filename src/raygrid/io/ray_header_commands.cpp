@@ -1,11 +1,12 @@
 // The .ray header commands: camera, background, ambient, counts, lights, textures, materials,
 // vertices and sub-scene files. Part of RayFileParser (ray_file_parser.h).
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <filesystem>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "raygrid/io/image_io.h"
 #include "raygrid/io/ray_file_parser.h"
@@ -20,7 +21,8 @@ Vec3 vec(const std::vector<double>& v, std::size_t i) { return {v[i], v[i + 1], 
 std::string where(const SourceLocation& at) { return fmt::format("{}:{}", at.file, at.line); }
 
 std::string materialName(std::string_view token) {
-  if (token.size() >= 2 && token.front() == '!' && token.back() == '!') return std::string(token.substr(1, token.size() - 2));
+  if (token.size() >= 2 && token.front() == '!' && token.back() == '!')
+    return std::string(token.substr(1, token.size() - 2));
   return std::string(token);
 }
 
@@ -63,7 +65,8 @@ void RayFileParser::onBackground(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
   expectCount(cmd, 3, "r g b");
   if (!m_topLevel) return warn(keywordOf(cmd), "ignored in an included file");
-  if (m_backgroundAt) return warn(keywordOf(cmd), fmt::format("ignored: the first one, at {}, wins", where(*m_backgroundAt)));
+  if (m_backgroundAt)
+    return warn(keywordOf(cmd), fmt::format("ignored: the first one, at {}, wins", where(*m_backgroundAt)));
   m_scene.background = vec(v, 0);
   m_backgroundAt = locate(keywordOf(cmd));
 }
@@ -93,13 +96,16 @@ void RayFileParser::onCount(const RayCommand& cmd) {
 }
 
 // Attenuation colour / (ca + la·d + qa·d²) must stay finite and positive at every distance.
-static void readAttenuation(const std::vector<double>& v, std::size_t i, LightDesc& light, bool& allZero,
-                            bool& negative) {
+void RayFileParser::readAttenuation(const RayCommand& cmd, const std::vector<double>& v, std::size_t i,
+                                    LightDesc& light) {
+  if (v[i] < 0 || v[i + 1] < 0 || v[i + 2] < 0) fail(keywordOf(cmd), "attenuation coefficients must not be negative");
   light.constantAtten = v[i];
   light.linearAtten = v[i + 1];
   light.quadraticAtten = v[i + 2];
-  negative = v[i] < 0 || v[i + 1] < 0 || v[i + 2] < 0;
-  allZero = v[i] == 0 && v[i + 1] == 0 && v[i + 2] == 0;
+  if (v[i] == 0 && v[i + 1] == 0 && v[i + 2] == 0) {
+    warn(keywordOf(cmd), "attenuation 0 0 0 would divide by zero; using 1 0 0");
+    light.constantAtten = 1;
+  }
 }
 
 void RayFileParser::onLightDir(const RayCommand& cmd) {
@@ -137,17 +143,12 @@ void RayFileParser::onLightPoint(const RayCommand& cmd) {
     light.specular = vec(v, 6);
     at = 9;
   } else {
-    failCount(cmd, "9 numbers (r g b px py pz ca la qa) or 15 (ambient, diffuse, specular colours, position, "
-                   "attenuation), either with an optional radius");
+    failCount(cmd,
+              "9 numbers (r g b px py pz ca la qa) or 15 (ambient, diffuse, specular colours, position, "
+              "attenuation), either with an optional radius");
   }
   light.position = vec(v, at);
-  bool allZero = false, negative = false;
-  readAttenuation(v, at + 3, light, allZero, negative);
-  if (negative) fail(keywordOf(cmd), "attenuation coefficients must not be negative");
-  if (allZero) {
-    warn(keywordOf(cmd), "attenuation 0 0 0 would divide by zero; using 1 0 0");
-    light.constantAtten = 1;
-  }
+  readAttenuation(cmd, v, at + 3, light);
   if (v.size() == at + 7) light.radius = v[at + 6];
   if (light.radius < 0) fail(keywordOf(cmd), fmt::format("negative radius {}", light.radius));
   addLight(cmd, light);
@@ -167,20 +168,15 @@ void RayFileParser::onLightSpot(const RayCommand& cmd) {
     light.specular = vec(v, 6);
     at = 9;
   } else {
-    failCount(cmd, "14 numbers (r g b px py pz dx dy dz ca la qa sc sd) or 20 (ambient, diffuse, specular "
-                   "colours, then the rest), either with an optional radius");
+    failCount(cmd,
+              "14 numbers (r g b px py pz dx dy dz ca la qa sc sd) or 20 (ambient, diffuse, specular "
+              "colours, then the rest), either with an optional radius");
   }
   const RayToken& kw = keywordOf(cmd);
   light.position = vec(v, at);
   if (lengthSquared(vec(v, at + 3)) == 0) fail(kw, "the direction is zero");
   light.direction = normalize(vec(v, at + 3));
-  bool allZero = false, negative = false;
-  readAttenuation(v, at + 6, light, allZero, negative);
-  if (negative) fail(kw, "attenuation coefficients must not be negative");
-  if (allZero) {
-    warn(kw, "attenuation 0 0 0 would divide by zero; using 1 0 0");
-    light.constantAtten = 1;
-  }
+  readAttenuation(cmd, v, at + 6, light);
   light.spotCutoff = v[at + 9];
   light.spotDropoff = v[at + 10];
   if (light.spotCutoff < 0) fail(kw, fmt::format("negative cut-off angle {}", light.spotCutoff));

@@ -10,10 +10,10 @@
 namespace raygrid {
 
 struct RayToken {
-  std::string_view text;  // a view into the lexer's own copy of the source
-  int line = 0;           // 1-based
-  int column = 0;         // 1-based, in bytes
-  bool isKeyword = false; // starts with '#'
+  std::string_view text;   // a view into the lexer's own copy of the source
+  int line = 0;            // 1-based
+  int column = 0;          // 1-based, in bytes
+  bool isKeyword = false;  // starts with '#'
 };
 
 // A command is one keyword token and the tokens that follow it, as indices into tokens().

@@ -1,8 +1,8 @@
 // The .ray scene commands: shapes, groups, sub-scene instances and the animation commands read
 // at rest. Part of RayFileParser (ray_file_parser.h).
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "raygrid/io/ray_file_parser.h"
 #include "raygrid/io/tessellate.h"
@@ -43,8 +43,7 @@ void RayFileParser::onTriangle(const RayCommand& cmd) {
   for (int k = 0; k < 3; ++k) {
     const int index = integer(arg(cmd, std::size_t(k) + 1), v[std::size_t(k) + 1], "a vertex index");
     if (index < 0 || std::size_t(index) >= m_vertices.size())
-      fail(keywordOf(cmd),
-           fmt::format("vertex index {} out of range ({} vertices defined)", index, m_vertices.size()));
+      fail(keywordOf(cmd), fmt::format("vertex index {} out of range ({} vertices defined)", index, m_vertices.size()));
     tri.v[k] = m_vertices[std::size_t(index)];
     anyUv = anyUv || tri.v[k].uv != Vec2{0, 0};
   }
@@ -139,8 +138,7 @@ void RayFileParser::onGroupBegin(const RayCommand& cmd) {
 }
 
 void RayFileParser::onGroupEnd(const RayCommand& cmd) {
-  if (cmd.argCount != 0)
-    fail(arg(cmd, 0), fmt::format("expected no arguments, found '{}'", arg(cmd, 0).text));
+  if (cmd.argCount != 0) fail(arg(cmd, 0), fmt::format("expected no arguments, found '{}'", arg(cmd, 0).text));
   if (m_groups.size() <= 1) fail(keywordOf(cmd), "no open group to close");
   m_groups.pop_back();
 }
@@ -178,11 +176,13 @@ void RayFileParser::onUnknown(const RayCommand& cmd) {
   for (std::size_t i = 0; i < cmd.argCount && i < 256; ++i)
     if (arg(cmd, i).text == "eyep" || arg(cmd, i).text == "lookp") {
       m_current = nullptr;  // the message is about the file, not the command
-      fail(arg(cmd, i), fmt::format("this is a Rayshade scene ('{}' is a Rayshade keyword), not a .ray scene-graph file",
-                                    arg(cmd, i).text));
+      fail(arg(cmd, i),
+           fmt::format("this is a Rayshade scene ('{}' is a Rayshade keyword), not a .ray scene-graph file",
+                       arg(cmd, i).text));
     }
   if (m_state.warnedOnce.insert("unknown:" + std::string(kw.text)).second)
-    warn(kw, fmt::format("unknown command, skipped with its {} argument{}", cmd.argCount, cmd.argCount == 1 ? "" : "s"));
+    warn(kw,
+         fmt::format("unknown command, skipped with its {} argument{}", cmd.argCount, cmd.argCount == 1 ? "" : "s"));
 }
 
 }  // namespace raygrid

@@ -83,6 +83,8 @@ LightDesc ShapeTransform::apply(const LightDesc& l) const {
   LightDesc out = l;
   out.position = m_matrix.point(l.position);
   out.direction = normalize(m_matrix.vector(l.direction));
+  // A spherical light keeps its volume's scale; a non-uniform group cannot squash it.
+  out.radius = l.radius * std::cbrt(std::abs(m_matrix.det3()));
   return out;
 }
 

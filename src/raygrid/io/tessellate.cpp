@@ -8,8 +8,7 @@ namespace {
 
 VertexDesc vertex(const Vec3& p, const Vec3& n, double s, double t) { return {p, n, Vec2{s, t}}; }
 
-void push(std::vector<TriangleDesc>& out, const VertexDesc& a, const VertexDesc& b, const VertexDesc& c,
-          int material) {
+void push(std::vector<TriangleDesc>& out, const VertexDesc& a, const VertexDesc& b, const VertexDesc& c, int material) {
   TriangleDesc tri;
   tri.v[0] = a;
   tri.v[1] = b;
