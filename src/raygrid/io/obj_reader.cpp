@@ -46,7 +46,7 @@ Color color3(const tinyobj::real_t* c) { return Color(c[0], c[1], c[2]); }
 // Names written with Windows separators are tried with '/' as well.
 class TextureFinder {
  public:
-  TextureFinder(const std::string& objPath) : m_objPath(objPath), m_objDir(fs::path(objPath).parent_path()) {}
+  explicit TextureFinder(const std::string& objPath) : m_objPath(objPath), m_objDir(fs::path(objPath).parent_path()) {}
 
   fs::path resolve(const std::string& name) {
     std::string slashed = name;
