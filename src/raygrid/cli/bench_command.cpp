@@ -1,13 +1,237 @@
-// PLACEHOLDER: the 'bench' subcommand.
-#include <CLI/CLI.hpp>
+// The 'bench' subcommand: raygrid's World against Embree 3 on identical primary, shadow and
+// secondary ray sets, one thread and all threads, interleaved, with the rays they disagree on.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
 
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "raygrid/cli/bench_rays.h"
+#include "raygrid/cli/bench_trace.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/scene_setup.h"
 
 namespace raygrid {
 
+namespace {
+
+// Above this share of disagreeing rays the two peers are not solving the same problem.
+constexpr double kMaxDisagreement = 0.0005;
+
+struct BenchOptions {
+  std::string scene;
+  std::string resolution = "1024x1024";
+  std::vector<int> threads{1, 0};
+  std::string peer = "embree";
+  std::string json;
+  std::string grid = "auto";
+  std::string dialect = "auto";
+  int repeat = 3;
+  std::uint64_t seed = 1;
+};
+
+// One measured line: a ray kind at a thread count, best of the repetitions for each peer.
+struct BenchRow {
+  BenchRayKind kind;
+  std::size_t rays = 0;
+  int threads = 1;
+  bool cpuTime = false;
+  double raygridSeconds = 0, embreeSeconds = 0;  // embreeSeconds 0: no peer
+  std::size_t disagree = 0;
+};
+
+double mrays(std::size_t rays, double seconds) { return seconds > 0 ? double(rays) / seconds * 1e-6 : 0.0; }
+double mib(std::size_t bytes) { return double(bytes) / (1024.0 * 1024.0); }
+
+std::string isoNow() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+struct BenchReport {
+  std::string machine, scene, when, layout, lightNote, gridRes;
+  int width = 0, height = 0, nproc = 1, repeat = 1;
+  std::size_t triangles = 0, spheres = 0, planes = 0;
+  double worldSeconds = 0, gridSeconds = 0, embreeSeconds = 0;
+  std::size_t raygridBytes = 0, gridBytes = 0, embreeBytes = 0;
+  bool havePeer = false;
+  std::vector<BenchRow> rows;
+};
+
+void printReport(const BenchReport& r) {
+  fmt::print("machine: {}, nproc {}\n", r.machine, r.nproc);
+  fmt::print("scene: {} ({} triangles, {} spheres, {} planes), image {}x{}\n", r.scene, r.triangles, r.spheres,
+             r.planes, r.width, r.height);
+  fmt::print("{}\n", r.lightNote);
+  fmt::print("build: raygrid world {:.3f} s (grid {} in {:.3f} s, 1 thread), {:.1f} MiB (grid {:.1f} MiB)\n",
+             r.worldSeconds, r.gridRes, r.gridSeconds, mib(r.raygridBytes), mib(r.gridBytes));
+  if (r.havePeer) {
+    fmt::print("build: embree {:.3f} s (its own TBB threads, up to {}), {:.1f} MiB (memory monitor)\n", r.embreeSeconds,
+               r.nproc, mib(r.embreeBytes));
+    fmt::print("{}\n", r.layout);
+  } else {
+    fmt::print("peer: none (raygrid alone{})\n",
+#ifdef RAYGRID_HAVE_EMBREE
+               ", --peer none"
+#else
+               "; built without Embree"
+#endif
+    );
+  }
+  fmt::print("timing: best of {}; 1 thread = thread CPU time, more = wall time; peers interleaved\n", r.repeat);
+  fmt::print("{:<10} {:>9} {:>7} {:>14} {:>14} {:>16} {:>10} {:>9}\n", "rays", "count", "threads", "raygrid Mray/s",
+             "embree Mray/s", "time rg/embree", "disagree", "share");
+  for (const BenchRow& row : r.rows) {
+    const double share = row.rays ? double(row.disagree) / double(row.rays) : 0.0;
+    if (r.havePeer)
+      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14.3f} {:>16.3f} {:>10} {:>8.4f}%{}\n", benchRayKindName(row.kind),
+                 row.rays, row.threads, mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
+                 row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, 100 * share,
+                 share > kMaxDisagreement ? "  TOO MANY: these numbers mean nothing" : "");
+    else
+      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9}\n", benchRayKindName(row.kind), row.rays,
+                 row.threads, mrays(row.rays, row.raygridSeconds), "-", "-", "-", "-");
+  }
+}
+
+void writeJson(const BenchReport& r, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error(fmt::format("bench: cannot write {}", path));
+  fmt::print(f, "{{\n  \"machine\": {}, \"nproc\": {}, \"date\": {},\n", jsonString(r.machine), r.nproc, jsonString(r.when));
+  fmt::print(f, "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"planes\": {}, \"width\": {}, \"height\": {},\n",
+             jsonString(r.scene), r.triangles, r.spheres, r.planes, r.width, r.height);
+  fmt::print(f, "  \"grid\": {}, \"raygrid_build_s\": {:.6f}, \"grid_build_s\": {:.6f}, \"raygrid_bytes\": {},\n",
+             jsonString(r.gridRes), r.worldSeconds, r.gridSeconds, r.raygridBytes);
+  fmt::print(f, "  \"peer\": {}, \"embree_build_s\": {:.6f}, \"embree_bytes\": {}, \"repeat\": {},\n",
+             r.havePeer ? "\"embree\"" : "null", r.embreeSeconds, r.embreeBytes, r.repeat);
+  fmt::print(f, "  \"results\": [\n");
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    const BenchRow& row = r.rows[i];
+    fmt::print(f,
+               "    {{\"kind\": \"{}\", \"rays\": {}, \"threads\": {}, \"raygrid_s\": {:.6f}, \"embree_s\": {:.6f}, "
+               "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}}}{}\n",
+               benchRayKindName(row.kind), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
+               mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
+               row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree,
+               i + 1 < r.rows.size() ? "," : "");
+  }
+  fmt::print(f, "  ]\n}}\n");
+  std::fclose(f);
+}
+
+int runBench(const BenchOptions& opt) {
+  if (opt.peer != "embree" && opt.peer != "none")
+    throw std::invalid_argument(fmt::format("bench: --peer {}: expected embree or none", opt.peer));
+  const Resolution res = parseResolution(opt.resolution);
+  BenchReport report;
+  report.machine = cpuModel();
+  report.nproc = hardwareThreads();
+  report.when = isoNow();
+  report.width = res.width;
+  report.height = res.height;
+  report.repeat = std::max(1, opt.repeat);
+
+  const SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
+  GridSettings gs;
+  gs.resolution = GridResolution::parse(opt.grid);
+  const auto w0 = std::chrono::steady_clock::now();
+  const World world = World::build(desc, gs);
+  report.worldSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  report.gridSeconds = world.grid().buildSeconds();
+  report.gridRes = world.grid().resolution().str();
+  report.raygridBytes = world.geometryBytes() + world.grid().memoryBytes();
+  report.gridBytes = world.grid().memoryBytes();
+  report.scene = desc.sourcePath.empty() ? opt.scene : desc.sourcePath;
+  report.triangles = world.triangles().size();
+  report.spheres = world.spheres().size();
+  report.planes = world.planes().size();
+
+#ifdef RAYGRID_HAVE_EMBREE
+  std::unique_ptr<EmbreeScene> embree;
+  if (opt.peer == "embree") {
+    embree = std::make_unique<EmbreeScene>(world);
+    report.havePeer = true;
+    report.embreeSeconds = embree->buildSeconds();
+    report.embreeBytes = embree->memoryBytes();
+    report.layout = embree->layout().note;
+  }
+#endif
+
+  const BenchRays rays = makeBenchRays(world, sceneCamera(desc, world), res.width, res.height, opt.seed);
+  report.lightNote = rays.lightNote;
+  const BenchRaySet* sets[] = {&rays.primary, &rays.shadow, &rays.secondary};
+  for (int t : opt.threads) {
+    const int threads = t <= 0 ? report.nproc : t;
+    for (const BenchRaySet* set : sets) {
+      if (set->size() == 0) continue;
+      BenchRow row{set->kind, set->size(), threads};
+      BenchResults ours, theirs;
+      for (int k = 0; k < report.repeat; ++k) {
+        // Interleaved: the machine's speed drifts, so each repetition times both peers back to back.
+        const TraceTiming a = traceRaygrid(world, *set, threads, ours);
+        row.cpuTime = a.cpuTime;
+        row.raygridSeconds = k == 0 ? a.seconds : std::min(row.raygridSeconds, a.seconds);
+#ifdef RAYGRID_HAVE_EMBREE
+        if (embree) {
+          const TraceTiming b = traceEmbree(*embree, *set, threads, theirs);
+          row.embreeSeconds = k == 0 ? b.seconds : std::min(row.embreeSeconds, b.seconds);
+        }
+#endif
+      }
+      if (report.havePeer) row.disagree = countDisagreements(ours, theirs);
+      report.rows.push_back(row);
+    }
+  }
+  printReport(report);
+  if (!opt.json.empty()) writeJson(report, opt.json);
+  for (const BenchRow& row : report.rows)
+    if (report.havePeer && row.rays && double(row.disagree) / double(row.rays) > kMaxDisagreement) return 3;
+  return 0;
+}
+
+}  // namespace
+
 void registerBenchCommand(CLI::App& app, int& exitCode) {
-  auto* cmd = app.add_subcommand("bench", "not implemented yet");
-  cmd->callback([&exitCode] { exitCode = 2; });
+  auto* cmd = app.add_subcommand("bench", "time raygrid against Embree on primary, shadow and secondary rays");
+  auto opt = std::make_shared<BenchOptions>();
+  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--res", opt->resolution, "image size WxH or N: one primary ray per pixel centre")->default_val("1024x1024");
+  cmd->add_option("--threads", opt->threads, "thread counts to measure, comma-separated (0 = every core)")
+      ->delimiter(',')
+      ->default_str("1,0");
+  cmd->add_option("--peer", opt->peer, "embree, or none for raygrid alone")->default_val("embree");
+  cmd->add_option("--json", opt->json, "also write the results as JSON to this file");
+  cmd->add_option("--grid", opt->grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
+  cmd->add_option("--dialect", opt->dialect, ".ray conventions: auto, princeton or jhu")
+      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
+      ->default_val("auto");
+  cmd->add_option("--repeat", opt->repeat, "repetitions; the best time of each peer counts")->default_val(3)->check(CLI::Range(1, 100));
+  cmd->add_option("--seed", opt->seed, "seed of the secondary rays' directions")->default_val(1);
+  cmd->callback([opt, &exitCode] {
+    try {
+      exitCode = runBench(*opt);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "raygrid bench: error: {}\n", e.what());
+      exitCode = 1;
+    }
+  });
 }
 
 }  // namespace raygrid

@@ -1,0 +1,107 @@
+// Embree 3 holding exactly a World's geometry: the peer that `raygrid bench` times raygrid
+// against and the oracle the Embree tests compare World::intersect with. Only with RAYGRID_HAVE_EMBREE.
+#pragma once
+
+#ifdef RAYGRID_HAVE_EMBREE
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <sys/types.h>
+
+#include <embree3/rtcore.h>
+
+#include "raygrid/accel/world.h"
+
+namespace raygrid {
+
+struct EmbreeUserStore;
+
+// How the World's primitives were handed to Embree; the bench prints it beside the numbers.
+struct EmbreeLayout {
+  std::size_t triangles = 0;    // RTC_GEOMETRY_TYPE_TRIANGLE, float vertices
+  std::size_t spheres = 0;      // RTC_GEOMETRY_TYPE_SPHERE_POINT (or user geometry, see note)
+  std::size_t ellipsoids = 0;   // user geometry calling raygrid's intersectSphere in double
+  std::size_t planes = 0;       // user geometry calling raygrid's intersectPlane, huge finite bounds
+  std::string note;             // one line for the bench report
+};
+
+// Non-copyable owner of one RTCDevice and one committed RTCScene. Queries are const and
+// thread-safe (Embree's contract for committed scenes). The World must outlive this object:
+// user geometry for ellipsoids and planes reads the World's arrays.
+class EmbreeScene {
+ public:
+  // Builds and commits the scene; throws std::runtime_error with Embree's message on failure.
+  explicit EmbreeScene(const World& world);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Nearest hit with t in (tnear, tmax), reported in raygrid's terms (kind and index into the
+  // World's arrays; u, v are Embree's barycentrics, which match Möller–Trumbore's).
+  [[nodiscard]] std::optional<Hit> intersect(const Ray& r, double tmax, double tnear = 0) const;
+  [[nodiscard]] bool occluded(const Ray& r, double tmax, double tnear = 0) const;
+
+  // The raw form the bench times: the caller fills RTCRayHit once and Embree does the rest.
+  RTCScene handle() const { return m_scene; }
+  // Decodes a hit Embree wrote into rh (geomID != RTC_INVALID_GEOMETRY_ID).
+  Hit decode(const RTCRayHit& rh) const;
+
+  const EmbreeLayout& layout() const { return m_layout; }
+  double buildSeconds() const { return m_buildSeconds; }
+  // Bytes Embree reported through its memory monitor after the commit (BVH plus its copies
+  // of the geometry buffers).
+  std::size_t memoryBytes() const { return std::size_t(std::max<std::int64_t>(0, m_bytes.load())); }
+
+  static bool memoryMonitor(void* self, ssize_t bytes, bool post);
+
+ private:
+  struct GeometryMap {
+    unsigned geomId = RTC_INVALID_GEOMETRY_ID;
+    PrimKind kind = PrimKind::Triangle;
+    std::vector<std::uint32_t> index;  // Embree primID -> World index; empty means identity
+  };
+
+  unsigned attach(RTCGeometry g, PrimKind kind, std::vector<std::uint32_t> index);
+
+  const World* m_world = nullptr;
+  RTCDevice m_device = nullptr;
+  RTCScene m_scene = nullptr;
+  std::vector<GeometryMap> m_maps;  // indexed by geomID
+  std::unique_ptr<EmbreeUserStore> m_user;
+  EmbreeLayout m_layout;
+  double m_buildSeconds = 0;
+  std::atomic<std::int64_t> m_bytes{0};
+};
+
+// Fills an RTCRayHit from a raygrid ray (converted to float) for rtcIntersect1 / rtcOccluded1.
+inline RTCRayHit toEmbreeRay(const Ray& r, double tmax, double tnear) {
+  RTCRayHit rh;
+  rh.ray.org_x = float(r.origin.x);
+  rh.ray.org_y = float(r.origin.y);
+  rh.ray.org_z = float(r.origin.z);
+  rh.ray.dir_x = float(r.dir.x);
+  rh.ray.dir_y = float(r.dir.y);
+  rh.ray.dir_z = float(r.dir.z);
+  rh.ray.tnear = float(tnear);
+  rh.ray.tfar = tmax >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity() : float(tmax);
+  rh.ray.time = 0;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
+}  // namespace raygrid
+
+#endif  // RAYGRID_HAVE_EMBREE

@@ -1,0 +1,159 @@
+// Ray sets for the bench and the Embree oracle, and the comparison of two sets of results.
+#include "raygrid/cli/bench_rays.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "raygrid/geometry/ray_offset.h"
+#include "raygrid/math/random.h"
+#include "raygrid/math/sampling.h"
+#include "raygrid/render/camera.h"
+
+namespace raygrid {
+
+namespace {
+
+constexpr double kEmbreeTnearRelative = 0x1.0p-16;
+
+double embreeTnear(const Ray& r) {
+  const double magnitude = std::max(maxComponent(vabs(r.origin)), 1e-30);
+  return kEmbreeTnearRelative * magnitude / length(r.dir);
+}
+
+// The first light as "where shadow rays go": a point, or for a directional light a direction.
+struct LightTarget {
+  bool present = false;
+  bool directional = false;
+  Vec3 position, towards;
+};
+
+LightTarget firstLight(const World& world, std::string& note) {
+  LightTarget t;
+  if (world.lights().empty()) {
+    note = "no lights: no shadow rays";
+    return t;
+  }
+  const LightDesc& l = world.lights().front();
+  t.present = true;
+  if (l.kind == LightKind::Directional) {
+    t.directional = true;
+    t.towards = -normalize(l.direction);
+    note = "shadow rays: towards the first light (directional), unbounded";
+  } else {
+    t.position = l.position;
+    note = fmt::format("shadow rays: to the first light, a {} light at ({:.6g}, {:.6g}, {:.6g}), centre only",
+                       l.kind == LightKind::Spot ? "spot" : "point", l.position.x, l.position.y, l.position.z);
+  }
+  return t;
+}
+
+// Per pixel: the primary ray and, when it hits, one shadow and one secondary ray. Slots of
+// pixels that miss stay empty and are squeezed out afterwards, which keeps pixel order.
+struct PixelRays {
+  bool hit = false, shadow = false;
+  Ray shadowRay, secondaryRay;
+  double shadowTmax = 0;
+};
+
+}  // namespace
+
+const char* benchRayKindName(BenchRayKind kind) {
+  switch (kind) {
+    case BenchRayKind::Primary: return "primary";
+    case BenchRayKind::Shadow: return "shadow";
+    case BenchRayKind::Secondary: return "secondary";
+  }
+  return "?";
+}
+
+BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int width, int height, std::uint64_t seed) {
+  BenchRays out;
+  out.primary.kind = BenchRayKind::Primary;
+  out.shadow.kind = BenchRayKind::Shadow;
+  out.secondary.kind = BenchRayKind::Secondary;
+  const LightTarget light = firstLight(world, out.lightNote);
+  const Camera camera(cameraDesc, width, height);
+  const std::size_t pixels = std::size_t(width) * std::size_t(height);
+  out.primary.rays.resize(pixels);
+  std::vector<PixelRays> perPixel(pixels);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const int x = int(i % std::size_t(width)), y = int(i / std::size_t(width));
+      const Ray eye = camera.pixelCentreRay(x, y);
+      out.primary.rays[i] = eye;
+      const auto hit = world.intersect(eye, kInfinity);
+      if (!hit) continue;
+      PixelRays& pr = perPixel[i];
+      pr.hit = true;
+      const SurfacePoint sp = world.surface(eye, *hit);
+      const Vec3 facing = dot(sp.ng, eye.dir) > 0 ? -sp.ng : sp.ng;
+      if (light.present) {
+        pr.shadow = true;
+        if (light.directional) {
+          pr.shadowRay = Ray{offsetRayOrigin(sp.p, sp.ng, light.towards, sp.offsetScale), light.towards};
+          pr.shadowTmax = kInfinity;
+        } else {
+          const Vec3 o = offsetRayOrigin(sp.p, sp.ng, light.position - sp.p, sp.offsetScale);
+          pr.shadowRay = Ray{o, light.position - o};
+          pr.shadowTmax = 1;
+        }
+      }
+      const RandomStream rs = RandomStream::make(seed, std::uint32_t(i), 0, 1);
+      const Vec3 d = Frame::fromZ(facing).toWorld(sampleCosineHemisphere(rs.uniform(0), rs.uniform(1)));
+      pr.secondaryRay = Ray{offsetRayOrigin(sp.p, sp.ng, d, sp.offsetScale), normalize(d)};
+    }
+  });
+  out.primary.tmax.assign(pixels, kInfinity);
+  for (const PixelRays& pr : perPixel) {
+    if (!pr.hit) continue;
+    if (pr.shadow) {
+      out.shadow.rays.push_back(pr.shadowRay);
+      out.shadow.tmax.push_back(pr.shadowTmax);
+    }
+    out.secondary.rays.push_back(pr.secondaryRay);
+    out.secondary.tmax.push_back(kInfinity);
+  }
+  for (BenchRaySet* set : {&out.primary, &out.shadow, &out.secondary}) {
+    set->embreeTnear.resize(set->size());
+    for (std::size_t i = 0; i < set->size(); ++i)
+      set->embreeTnear[i] = set->kind == BenchRayKind::Primary ? 0.0 : embreeTnear(set->rays[i]);
+  }
+  return out;
+}
+
+std::size_t countDisagreements(const BenchResults& a, const BenchResults& b, double relative) {
+  std::size_t n = 0;
+  const std::size_t common = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < common; ++i) {
+    const bool ha = std::isfinite(a[i]), hb = std::isfinite(b[i]);
+    if (ha != hb)
+      ++n;
+    else if (ha && std::abs(a[i] - b[i]) > relative * std::max(std::abs(a[i]), std::abs(b[i])))
+      ++n;
+  }
+  return n + (std::max(a.size(), b.size()) - common);
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) {
+        std::string s = line.substr(colon + 1);
+        s.erase(0, s.find_first_not_of(" \t"));
+        return s;
+      }
+    }
+  return "unknown CPU";
+}
+
+int hardwareThreads() { return int(std::max(1u, std::thread::hardware_concurrency())); }
+
+}  // namespace raygrid

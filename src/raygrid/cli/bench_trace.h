@@ -1,0 +1,27 @@
+// Timed tracing of one bench ray set through raygrid's World or through Embree, on one thread
+// or on a TBB arena of n threads, writing every ray's result so that the peers can be compared.
+#pragma once
+
+#include "raygrid/accel/embree_scene.h"
+#include "raygrid/accel/world.h"
+#include "raygrid/cli/bench_rays.h"
+
+namespace raygrid {
+
+// One thread: thread CPU time of the calling thread, so that being descheduled on a shared
+// machine does not count. More threads: wall time of the whole parallel loop.
+struct TraceTiming {
+  double seconds = 0;
+  bool cpuTime = false;
+};
+
+// threads: 1 traces on the calling thread; n > 1 uses a TBB arena of n threads.
+TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads, BenchResults& results);
+
+#ifdef RAYGRID_HAVE_EMBREE
+// rtcIntersect1 / rtcOccluded1 per ray, the ray converted to float in the loop (a few
+// nanoseconds against the traversal, and what an application would do).
+TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int threads, BenchResults& results);
+#endif
+
+}  // namespace raygrid
