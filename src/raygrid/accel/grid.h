@@ -58,7 +58,7 @@ constexpr std::uint32_t key(std::uint32_t ref) { return ref & ~kMultiCellBit; }
 // The automatic rule: about lambda·N cells, cubic cells spread over the box's aspect, where an
 // axis thinner than a cell gets one cell and the others share the count. Each axis in
 // [1, maxPerAxis]. See docs/grid.md for the measurement behind kAutoLambda.
-constexpr double kAutoLambda = 4.0;
+constexpr double kAutoLambda = 2.0;
 constexpr int kAutoMaxPerAxis = 1024;
 GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, double lambda = kAutoLambda,
                               int maxPerAxis = kAutoMaxPerAxis);
