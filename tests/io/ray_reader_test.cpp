@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "ray_test_support.h"
 #include "raygrid/io/ray_file_parser.h"
@@ -332,6 +333,25 @@ TEST(RayReader, EmptyFileIsAnEmptySceneWithAWarning) {
   EXPECT_TRUE(s.triangles.empty());
   EXPECT_FALSE(s.hasCamera);
   EXPECT_TRUE(hasWarning(s, "no commands"));
+}
+
+TEST(RayReader, MixedMaterialLayoutsAreReadByCountWithAWarning) {
+  ScratchDir dir;
+  const SceneDesc s = readRayFile(
+      dir.write("mixed.ray", std::string(kJhuMaterial) + "#material 0 0 0 1 1 1 0 0 0 0 0 0 0.5 0 1 -1 !p!\n"));
+  EXPECT_EQ(s.dialect, Dialect::Jhu);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.materials[1].shininess, 64.0);
+  expectVec(s.materials[1].diffuse, {1, 1, 1});
+  EXPECT_TRUE(hasWarning(s, "mixed.ray:2:1: warning: #material: 16-number layout in a file read as jhu"));
+}
+
+TEST(RayReader, SpotCutoffOverPiIsClampedWithAWarning) {
+  ScratchDir dir;
+  const SceneDesc s = readRayFile(dir.write("spot.ray", "#light_spot 1 1 1  0 0 0  0 0 -1  1 0 0  45 1\n"));
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_NEAR(s.lights[0].spotCutoff, std::numbers::pi, 1e-15);
+  EXPECT_TRUE(hasWarning(s, "angles are in radians"));
 }
 
 }  // namespace

@@ -217,5 +217,48 @@ TEST(RayShapes, ErrorInsideAnIncludeShowsTheChain) {
   EXPECT_NE(msg.find(top + ":2:1: note: included from here"), std::string::npos) << msg;
 }
 
+TEST(RayShapes, SubSceneTexturesAreRenumberedAndLightsIgnored) {
+  ScratchDir dir;
+  dir.write("a.ppm", testing::tinyPpm());
+  dir.write("parts/b.ppm", testing::tinyPpm());
+  dir.write("parts/sub.ray",
+            "#camera 0 0 1  0 0 -1  0 1 0  1\n"
+            "#light_point 1 1 1  0 0 0  1 0 0\n"
+            "#texture b.ppm\n"
+            "#texture ../a.ppm\n"
+            "#material 0 0 0 0 0 0 1 1 1 0 0 0 1 0 0 0 1 0 !b!\n"
+            "#material 0 0 0 0 0 0 1 1 1 0 0 0 1 0 0 0 1 1 !a!\n"
+            "#shape_sphere 0 0 0 0 1\n");
+  const std::string top = dir.write("top.ray",
+                                    "#texture a.ppm\n"
+                                    "#ray_file parts/sub.ray\n"
+                                    "#ray_file_instance 0\n");
+  const SceneDesc s = readRayFile(top);
+  ASSERT_EQ(s.textures.size(), 2u);  // a.ppm is loaded once for both files
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.textures[std::size_t(s.materials[0].texture)].path.find("b.ppm") != std::string::npos, true);
+  EXPECT_EQ(s.materials[1].texture, 0);  // ../a.ppm from parts/ is the top file's a.ppm
+  EXPECT_TRUE(s.lights.empty());
+  EXPECT_FALSE(s.hasCamera);
+  EXPECT_TRUE(testing::hasWarning(s, "sub.ray:2:1: warning: #light_point: ignored in an included file"))
+      << ::testing::PrintToString(s.warnings);
+  EXPECT_TRUE(testing::hasWarning(s, "sub.ray:1:1: warning: #camera: ignored in an included file"));
+}
+
+TEST(RayShapes, ZeroSizedShapesAreSkippedWithAWarning) {
+  const SceneDesc s = readText(
+      "#shape_sphere -1 0 0 0 0\n#shape_box -1 0 0 0 1 0 1\n#shape_cylinder -1 0 0 0 0 1\n#shape_cone -1 0 0 0 1 0\n");
+  EXPECT_TRUE(s.spheres.empty());
+  EXPECT_TRUE(s.triangles.empty());
+  EXPECT_EQ(s.warnings.size(), 4u) << ::testing::PrintToString(s.warnings);
+}
+
+TEST(RayShapes, SphericalLightRadiusFollowsAUniformScale) {
+  const SceneDesc s =
+      readText(group("3 0 0 0  0 3 0 0  0 0 3 0  0 0 0 1") + "#light_point 1 1 1 0 0 0 1 0 0 0.5\n#group_end\n");
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_NEAR(s.lights[0].radius, 1.5, 1e-12);
+}
+
 }  // namespace
 }  // namespace raygrid
