@@ -106,5 +106,18 @@ TEST(RayPublicScenes, TrianglesRayHasThreeTexturedTriangles) {
   EXPECT_FALSE(s.hasCamera);
 }
 
+TEST(RayPublicScenes, SubScenesOfTestRayLoadOnTheirOwn) {
+  SKIP_WITHOUT_PUBLIC_SCENES();
+  const SceneDesc ball = readRayFile(scene("uva/sphere.ray"));
+  ASSERT_EQ(ball.spheres.size(), 1u);
+  EXPECT_FALSE(ball.spheres[0].ellipsoid);
+  EXPECT_DOUBLE_EQ(ball.spheres[0].radius, 1.0);
+  EXPECT_TRUE(ball.triangles.empty());
+  const SceneDesc floor = readRayFile(scene("uva/square.ray"));
+  EXPECT_EQ(floor.triangles.size(), 2u);
+  EXPECT_TRUE(floor.spheres.empty());
+  EXPECT_TRUE(floor.warnings.empty()) << ::testing::PrintToString(floor.warnings);
+}
+
 }  // namespace
 }  // namespace raygrid

@@ -354,5 +354,17 @@ TEST(RayReader, SpotCutoffOverPiIsClampedWithAWarning) {
   EXPECT_TRUE(hasWarning(s, "angles are in radians"));
 }
 
+TEST(RayReader, WindowsLineEndingsAndTabsAreWhiteSpace) {
+  ScratchDir dir;
+  const std::string path = dir.write("crlf.ray", "#shape_sphere\t-1\r\n\t1 2 3\r\n 4\r\n#shape_sphere -1 0 0 0 x\r\n");
+  const std::string msg = testing::readError(path);
+  EXPECT_NE(msg.find(path + ":4:24: error: #shape_sphere: malformed number 'x'\n  #shape_sphere -1 0 0 0 x\n"),
+            std::string::npos)
+      << msg;
+  const SceneDesc s = readRayFile(dir.write("ok.ray", "#shape_sphere\t-1\r\n\t1 2 3\r\n 4\r\n"));
+  ASSERT_EQ(s.spheres.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.spheres[0].radius, 4);
+}
+
 }  // namespace
 }  // namespace raygrid
