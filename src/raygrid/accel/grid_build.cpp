@@ -1,6 +1,7 @@
 // Grid construction: bounds with a cushion, the resolution, then a counting pass and a fill
 // pass over the primitives (linear in the number of references), with exact overlap tests.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -8,6 +9,8 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/grid_overlap.h"
@@ -108,6 +111,7 @@ class Binner {
 };
 
 constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2;
+constexpr std::size_t kPrimGrain = 2048;  // primitives per task: small scenes stay on one thread
 
 double surfaceArea(const Box& b) {
   const Vec3 s = b.size();
@@ -227,50 +231,67 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
     const Binner binner(bounds, res);
     offsets.assign(cells + 1, 0);
+    // Both passes run over the primitives in parallel; cells are shared, so their counters are
+    // updated atomically, and each cell's references are sorted afterwards, which makes the
+    // grid independent of the thread count.
+    auto bin = [&](std::size_t i, auto&& emit) {
+      if (i < nt)
+        binner.triangle(triangles[i], emit);
+      else
+        binner.sphere(spheres[i - nt], emit);
+    };
+    const tbb::blocked_range<std::size_t> prims(0, role.size(), kPrimGrain);
     // Count pass: per-cell counts, and which primitives span several cells (only those need
     // the traversal's mailbox).
-    std::size_t total = 0;
+    std::atomic<std::size_t> total{0}, multi{0};
     const std::size_t refLimit =
         std::min<std::size_t>(settings.memoryLimitBytes / sizeof(std::uint32_t) - (cells + 1), 0xffffffffu);
-    auto account = [&](std::size_t prim, std::size_t n) {
-      total += n;
-      if (n > 1) role[prim] = kMultiCell;
-      multiCell += n > 1;
-      if (total > refLimit) {
-        if (total > 0xffffffffu && gridMemoryBytes(cells, total) <= settings.memoryLimitBytes)
-          throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
-        refuse(res, double(cells), double(total), true, settings.memoryLimitBytes);
+    tbb::parallel_for(prims, [&](const tbb::blocked_range<std::size_t>& range) {
+      std::size_t localTotal = 0, localMulti = 0;
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        if (role[i] == kOutlier) continue;
+        std::size_t n = 0;
+        bin(i, [&](std::size_t c) {
+          std::atomic_ref<std::uint32_t>(offsets[c]).fetch_add(1, std::memory_order_relaxed);
+          ++n;
+        });
+        if (n > 1) {
+          role[i] = kMultiCell;
+          ++localMulti;
+        }
+        localTotal += n;
+        const std::size_t sofar = total.load(std::memory_order_relaxed) + localTotal;
+        if (sofar > refLimit) {
+          if (sofar > 0xffffffffu && gridMemoryBytes(cells, sofar) <= settings.memoryLimitBytes)
+            throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
+          refuse(res, double(cells), double(sofar), true, settings.memoryLimitBytes);
+        }
       }
-    };
-    for (std::size_t i = 0; i < triangles.size(); ++i) {
-      if (role[i] == kOutlier) continue;
-      std::size_t n = 0;
-      binner.triangle(triangles[i], [&](std::size_t c) { ++offsets[c], ++n; });
-      account(i, n);
-    }
-    for (std::size_t i = 0; i < spheres.size(); ++i) {
-      if (role[nt + i] == kOutlier) continue;
-      std::size_t n = 0;
-      binner.sphere(spheres[i], [&](std::size_t c) { ++offsets[c], ++n; });
-      account(triangles.size() + i, n);
-    }
-    // Offsets become the end of each cell; the fill pass walks the primitives backwards and
-    // decrements, which leaves every cell's start in place and its references in ascending order.
+      total += localTotal;
+      multi += localMulti;
+    });
+    multiCell = multi;
+    // Offsets become the end of each cell; the fill pass decrements them, which leaves every
+    // cell's start in place.
     std::uint32_t running = 0;
     for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
     offsets[cells] = running;
     refs.resize(total);
-    for (std::size_t i = spheres.size(); i-- > 0;) {
-      if (role[nt + i] == kOutlier) continue;
-      const std::uint32_t ref =
-          gridref::kSphereBit | (role[nt + i] == kMultiCell ? gridref::kMultiCellBit : 0) | std::uint32_t(i);
-      binner.sphere(spheres[i], [&](std::size_t c) { refs[--offsets[c]] = ref; });
-    }
-    for (std::size_t i = triangles.size(); i-- > 0;) {
-      if (role[i] == kOutlier) continue;
-      const std::uint32_t ref = (role[i] == kMultiCell ? gridref::kMultiCellBit : 0) | std::uint32_t(i);
-      binner.triangle(triangles[i], [&](std::size_t c) { refs[--offsets[c]] = ref; });
-    }
+    tbb::parallel_for(prims, [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        if (role[i] == kOutlier) continue;
+        const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
+        const std::uint32_t ref = i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
+        bin(i, [&](std::size_t c) {
+          refs[std::atomic_ref<std::uint32_t>(offsets[c]).fetch_sub(1, std::memory_order_relaxed) - 1] = ref;
+        });
+      }
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t c = range.begin(); c != range.end(); ++c)
+        std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
+                  [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
+    });
   } else {
     offsets.assign(2, 0);
   }
