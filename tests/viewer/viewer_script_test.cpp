@@ -1,6 +1,8 @@
 // The real viewer window under Xvfb, driven by --script: a move replaces the picture at once,
 // the new view's frames hold nothing of the old one, a resize changes the film, quitting is
 // clean; and without a display the command fails fast in one line.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "viewer_test_support.h"

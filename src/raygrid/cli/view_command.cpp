@@ -57,17 +57,25 @@ Dialect parseDialect(const std::string& text) {
 }
 
 int runView(const ViewArgs& a) {
-#ifdef RAYGRID_HAVE_VIEWER
-  ViewerOptions o;
+  // Options are checked the same way with or without a viewer, so a typo is reported first.
+  int width = 0, height = 0;
+  GridResolution grid;
+  Dialect dialect = Dialect::Auto;
   try {
-    o.scenePath = a.scene;
-    parseResolution(a.res, o.width, o.height);
-    o.grid = GridResolution::parse(a.grid);
-    o.dialect = parseDialect(a.dialect);
+    parseResolution(a.res, width, height);
+    grid = GridResolution::parse(a.grid);
+    dialect = parseDialect(a.dialect);
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "raygrid view: {}\n", e.what());
     return 1;
   }
+#ifdef RAYGRID_HAVE_VIEWER
+  ViewerOptions o;
+  o.scenePath = a.scene;
+  o.width = width;
+  o.height = height;
+  o.grid = grid;
+  o.dialect = dialect;
   o.scale = a.scale;
   o.refreshMs = a.refreshMs;
   o.spp = a.spp;
@@ -77,7 +85,7 @@ int runView(const ViewArgs& a) {
   o.dumpDir = a.dumpDir;
   return runViewer(o);
 #else
-  (void)a;
+  (void)width, (void)height, (void)dialect;
   fmt::print(stderr, "raygrid view: this build has no viewer (SDL2 was not found when it was configured)\n");
   return 1;
 #endif
