@@ -60,6 +60,9 @@ int runViewer(const ViewerOptions& options) {
     fmt::print(stderr, "raygrid view: no display (DISPLAY is not set); run it on a desktop or under xvfb-run\n");
     return 1;
   }
+  // The window is drawn through its own surface; without this SDL probes OpenGL first to
+  // decide whether to back that surface with a texture (a few hundred ms, and useless under Xvfb).
+  SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
   if (SDL_Init(SDL_INIT_VIDEO) != 0) {
     fmt::print(stderr, "raygrid view: no display: {}\n", SDL_GetError());
     SDL_Quit();

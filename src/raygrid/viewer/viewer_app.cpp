@@ -102,8 +102,8 @@ double ViewerApp::nowMs() const {
 }
 
 int ViewerApp::run() {
-  // The first draw maps the window and sets up its surface (a few hundred ms under Xvfb); it
-  // happens before the clock starts so that script times and timings count from a live window.
+  // The first draw maps the window and sets up its surface; it happens before the clock starts
+  // so that script times and timings count from a live window.
   m_window->present(Image(m_settings.width, m_settings.height), m_options.scale);
   m_start = std::chrono::steady_clock::now();
   m_renderer->start(Camera(m_controller.camera(), m_settings.width, m_settings.height));
