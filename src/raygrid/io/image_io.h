@@ -1,5 +1,5 @@
-// Reading textures (BMP, PNG, JPEG, PPM, TGA through stb_image) and writing renders
-// (PNG, PPM, PFM by extension), always through a temporary file renamed into place.
+// Reading textures (BMP, PNG, JPEG, TGA through stb_image; Netpbm by our own reader) and writing
+// renders (PNG, PPM, PFM by extension), always through a temporary file renamed into place.
 #pragma once
 
 #include <string>

@@ -1,11 +1,8 @@
 #include "raygrid/render/renderer.h"
 
+#include <algorithm>
 #include <chrono>
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "raygrid/math/sampling.h"
 #include "raygrid/render/gaussian_filter.h"
@@ -124,25 +121,28 @@ void Renderer::runPasses() {
   const int spp = m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp);
   const std::vector<int> bounds = passBoundaries(spp);
   const int tiles = m_film->tileCount();
-  tbb::task_arena arena(m_settings.threads > 0 ? m_settings.threads : tbb::task_arena::automatic);
-  tbb::enumerable_thread_specific<RenderStats> perThread;
+  const int workers = std::max(1, std::min(tiles, m_settings.threads > 0 ? m_settings.threads
+                                                                       : int(std::max(1u, std::thread::hardware_concurrency()))));
+  std::vector<RenderStats> perWorker(static_cast<std::size_t>(workers));
   const Shader shader(*m_world, m_settings);
   for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
     const Pass pass{bounds[p], bounds[p + 1]};
-    // Each tile of a pass is one task; passes are separated, so every pixel's sums are added
-    // in sample order whatever thread renders it: the image does not depend on the thread count.
-    arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<int>(0, tiles, 1),
-          [&](const tbb::blocked_range<int>& range) {
-            for (int t = range.begin(); t != range.end() && !cancelled(); ++t) renderTile(t, pass, shader, perThread.local());
-          },
-          tbb::simple_partitioner());
-    });
+    // Workers take tiles from a shared counter; a pass ends when all have joined, so every
+    // pixel's sums are added in sample order whatever thread renders it: the image does not
+    // depend on the thread count. Plain threads keep every synchronization visible to TSan.
+    std::atomic<int> nextTile{0};
+    auto work = [&](RenderStats& stats) {
+      for (int t = nextTile.fetch_add(1); t < tiles && !cancelled(); t = nextTile.fetch_add(1))
+        renderTile(t, pass, shader, stats);
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < workers; ++i) pool.emplace_back(work, std::ref(perWorker[std::size_t(i)]));
+    work(perWorker[0]);
+    for (auto& t : pool) t.join();
     if (!cancelled()) ++m_passesDone;
   }
   RenderStats total;
-  for (const auto& s : perThread) total += s;
+  for (const auto& s : perWorker) total += s;
   total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   {
     std::lock_guard lock(m_statsMutex);
