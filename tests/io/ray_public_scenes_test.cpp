@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "ray_test_support.h"
+#include "raygrid/io/ray_file_parser.h"
 #include "raygrid/io/ray_reader.h"
 
 namespace raygrid {
@@ -60,8 +61,14 @@ TEST(RayPublicScenes, DogHasItsVerticesAndTriangles) {
 
 TEST(RayPublicScenes, DogVertexCountMatchesTheFile) {
   SKIP_WITHOUT_PUBLIC_SCENES();
-  // 1,618 #vertex lines: one more #vertex_num mismatch warning would mean one was lost.
-  const SceneDesc s = readRayFile(scene("uva/dog.ray"));
+  SceneDesc s;
+  RayReadState state;
+  state.scene = &s;
+  RayFileParser parser(state, scene("uva/dog.ray"), Dialect::Auto, true);
+  parser.parse();
+  EXPECT_EQ(parser.vertexCount(), 1618u);
+  EXPECT_EQ(parser.geometry().triangles.size(), 3115u);
+  // The file's own counts agree with what it defines.
   EXPECT_FALSE(testing::hasWarning(s, "#vertex_num"));
   EXPECT_FALSE(testing::hasWarning(s, "#material_num"));
   EXPECT_FALSE(testing::hasWarning(s, "#light_num"));

@@ -53,6 +53,7 @@ class RayFileParser {
   RayGeometry& geometry() { return m_geometry; }
   Dialect dialect() const { return m_dialect; }
   const std::string& dialectNote() const { return m_dialectNote; }
+  std::size_t vertexCount() const { return m_vertices.size(); }  // #vertex commands of this file
 
  private:
   using Handler = void (RayFileParser::*)(const RayCommand&);
