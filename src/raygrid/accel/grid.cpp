@@ -10,13 +10,18 @@ namespace raygrid {
 
 namespace {
 
+inline bool isOccupied(const std::uint64_t* bits, std::ptrdiff_t cell) {
+  return (bits[std::size_t(cell) >> 6] >> (std::size_t(cell) & 63)) & 1;
+}
+
 // Nearest hit with the brute force's answer on ties: among equal t the smallest reference key
 // (triangles before spheres, each by index) wins, as in a loop that accepts only t < best.
 struct NearestVisitor {
-  NearestVisitor(const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr, const Sphere* sp, const Ray& r,
-                 double tm)
-      : offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm), limit(tm) {}
+  NearestVisitor(const std::uint64_t* oc, const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr,
+                 const Sphere* sp, const Ray& r, double tm)
+      : occupied(oc), offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm), limit(tm) {}
 
+  const std::uint64_t* occupied;
   const std::uint32_t* offsets;
   const std::uint32_t* refs;
   const Triangle* triangles;
@@ -52,11 +57,12 @@ struct NearestVisitor {
 
   bool operator()(std::ptrdiff_t cell, double tExit) {
     ++cells;
-    for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
-      const std::uint32_t ref = refs[i];
-      if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-      test(ref);
-    }
+    if (isOccupied(occupied, cell))
+      for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
+        const std::uint32_t ref = refs[i];
+        if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
+        test(ref);
+      }
     // Every primitive that could be hit before tExit overlaps a cell visited so far (or is an
     // outlier, all tested before the walk).
     return (found ? best.t : tmax) <= tExit;
@@ -64,10 +70,11 @@ struct NearestVisitor {
 };
 
 struct AnyVisitor {
-  AnyVisitor(const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr, const Sphere* sp, const Ray& r,
-             double tm)
-      : offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm) {}
+  AnyVisitor(const std::uint64_t* oc, const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr,
+             const Sphere* sp, const Ray& r, double tm)
+      : occupied(oc), offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm) {}
 
+  const std::uint64_t* occupied;
   const std::uint32_t* offsets;
   const std::uint32_t* refs;
   const Triangle* triangles;
@@ -89,11 +96,12 @@ struct AnyVisitor {
 
   bool operator()(std::ptrdiff_t cell, double tExit) {
     ++cells;
-    for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
-      const std::uint32_t ref = refs[i];
-      if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-      if (test(ref)) return true;
-    }
+    if (isOccupied(occupied, cell))
+      for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
+        const std::uint32_t ref = refs[i];
+        if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
+        if (test(ref)) return true;
+      }
     return tmax <= tExit;
   }
 };
@@ -101,7 +109,7 @@ struct AnyVisitor {
 }  // namespace
 
 std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* stats) const {
-  NearestVisitor visit(m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
+  NearestVisitor visit(m_occupied.data(), m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
   if (!(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return std::nullopt;
   for (std::uint32_t ref : m_outliers) visit.test(ref);
   walk(r, tmax, visit);
@@ -114,7 +122,7 @@ std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* st
 }
 
 bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
-  AnyVisitor visit(m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
+  AnyVisitor visit(m_occupied.data(), m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
   if (!(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return false;
   for (std::uint32_t ref : m_outliers)
     if (visit.test(ref)) break;
@@ -127,7 +135,8 @@ bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
 }
 
 std::size_t Grid::memoryBytes() const {
-  return (m_offsets.size() + m_refs.size() + m_outliers.size()) * sizeof(std::uint32_t);
+  return (m_offsets.size() + m_refs.size() + m_outliers.size()) * sizeof(std::uint32_t) +
+         m_occupied.size() * sizeof(std::uint64_t);
 }
 
 GridStats Grid::occupancy() const {

@@ -105,14 +105,18 @@ class Grid {
   Vec3 m_invCellSize{1, 1, 1};
   std::vector<std::uint32_t> m_offsets;  // cellCount() + 1 entries; cell c is [m_offsets[c], m_offsets[c+1])
   std::vector<std::uint32_t> m_refs;
+  // One bit per cell, set when the cell holds references: the walk checks it before touching
+  // m_offsets, so crossing empty space reads a cache-resident array 32 times smaller.
+  std::vector<std::uint64_t> m_occupied;
   std::vector<std::uint32_t> m_outliers;  // references (no multi-cell bit), ascending
   std::size_t m_multiCellPrims = 0;
   double m_buildSeconds = 0;
 };
 
-// Estimated bytes of a grid with `cells` cells and `refs` references (offsets plus references).
+// Bytes of a grid with `cells` cells and `refs` references: offsets, references and the
+// occupancy bits (outliers, a few words, aside).
 constexpr std::size_t gridMemoryBytes(std::size_t cells, std::size_t refs) {
-  return (cells + 1) * sizeof(std::uint32_t) + refs * sizeof(std::uint32_t);
+  return (cells + 1) * sizeof(std::uint32_t) + refs * sizeof(std::uint32_t) + (cells + 63) / 64 * sizeof(std::uint64_t);
 }
 
 }  // namespace raygrid

@@ -226,6 +226,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
 
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint32_t> refs;
+  std::vector<std::uint64_t> occupied;
   std::size_t multiCell = 0;
   if (!bounds.empty()) {
     const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
@@ -292,8 +293,12 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
         std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
                   [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
     });
+    occupied.assign((cells + 63) / 64, 0);
+    for (std::size_t c = 0; c < cells; ++c)
+      if (offsets[c + 1] > offsets[c]) occupied[c >> 6] |= std::uint64_t(1) << (c & 63);
   } else {
     offsets.assign(2, 0);
+    occupied.assign(1, 0);
   }
 
   // Commit only now, so that a refused build leaves the grid as it was.
@@ -309,6 +314,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   }
   m_offsets = std::move(offsets);
   m_refs = std::move(refs);
+  m_occupied = std::move(occupied);
   m_outliers = std::move(outliers);
   m_multiCellPrims = multiCell;
   m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
