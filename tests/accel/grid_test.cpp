@@ -249,6 +249,30 @@ TEST(GridMailbox, StaysExactWhenARayMeetsHundredsOfMultiCellPrimitives) {
   EXPECT_EQ(stats.cellsVisited, 200u);
 }
 
+TEST(GridMailbox, PastItsCapacityAPrimitiveMayBeRetestedButTheAnswerStaysExact) {
+  // 1500 slivers in every one of 100 cells, the last of them hit: more distinct multi-cell
+  // primitives than the mailbox holds.
+  std::vector<Triangle> tris;
+  for (int i = 0; i < 1500; ++i) {
+    const double y = 0.5 + 1e-4 * (i % 40), z = 0.5 + 1e-4 * (i / 40);
+    tris.push_back(Triangle::fromVertices({0, y, z}, {1, y + 1e-3, z}, {1, y, z + 1e-3}));
+  }
+  tris.push_back(Triangle::fromVertices({0.95, 0, 0}, {0.95, 2, 0}, {0.95, 0, 2}));
+  Grid grid;
+  grid.build(tris, {}, GridSettings{{100, 1, 1}});
+  const double below = grid.bounds().lo.y * 0.5 + 0.5 * 0.5;
+  const Ray r{{-1, below, below}, {1, 0, 0}};
+  TraversalStats stats;
+  const auto h = grid.intersect(r, kInfinity, &stats);
+  const auto expected = testing::bruteForce(tris, {}, r, kInfinity);
+  ASSERT_TRUE(h);
+  ASSERT_TRUE(expected);
+  EXPECT_EQ(h->prim, expected->prim);
+  EXPECT_EQ(h->t, expected->t);
+  EXPECT_GE(stats.primTests, 1501u);
+  EXPECT_TRUE(grid.occluded(r, kInfinity, nullptr));
+}
+
 TEST(GridTraversal, StopsInTheCellOfTheNearestHit) {
   const auto scene = testing::teapotInStadium(40, 1e3);
   Grid grid;
