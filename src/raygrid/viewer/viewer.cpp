@@ -50,6 +50,7 @@ const char* viewerHelpText() {
          "  P                  pause/resume (resuming restarts the view)\n"
          "  C                  print the camera as a #camera line\n"
          "  Shift-S, Ctrl-S    save the film as a PNG in the current folder\n"
+         "  I                  status bar over the picture on/off\n"
          "  H                  this help (also in the title bar)\n"
          "  Esc                quit\n";
 }

@@ -20,6 +20,8 @@ constexpr int kMaxSpp = 1 << 16;
 // While a render runs the loop wakes at least this often, so that the refresh promised when a
 // render completes follows it closely instead of waiting for the next timer tick.
 constexpr int kCompletionPollMs = 5;
+// Longest sleep between two looks at the event queue: the latency a key or a drag can see.
+constexpr int kIdlePollMs = 4;
 constexpr double kGridStep = 1.26;  // per axis: about twice (or half) the cells per G press
 
 int sdlButtonMask(MouseButton b) {
@@ -117,13 +119,18 @@ int ViewerApp::run() {
     if (m_rebuilding || (!m_paused && !before.finished)) wakeAt = std::min(wakeAt, now + kCompletionPollMs);
     const int timeout = std::clamp(int(std::ceil(wakeAt - now)), 0, m_options.refreshMs);
 
+    // Polling with short sleeps rather than SDL_WaitEventTimeout: on X11 that wait is woken by
+    // an event SDL sends to the window over a second connection, which can reach the server
+    // after the window is destroyed at quit; the BadWindow error then exits the process with 1.
     SDL_Event event;
-    if (SDL_WaitEventTimeout(&event, timeout)) {
+    bool any = false;
+    // Everything queued is handled before restarting, so a fast drag restarts once per batch.
+    while (!m_quit && SDL_PollEvent(&event)) {
       dispatch(event);
-      // Everything queued is handled before restarting, so a fast drag restarts once per batch.
-      while (!m_quit && SDL_PollEvent(&event)) dispatch(event);
+      any = true;
     }
     if (m_quit) break;
+    if (!any && timeout > 0) SDL_Delay(Uint32(std::min(timeout, kIdlePollMs)));
     checkWindowSize();
     if (m_rebuilding && m_rebuild.wait_for(std::chrono::seconds(0)) == std::future_status::ready) finishGridRebuild();
     applyPendingRestart();
@@ -303,8 +310,10 @@ void ViewerApp::onKey(const SDL_KeyboardEvent& key) {
       break;
     case SDLK_p: togglePause(); break;
     case SDLK_c: printCamera(); break;
+    case SDLK_i: m_showOverlay = !m_showOverlay; break;
     case SDLK_h:
       m_showHelp = !m_showHelp;
+      m_nextRefreshMs = 0;  // show or hide the box now, not at the next tick
       if (m_showHelp) fmt::print("{}", viewerHelpText());
       std::fflush(stdout);
       break;

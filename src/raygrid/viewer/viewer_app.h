@@ -8,6 +8,7 @@
 #include <future>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "raygrid/accel/world.h"
 #include "raygrid/render/render_settings.h"
@@ -53,7 +54,9 @@ class ViewerApp {
   void checkWindowSize();
   void applyPendingRestart();
   void refresh();
-  void updateStatus(const RenderProgress& progress);
+  std::vector<std::string> statusFields(const RenderProgress& progress) const;
+  void publishStatus(const RenderProgress& progress, const std::vector<std::string>& fields);
+  double framesPerSecond() const;
   void startGridRebuild(bool finer);
   void finishGridRebuild();
   void changeSpp(bool more);
@@ -80,6 +83,7 @@ class ViewerApp {
   bool m_restartPending = false;
   bool m_paused = false;
   bool m_showHelp = false;
+  bool m_showOverlay = true;       // status bar drawn over the picture (I toggles)
   int m_dragButton = 0;             // SDL button held for orbit/pan, 0 when none
   int m_windowW = 0, m_windowH = 0;
   int m_scriptMouseX = 0, m_scriptMouseY = 0;

@@ -1,6 +1,9 @@
-// ViewerApp's timed refresh: the snapshot shown in the window, the dumped frame, frames per
-// second, rays per second and the status line (window title, and stdout when scripted).
+// ViewerApp's timed refresh: the snapshot shown in the window with its overlay, the dumped
+// frame, frames per second, rays per second and the status line (window title, overlay, and
+// stdout when scripted).
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -8,13 +11,32 @@
 
 namespace raygrid {
 
+namespace {
+
+std::vector<std::string> helpLines() {
+  std::vector<std::string> lines;
+  std::istringstream in(viewerHelpText());
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) lines.push_back(l);
+  return lines;
+}
+
+std::string joined(const std::vector<std::string>& fields, const char* separator) {
+  std::string s;
+  for (const auto& f : fields) s += (s.empty() ? "" : separator) + f;
+  return s;
+}
+
+}  // namespace
+
 void ViewerApp::refresh() {
   // Progress is read before the snapshot: a frame marked finished then really holds every pass.
   const RenderProgress progress = m_renderer->progress();
   const Image shown = m_renderer->snapshot();
-  m_window->present(shown, m_options.scale);
   const double t = nowMs();
   ++m_refreshes;
+  m_refreshTimes.push_back(t);
+  while (!m_refreshTimes.empty() && m_refreshTimes.front() < t - 1000) m_refreshTimes.pop_front();
 
   if (progress.finished && m_shownFinishedView != m_view) {
     m_shownFinishedView = m_view;
@@ -22,6 +44,20 @@ void ViewerApp::refresh() {
     const RenderStats stats = m_renderer->stats();
     if (stats.seconds > 0) m_raysPerSecond = double(stats.totalRays()) / stats.seconds;
   }
+  // Samples per second over the time since the view started or since the last measurement.
+  if (t - m_lastSamplesMs >= 250 || progress.finished) {
+    if (progress.samplesDone >= m_lastSamples && t > m_lastSamplesMs && !progress.finished)
+      m_samplesPerSecond = double(progress.samplesDone - m_lastSamples) / ((t - m_lastSamplesMs) / 1000.0);
+    m_lastSamples = progress.samplesDone;
+    m_lastSamplesMs = t;
+  }
+
+  const std::vector<std::string> fields = statusFields(progress);
+  WindowOverlay overlay;
+  if (m_showOverlay) overlay.status = fields;
+  if (m_showHelp) overlay.help = helpLines();
+  m_window->present(shown, m_options.scale, overlay);
+
   if (m_dumper) {
     FrameInfo info;
     info.timeMs = int(t);
@@ -33,49 +69,48 @@ void ViewerApp::refresh() {
     info.camera = m_controller.camera();
     m_dumper->write(shown, info);
   }
-
-  m_refreshTimes.push_back(t);
-  while (!m_refreshTimes.empty() && m_refreshTimes.front() < t - 1000) m_refreshTimes.pop_front();
-  // Samples per second over the time since the view started or since the last measurement.
-  if (t - m_lastSamplesMs >= 250 || progress.finished) {
-    if (progress.samplesDone >= m_lastSamples && t > m_lastSamplesMs && !progress.finished)
-      m_samplesPerSecond = double(progress.samplesDone - m_lastSamples) / ((t - m_lastSamplesMs) / 1000.0);
-    m_lastSamples = progress.samplesDone;
-    m_lastSamplesMs = t;
-  }
-  updateStatus(progress);
+  publishStatus(progress, fields);
 }
 
 std::string ViewerApp::gridText() const {
   return fmt::format("grid {} ({} cells, {:.2f} s)", m_gridRes.str(), m_gridCells, m_gridSeconds);
 }
 
-void ViewerApp::updateStatus(const RenderProgress& p) {
-  const double t = nowMs();
-  const double fps = m_refreshTimes.size() > 1
-                         ? (m_refreshTimes.size() - 1) * 1000.0 / std::max(m_refreshTimes.back() - m_refreshTimes.front(), 1.0)
-                         : 0.0;
-  std::string state = p.finished ? "done" : (m_paused ? "paused" : (m_rebuilding ? "rebuilding" : "rendering"));
-  std::string title;
+double ViewerApp::framesPerSecond() const {
+  if (m_refreshTimes.size() < 2) return 0;
+  return (m_refreshTimes.size() - 1) * 1000.0 / std::max(m_refreshTimes.back() - m_refreshTimes.front(), 1.0);
+}
+
+std::vector<std::string> ViewerApp::statusFields(const RenderProgress& p) const {
+  const char* state = p.finished ? "done" : (m_paused ? "paused" : (m_rebuilding ? "rebuilding" : "rendering"));
+  std::vector<std::string> f{
+      fmt::format("{}x{} {}", m_settings.width, m_settings.height, state),
+      fmt::format("{}/{} samples, pass {}/{}", humanCountText(double(p.samplesDone)), humanCountText(double(p.samplesTotal)),
+                  p.passesDone, p.passesTotal),
+      fmt::format("{} samples/s", humanCountText(m_samplesPerSecond)),
+      fmt::format("{} rays/s", humanCountText(m_raysPerSecond)),
+      gridText(),
+      fmt::format("{:.1f} fps", framesPerSecond()),
+      fmt::format("spp {}", m_settings.spp),
+  };
+  if (nowMs() < m_messageUntilMs) f.push_back(m_message);
+  return f;
+}
+
+void ViewerApp::publishStatus(const RenderProgress& p, const std::vector<std::string>& fields) {
   if (m_showHelp) {
-    title = "raygrid view keys: L-drag orbit, R/M-drag pan, wheel dolly, WASDQE fly, arrows look, +/- speed, "
-            "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, P pause, C camera, "
-            "Shift-S save, H help, Esc quit";
+    m_window->setTitle("raygrid view keys: L-drag orbit, R/M-drag pan, wheel dolly, WASDQE fly, arrows look, +/- speed, "
+                       "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, P pause, C camera, "
+                       "Shift-S save, I overlay, H help, Esc quit");
   } else {
-    title = fmt::format("raygrid view | {}x{} {} | {}/{} samples, pass {}/{} | {} samples/s | {} rays/s | {} | "
-                        "{:.1f} fps | spp {}",
-                        m_settings.width, m_settings.height, state, humanCountText(double(p.samplesDone)),
-                        humanCountText(double(p.samplesTotal)), p.passesDone, p.passesTotal,
-                        humanCountText(m_samplesPerSecond), humanCountText(m_raysPerSecond), gridText(), fps,
-                        m_settings.spp);
-    if (t < m_messageUntilMs) title += " | " + m_message;
+    m_window->setTitle("raygrid view | " + joined(fields, " | "));
   }
-  m_window->setTitle(title);
   if (m_scripted) {
     fmt::print("status t_ms={:.0f} view={} generation={} samples={}/{} passes={}/{} finished={} samples_per_s={:.0f} "
                "rays_per_s={:.0f} grid={} cells={} fps={:.1f} spp={}\n",
-               t, m_view, p.generation, p.samplesDone, p.samplesTotal, p.passesDone, p.passesTotal, p.finished ? 1 : 0,
-               m_samplesPerSecond, m_raysPerSecond, m_gridRes.str(), m_gridCells, fps, m_settings.spp);
+               nowMs(), m_view, p.generation, p.samplesDone, p.samplesTotal, p.passesDone, p.passesTotal,
+               p.finished ? 1 : 0, m_samplesPerSecond, m_raysPerSecond, m_gridRes.str(), m_gridCells, framesPerSecond(),
+               m_settings.spp);
     std::fflush(stdout);
   }
 }
