@@ -143,7 +143,9 @@ TEST(Renderer, PartialImagesAreNormalizedByFinishedWeight) {
     const Image wts = r.film().weights();
     const Image img = r.snapshot();
     for (std::size_t i = 0; i < img.pixels.size(); ++i)
-      if (wts.pixels[i].x > 0) ASSERT_NEAR(img.pixels[i].x, 0.5, 1e-12);
+      if (wts.pixels[i].x > 0) {
+        ASSERT_NEAR(img.pixels[i].x, 0.5, 1e-12);
+      }
     ++checks;
   }
   r.wait();
@@ -188,7 +190,9 @@ TEST(Renderer, LitPlaneFortyKilometresAwayHasNoSpeckles) {
       for (int x = 0; x < s.width; ++x) {
         const double v = img.at(x, y).x;
         ASSERT_GT(v, 0.0) << "dark speckle at " << x << "," << y;
-        if (x > 0) ASSERT_LT(std::abs(v - img.at(x - 1, y).x), 0.2) << "discontinuity at " << x << "," << y;
+        if (x > 0) {
+          ASSERT_LT(std::abs(v - img.at(x - 1, y).x), 0.2) << "discontinuity at " << x << "," << y;
+        }
       }
   }
 }
