@@ -372,7 +372,7 @@ void ViewerApp::startGridRebuild(bool finer) {
   // The world may not change under running workers; the old image stays on screen meanwhile.
   m_renderer->stop();
   m_rebuilding = true;
-  showMessage(fmt::format("building grid {}…", m_rebuildTarget.str()), 1e12);
+  showMessage(fmt::format("building grid {}...", m_rebuildTarget.str()), 1e12);
   World* world = &m_world;
   const GridResolution target = m_rebuildTarget;
   m_rebuild = std::async(std::launch::async, [world, target] {
