@@ -54,7 +54,6 @@ BenchRaySet randomRays(const World& world, int count, std::uint64_t seed) {
     if (kind != 0 && kind != 1 && kind != 5) continue;
     set.rays.push_back(all[i].ray);
     set.tmax.push_back(all[i].tmax);
-    set.embreeTnear.push_back(0);
   }
   return set;
 }
@@ -72,7 +71,6 @@ BenchRaySet randomRays(const World& world, int count, std::uint64_t seed) {
     if (!std::isinf(in.tmax[i]) && std::abs(in.tmax[i] - (h ? h->t : in.tmax[i] * 2)) < 1e-3 * in.tmax[i]) continue;
     out.rays.push_back(in.rays[i]);
     out.tmax.push_back(in.tmax[i]);
-    out.embreeTnear.push_back(in.embreeTnear[i]);
   }
   return out;
 }
@@ -92,7 +90,8 @@ double agreement(const World& world, const EmbreeScene& embree, const BenchRaySe
   return 1.0 - double(countDisagreements(ours, theirs)) / double(set.size());
 }
 
-void expectAgreesOnBenchRays(const std::string& name, const SceneDesc& desc, int size) {
+void expectAgreesOnBenchRays(const std::string& name, SceneDesc desc, int size) {
+  roundGeometryToFloat(desc);  // as the bench does: both peers see the same float scene
   const World world = World::build(desc);
   const EmbreeScene embree(world);
   const CameraDesc cam = desc.hasCamera ? desc.camera : frameBox(world.bounds());

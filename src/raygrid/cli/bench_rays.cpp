@@ -18,11 +18,16 @@ namespace raygrid {
 
 namespace {
 
-constexpr double kEmbreeTnearRelative = 0x1.0p-16;
+// offsetRayOrigin pushes by 2^-32 of the magnitude; 2^14 more is 64 float ulps.
+constexpr double kFloatOffsetBoost = 0x1.0p14;
 
-double embreeTnear(const Ray& r) {
-  const double magnitude = std::max(maxComponent(vabs(r.origin)), 1e-30);
-  return kEmbreeTnearRelative * magnitude / length(r.dir);
+Vec3 toFloat(const Vec3& v) { return {double(float(v.x)), double(float(v.y)), double(float(v.z))}; }
+Ray toFloat(const Ray& r) { return {toFloat(r.origin), toFloat(r.dir)}; }
+
+// The offset origin for a ray leaving sp in direction d, rounded to float.
+Vec3 leave(const SurfacePoint& sp, const Vec3& d) {
+  const double scale = std::max(maxComponent(vabs(sp.p)), sp.offsetScale) * kFloatOffsetBoost;
+  return toFloat(offsetRayOrigin(sp.p, sp.ng, d, scale));
 }
 
 // The first light as "where shadow rays go": a point, or for a directional light a direction.
@@ -84,7 +89,7 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       const int x = int(i % std::size_t(width)), y = int(i / std::size_t(width));
-      const Ray eye = camera.pixelCentreRay(x, y);
+      const Ray eye = toFloat(camera.pixelCentreRay(x, y));
       out.primary.rays[i] = eye;
       const auto hit = world.intersect(eye, kInfinity);
       if (!hit) continue;
@@ -95,17 +100,17 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
       if (light.present) {
         pr.shadow = true;
         if (light.directional) {
-          pr.shadowRay = Ray{offsetRayOrigin(sp.p, sp.ng, light.towards, sp.offsetScale), light.towards};
+          pr.shadowRay = Ray{leave(sp, light.towards), toFloat(light.towards)};
           pr.shadowTmax = kInfinity;
         } else {
-          const Vec3 o = offsetRayOrigin(sp.p, sp.ng, light.position - sp.p, sp.offsetScale);
-          pr.shadowRay = Ray{o, light.position - o};
+          const Vec3 o = leave(sp, light.position - sp.p);
+          pr.shadowRay = Ray{o, toFloat(light.position - o)};
           pr.shadowTmax = 1;
         }
       }
       const RandomStream rs = RandomStream::make(seed, std::uint32_t(i), 0, 1);
       const Vec3 d = Frame::fromZ(facing).toWorld(sampleCosineHemisphere(rs.uniform(0), rs.uniform(1)));
-      pr.secondaryRay = Ray{offsetRayOrigin(sp.p, sp.ng, d, sp.offsetScale), normalize(d)};
+      pr.secondaryRay = Ray{leave(sp, d), toFloat(normalize(d))};
     }
   });
   out.primary.tmax.assign(pixels, kInfinity);
@@ -118,12 +123,17 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
     out.secondary.rays.push_back(pr.secondaryRay);
     out.secondary.tmax.push_back(kInfinity);
   }
-  for (BenchRaySet* set : {&out.primary, &out.shadow, &out.secondary}) {
-    set->embreeTnear.resize(set->size());
-    for (std::size_t i = 0; i < set->size(); ++i)
-      set->embreeTnear[i] = set->kind == BenchRayKind::Primary ? 0.0 : embreeTnear(set->rays[i]);
-  }
   return out;
+}
+
+void roundGeometryToFloat(SceneDesc& desc) {
+  for (TriangleDesc& t : desc.triangles)
+    for (VertexDesc& v : t.v) v.position = toFloat(v.position);
+  for (SphereDesc& s : desc.spheres) {
+    s.center = toFloat(s.center);
+    s.radius = double(float(s.radius));
+  }
+  for (PlaneDesc& p : desc.planes) p.point = toFloat(p.point);
 }
 
 std::size_t countDisagreements(const BenchResults& a, const BenchResults& b, double relative) {
@@ -135,6 +145,24 @@ std::size_t countDisagreements(const BenchResults& a, const BenchResults& b, dou
       ++n;
     else if (ha && std::abs(a[i] - b[i]) > relative * std::max(std::abs(a[i]), std::abs(b[i])))
       ++n;
+  }
+  return n + (std::max(a.size(), b.size()) - common);
+}
+
+std::size_t countDisagreementsBeyondFloat(const BenchResults& a, const BenchResults& b, const BenchRaySet& set,
+                                          double relative) {
+  std::size_t n = 0;
+  const std::size_t common = std::min({a.size(), b.size(), set.size()});
+  for (std::size_t i = 0; i < common; ++i) {
+    const bool ha = std::isfinite(a[i]), hb = std::isfinite(b[i]);
+    if (ha != hb) {
+      ++n;
+      continue;
+    }
+    if (!ha) continue;
+    const Ray& r = set.rays[i];
+    const double absolute = 0x1.0p-16 * maxComponent(vabs(r.origin)) / length(r.dir);
+    if (std::abs(a[i] - b[i]) > std::max(relative * std::max(std::abs(a[i]), std::abs(b[i])), absolute)) ++n;
   }
   return n + (std::max(a.size(), b.size()) - common);
 }

@@ -17,14 +17,12 @@ enum class BenchRayKind : std::uint8_t { Primary, Shadow, Secondary };
 
 const char* benchRayKindName(BenchRayKind kind);
 
-// One kind of ray, all with t in (tnear, tmax). Shadow sets are answered with occluded(), the
-// others with intersect(). tnear is 0 for raygrid; the Embree peer gets embreeTnear instead
-// (see makeBenchRays).
+// One kind of ray, all with t in (0, tmax). Shadow sets are answered with occluded(), the
+// others with intersect().
 struct BenchRaySet {
   BenchRayKind kind = BenchRayKind::Primary;
   std::vector<Ray> rays;
   std::vector<double> tmax;
-  std::vector<double> embreeTnear;
   std::size_t size() const { return rays.size(); }
 };
 
@@ -38,11 +36,20 @@ struct BenchRays {
 // offsetRayOrigin; secondary directions are cosine-distributed about the normal facing the
 // eye, from the random stream (seed, pixel). Parallel (TBB) but deterministic.
 //
-// Embree works in float: an origin pushed off by raygrid's 2^-32 relative offset is, in float,
-// on the surface, and Embree would hit its own surface at t ≈ 0. Its rays therefore get
-// tnear = 2^-16 of the origin's magnitude over the direction's length, hundreds of float ulps
-// (the float analogue of what the double offset does for raygrid).
+// Every origin and direction is exactly representable in float, so that Embree (float) and
+// raygrid (double) trace the very same rays; otherwise the float rounding of an origin alone
+// moves a hit at t = 1e-4 by more than the 1e-4 relative tolerance of the comparison. For that
+// the push off the surface is 2^14 times offsetRayOrigin's usual one (2^-18 of the coordinates'
+// magnitude, 64 float ulps): rounding to float cannot put an origin back on or behind its
+// surface, and Embree's float error on a long thin facet (a cylinder's, tens of ulps) cannot
+// make it hit the surface it starts from. Both peers then start at t = 0.
 BenchRays makeBenchRays(const World& world, const CameraDesc& camera, int width, int height, std::uint64_t seed);
+
+// Rounds every triangle vertex, sphere centre and radius, and plane point to float, so that
+// the World raygrid builds holds the very geometry Embree (float only) is given. Otherwise a
+// long thin triangle (a facet of a tessellated cylinder) tilts when its vertices are rounded,
+// and Embree and raygrid no longer intersect the same surfaces.
+void roundGeometryToFloat(SceneDesc& desc);
 
 // Results of tracing one set: t of the nearest hit (kInfinity for a miss), or, for shadow
 // sets, 1 for occluded and kInfinity for unoccluded.
@@ -51,6 +58,11 @@ using BenchResults = std::vector<double>;
 // Rays on which two results disagree: hit against miss, or t differing by more than `relative`
 // of the larger one.
 std::size_t countDisagreements(const BenchResults& a, const BenchResults& b, double relative = 1e-4);
+// The same, but two hits also agree when their t differ by less than 2^-16 of the ray's origin
+// magnitude over its direction's length: a few hundred float ulps, the resolution of Embree's
+// float arithmetic for hits a short way off a surface (touching spheres, cylinder facets).
+std::size_t countDisagreementsBeyondFloat(const BenchResults& a, const BenchResults& b, const BenchRaySet& set,
+                                          double relative = 1e-4);
 
 // Machine description for the report: CPU model from /proc/cpuinfo and the hardware threads.
 std::string cpuModel();

@@ -65,7 +65,6 @@ TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int th
   results.assign(set.size(), kInfinity);
   const Ray* rays = set.rays.data();
   const double* tmax = set.tmax.data();
-  const double* tnear = set.embreeTnear.data();
   double* out = results.data();
   const RTCScene handle = scene.handle();
   if (set.kind == BenchRayKind::Shadow)
@@ -73,7 +72,7 @@ TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int th
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
       for (std::size_t i = b; i < e; ++i) {
-        RTCRayHit rh = toEmbreeRay(rays[i], tmax[i], tnear[i]);
+        RTCRayHit rh = toEmbreeRay(rays[i], tmax[i], 0);
         rtcOccluded1(handle, &context, &rh.ray);
         out[i] = rh.ray.tfar < 0 ? 1.0 : kInfinity;
       }
@@ -82,7 +81,7 @@ TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int th
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     for (std::size_t i = b; i < e; ++i) {
-      RTCRayHit rh = toEmbreeRay(rays[i], tmax[i], tnear[i]);
+      RTCRayHit rh = toEmbreeRay(rays[i], tmax[i], 0);
       rtcIntersect1(handle, &context, &rh);
       out[i] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? double(rh.ray.tfar) : kInfinity;
     }
