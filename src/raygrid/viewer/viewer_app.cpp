@@ -17,11 +17,9 @@ namespace raygrid {
 namespace {
 
 constexpr int kMaxSpp = 1 << 16;
-// While a render runs the loop wakes at least this often, so that the refresh promised when a
-// render completes follows it closely instead of waiting for the next timer tick.
-constexpr int kCompletionPollMs = 5;
-// Longest sleep between two looks at the event queue: the latency a key or a drag can see.
-constexpr int kIdlePollMs = 4;
+// Longest sleep between two looks at the event queue and the renderer: the latency of a key or
+// a drag, and how soon the refresh promised when a render completes follows it.
+constexpr int kPollMs = 4;
 constexpr double kGridStep = 1.26;  // per axis: about twice (or half) the cells per G press
 
 int sdlButtonMask(MouseButton b) {
@@ -115,9 +113,7 @@ int ViewerApp::run() {
     const double now = nowMs();
     double wakeAt = m_nextRefreshMs;
     if (!m_script.finished()) wakeAt = std::min(wakeAt, double(m_script.nextTimeMs()));
-    const RenderProgress before = m_renderer->progress();
-    if (m_rebuilding || (!m_paused && !before.finished)) wakeAt = std::min(wakeAt, now + kCompletionPollMs);
-    const int timeout = std::clamp(int(std::ceil(wakeAt - now)), 0, m_options.refreshMs);
+    const int sleepMs = std::clamp(int(std::ceil(wakeAt - now)), 0, kPollMs);
 
     // Polling with short sleeps rather than SDL_WaitEventTimeout: on X11 that wait is woken by
     // an event SDL sends to the window over a second connection, which can reach the server
@@ -130,7 +126,7 @@ int ViewerApp::run() {
       any = true;
     }
     if (m_quit) break;
-    if (!any && timeout > 0) SDL_Delay(Uint32(std::min(timeout, kIdlePollMs)));
+    if (!any && sleepMs > 0) SDL_Delay(Uint32(sleepMs));
     checkWindowSize();
     if (m_rebuilding && m_rebuild.wait_for(std::chrono::seconds(0)) == std::future_status::ready) finishGridRebuild();
     applyPendingRestart();
