@@ -158,3 +158,29 @@ TEST(RenderCommand, EveryPublicSceneRenders) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RenderCommand, GridOverTheMemoryLimitIsRefusedClearly) {
+  const fs::path out = tempDir() / "grid.png";
+  EXPECT_NE(run(kBinary + " render " + kDefaultScene + " --grid 400 --grid-memory 16 -q -o " + out.string()), 0);
+  EXPECT_NE(lastStderr().find("400x400x400"), std::string::npos) << lastStderr();
+  EXPECT_NE(lastStderr().find("--grid-memory"), std::string::npos) << lastStderr();
+  EXPECT_FALSE(fs::exists(out));
+  // The same resolution passes with room for it, and renders the same picture as auto.
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 32x24 --spp 1 --grid 7x3x11 -q -o " + (tempDir() / "g1.pfm").string()), 0);
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 32x24 --spp 1 -q -o " + (tempDir() / "g2.pfm").string()), 0);
+  EXPECT_EQ(readBytes(tempDir() / "g1.pfm"), readBytes(tempDir() / "g2.pfm"));
+}
+
+TEST(InfoCommand, PrintsDialectCountsBoundsAndGrid) {
+  ASSERT_EQ(run(kBinary + " info " + kDefaultScene + " > " + (tempDir() / "info.txt").string()), 0);
+  const std::string text = readBytes(tempDir() / "info.txt");
+  EXPECT_NE(text.find("dialect: jhu"), std::string::npos) << text;
+  EXPECT_NE(text.find("3 spheres"), std::string::npos) << text;
+  EXPECT_NE(text.find("1 planes"), std::string::npos) << text;
+  EXPECT_NE(text.find("grid: "), std::string::npos) << text;
+  EXPECT_NE(text.find("occupancy: "), std::string::npos) << text;
+}
+
+}  // namespace

@@ -177,7 +177,7 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, 
 [[noreturn]] void refuse(GridResolution res, double cells, double refs, bool atLeast, std::size_t limit) {
   throw std::runtime_error(fmt::format(
       "grid resolution {} needs {}{} ({:.0f} cells, {:.0f} references), over the memory limit of {}; "
-      "choose a coarser resolution or raise the limit",
+      "choose a coarser resolution or raise the limit (raygrid --grid-memory MiB)",
       res.str(), atLeast ? "at least " : "", mib((cells + 1 + refs) * sizeof(std::uint32_t)), cells, refs,
       mib(double(limit))));
 }

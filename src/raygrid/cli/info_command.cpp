@@ -45,9 +45,9 @@ int runInfo(const InfoOptions& opt) {
   fmt::print("grid: {} = {} cells over {} to {}, built in {:.3f} s, {:.2f} MiB\n", g.resolution().str(), g.cellCount(),
              vec(g.bounds().lo), vec(g.bounds().hi), g.buildSeconds(), double(g.memoryBytes()) / (1024.0 * 1024.0));
   fmt::print("occupancy: {} non-empty cells ({:.1f} %), {} references, {:.2f} per cell, {:.2f} per non-empty cell, max {}, "
-             "{} primitives in more than one cell\n",
+             "{} primitives in more than one cell, {} huge primitives kept out of the cells (tested on every ray)\n",
              o.nonEmptyCells, o.cells ? 100.0 * double(o.nonEmptyCells) / double(o.cells) : 0.0, o.totalRefs,
-             o.meanRefsPerCell, o.meanRefsPerNonEmptyCell, o.maxRefsPerCell, o.multiCellPrims);
+             o.meanRefsPerCell, o.meanRefsPerNonEmptyCell, o.maxRefsPerCell, o.multiCellPrims, o.outliers);
   return 0;
 }
 

@@ -39,9 +39,7 @@ int runRender(const RenderOptions& opt) {
       fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
                  desc.sourcePath);
   }
-  GridSettings grid;
-  grid.resolution = GridResolution::parse(opt.grid);
-  World world = World::build(desc, grid);
+  World world = World::build(desc, opt.gridSettings());
   const auto t2 = Clock::now();
 
   RenderSettings settings = opt.settings(desc);

@@ -28,6 +28,13 @@ RenderSettings RenderOptions::settings(const SceneDesc& desc) const {
   return s;
 }
 
+GridSettings RenderOptions::gridSettings() const {
+  GridSettings g;
+  g.resolution = GridResolution::parse(grid);
+  g.memoryLimitBytes = std::size_t(gridMemoryMiB * 1024.0 * 1024.0);
+  return g;
+}
+
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("scene", opt.scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
   cmd.add_option("--res", opt.resolution, "image size WxH or N (default: the scene's, else 512x512)");
@@ -36,6 +43,9 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("--threads", opt.threads, "worker threads (0 = every core)")->default_val(0)->check(CLI::Range(0, 1024));
   cmd.add_option("--max-depth", opt.maxDepth, "reflection/refraction depth limit")->default_val(5)->check(CLI::Range(0, 255));
   cmd.add_option("--grid", opt.grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
+  cmd.add_option("--grid-memory", opt.gridMemoryMiB, "refuse grids estimated above this many MiB")
+      ->default_val(4096)
+      ->check(CLI::PositiveNumber);
   cmd.add_option("--dialect", opt.dialect, ".ray conventions: auto, princeton or jhu")
       ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
       ->default_val("auto");

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "raygrid/accel/grid.h"
 #include "raygrid/render/render_settings.h"
 #include "raygrid/scene/scene_desc.h"
 
@@ -19,6 +20,7 @@ struct RenderOptions {
   std::string output = "out.png";
   std::string resolution;  // empty: the scene's own, else 512x512
   std::string grid = "auto";
+  double gridMemoryMiB = 4096;  // grids estimated above this are refused
   std::string dialect = "auto";
   std::string aov = "color";
   int spp = 16;
@@ -35,6 +37,8 @@ struct RenderOptions {
 
   // The settings for this scene (its own resolution applies when none was given).
   RenderSettings settings(const SceneDesc& desc) const;
+  // The grid resolution and memory limit the options ask for.
+  GridSettings gridSettings() const;
 };
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt);
