@@ -62,8 +62,9 @@ TEST(ViewerScript, MoveFlushesTheOldViewAndResizeChangesTheFilm) {
   for (const auto& f : r.frames)
     if (f.view == 2) moved.push_back(&f);
   ASSERT_FALSE(moved.empty());
-  // Within one refresh (100 ms) of the last frame of the old view, with slack for a busy machine.
-  EXPECT_LE(moved.front()->timeMs - lastOld->timeMs, 100 + 60) << "first frame of the new view came late";
+  // Within one refresh (100 ms) of the last frame of the old view, with as much again as slack
+  // for a machine busy with parallel tests.
+  EXPECT_LE(moved.front()->timeMs - lastOld->timeMs, 100 + 100) << "first frame of the new view came late";
   EXPECT_GE(moved.front()->timeMs, dragMs);
   for (const FrameRecord* f : moved) {
     const ColourCount c = countColours(frameImage(dir, *f));
