@@ -18,6 +18,25 @@ namespace fs = std::filesystem;
 
 Vec3 vec(const std::vector<double>& v, std::size_t i) { return {v[i], v[i + 1], v[i + 2]}; }
 
+// The colour block that opens every light command: one colour for diffuse and specular (the
+// classic form, `shortCount` numbers in all) or separate ambient, diffuse and specular colours
+// (the later-JHU form, six more). A trailing radius may follow either when `radius` is set.
+// Returns the index of the first number after the colours, or 0 when the count fits neither.
+std::size_t readLightColours(const std::vector<double>& v, std::size_t shortCount, bool radius, LightDesc& light) {
+  const std::size_t extra = radius ? 1 : 0;
+  if (v.size() == shortCount || v.size() == shortCount + extra) {
+    light.diffuse = light.specular = vec(v, 0);
+    return 3;
+  }
+  if (v.size() == shortCount + 6 || v.size() == shortCount + 6 + extra) {
+    light.ambient = vec(v, 0);
+    light.diffuse = vec(v, 3);
+    light.specular = vec(v, 6);
+    return 9;
+  }
+  return 0;
+}
+
 std::string where(const SourceLocation& at) { return fmt::format("{}:{}", at.file, at.line); }
 
 std::string materialName(std::string_view token) {
@@ -112,16 +131,8 @@ void RayFileParser::onLightDir(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
   LightDesc light;
   light.kind = LightKind::Directional;
-  std::size_t at = 0;
-  if (v.size() == 6) {
-    light.diffuse = light.specular = vec(v, 0);
-    at = 3;
-  } else if (v.size() == 12) {
-    light.ambient = vec(v, 0);
-    light.diffuse = vec(v, 3);
-    light.specular = vec(v, 6);
-    at = 9;
-  } else {
+  const std::size_t at = readLightColours(v, 6, false, light);
+  if (at == 0) {
     failCount(cmd, "6 numbers (r g b dx dy dz) or 12 (ambient, diffuse, specular colours, direction)");
   }
   if (lengthSquared(vec(v, at)) == 0) fail(keywordOf(cmd), "the direction is zero");
@@ -133,16 +144,8 @@ void RayFileParser::onLightPoint(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
   LightDesc light;
   light.kind = LightKind::Point;
-  std::size_t at = 0;
-  if (v.size() == 9 || v.size() == 10) {
-    light.diffuse = light.specular = vec(v, 0);
-    at = 3;
-  } else if (v.size() == 15 || v.size() == 16) {
-    light.ambient = vec(v, 0);
-    light.diffuse = vec(v, 3);
-    light.specular = vec(v, 6);
-    at = 9;
-  } else {
+  const std::size_t at = readLightColours(v, 9, true, light);
+  if (at == 0) {
     failCount(cmd,
               "9 numbers (r g b px py pz ca la qa) or 15 (ambient, diffuse, specular colours, position, "
               "attenuation), either with an optional radius");
@@ -158,16 +161,8 @@ void RayFileParser::onLightSpot(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
   LightDesc light;
   light.kind = LightKind::Spot;
-  std::size_t at = 0;
-  if (v.size() == 14 || v.size() == 15) {
-    light.diffuse = light.specular = vec(v, 0);
-    at = 3;
-  } else if (v.size() == 20 || v.size() == 21) {
-    light.ambient = vec(v, 0);
-    light.diffuse = vec(v, 3);
-    light.specular = vec(v, 6);
-    at = 9;
-  } else {
+  const std::size_t at = readLightColours(v, 14, true, light);
+  if (at == 0) {
     failCount(cmd,
               "14 numbers (r g b px py pz dx dy dz ca la qa sc sd) or 20 (ambient, diffuse, specular "
               "colours, then the rest), either with an optional radius");
