@@ -224,3 +224,47 @@ TEST(Renderer, MirrorSphereReflectionsNeverHitTheirOwnSurfaceAtAnyScale) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Renderer, PauseHoldsTheWorkersAndResumeFinishesTheSameImage) {
+  World w = World::build(busyScene());
+  RenderSettings s;
+  s.width = 96;
+  s.height = 96;
+  s.spp = 16;
+  s.seed = 5;
+  const Camera cam(kBusyCam, s.width, s.height);
+  const Image reference = renderImage(w, kBusyCam, s);
+
+  Renderer r(w, s);
+  r.start(cam);
+  while (r.progress().samplesDone == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  r.pause();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // tiles in flight finish
+  const auto held = r.progress().samplesDone;
+  const auto rays = r.progress().raysTraced;
+  EXPECT_GT(rays, 0u);  // counted live, before the frame ends
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_EQ(r.progress().samplesDone, held);
+  EXPECT_FALSE(r.progress().finished);
+  r.resume();
+  r.wait();
+  ASSERT_TRUE(r.progress().finished);
+  const Image img = r.snapshot();
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) ASSERT_EQ(img.pixels[i], reference.pixels[i]);
+}
+
+TEST(Renderer, StopEndsAPause) {
+  World w = World::build(busyScene());
+  RenderSettings s;
+  s.width = s.height = 128;
+  s.spp = 64;
+  Renderer r(w, s);
+  r.start(Camera(kBusyCam, s.width, s.height));
+  r.pause();
+  r.stop();  // must not hang on paused workers
+  EXPECT_FALSE(r.paused());
+}
+
+}  // namespace

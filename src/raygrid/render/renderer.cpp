@@ -56,7 +56,7 @@ void Renderer::restart(const Camera& camera) { restart(camera, m_settings); }
 
 void Renderer::restart(const Camera& camera, const RenderSettings& settings) {
   std::lock_guard lock(m_controlMutex);
-  m_cancel = true;  // workers drop their queues at the next ray
+  cancel();  // workers drop their queues at the next ray
   joinWorker();     // after this nothing of the old frame can reach the film
   m_settings = settings;
   m_camera = camera;
@@ -65,14 +65,16 @@ void Renderer::restart(const Camera& camera, const RenderSettings& settings) {
   else
     m_film->clear();
   m_cancel = false;
+  m_paused = false;
   resetProgress();
   launch();
 }
 
 void Renderer::stop() {
   std::lock_guard lock(m_controlMutex);
-  m_cancel = true;
+  cancel();
   joinWorker();
+  m_paused = false;
 }
 
 void Renderer::wait() {
@@ -80,7 +82,25 @@ void Renderer::wait() {
   joinWorker();
 }
 
-void Renderer::cancel() { m_cancel = true; }
+void Renderer::cancel() {
+  std::lock_guard lock(m_pauseMutex);  // so that a paused worker cannot miss the wake-up
+  m_cancel = true;
+  m_pauseCv.notify_all();
+}
+
+void Renderer::pause() { m_paused = true; }
+
+void Renderer::resume() {
+  std::lock_guard lock(m_pauseMutex);
+  m_paused = false;
+  m_pauseCv.notify_all();
+}
+
+void Renderer::waitWhilePaused() {
+  if (!m_paused.load()) return;
+  std::unique_lock lock(m_pauseMutex);
+  m_pauseCv.wait(lock, [this] { return !m_paused.load() || cancelled(); });
+}
 
 void Renderer::launch() {
   m_worker = std::thread([this] { runPasses(); });
@@ -95,6 +115,7 @@ RenderProgress Renderer::progress() const {
   p.samplesDone = m_samplesDone.load();
   const int spp = m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp);
   p.samplesTotal = std::uint64_t(m_film->width()) * m_film->height() * std::uint64_t(spp);
+  p.raysTraced = m_raysTraced.load();
   p.passesDone = m_passesDone.load();
   p.passesTotal = int(passBoundaries(spp).size()) - 1;
   p.finished = m_finished.load();
@@ -110,6 +131,7 @@ RenderStats Renderer::stats() const {
 void Renderer::resetProgress() {
   ++m_generation;
   m_samplesDone = 0;
+  m_raysTraced = 0;
   m_passesDone = 0;
   m_finished = false;
   std::lock_guard lock(m_statsMutex);
@@ -132,8 +154,12 @@ void Renderer::runPasses() {
     // depend on the thread count. Plain threads keep every synchronization visible to TSan.
     std::atomic<int> nextTile{0};
     auto work = [&](RenderStats& stats) {
-      for (int t = nextTile.fetch_add(1); t < tiles && !cancelled(); t = nextTile.fetch_add(1))
+      for (int t = nextTile.fetch_add(1); t < tiles && !cancelled(); t = nextTile.fetch_add(1)) {
+        waitWhilePaused();
+        const std::uint64_t before = stats.totalRays();
         renderTile(t, pass, shader, stats);
+        m_raysTraced += stats.totalRays() - before;
+      }
     };
     std::vector<std::thread> pool;
     for (int i = 1; i < workers; ++i) pool.emplace_back(work, std::ref(perWorker[std::size_t(i)]));

@@ -24,6 +24,7 @@ class Shader;
 struct RenderProgress {
   std::uint64_t samplesDone = 0;   // eye samples whose ray trees are complete
   std::uint64_t samplesTotal = 0;  // width · height · spp
+  std::uint64_t raysTraced = 0;    // rays of every kind so far in this frame (live, per tile)
   int passesDone = 0;
   int passesTotal = 0;
   bool finished = false;     // all passes complete (not set by cancellation)
@@ -53,6 +54,11 @@ class Renderer {
 
   // Cancels the running render (from any thread, e.g. a signal-watching thread).
   void cancel();
+  // Holds the workers at their next tile (the film keeps what is done) and lets them go on;
+  // a restart or stop also ends a pause.
+  void pause();
+  void resume();
+  bool paused() const { return m_paused.load(); }
   bool cancelled() const { return m_cancel.load(std::memory_order_relaxed); }
 
   void setWorld(const World& world);  // only while stopped
@@ -81,7 +87,13 @@ class Renderer {
   Camera m_camera;
   std::unique_ptr<Film> m_film;
   std::vector<Pass> m_passes;
+  void waitWhilePaused();
+
   std::atomic<bool> m_cancel{false};
+  std::atomic<bool> m_paused{false};
+  std::mutex m_pauseMutex;
+  std::condition_variable m_pauseCv;
+  std::atomic<std::uint64_t> m_raysTraced{0};
   std::atomic<std::uint64_t> m_generation{0};
   std::atomic<std::uint64_t> m_samplesDone{0};
   std::atomic<int> m_passesDone{0};

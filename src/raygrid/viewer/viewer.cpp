@@ -47,7 +47,7 @@ const char* viewerHelpText() {
          "  ], [               double, halve the samples per pixel\n"
          "  L                  soft shadows on/off\n"
          "  O                  glossy reflections on/off\n"
-         "  P                  pause/resume (resuming restarts the view)\n"
+         "  P                  pause/resume\n"
          "  C                  print the camera as a #camera line\n"
          "  Shift-S, Ctrl-S    save the film as a PNG in the current folder\n"
          "  I                  status bar over the picture on/off\n"

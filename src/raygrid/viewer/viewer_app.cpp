@@ -334,6 +334,7 @@ void ViewerApp::applyPendingRestart() {
   m_renderer->restart(Camera(m_controller.camera(), m_settings.width, m_settings.height), m_settings);
   ++m_view;
   m_lastSamples = 0;
+  m_lastRays = 0;
   m_lastSamplesMs = nowMs();
 }
 
@@ -345,9 +346,14 @@ void ViewerApp::changeSpp(bool more) {
 
 void ViewerApp::togglePause() {
   m_paused = !m_paused;
-  // The renderer cannot resume a cancelled render, so unpausing starts the view afresh.
-  if (m_paused) m_renderer->stop();
-  else viewChanged();
+  // The renderer holds its workers and goes on where it was; a move made while paused is
+  // applied on resume.
+  if (m_paused) {
+    m_renderer->pause();
+  } else {
+    m_renderer->resume();
+    applyPendingRestart();
+  }
   showMessage(m_paused ? "paused" : "resumed");
 }
 

@@ -95,6 +95,7 @@ class ViewerApp {
   double m_raysPerSecond = 0;         // of the last render that finished
   double m_samplesPerSecond = 0;
   std::uint64_t m_lastSamples = 0;
+  std::uint64_t m_lastRays = 0;  // rays traced at the last rate measurement
   double m_lastSamplesMs = 0;
   double m_lastStatusPrintMs = -1e9;
   std::string m_message;

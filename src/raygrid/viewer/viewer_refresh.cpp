@@ -41,14 +41,16 @@ void ViewerApp::refresh() {
   if (progress.finished && m_shownFinishedView != m_view) {
     m_shownFinishedView = m_view;
     if (m_firstCompleteMs < 0) m_firstCompleteMs = t;
-    const RenderStats stats = m_renderer->stats();
-    if (stats.seconds > 0) m_raysPerSecond = double(stats.totalRays()) / stats.seconds;
   }
   // Samples per second over the time since the view started or since the last measurement.
   if (t - m_lastSamplesMs >= 250 || progress.finished) {
     if (progress.samplesDone >= m_lastSamples && t > m_lastSamplesMs && !progress.finished)
+    {
       m_samplesPerSecond = double(progress.samplesDone - m_lastSamples) / ((t - m_lastSamplesMs) / 1000.0);
+      m_raysPerSecond = double(progress.raysTraced - m_lastRays) / ((t - m_lastSamplesMs) / 1000.0);
+    }
     m_lastSamples = progress.samplesDone;
+    m_lastRays = progress.raysTraced;
     m_lastSamplesMs = t;
   }
 
