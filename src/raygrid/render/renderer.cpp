@@ -145,7 +145,12 @@ void Renderer::runPasses() {
   const int tiles = m_film->tileCount();
   const int workers = std::max(1, std::min(tiles, m_settings.threads > 0 ? m_settings.threads
                                                                        : int(std::max(1u, std::thread::hardware_concurrency()))));
-  std::vector<RenderStats> perWorker(static_cast<std::size_t>(workers));
+  // One cache line (or more) per worker: the counters change on every ray, and neighbours
+  // sharing a line would make the cores fight over it.
+  struct alignas(64) WorkerStats {
+    RenderStats stats;
+  };
+  std::vector<WorkerStats> perWorker(static_cast<std::size_t>(workers));
   const Shader shader(*m_world, m_settings);
   for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
     const Pass pass{bounds[p], bounds[p + 1]};
@@ -162,13 +167,13 @@ void Renderer::runPasses() {
       }
     };
     std::vector<std::thread> pool;
-    for (int i = 1; i < workers; ++i) pool.emplace_back(work, std::ref(perWorker[std::size_t(i)]));
-    work(perWorker[0]);
+    for (int i = 1; i < workers; ++i) pool.emplace_back(work, std::ref(perWorker[std::size_t(i)].stats));
+    work(perWorker[0].stats);
     for (auto& t : pool) t.join();
     if (!cancelled()) ++m_passesDone;
   }
   RenderStats total;
-  for (const auto& s : perWorker) total += s;
+  for (const auto& w : perWorker) total += w.stats;
   total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   {
     std::lock_guard lock(m_statsMutex);
