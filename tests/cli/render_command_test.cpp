@@ -184,3 +184,14 @@ TEST(InfoCommand, PrintsDialectCountsBoundsAndGrid) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RenderCommand, ImpossibleResolutionIsRefusedBeforeAllocating) {
+  const fs::path out = tempDir() / "huge.png";
+  EXPECT_EQ(run(kBinary + " render " + kDefaultScene + " --res 65536x65536 -q -o " + out.string()), 1);
+  EXPECT_NE(lastStderr().find("GiB of film"), std::string::npos) << lastStderr();
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
