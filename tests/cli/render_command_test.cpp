@@ -54,7 +54,8 @@ std::string readBytes(const fs::path& p) {
 
 TEST(RenderCommand, RendersTheDefaultSceneToPng) {
   const fs::path out = tempDir() / "default.png";
-  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 64x48 --spp 2 -q -o " + out.string()), 0) << lastStderr();
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 64x48 --spp 2 -q -o " + out.string()), 0)
+      << lastStderr();
   const Image img = loadImage(out.string());
   EXPECT_EQ(img.width, 64);
   EXPECT_EQ(img.height, 48);
@@ -76,7 +77,8 @@ TEST(RenderCommand, SceneErrorExitsNonZeroAndLeavesTheOutputUntouched) {
   EXPECT_EQ(readBytes(out), "previous contents");
   // No temporary file is left behind.
   int files = 0;
-  for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string().find("keep.png") != std::string::npos;
+  for (const auto& e : fs::directory_iterator(dir))
+    files += e.path().filename().string().find("keep.png") != std::string::npos;
   EXPECT_EQ(files, 1);
 }
 
@@ -101,7 +103,8 @@ TEST(RenderCommand, SameSeedGivesTheSameBytesForAnyThreadCount) {
 
 TEST(RenderCommand, DepthAovMatchesBruteForceOnEveryPixel) {
   const fs::path out = tempDir() / "depth.pfm";
-  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 80x60 --aov depth -q -o " + out.string()), 0) << lastStderr();
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 80x60 --aov depth -q -o " + out.string()), 0)
+      << lastStderr();
   const Image depth = loadPfm(out.string());
   const SceneDesc desc = loadScene(kDefaultScene);
   const World world = World::build(desc);
@@ -127,8 +130,8 @@ TEST(RenderCommand, InterruptWritesThePartialImageAndExitsNonZero) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    execl(kBinary.c_str(), kBinary.c_str(), "render", kDefaultScene.c_str(), "--res", "400x300", "--spp", "4096", "-q", "-o",
-          out.c_str(), static_cast<char*>(nullptr));
+    execl(kBinary.c_str(), kBinary.c_str(), "render", kDefaultScene.c_str(), "--res", "400x300", "--spp", "4096", "-q",
+          "-o", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -168,8 +171,11 @@ TEST(RenderCommand, GridOverTheMemoryLimitIsRefusedClearly) {
   EXPECT_NE(lastStderr().find("--grid-memory"), std::string::npos) << lastStderr();
   EXPECT_FALSE(fs::exists(out));
   // The same resolution passes with room for it, and renders the same picture as auto.
-  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 32x24 --spp 1 --grid 7x3x11 -q -o " + (tempDir() / "g1.pfm").string()), 0);
-  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 32x24 --spp 1 -q -o " + (tempDir() / "g2.pfm").string()), 0);
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 32x24 --spp 1 --grid 7x3x11 -q -o " +
+                (tempDir() / "g1.pfm").string()),
+            0);
+  ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 32x24 --spp 1 -q -o " + (tempDir() / "g2.pfm").string()),
+            0);
   EXPECT_EQ(readBytes(tempDir() / "g1.pfm"), readBytes(tempDir() / "g2.pfm"));
 }
 

@@ -86,7 +86,8 @@ TEST(Renderer, FlushFromAnotherThreadLeavesNothingOfTheOldFrame) {
   const Camera green(lookAt({0, 0, 0}, {0, 0, 1}, 0.5), s.width, s.height);
   r.start(red);
   // Wait until part of the red frame is on the film.
-  for (int i = 0; i < 2000 && r.progress().samplesDone == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 2000 && r.progress().samplesDone == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_GT(r.progress().samplesDone, 0u);
   ASSERT_FALSE(r.progress().finished);
   const auto gen = r.progress().generation;

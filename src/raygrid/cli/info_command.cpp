@@ -1,8 +1,8 @@
 // The 'info' subcommand: what a scene contains and how the grid holds it, without rendering.
 #include <exception>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/scene_setup.h"
@@ -44,17 +44,19 @@ int runInfo(const InfoOptions& opt) {
   const GridStats o = g.occupancy();
   fmt::print("grid: {} = {} cells over {} to {}, built in {:.3f} s, {:.2f} MiB\n", g.resolution().str(), g.cellCount(),
              vec(g.bounds().lo), vec(g.bounds().hi), g.buildSeconds(), double(g.memoryBytes()) / (1024.0 * 1024.0));
-  fmt::print("occupancy: {} non-empty cells ({:.1f} %), {} references, {:.2f} per cell, {:.2f} per non-empty cell, max {}, "
-             "{} primitives in more than one cell, {} huge primitives kept out of the cells (tested on every ray)\n",
-             o.nonEmptyCells, o.cells ? 100.0 * double(o.nonEmptyCells) / double(o.cells) : 0.0, o.totalRefs,
-             o.meanRefsPerCell, o.meanRefsPerNonEmptyCell, o.maxRefsPerCell, o.multiCellPrims, o.outliers);
+  fmt::print(
+      "occupancy: {} non-empty cells ({:.1f} %), {} references, {:.2f} per cell, {:.2f} per non-empty cell, max {}, "
+      "{} primitives in more than one cell, {} huge primitives kept out of the cells (tested on every ray)\n",
+      o.nonEmptyCells, o.cells ? 100.0 * double(o.nonEmptyCells) / double(o.cells) : 0.0, o.totalRefs,
+      o.meanRefsPerCell, o.meanRefsPerNonEmptyCell, o.maxRefsPerCell, o.multiCellPrims, o.outliers);
   return 0;
 }
 
 }  // namespace
 
 void registerInfoCommand(CLI::App& app, int& exitCode) {
-  auto* cmd = app.add_subcommand("info", "print a scene's dialect, counts, bounds, camera, grid resolution and occupancy");
+  auto* cmd =
+      app.add_subcommand("info", "print a scene's dialect, counts, bounds, camera, grid resolution and occupancy");
   auto opt = std::make_shared<InfoOptions>();
   cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--grid", opt->grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");

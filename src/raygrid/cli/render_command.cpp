@@ -10,8 +10,8 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/progress_reporter.h"
@@ -34,8 +34,9 @@ void checkFilmFits(const RenderSettings& s) {
   const double bytes = double(s.width) * double(s.height) * double(sizeof(Color) + sizeof(double));
   const double physical = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
   if (physical > 0 && bytes > 0.5 * physical)
-    throw std::runtime_error(fmt::format("image {}x{} needs {:.1f} GiB of film, more than half of this machine's {:.1f} GiB",
-                                         s.width, s.height, bytes / (1 << 30), physical / (1 << 30)));
+    throw std::runtime_error(
+        fmt::format("image {}x{} needs {:.1f} GiB of film, more than half of this machine's {:.1f} GiB", s.width,
+                    s.height, bytes / (1 << 30), physical / (1 << 30)));
 }
 
 int runRender(const RenderOptions& opt) {
@@ -48,7 +49,8 @@ int runRender(const RenderOptions& opt) {
     for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);
     if (!desc.dialectNote.empty()) fmt::print(stderr, "{}\n", desc.dialectNote);
     if (desc.lights.empty())
-      fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
+      fmt::print(stderr,
+                 "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
                  desc.sourcePath);
   }
   World world = World::build(desc, opt.gridSettings());
@@ -61,8 +63,9 @@ int runRender(const RenderOptions& opt) {
 
   g_interrupted = false;
   auto previous = std::signal(SIGINT, onSigint);
-  ProgressReporter progress(opt.quiet ? ProgressReporter::Mode::Silent
-                                      : (isatty(fileno(stderr)) ? ProgressReporter::Mode::Bar : ProgressReporter::Mode::Lines));
+  ProgressReporter progress(
+      opt.quiet ? ProgressReporter::Mode::Silent
+                : (isatty(fileno(stderr)) ? ProgressReporter::Mode::Bar : ProgressReporter::Mode::Lines));
   renderer.start(camera);
   while (true) {
     const RenderProgress p = renderer.progress();
@@ -104,7 +107,8 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
   addRenderOptions(*cmd, *opt);
   cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->default_val("out.png");
   cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve (default: values as written)");
-  cmd->add_option("--aov", opt->aov, "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss)")
+  cmd->add_option("--aov", opt->aov,
+                  "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss)")
       ->check(CLI::IsMember({"color", "depth"}))
       ->default_val("color");
   cmd->add_flag("--stats", opt->stats, "print times, rays by kind, grid and memory statistics");

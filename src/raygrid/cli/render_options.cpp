@@ -38,10 +38,16 @@ GridSettings RenderOptions::gridSettings() const {
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("scene", opt.scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
   cmd.add_option("--res", opt.resolution, "image size WxH or N (default: the scene's, else 512x512)");
-  cmd.add_option("--spp", opt.spp, "jittered samples per pixel, Gaussian-weighted")->default_val(16)->check(CLI::Range(1, 1 << 20));
+  cmd.add_option("--spp", opt.spp, "jittered samples per pixel, Gaussian-weighted")
+      ->default_val(16)
+      ->check(CLI::Range(1, 1 << 20));
   cmd.add_option("--seed", opt.seed, "random seed: same seed, scene and options give the same image")->default_val(0);
-  cmd.add_option("--threads", opt.threads, "worker threads (0 = every core)")->default_val(0)->check(CLI::Range(0, 1024));
-  cmd.add_option("--max-depth", opt.maxDepth, "reflection/refraction depth limit")->default_val(5)->check(CLI::Range(0, 255));
+  cmd.add_option("--threads", opt.threads, "worker threads (0 = every core)")
+      ->default_val(0)
+      ->check(CLI::Range(0, 1024));
+  cmd.add_option("--max-depth", opt.maxDepth, "reflection/refraction depth limit")
+      ->default_val(5)
+      ->check(CLI::Range(0, 255));
   cmd.add_option("--grid", opt.grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
   cmd.add_option("--grid-memory", opt.gridMemoryMiB, "refuse grids estimated above this many MiB")
       ->default_val(4096)
@@ -49,11 +55,17 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("--dialect", opt.dialect, ".ray conventions: auto, princeton or jhu")
       ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
       ->default_val("auto");
-  cmd.add_option("--light-radius", opt.lightRadius, "radius of every point and spot light (soft shadows)")->check(CLI::NonNegativeNumber);
-  cmd.add_option("--gloss", opt.gloss, "gloss of every reflective material: tangent of the reflection cone's half-angle")
+  cmd.add_option("--light-radius", opt.lightRadius, "radius of every point and spot light (soft shadows)")
       ->check(CLI::NonNegativeNumber);
-  cmd.add_option("--shadow-rays", opt.shadowRays, "shadow rays per light per sample")->default_val(1)->check(CLI::Range(1, 1024));
-  cmd.add_option("--glossy-rays", opt.glossyRays, "glossy reflection rays per sample and hit")->default_val(1)->check(CLI::Range(1, 1024));
+  cmd.add_option("--gloss", opt.gloss,
+                 "gloss of every reflective material: tangent of the reflection cone's half-angle")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--shadow-rays", opt.shadowRays, "shadow rays per light per sample")
+      ->default_val(1)
+      ->check(CLI::Range(1, 1024));
+  cmd.add_option("--glossy-rays", opt.glossyRays, "glossy reflection rays per sample and hit")
+      ->default_val(1)
+      ->check(CLI::Range(1, 1024));
 }
 
 }  // namespace raygrid

@@ -14,6 +14,7 @@ struct StatsTimes {
   double parseSeconds = 0, buildSeconds = 0, renderSeconds = 0;
 };
 
-void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const Renderer& renderer, const StatsTimes& times);
+void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const Renderer& renderer,
+                const StatsTimes& times);
 
 }  // namespace raygrid

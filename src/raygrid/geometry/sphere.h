@@ -36,7 +36,8 @@ struct Sphere {
     // Exact box of an ellipsoid: half-extent along axis i is radius · |row i of L|.
     Vec3 h;
     for (int i = 0; i < 3; ++i)
-      h[i] = radius * std::sqrt(linear[i][0] * linear[i][0] + linear[i][1] * linear[i][1] + linear[i][2] * linear[i][2]);
+      h[i] =
+          radius * std::sqrt(linear[i][0] * linear[i][0] + linear[i][1] * linear[i][1] + linear[i][2] * linear[i][2]);
     b.extend(center - h);
     b.extend(center + h);
     return b;

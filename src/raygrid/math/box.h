@@ -13,16 +13,21 @@ struct Box {
   Vec3 hi{-kInfinity, -kInfinity, -kInfinity};
 
   bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
-  void extend(const Vec3& p) { lo = vmin(lo, p); hi = vmax(hi, p); }
-  void extend(const Box& b) { lo = vmin(lo, b.lo); hi = vmax(hi, b.hi); }
+  void extend(const Vec3& p) {
+    lo = vmin(lo, p);
+    hi = vmax(hi, p);
+  }
+  void extend(const Box& b) {
+    lo = vmin(lo, b.lo);
+    hi = vmax(hi, b.hi);
+  }
   Vec3 size() const { return hi - lo; }
   Vec3 center() const { return (lo + hi) * 0.5; }
   bool contains(const Vec3& p) const {
     return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;
   }
   bool overlaps(const Box& b) const {
-    return lo.x <= b.hi.x && hi.x >= b.lo.x && lo.y <= b.hi.y && hi.y >= b.lo.y && lo.z <= b.hi.z &&
-           hi.z >= b.lo.z;
+    return lo.x <= b.hi.x && hi.x >= b.lo.x && lo.y <= b.hi.y && hi.y >= b.lo.y && lo.z <= b.hi.z && hi.z >= b.lo.z;
   }
 
   // Parametric interval [t0, t1] of the ray inside the box clipped to [tmin, tmax];

@@ -17,10 +17,10 @@ struct Mat4 {
   static Mat4 scale(const Vec3& s);
 
   Mat4 operator*(const Mat4& o) const;
-  Vec3 point(const Vec3& p) const;      // affine transform of a point
-  Vec3 vector(const Vec3& v) const;     // linear part only
-  Vec3 normal(const Vec3& n) const;     // inverse transpose of the linear part, renormalized
-  double det3() const;                  // determinant of the upper-left 3x3
+  Vec3 point(const Vec3& p) const;   // affine transform of a point
+  Vec3 vector(const Vec3& v) const;  // linear part only
+  Vec3 normal(const Vec3& n) const;  // inverse transpose of the linear part, renormalized
+  double det3() const;               // determinant of the upper-left 3x3
   // Inverse of an affine matrix; nullopt when the linear part is singular (|det| tiny
   // relative to the scale of the matrix).
   std::optional<Mat4> inverse() const;

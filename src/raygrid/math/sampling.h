@@ -87,8 +87,8 @@ inline std::uint32_t permuteIndex(std::uint32_t i, std::uint32_t n, std::uint64_
   do {
     x = (x * (k1 * 2 + 1)) & mask;  // odd multiplier: bijective mod 2^bits
     x = (x + k2) & mask;
-    x ^= x >> ((bits + 1) / 2);     // xorshift right: bijective
-    x = (x * 0x2C1B3C6Du) & mask;   // 0x2C1B3C6D is odd
+    x ^= x >> ((bits + 1) / 2);    // xorshift right: bijective
+    x = (x * 0x2C1B3C6Du) & mask;  // 0x2C1B3C6D is odd
     x ^= x >> ((bits + 1) / 2);
   } while (x >= n);
   return x;

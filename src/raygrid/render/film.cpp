@@ -42,13 +42,15 @@ void Film::clear() {
 Image Film::resolve() const {
   Image img(m_width, m_height);
   for (int t = 0; t < tileCount(); ++t)
-    forTilePixels(t, [&](std::size_t i, int) { img.pixels[i] = m_weight[i] > 0 ? m_colour[i] / m_weight[i] : Color{}; });
+    forTilePixels(t,
+                  [&](std::size_t i, int) { img.pixels[i] = m_weight[i] > 0 ? m_colour[i] / m_weight[i] : Color{}; });
   return img;
 }
 
 Image Film::weights() const {
   Image img(m_width, m_height);
-  for (int t = 0; t < tileCount(); ++t) forTilePixels(t, [&](std::size_t i, int) { img.pixels[i] = Color(m_weight[i]); });
+  for (int t = 0; t < tileCount(); ++t)
+    forTilePixels(t, [&](std::size_t i, int) { img.pixels[i] = Color(m_weight[i]); });
   return img;
 }
 

@@ -23,8 +23,8 @@ class Film {
   void commitTile(int tileIndex, const Color* colourSums, const double* weightSums);
   void clear();
 
-  Image resolve() const;            // Σ w·c / Σ w, black where Σ w == 0
-  Image weights() const;            // Σ w in every channel (for tests)
+  Image resolve() const;  // Σ w·c / Σ w, black where Σ w == 0
+  Image weights() const;  // Σ w in every channel (for tests)
 
   int tilesX() const { return (m_width + kTileSize - 1) / kTileSize; }
   int tilesY() const { return (m_height + kTileSize - 1) / kTileSize; }

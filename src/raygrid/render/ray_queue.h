@@ -14,13 +14,13 @@ namespace raygrid {
 struct QueuedRay {
   Ray ray;
   double tmax = kInfinity;
-  Color weight;              // filter weight × every reflectance, transmission, texture above it;
-                             // for a shadow ray, the whole contribution it adds if unoccluded
+  Color weight;  // filter weight × every reflectance, transmission, texture above it;
+                 // for a shadow ray, the whole contribution it adds if unoccluded
   RandomStream rng;
   std::uint64_t pixelKey = 0;  // the same for every sample of a pixel: keys its stratum orders
-  std::uint32_t pixel = 0;   // index into the tile being rendered
-  std::uint32_t sample = 0;  // sample index within the pixel (stratum selection)
-  std::uint8_t depth = 0;    // 0 for eye rays
+  std::uint32_t pixel = 0;     // index into the tile being rendered
+  std::uint32_t sample = 0;    // sample index within the pixel (stratum selection)
+  std::uint8_t depth = 0;      // 0 for eye rays
   RayKind kind = RayKind::Eye;
 };
 

@@ -10,19 +10,19 @@ enum class Aov : std::uint8_t { Color, Depth };
 
 struct RenderSettings {
   int width = 512, height = 512;
-  int spp = 16;                 // samples per pixel
+  int spp = 16;  // samples per pixel
   std::uint64_t seed = 0;
-  int maxDepth = 5;             // eye ray is depth 0; reflection/refraction children depth + 1
-  double minWeight = 1e-4;      // a ray carrying less (max channel) is dropped
-  int threads = 0;              // 0 = every core
-  double filterRadius = 1.0;    // samples are jittered within this many pixels of the centre
-  double filterSigma = 0.5;     // Gaussian standard deviation in pixels
-  double lightRadius = -1;      // >= 0 overrides every point/spot light's radius
-  double gloss = -1;            // >= 0 overrides every reflective material's gloss
-  bool softShadows = true;      // false: light radius treated as 0 (viewer's L)
-  bool glossy = true;           // false: gloss treated as 0 (viewer's O)
-  int shadowRaysPerLight = 1;   // per eye sample and hit
-  int glossyRaysPerHit = 1;     // per eye sample and reflective hit
+  int maxDepth = 5;            // eye ray is depth 0; reflection/refraction children depth + 1
+  double minWeight = 1e-4;     // a ray carrying less (max channel) is dropped
+  int threads = 0;             // 0 = every core
+  double filterRadius = 1.0;   // samples are jittered within this many pixels of the centre
+  double filterSigma = 0.5;    // Gaussian standard deviation in pixels
+  double lightRadius = -1;     // >= 0 overrides every point/spot light's radius
+  double gloss = -1;           // >= 0 overrides every reflective material's gloss
+  bool softShadows = true;     // false: light radius treated as 0 (viewer's L)
+  bool glossy = true;          // false: gloss treated as 0 (viewer's O)
+  int shadowRaysPerLight = 1;  // per eye sample and hit
+  int glossyRaysPerHit = 1;    // per eye sample and reflective hit
   Aov aov = Aov::Color;
 };
 

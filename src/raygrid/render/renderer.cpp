@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-
 #include "raygrid/math/sampling.h"
 #include "raygrid/render/gaussian_filter.h"
 #include "raygrid/render/shader.h"
@@ -56,8 +55,8 @@ void Renderer::restart(const Camera& camera) { restart(camera, m_settings); }
 
 void Renderer::restart(const Camera& camera, const RenderSettings& settings) {
   std::lock_guard lock(m_controlMutex);
-  cancel();  // workers drop their queues at the next ray
-  joinWorker();     // after this nothing of the old frame can reach the film
+  cancel();      // workers drop their queues at the next ray
+  joinWorker();  // after this nothing of the old frame can reach the film
   m_settings = settings;
   m_camera = camera;
   if (m_film->width() != settings.width || m_film->height() != settings.height)
@@ -143,8 +142,9 @@ void Renderer::runPasses() {
   const int spp = m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp);
   const std::vector<int> bounds = passBoundaries(spp);
   const int tiles = m_film->tileCount();
-  const int workers = std::max(1, std::min(tiles, m_settings.threads > 0 ? m_settings.threads
-                                                                       : int(std::max(1u, std::thread::hardware_concurrency()))));
+  const int workers =
+      std::max(1, std::min(tiles, m_settings.threads > 0 ? m_settings.threads
+                                                         : int(std::max(1u, std::thread::hardware_concurrency()))));
   // One cache line (or more) per worker: the counters change on every ray, and neighbours
   // sharing a line would make the cores fight over it.
   struct alignas(64) WorkerStats {

@@ -27,7 +27,7 @@ struct RenderProgress {
   std::uint64_t raysTraced = 0;    // rays of every kind so far in this frame (live, per tile)
   int passesDone = 0;
   int passesTotal = 0;
-  bool finished = false;     // all passes complete (not set by cancellation)
+  bool finished = false;         // all passes complete (not set by cancellation)
   std::uint64_t generation = 0;  // increments on every restart
 };
 

@@ -112,9 +112,8 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
       if (m_lightRadius[k] > 0) {
         // Strata over the pixel's samples (and this light's shadow rays), in a per-pixel order.
         const std::uint32_t n = spp * std::uint32_t(shadowRays);
-        const std::uint32_t stratum =
-            permuteIndex(r.sample * std::uint32_t(shadowRays) + std::uint32_t(j), n,
-                         mix64(r.pixelKey ^ (k + 1) * 0x9E3779B97F4A7C15ull ^ r.depth));
+        const std::uint32_t stratum = permuteIndex(r.sample * std::uint32_t(shadowRays) + std::uint32_t(j), n,
+                                                   mix64(r.pixelKey ^ (k + 1) * 0x9E3779B97F4A7C15ull ^ r.depth));
         const std::uint32_t dim = kDimLight + 2 * std::uint32_t(k * shadowRays + j);
         u = stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
       }

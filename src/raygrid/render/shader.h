@@ -19,7 +19,8 @@ class Shader {
   void process(const QueuedRay& r, RayQueue& q, Color& pixelSum, double cutoff, RenderStats& stats) const;
 
  private:
-  void shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff, RenderStats& stats) const;
+  void shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
+                RenderStats& stats) const;
   void traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const;
   Color textureAt(const MaterialDesc& m, const SurfacePoint& sp) const;
 

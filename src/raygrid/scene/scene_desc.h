@@ -26,15 +26,15 @@ enum class LightKind : std::uint8_t { Directional, Point, Spot };
 
 struct LightDesc {
   LightKind kind = LightKind::Point;
-  Color ambient{0, 0, 0};   // later-JHU forms: per-light ambient term (added as ambient·ka)
-  Color diffuse{1, 1, 1};   // the light's colour for the diffuse term
-  Color specular{1, 1, 1};  // the light's colour for the specular term
-  Vec3 position{0, 0, 0};   // point and spot
-  Vec3 direction{0, 0, -1}; // directional and spot: the direction the light travels (unit)
+  Color ambient{0, 0, 0};    // later-JHU forms: per-light ambient term (added as ambient·ka)
+  Color diffuse{1, 1, 1};    // the light's colour for the diffuse term
+  Color specular{1, 1, 1};   // the light's colour for the specular term
+  Vec3 position{0, 0, 0};    // point and spot
+  Vec3 direction{0, 0, -1};  // directional and spot: the direction the light travels (unit)
   double constantAtten = 1, linearAtten = 0, quadraticAtten = 0;  // colour / (ca + la d + qa d²)
-  double spotCutoff = 3.14159265358979;  // radians, half-angle of the cone
-  double spotDropoff = 0;                // exponent of cos θ inside the cone
-  double radius = 0;                     // > 0: a spherical light giving soft shadows
+  double spotCutoff = 3.14159265358979;                           // radians, half-angle of the cone
+  double spotDropoff = 0;                                         // exponent of cos θ inside the cone
+  double radius = 0;                                              // > 0: a spherical light giving soft shadows
 };
 
 struct MaterialDesc {
@@ -46,8 +46,8 @@ struct MaterialDesc {
   double shininess = 25.6;        // Phong exponent
   Color transmission{0, 0, 0};    // per-channel transmission of refracted light
   double ior = 1.0;
-  int texture = -1;               // index into SceneDesc::textures, or -1
-  double gloss = 0;               // glossy cone: tangent of its half-angle (0 = mirror)
+  int texture = -1;  // index into SceneDesc::textures, or -1
+  double gloss = 0;  // glossy cone: tangent of its half-angle (0 = mirror)
   // false: `specular` shapes the Phong highlight only and spawns no mirror ray (OBJ illum 0–2,
   // where Ks is a highlight colour). hasReflection() includes it.
   bool specularReflects = true;
@@ -63,14 +63,14 @@ struct TextureDesc {
 
 struct VertexDesc {
   Vec3 position;
-  Vec3 normal;   // (0,0,0) means: use the face normal
-  Vec2 uv;       // texture coordinates (s, t)
+  Vec3 normal;  // (0,0,0) means: use the face normal
+  Vec2 uv;      // texture coordinates (s, t)
 };
 
 struct TriangleDesc {
   VertexDesc v[3];
-  int material = -1;  // -1: the default material
-  bool hasUv = false; // texture coordinates were given
+  int material = -1;   // -1: the default material
+  bool hasUv = false;  // texture coordinates were given
 };
 
 // A sphere, or an ellipsoid when the reader met it under a non-uniform transform:
@@ -97,7 +97,7 @@ struct SceneDesc {
   // .ray: how the dialect was chosen, e.g. "dialect: jhu (detected from 18-number #material at
   // scene.ray:6)", for the front ends to print. Empty for other formats.
   std::string dialectNote;
-  bool hasCamera = false;          // false: frame the bounding box
+  bool hasCamera = false;  // false: frame the bounding box
   CameraDesc camera;
   Color background{0, 0, 0};
   Color ambient{0, 0, 0};
@@ -107,7 +107,7 @@ struct SceneDesc {
   std::vector<TriangleDesc> triangles;
   std::vector<SphereDesc> spheres;
   std::vector<PlaneDesc> planes;
-  std::vector<std::string> warnings;  // located messages, already formatted "file:line:col: warning: …"
+  std::vector<std::string> warnings;    // located messages, already formatted "file:line:col: warning: …"
   int imageWidth = 0, imageHeight = 0;  // a resolution the file asks for (NFF), 0 if none
 };
 
