@@ -5,4 +5,3 @@ cd "$(dirname "$0")/.."
 tools/setup.sh
 mkdir -p out
 build/raygrid render scenes/default.ray -o out/default.png --stats
-echo "wrote out/default.png"
