@@ -242,11 +242,17 @@ TEST(Renderer, PauseHoldsTheWorkersAndResumeFinishesTheSameImage) {
   r.start(cam);
   while (r.progress().samplesDone == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
   r.pause();
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // tiles in flight finish
-  const auto held = r.progress().samplesDone;
+  // Tiles already in flight finish; wait until the count has settled (bounded for slow machines).
+  auto held = r.progress().samplesDone;
+  for (int i = 0; i < 100; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto now = r.progress().samplesDone;
+    if (now == held) break;
+    held = now;
+  }
   const auto rays = r.progress().raysTraced;
   EXPECT_GT(rays, 0u);  // counted live, before the frame ends
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_EQ(r.progress().samplesDone, held);
   EXPECT_FALSE(r.progress().finished);
   r.resume();
