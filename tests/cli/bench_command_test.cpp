@@ -45,12 +45,14 @@ std::string slurp(const fs::path& p) {
 
 TEST(BenchCommand, ReportsMachineSceneAndEveryRayKind) {
   const fs::path json = fs::temp_directory_path() / ("raygrid_bench_" + std::to_string(getpid()) + ".json");
-  const CommandResult r = run("bench " + kDefaultScene + " --res 40x30 --threads 1,2 --repeat 1 --json " + json.string());
+  const CommandResult r =
+      run("bench " + kDefaultScene + " --res 40x30 --threads 1,2 --repeat 1 --json " + json.string());
   ASSERT_EQ(r.status, 0) << r.out;
   for (const char* needle : {"machine:", "nproc", "scene:", "image 40x30", "primary", "shadow", "secondary", "build:"})
     EXPECT_NE(r.out.find(needle), std::string::npos) << needle << " missing from:\n" << r.out;
   const std::string j = slurp(json);
-  for (const char* needle : {"\"machine\"", "\"results\"", "\"kind\": \"primary\"", "\"threads\": 2", "\"raygrid_mrays\""})
+  for (const char* needle :
+       {"\"machine\"", "\"results\"", "\"kind\": \"primary\"", "\"threads\": 2", "\"raygrid_mrays\""})
     EXPECT_NE(j.find(needle), std::string::npos) << needle << " missing from:\n" << j;
   EXPECT_EQ(j.front(), '{');
   fs::remove(json);

@@ -133,7 +133,8 @@ unsigned EmbreeScene::attach(RTCGeometry g, PrimKind kind, std::vector<std::uint
 EmbreeScene::EmbreeScene(const World& world) : m_world(&world) {
   const auto start = std::chrono::steady_clock::now();
   m_device = rtcNewDevice(nullptr);
-  if (!m_device) throw std::runtime_error(fmt::format("embree: rtcNewDevice failed (error {})", int(rtcGetDeviceError(nullptr))));
+  if (!m_device)
+    throw std::runtime_error(fmt::format("embree: rtcNewDevice failed (error {})", int(rtcGetDeviceError(nullptr))));
   rtcSetDeviceMemoryMonitorFunction(m_device, &EmbreeScene::memoryMonitor, this);
   m_scene = rtcNewScene(m_device);
   throwIfError(m_device, "rtcNewScene");
@@ -161,7 +162,8 @@ EmbreeScene::EmbreeScene(const World& world) : m_world(&world) {
   const auto spheres = world.spheres();
   const bool nativePoints = rtcGetDeviceProperty(m_device, RTC_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED) != 0;
   std::vector<std::uint32_t> round, user;
-  for (std::uint32_t i = 0; i < spheres.size(); ++i) (spheres[i].ellipsoid || !nativePoints ? user : round).push_back(i);
+  for (std::uint32_t i = 0; i < spheres.size(); ++i)
+    (spheres[i].ellipsoid || !nativePoints ? user : round).push_back(i);
   if (!round.empty()) {
     RTCGeometry g = rtcNewGeometry(m_device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     auto* v = static_cast<float*>(

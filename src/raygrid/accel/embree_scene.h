@@ -26,11 +26,11 @@ struct EmbreeUserStore;
 
 // How the World's primitives were handed to Embree; the bench prints it beside the numbers.
 struct EmbreeLayout {
-  std::size_t triangles = 0;    // RTC_GEOMETRY_TYPE_TRIANGLE, float vertices
-  std::size_t spheres = 0;      // RTC_GEOMETRY_TYPE_SPHERE_POINT (or user geometry, see note)
-  std::size_t ellipsoids = 0;   // user geometry calling raygrid's intersectSphere in double
-  std::size_t planes = 0;       // user geometry calling raygrid's intersectPlane, huge finite bounds
-  std::string note;             // one line for the bench report
+  std::size_t triangles = 0;   // RTC_GEOMETRY_TYPE_TRIANGLE, float vertices
+  std::size_t spheres = 0;     // RTC_GEOMETRY_TYPE_SPHERE_POINT (or user geometry, see note)
+  std::size_t ellipsoids = 0;  // user geometry calling raygrid's intersectSphere in double
+  std::size_t planes = 0;      // user geometry calling raygrid's intersectPlane, huge finite bounds
+  std::string note;            // one line for the bench report
 };
 
 // Non-copyable owner of one RTCDevice and one committed RTCScene. Queries are const and
@@ -91,7 +91,8 @@ inline RTCRayHit toEmbreeRay(const Ray& r, double tmax, double tnear) {
   rh.ray.dir_y = float(r.dir.y);
   rh.ray.dir_z = float(r.dir.z);
   rh.ray.tnear = float(tnear);
-  rh.ray.tfar = tmax >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity() : float(tmax);
+  rh.ray.tfar =
+      tmax >= double(std::numeric_limits<float>::max()) ? std::numeric_limits<float>::infinity() : float(tmax);
   rh.ray.time = 0;
   rh.ray.mask = 0xffffffffu;
   rh.ray.id = 0;

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"
@@ -46,6 +46,7 @@ struct BenchRow {
   double raygridSeconds = 0, embreeSeconds = 0;  // embreeSeconds 0: no peer
   std::size_t disagree = 0;
   std::size_t disagreeBeyondFloat = 0;
+  double cellsPerRay = 0, testsPerRay = 0;  // raygrid's grid, from an untimed pass
 };
 
 double mrays(std::size_t rays, double seconds) { return seconds > 0 ? double(rays) / seconds * 1e-6 : 0.0; }
@@ -99,27 +100,32 @@ void printReport(const BenchReport& r) {
   }
   if (r.havePeer) fmt::print("geometry and rays: rounded to float for both peers, so that both trace the same scene\n");
   fmt::print("timing: best of {}; 1 thread = thread CPU time, more = wall time; peers interleaved\n", r.repeat);
-  fmt::print("disagree: hit against miss, or t beyond 1e-4 relative; 'beyond float' also allows 2^-16 of the origin's "
-             "magnitude\n");
-  fmt::print("{:<10} {:>9} {:>7} {:>14} {:>14} {:>16} {:>10} {:>9} {:>13}\n", "rays", "count", "threads", "raygrid Mray/s",
-             "embree Mray/s", "time rg/embree", "disagree", "share", "beyond float");
+  fmt::print(
+      "disagree: hit against miss, or t beyond 1e-4 relative; 'beyond float' also allows 2^-16 of the origin's "
+      "magnitude\n");
+  fmt::print("{:<10} {:>9} {:>7} {:>14} {:>14} {:>16} {:>10} {:>9} {:>13} {:>11}\n", "rays", "count", "threads",
+             "raygrid Mray/s", "embree Mray/s", "time rg/embree", "disagree", "share", "beyond float", "cells/tests");
   for (const BenchRow& row : r.rows) {
     const double share = row.rays ? double(row.disagree) / double(row.rays) : 0.0;
     if (r.havePeer)
-      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14.3f} {:>16.3f} {:>10} {:>8.4f}% {:>13}{}\n", benchRayKindName(row.kind),
-                 row.rays, row.threads, mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
+      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14.3f} {:>16.3f} {:>10} {:>8.4f}% {:>13} {:>5.1f}/{:<5.1f}{}\n",
+                 benchRayKindName(row.kind), row.rays, row.threads, mrays(row.rays, row.raygridSeconds),
+                 mrays(row.rays, row.embreeSeconds),
                  row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, 100 * share,
-                 row.disagreeBeyondFloat, share > kMaxDisagreement ? "  OVER 0.05 %: check before trusting these numbers" : "");
+                 row.disagreeBeyondFloat, row.cellsPerRay, row.testsPerRay,
+                 share > kMaxDisagreement ? "  OVER 0.05 %: check before trusting these numbers" : "");
     else
-      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9}\n", benchRayKindName(row.kind), row.rays,
-                 row.threads, mrays(row.rays, row.raygridSeconds), "-", "-", "-", "-");
+      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9} {:>13} {:>5.1f}/{:<5.1f}\n",
+                 benchRayKindName(row.kind), row.rays, row.threads, mrays(row.rays, row.raygridSeconds), "-", "-", "-",
+                 "-", "-", row.cellsPerRay, row.testsPerRay);
   }
 }
 
 void writeJson(const BenchReport& r, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(fmt::format("bench: cannot write {}", path));
-  fmt::print(f, "{{\n  \"machine\": {}, \"nproc\": {}, \"date\": {},\n", jsonString(r.machine), r.nproc, jsonString(r.when));
+  fmt::print(f, "{{\n  \"machine\": {}, \"nproc\": {}, \"date\": {},\n", jsonString(r.machine), r.nproc,
+             jsonString(r.when));
   fmt::print(f, "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"planes\": {}, \"width\": {}, \"height\": {},\n",
              jsonString(r.scene), r.triangles, r.spheres, r.planes, r.width, r.height);
   fmt::print(f, "  \"grid\": {}, \"raygrid_build_s\": {:.6f}, \"grid_build_s\": {:.6f}, \"raygrid_bytes\": {},\n",
@@ -131,11 +137,12 @@ void writeJson(const BenchReport& r, const std::string& path) {
     const BenchRow& row = r.rows[i];
     fmt::print(f,
                "    {{\"kind\": \"{}\", \"rays\": {}, \"threads\": {}, \"raygrid_s\": {:.6f}, \"embree_s\": {:.6f}, "
-               "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}, \"disagree_beyond_float\": {}}}{}\n",
+               "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}, "
+               "\"disagree_beyond_float\": {}, \"cells_per_ray\": {:.3f}, \"tests_per_ray\": {:.3f}}}{}\n",
                benchRayKindName(row.kind), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
                mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
                row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree,
-               row.disagreeBeyondFloat, i + 1 < r.rows.size() ? "," : "");
+               row.disagreeBeyondFloat, row.cellsPerRay, row.testsPerRay, i + 1 < r.rows.size() ? "," : "");
   }
   fmt::print(f, "  ]\n}}\n");
   std::fclose(f);
@@ -188,6 +195,9 @@ int runBench(const BenchOptions& opt) {
     for (const BenchRaySet* set : sets) {
       if (set->size() == 0) continue;
       BenchRow row{set->kind, set->size(), threads};
+      const TraversalStats counted = countRaygrid(world, *set);
+      row.cellsPerRay = double(counted.cellsVisited) / double(set->size());
+      row.testsPerRay = double(counted.primTests) / double(set->size());
       BenchResults ours, theirs;
       for (int k = 0; k < report.repeat; ++k) {
         // Interleaved: the machine's speed drifts, so each repetition times both peers back to back.
@@ -214,10 +224,12 @@ int runBench(const BenchOptions& opt) {
           if (const auto eh = embree->intersect(ray, set->tmax[i]))
             fmt::print("  embree nearest: t {:.9g}, kind {}, index {}\n", eh->t, int(eh->prim.kind), eh->prim.index);
 #endif
-          fmt::print("disagree {} #{}: raygrid t {:.9g}, embree t {:.9g}, brute force t {:.9g}, origin ({:.9g}, {:.9g}, {:.9g}) dir ({:.6g}, "
-                     "{:.6g}, {:.6g}) tmax {:.6g}\n",
-                     benchRayKindName(set->kind), i, ours[i], theirs[i], brute ? brute->t : kInfinity, ray.origin.x, ray.origin.y, ray.origin.z,
-                     ray.dir.x, ray.dir.y, ray.dir.z, set->tmax[i]);
+          fmt::print(
+              "disagree {} #{}: raygrid t {:.9g}, embree t {:.9g}, brute force t {:.9g}, origin ({:.9g}, {:.9g}, "
+              "{:.9g}) dir ({:.6g}, "
+              "{:.6g}, {:.6g}) tmax {:.6g}\n",
+              benchRayKindName(set->kind), i, ours[i], theirs[i], brute ? brute->t : kInfinity, ray.origin.x,
+              ray.origin.y, ray.origin.z, ray.dir.x, ray.dir.y, ray.dir.z, set->tmax[i]);
         }
       report.rows.push_back(row);
     }
@@ -235,7 +247,8 @@ void registerBenchCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("bench", "time raygrid against Embree on primary, shadow and secondary rays");
   auto opt = std::make_shared<BenchOptions>();
   cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--res", opt->resolution, "image size WxH or N: one primary ray per pixel centre")->default_val("1024x1024");
+  cmd->add_option("--res", opt->resolution, "image size WxH or N: one primary ray per pixel centre")
+      ->default_val("1024x1024");
   cmd->add_option("--threads", opt->threads, "thread counts to measure, comma-separated (0 = every core)")
       ->delimiter(',')
       ->default_str("1,0");
@@ -245,9 +258,12 @@ void registerBenchCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--dialect", opt->dialect, ".ray conventions: auto, princeton or jhu")
       ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
       ->default_val("auto");
-  cmd->add_option("--repeat", opt->repeat, "repetitions; the best time of each peer counts")->default_val(3)->check(CLI::Range(1, 100));
+  cmd->add_option("--repeat", opt->repeat, "repetitions; the best time of each peer counts")
+      ->default_val(3)
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--seed", opt->seed, "seed of the secondary rays' directions")->default_val(1);
-  cmd->add_option("--dump-disagreements", opt->dump, "print up to this many rays of each set on which the peers disagree")
+  cmd->add_option("--dump-disagreements", opt->dump,
+                  "print up to this many rays of each set on which the peers disagree")
       ->default_val(0);
   cmd->callback([opt, &exitCode] {
     try {

@@ -69,9 +69,12 @@ struct PixelRays {
 
 const char* benchRayKindName(BenchRayKind kind) {
   switch (kind) {
-    case BenchRayKind::Primary: return "primary";
-    case BenchRayKind::Shadow: return "shadow";
-    case BenchRayKind::Secondary: return "secondary";
+    case BenchRayKind::Primary:
+      return "primary";
+    case BenchRayKind::Shadow:
+      return "shadow";
+    case BenchRayKind::Secondary:
+      return "secondary";
   }
   return "?";
 }
@@ -86,33 +89,34 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
   const std::size_t pixels = std::size_t(width) * std::size_t(height);
   out.primary.rays.resize(pixels);
   std::vector<PixelRays> perPixel(pixels);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      const int x = int(i % std::size_t(width)), y = int(i / std::size_t(width));
-      const Ray eye = toFloat(camera.pixelCentreRay(x, y));
-      out.primary.rays[i] = eye;
-      const auto hit = world.intersect(eye, kInfinity);
-      if (!hit) continue;
-      PixelRays& pr = perPixel[i];
-      pr.hit = true;
-      const SurfacePoint sp = world.surface(eye, *hit);
-      const Vec3 facing = dot(sp.ng, eye.dir) > 0 ? -sp.ng : sp.ng;
-      if (light.present) {
-        pr.shadow = true;
-        if (light.directional) {
-          pr.shadowRay = Ray{leave(sp, light.towards), toFloat(light.towards)};
-          pr.shadowTmax = kInfinity;
-        } else {
-          const Vec3 o = leave(sp, light.position - sp.p);
-          pr.shadowRay = Ray{o, toFloat(light.position - o)};
-          pr.shadowTmax = 1;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          const int x = int(i % std::size_t(width)), y = int(i / std::size_t(width));
+          const Ray eye = toFloat(camera.pixelCentreRay(x, y));
+          out.primary.rays[i] = eye;
+          const auto hit = world.intersect(eye, kInfinity);
+          if (!hit) continue;
+          PixelRays& pr = perPixel[i];
+          pr.hit = true;
+          const SurfacePoint sp = world.surface(eye, *hit);
+          const Vec3 facing = dot(sp.ng, eye.dir) > 0 ? -sp.ng : sp.ng;
+          if (light.present) {
+            pr.shadow = true;
+            if (light.directional) {
+              pr.shadowRay = Ray{leave(sp, light.towards), toFloat(light.towards)};
+              pr.shadowTmax = kInfinity;
+            } else {
+              const Vec3 o = leave(sp, light.position - sp.p);
+              pr.shadowRay = Ray{o, toFloat(light.position - o)};
+              pr.shadowTmax = 1;
+            }
+          }
+          const RandomStream rs = RandomStream::make(seed, std::uint32_t(i), 0, 1);
+          const Vec3 d = Frame::fromZ(facing).toWorld(sampleCosineHemisphere(rs.uniform(0), rs.uniform(1)));
+          pr.secondaryRay = Ray{leave(sp, d), toFloat(normalize(d))};
         }
-      }
-      const RandomStream rs = RandomStream::make(seed, std::uint32_t(i), 0, 1);
-      const Vec3 d = Frame::fromZ(facing).toWorld(sampleCosineHemisphere(rs.uniform(0), rs.uniform(1)));
-      pr.secondaryRay = Ray{leave(sp, d), toFloat(normalize(d))};
-    }
-  });
+      });
   out.primary.tmax.assign(pixels, kInfinity);
   for (const PixelRays& pr : perPixel) {
     if (!pr.hit) continue;

@@ -60,6 +60,17 @@ TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads
   });
 }
 
+TraversalStats countRaygrid(const World& world, const BenchRaySet& set) {
+  TraversalStats stats;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    if (set.kind == BenchRayKind::Shadow)
+      (void)world.occluded(set.rays[i], set.tmax[i], &stats);
+    else
+      (void)world.intersect(set.rays[i], set.tmax[i], &stats);
+  }
+  return stats;
+}
+
 #ifdef RAYGRID_HAVE_EMBREE
 TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int threads, BenchResults& results) {
   results.assign(set.size(), kInfinity);

@@ -18,6 +18,9 @@ struct TraceTiming {
 // threads: 1 traces on the calling thread; n > 1 uses a TBB arena of n threads.
 TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads, BenchResults& results);
 
+// Untimed: what the grid did for this set (cells visited and primitives tested), one thread.
+TraversalStats countRaygrid(const World& world, const BenchRaySet& set);
+
 #ifdef RAYGRID_HAVE_EMBREE
 // rtcIntersect1 / rtcOccluded1 per ray, the ray converted to float in the loop (a few
 // nanoseconds against the traversal, and what an application would do).
