@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "raygrid/accel/grid_traverse.h"
+#include "raygrid/accel/grid_triangle_pair.h"
 
 namespace raygrid {
 
@@ -19,7 +20,7 @@ inline bool isOccupied(const std::uint64_t* bits, std::ptrdiff_t cell) {
 struct NearestVisitor {
   NearestVisitor(const std::uint64_t* oc, const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr,
                  const Sphere* sp, const Ray& r, double tm)
-      : occupied(oc), offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm), limit(tm) {}
+      : occupied(oc), offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), pairRay(r), tmax(tm), limit(tm) {}
 
   const std::uint64_t* occupied;
   const std::uint32_t* offsets;
@@ -27,6 +28,7 @@ struct NearestVisitor {
   const Triangle* triangles;
   const Sphere* spheres;
   const Ray& ray;
+  PairRay pairRay;
   double tmax;
   double limit;  // exclusive bound for candidates: tmax, then just above the best t
   bool found = false;
@@ -49,20 +51,46 @@ struct NearestVisitor {
     const std::uint32_t index = ref & gridref::kIndexMask;
     double t, u, v;
     if (ref & gridref::kSphereBit) {
-      if (intersectSphere(spheres[index], ray, 0, limit, t)) accept(t, gridref::key(ref), {PrimKind::Sphere, index}, 0, 0);
+      if (intersectSphere(spheres[index], ray, 0, limit, t))
+        accept(t, gridref::key(ref), {PrimKind::Sphere, index}, 0, 0);
     } else if (intersectTriangle(triangles[index], ray, 0, limit, t, u, v)) {
       accept(t, gridref::key(ref), {PrimKind::Triangle, index}, u, v);
     }
   }
 
+  // Both in one go; the result is the same as testing a then b, since b is checked against
+  // the limit a may have lowered.
+  void testPair(std::uint32_t a, std::uint32_t b) {
+    tests += 2;
+    double t[2], u[2], v[2];
+    const std::uint32_t ia = a & gridref::kIndexMask, ib = b & gridref::kIndexMask;
+    const int mask = intersectTrianglePair(triangles[ia], triangles[ib], pairRay, limit, t, u, v);
+    if (mask & 1) accept(t[0], gridref::key(a), {PrimKind::Triangle, ia}, u[0], v[0]);
+    if ((mask & 2) && t[1] < limit) accept(t[1], gridref::key(b), {PrimKind::Triangle, ib}, u[1], v[1]);
+  }
+
   bool operator()(std::ptrdiff_t cell, double tExit) {
     ++cells;
-    if (isOccupied(occupied, cell))
+    if (isOccupied(occupied, cell)) {
+      // Triangles are tested two at a time; the nearest hit does not depend on the order of
+      // the tests (ties go to the smaller key whatever the order), so spheres go at once.
+      std::uint32_t waiting = 0;
+      bool haveWaiting = false;
       for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
         const std::uint32_t ref = refs[i];
         if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-        test(ref);
+        if (ref & gridref::kSphereBit) {
+          test(ref);
+        } else if (haveWaiting) {
+          testPair(waiting, ref);
+          haveWaiting = false;
+        } else {
+          waiting = ref;
+          haveWaiting = true;
+        }
       }
+      if (haveWaiting) test(waiting);
+    }
     // Every primitive that could be hit before tExit overlaps a cell visited so far (or is an
     // outlier, all tested before the walk).
     return (found ? best.t : tmax) <= tExit;
@@ -72,7 +100,7 @@ struct NearestVisitor {
 struct AnyVisitor {
   AnyVisitor(const std::uint64_t* oc, const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr,
              const Sphere* sp, const Ray& r, double tm)
-      : occupied(oc), offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), tmax(tm) {}
+      : occupied(oc), offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), pairRay(r), tmax(tm) {}
 
   const std::uint64_t* occupied;
   const std::uint32_t* offsets;
@@ -80,6 +108,7 @@ struct AnyVisitor {
   const Triangle* triangles;
   const Sphere* spheres;
   const Ray& ray;
+  PairRay pairRay;
   double tmax;
   bool hit = false;
   std::uint64_t cells = 0, tests = 0;
@@ -94,14 +123,34 @@ struct AnyVisitor {
     return hit;
   }
 
+  bool testPair(std::uint32_t a, std::uint32_t b) {
+    tests += 2;
+    double t[2], u[2], v[2];
+    hit = intersectTrianglePair(triangles[a & gridref::kIndexMask], triangles[b & gridref::kIndexMask], pairRay, tmax,
+                                t, u, v) != 0;
+    return hit;
+  }
+
   bool operator()(std::ptrdiff_t cell, double tExit) {
     ++cells;
-    if (isOccupied(occupied, cell))
+    if (isOccupied(occupied, cell)) {
+      std::uint32_t waiting = 0;
+      bool haveWaiting = false;
       for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
         const std::uint32_t ref = refs[i];
         if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-        if (test(ref)) return true;
+        if (ref & gridref::kSphereBit) {
+          if (test(ref)) return true;
+        } else if (haveWaiting) {
+          if (testPair(waiting, ref)) return true;
+          haveWaiting = false;
+        } else {
+          waiting = ref;
+          haveWaiting = true;
+        }
       }
+      if (haveWaiting && test(waiting)) return true;
+    }
     return tmax <= tExit;
   }
 };
@@ -109,7 +158,8 @@ struct AnyVisitor {
 }  // namespace
 
 std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* stats) const {
-  NearestVisitor visit(m_occupied.data(), m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
+  NearestVisitor visit(m_occupied.data(), m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r,
+                       tmax);
   if (!(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return std::nullopt;
   for (std::uint32_t ref : m_outliers) visit.test(ref);
   walk(r, tmax, visit);
