@@ -161,7 +161,9 @@ int runBench(const BenchOptions& opt) {
   report.repeat = std::max(1, opt.repeat);
 
   SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
-  if (opt.peer == "embree") roundGeometryToFloat(desc);
+#ifdef RAYGRID_HAVE_EMBREE
+  if (opt.peer == "embree") roundGeometryToFloat(desc);  // both peers then hold the same float scene
+#endif
   GridSettings gs;
   gs.resolution = GridResolution::parse(opt.grid);
   const auto w0 = std::chrono::steady_clock::now();
