@@ -81,13 +81,14 @@ int runRender(const RenderOptions& opt) {
   std::signal(SIGINT, previous);
   const RenderProgress done = renderer.progress();
   progress.finish(done);
-  const auto t3 = Clock::now();
 
   Image image = renderer.snapshot();
   saveImage(image, opt.output, ImageWriteOptions{opt.srgb});
   if (opt.stats) {
+    // The render time is the renderer's own (from the first pass to the last), not the polling
+    // loop's, whose 50 ms steps would blur short renders.
     StatsTimes times{std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-                     std::chrono::duration<double>(t3 - t2).count()};
+                     renderer.stats().seconds};
     printStats(stderr, desc, world, renderer, times);
   }
   if (!done.finished) {
