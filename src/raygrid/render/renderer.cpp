@@ -39,14 +39,19 @@ void Renderer::setWorld(const World& world) {
 void Renderer::render(const Camera& camera) {
   std::lock_guard lock(m_controlMutex);
   joinWorker();
+  prepareFrame(camera);
+  runPasses();
+}
+
+void Renderer::prepareFrame(const Camera& camera) {
   m_camera = camera;
-  m_cancel = false;
   if (m_film->width() != m_settings.width || m_film->height() != m_settings.height)
     m_film = std::make_unique<Film>(m_settings.width, m_settings.height);
   else
     m_film->clear();
+  m_cancel = false;
+  m_paused = false;
   resetProgress();
-  runPasses();
 }
 
 void Renderer::start(const Camera& camera) { restart(camera, m_settings); }
@@ -58,14 +63,7 @@ void Renderer::restart(const Camera& camera, const RenderSettings& settings) {
   cancel();      // workers drop their queues at the next ray
   joinWorker();  // after this nothing of the old frame can reach the film
   m_settings = settings;
-  m_camera = camera;
-  if (m_film->width() != settings.width || m_film->height() != settings.height)
-    m_film = std::make_unique<Film>(settings.width, settings.height);
-  else
-    m_film->clear();
-  m_cancel = false;
-  m_paused = false;
-  resetProgress();
+  prepareFrame(camera);
   launch();
 }
 

@@ -79,6 +79,8 @@ class Renderer {
   // them to the film unless the render was cancelled meanwhile.
   void renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats);
   void launch();
+  // With the workers joined: sizes the film to the settings and clears it, resets progress.
+  void prepareFrame(const Camera& camera);
   void resetProgress();
   void joinWorker();
 
