@@ -26,15 +26,7 @@ done
 
 spd=../shared/scenes/spd
 [ -d "$spd" ] || { echo "spd-bench: $spd is absent" >&2; exit 1; }
-need=()
-command -v gnuplot >/dev/null || need+=(gnuplot-nox)
-command -v python3 >/dev/null || need+=(python3)
-if [ ${#need[@]} -gt 0 ]; then
-  echo "spd-bench: installing ${need[*]}" >&2
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
-fi
+tools/apt-install.sh spd-bench gnuplot-nox python3
 if [ ! -x "$build/raygrid" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRAYGRID_VIEWER=OFF >/dev/null
   cmake --build "$build" -j"$(nproc)" --target raygrid_cli

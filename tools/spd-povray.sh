@@ -20,16 +20,7 @@ done
 
 spd=../shared/scenes/spd
 [ -d "$spd/pov" ] || { echo "spd-povray: $spd/pov is absent" >&2; exit 1; }
-need=()
-command -v povray >/dev/null || need+=(povray)
-command -v python3 >/dev/null || need+=(python3)
-command -v xz >/dev/null || need+=(xz-utils)
-if [ ${#need[@]} -gt 0 ]; then
-  echo "spd-povray: installing ${need[*]}" >&2
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
-fi
+tools/apt-install.sh spd-povray povray python3 xz-utils
 if [ ! -x "$build/raygrid" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRAYGRID_VIEWER=OFF >/dev/null
   cmake --build "$build" -j"$(nproc)" --target raygrid_cli
