@@ -201,3 +201,14 @@ TEST(RenderCommand, ImpossibleResolutionIsRefusedBeforeAllocating) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ViewCommand, ImpossibleResolutionIsRefusedBeforeOpeningAWindow) {
+  EXPECT_EQ(run(kBinary + " view " + kDefaultScene + " --res 65536x65536"), 1);
+  EXPECT_NE(lastStderr().find("GiB of film"), std::string::npos) << lastStderr();
+  EXPECT_EQ(run(kBinary + " view " + kDefaultScene + " --res 0x3"), 1);
+  EXPECT_NE(lastStderr().find("resolution '0x3'"), std::string::npos) << lastStderr();
+}
+
+}  // namespace

@@ -28,17 +28,6 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSigint(int) { g_interrupted = true; }
 
-// The film holds a colour sum and a weight sum per pixel; refuse one that cannot fit in memory
-// with a clear message instead of failing inside an allocation.
-void checkFilmFits(const RenderSettings& s) {
-  const double bytes = double(s.width) * double(s.height) * double(sizeof(Color) + sizeof(double));
-  const double physical = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
-  if (physical > 0 && bytes > 0.5 * physical)
-    throw std::runtime_error(
-        fmt::format("image {}x{} needs {:.1f} GiB of film, more than half of this machine's {:.1f} GiB", s.width,
-                    s.height, bytes / (1 << 30), physical / (1 << 30)));
-}
-
 int runRender(const RenderOptions& opt) {
   using Clock = std::chrono::steady_clock;
   checkOutputPath(opt.output);
@@ -57,7 +46,7 @@ int runRender(const RenderOptions& opt) {
   const auto t2 = Clock::now();
 
   RenderSettings settings = opt.settings(desc);
-  checkFilmFits(settings);
+  checkFilmFits(settings.width, settings.height);
   Renderer renderer(world, settings);
   const Camera camera(sceneCamera(desc, world), settings.width, settings.height);
 

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 namespace raygrid {
@@ -28,6 +30,15 @@ Dialect parseDialect(const std::string& text) {
   if (text == "princeton") return Dialect::Princeton;
   if (text == "jhu" || text == "uva") return Dialect::Jhu;
   throw std::invalid_argument(fmt::format("dialect '{}': expected auto, princeton or jhu", text));
+}
+
+void checkFilmFits(int width, int height) {
+  // The film holds a colour sum and a weight sum per pixel.
+  const double bytes = double(width) * double(height) * double(sizeof(Color) + sizeof(double));
+  const double physical = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (physical > 0 && bytes > 0.5 * physical)
+    throw std::runtime_error(fmt::format("image {}x{} needs {:.1f} GiB of film, more than half of this machine's {:.1f} GiB",
+                                         width, height, bytes / (1 << 30), physical / (1 << 30)));
 }
 
 CameraDesc sceneCamera(const SceneDesc& desc, const World& world) {

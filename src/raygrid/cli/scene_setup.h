@@ -19,6 +19,10 @@ struct Resolution {
 Resolution parseResolution(const std::string& text);
 Dialect parseDialect(const std::string& text);
 
+// Refuses (std::runtime_error) a film of width x height that could not fit in memory, with a
+// clear message instead of a failure inside an allocation.
+void checkFilmFits(int width, int height);
+
 // The scene's camera, or one that frames the world when the scene has none.
 CameraDesc sceneCamera(const SceneDesc& desc, const World& world);
 

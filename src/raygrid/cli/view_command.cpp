@@ -9,6 +9,7 @@
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/scene_setup.h"
 #include "raygrid/scene/scene_desc.h"
 
 #ifdef RAYGRID_HAVE_VIEWER
@@ -33,39 +34,19 @@ struct ViewArgs {
   std::string dialect = "auto";
 };
 
-// "WxH" with positive integers; throws std::invalid_argument naming the option.
-void parseResolution(const std::string& text, int& w, int& h) {
-  const auto x = text.find('x');
-  auto number = [&](std::string_view part) {
-    int v = 0;
-    const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
-    if (part.empty() || ec != std::errc() || p != part.data() + part.size() || v <= 0)
-      throw std::invalid_argument(fmt::format("--res '{}': expected WIDTHxHEIGHT with positive integers", text));
-    return v;
-  };
-  if (x == std::string::npos) throw std::invalid_argument(fmt::format("--res '{}': expected WIDTHxHEIGHT", text));
-  const std::string_view all(text);
-  w = number(all.substr(0, x));
-  h = number(all.substr(x + 1));
-}
-
-Dialect parseDialect(const std::string& text) {
-  if (text == "auto") return Dialect::Auto;
-  if (text == "princeton") return Dialect::Princeton;
-  if (text == "jhu") return Dialect::Jhu;
-  throw std::invalid_argument(fmt::format("--dialect '{}': expected auto, princeton or jhu", text));
-}
-
 int runView(const ViewArgs& a) {
   // Options are checked the same way with or without a viewer, so a typo is reported first.
   int width = 0, height = 0;
   GridResolution grid;
   Dialect dialect = Dialect::Auto;
   try {
-    parseResolution(a.res, width, height);
+    const Resolution res = parseResolution(a.res);
+    width = res.width;
+    height = res.height;
+    checkFilmFits(width, height);
     grid = GridResolution::parse(a.grid);
     dialect = parseDialect(a.dialect);
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {
     fmt::print(stderr, "raygrid view: {}\n", e.what());
     return 1;
   }
