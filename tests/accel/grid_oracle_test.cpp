@@ -22,10 +22,23 @@ std::string describe(const Ray& r, double tmax) {
                      r.dir.y, r.dir.z, tmax);
 }
 
+// The nested level three ways: none (a flat grid), the default, and one that splits every
+// occupied top cell finely, so that each scene is walked through one and two levels.
+struct Nesting {
+  const char* name;
+  double lambda;
+  std::size_t threshold;
+};
+constexpr Nesting kNestings[] = {{"flat", 0, 0}, {"nested", kNestedLambda, kNestThreshold}, {"fine", 8, 0}};
+
 // Returns the number of rays that hit, so a test can insist that it exercised something.
-int expectMatchesBruteForce(const GeneratedScene& scene, GridResolution res, int rayCount, std::uint64_t seed) {
+int expectMatchesBruteForce(const GeneratedScene& scene, GridResolution res, int rayCount, std::uint64_t seed,
+                            const Nesting& nesting) {
+  GridSettings settings{res};
+  settings.nestedLambda = nesting.lambda;
+  settings.nestThreshold = nesting.threshold;
   Grid grid;
-  grid.build(scene.triangles, scene.spheres, GridSettings{res});
+  grid.build(scene.triangles, scene.spheres, settings);
   const GridResolution r = grid.resolution();
   int hits = 0, mismatches = 0;
   // Rays aimed at the grid's cells, and rays over the whole scene (outliers lie outside the grid).
@@ -42,7 +55,8 @@ int expectMatchesBruteForce(const GeneratedScene& scene, GridResolution res, int
     if (ok && expected)
       ok = expected->prim == got->prim && expected->t == got->t && expected->u == got->u && expected->v == got->v;
     if (!ok && ++mismatches <= 5) {
-      ADD_FAILURE() << scene.name << " at " << r.str() << ": " << describe(ray, tmax) << "\n  brute: "
+      ADD_FAILURE() << scene.name << " at " << r.str() << " (" << nesting.name << "): " << describe(ray, tmax)
+                    << "\n  brute: "
                     << (expected ? fmt::format("t={} kind={} index={}", expected->t, int(expected->prim.kind),
                                                expected->prim.index)
                                  : "miss")
@@ -52,7 +66,17 @@ int expectMatchesBruteForce(const GeneratedScene& scene, GridResolution res, int
                     << " occluded=" << occ;
     }
   }
-  EXPECT_EQ(mismatches, 0) << scene.name << " at " << r.str();
+  EXPECT_EQ(mismatches, 0) << scene.name << " at " << r.str() << " (" << nesting.name << ")";
+  return hits;
+}
+
+// Every nesting; returns the hits of the default one.
+int expectMatchesBruteForce(const GeneratedScene& scene, GridResolution res, int rayCount, std::uint64_t seed) {
+  int hits = 0;
+  for (const Nesting& n : kNestings) {
+    const int h = expectMatchesBruteForce(scene, res, rayCount, seed, n);
+    if (n.lambda == kNestedLambda) hits = h;
+  }
   return hits;
 }
 
@@ -123,8 +147,8 @@ TEST(GridOracle, ConcurrentQueriesAgreeWithSerialOnes) {
   const auto scene = testing::awkwardMix(7);
   Grid grid;
   grid.build(scene.triangles, scene.spheres, GridSettings{});
-  const auto rays = adversarialRays(grid.bounds(), grid.resolution().nx, grid.resolution().ny,
-                                    grid.resolution().nz, 4000, 8);
+  const auto rays =
+      adversarialRays(grid.bounds(), grid.resolution().nx, grid.resolution().ny, grid.resolution().nz, 4000, 8);
   std::vector<std::optional<Hit>> serial;
   for (const auto& [ray, tmax] : rays) serial.push_back(grid.intersect(ray, tmax, nullptr));
   std::vector<int> mismatches(4, 0);
@@ -159,8 +183,8 @@ TEST(GridOracle, WorldWithPlanesMatchesItsBruteForce) {
     const World world = World::build(desc, GridSettings{res});
     const auto& g = world.grid();
     int mismatches = 0;
-    for (const auto& [ray, tmax] : adversarialRays(g.bounds(), g.resolution().nx, g.resolution().ny,
-                                                   g.resolution().nz, 3000, 9)) {
+    for (const auto& [ray, tmax] :
+         adversarialRays(g.bounds(), g.resolution().nx, g.resolution().ny, g.resolution().nz, 3000, 9)) {
       const auto expected = world.intersectBruteForce(ray, tmax);
       const auto got = world.intersect(ray, tmax);
       const bool same = expected.has_value() == got.has_value() &&

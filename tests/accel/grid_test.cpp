@@ -1,7 +1,9 @@
 // Grid unit tests: resolution text, the automatic rule, memory refusal, degenerate scenes,
-// mailboxing, early termination, statistics and occupancy.
+// mailboxing, early termination, empty-space leaps, nesting, statistics and occupancy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <stdexcept>
 
 #include "grid_test_scenes.h"
@@ -98,14 +100,17 @@ TEST(GridMemory, RefusesAResolutionOverTheLimitNamingItAndTheNumbers) {
 }
 
 TEST(GridMemory, CountsReferencesTowardsTheLimit) {
-  // A quad filling a 100x100x1 grid: the 40 kB of offsets fit, the references on top do not.
+  // A quad filling a 100x100x1 grid: the 90 kB of top-cell records fit under 120 kB, the leaves
+  // (offsets and two references per cell) on top do not.
   const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 0, 0}, {0, 1, 0}),
                                    Triangle::fromVertices({1, 1, 0}, {1, 0, 0}, {0, 1, 0})};
   Grid grid;
-  EXPECT_THROW(grid.build(tris, {}, GridSettings{{100, 100, 1}, 70'000}), std::runtime_error);
-  grid.build(tris, {}, GridSettings{{100, 100, 1}, 200'000});
-  EXPECT_LE(grid.memoryBytes(), 200'000u);
-  EXPECT_EQ(grid.memoryBytes(), gridMemoryBytes(grid.cellCount(), grid.occupancy().totalRefs));
+  EXPECT_THROW(grid.build(tris, {}, GridSettings{{100, 100, 1}, 120'000}), std::runtime_error);
+  grid.build(tris, {}, GridSettings{{100, 100, 1}, 300'000});
+  EXPECT_LE(grid.memoryBytes(), 300'000u);
+  const GridStats s = grid.occupancy();
+  EXPECT_EQ(s.leafCells, 10'000u);  // two references a cell: none is crowded enough to nest
+  EXPECT_EQ(grid.memoryBytes(), twoLevelMemoryBytes(grid.cellCount(), s.leafCells, s.leafRefs));
 }
 
 TEST(GridMemory, AutoLowersItsResolutionInsteadOfRefusing) {
@@ -203,68 +208,92 @@ TEST(GridDegenerate, NonFiniteRaysAndTmaxMissQuietly) {
   EXPECT_FALSE(grid.occluded(Ray{{0.5, 0.5, 0.5}, {0, 0, 1}}, 0, nullptr));
 }
 
-TEST(GridMailbox, APrimitiveSpanningManyCellsIsTestedOncePerRay) {
-  // One huge triangle and one big sphere in a 64^3 grid; rays that cross hundreds of cells.
+// A grid without the nested level, for tests about the top cells themselves.
+GridSettings flatGrid(GridResolution res) {
+  GridSettings s;
+  s.resolution = res;
+  s.nestedLambda = 0;
+  return s;
+}
+
+TEST(GridMailbox, ASphereSpanningManyCellsIsTestedOncePerRay) {
+  // One big sphere in a 64^3 grid; rays that cross hundreds of the cells holding it.
   Sphere big;
   big.center = {0.5, 0.5, 0.5};
   big.radius = 0.45;
   const std::vector<Sphere> spheres{big};
-  const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 0, 1}, {0, 1, 1})};
   Grid grid;
-  grid.build(tris, spheres, GridSettings{{64, 64, 64}});
-  EXPECT_EQ(grid.occupancy().multiCellPrims, 2u);
+  grid.build({}, spheres, GridSettings{{64, 64, 64}});
+  EXPECT_EQ(grid.occupancy().multiCellPrims, 1u);
   testing::Draw d(4);
   for (int i = 0; i < 500; ++i) {
     const Ray r{grid.bounds().center() + d.direction() * 3, d.direction()};
     TraversalStats stats;
     (void)grid.intersect(r, kInfinity, &stats);
-    EXPECT_LE(stats.primTests, 2u);
+    EXPECT_LE(stats.primTests, 1u);
     TraversalStats occ;
     (void)grid.occluded(r, kInfinity, &occ);
-    EXPECT_LE(occ.primTests, 2u);
+    EXPECT_LE(occ.primTests, 1u);
   }
-  // A ray in the triangle's plane (so it never hits it), visiting many cells that hold it.
-  Grid alone;
-  alone.build(tris, {}, GridSettings{{64, 64, 64}});
-  TraversalStats stats;
-  (void)alone.intersect(Ray{{0.01, 0.5, 0.51}, {1, 0, 1}}, kInfinity, &stats);
-  EXPECT_GT(stats.cellsVisited, 50u);
-  EXPECT_LE(stats.primTests, 2u);
 }
 
-TEST(GridMailbox, StaysExactWhenARayMeetsHundredsOfMultiCellPrimitives) {
-  // 690 long thin triangles along x, each in all 200 cells; a ray along x just beside them
+TEST(GridMailbox, TrianglesAreRetestedInEveryLeafYetTheAnswerStaysExact) {
+  // Triangles skip the mailbox (a retest is cheaper than the lookup): a huge triangle met in many
+  // cells is tested in each, and the nearest hit is still the brute force's.
+  const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 0, 1}, {0, 1, 1}),
+                                   Triangle::fromVertices({0, 0, 0.2}, {1, 0, 0.2}, {0, 1, 0.2})};
+  Grid grid;
+  grid.build(tris, {}, GridSettings{{64, 64, 64}});
+  testing::Draw d(5);
+  for (int i = 0; i < 500; ++i) {
+    const Ray r{grid.bounds().center() + d.direction() * 3, d.direction()};
+    const auto expected = testing::bruteForce(tris, {}, r, kInfinity);
+    const auto h = grid.intersect(r, kInfinity, nullptr);
+    ASSERT_EQ(h.has_value(), expected.has_value());
+    if (h) {
+      EXPECT_EQ(h->prim, expected->prim);
+      EXPECT_EQ(h->t, expected->t);
+    }
+    EXPECT_EQ(grid.occluded(r, kInfinity, nullptr), expected.has_value());
+  }
+}
+
+TEST(GridMailbox, StaysExactWhenARayMeetsHundredsOfMultiCellSpheres) {
+  // 690 big spheres, nearly concentric, each in 160 of the 200 cells; a ray along x beside them
   // meets every one in every cell and must test each once (the table grows past 40 entries).
-  std::vector<Triangle> tris;
+  std::vector<Sphere> spheres;
   for (int i = 0; i < 690; ++i) {
-    const double y = 0.5 + 1e-4 * (i % 30), z = 0.5 + 1e-4 * (i / 30);
-    tris.push_back(Triangle::fromVertices({0, y, z}, {1, y + 1e-3, z}, {1, y, z + 1e-3}));
+    Sphere s;
+    s.center = {0.5, 0.5 + 1e-4 * (i % 30), 0.5 + 1e-4 * (i / 30)};
+    s.radius = 0.4;
+    spheres.push_back(s);
   }
   Grid grid;
-  grid.build(tris, {}, GridSettings{{200, 1, 1}});
+  grid.build({}, spheres, flatGrid({200, 1, 1}));  // nested grids would resolve the ray clear of the spheres
   TraversalStats stats;
-  const double below = grid.bounds().lo.y * 0.5 + 0.5 * 0.5;  // inside the cushion, under every triangle
-  EXPECT_FALSE(grid.intersect(Ray{{-1, below, below}, {1, 0, 0}}, kInfinity, &stats));
+  const double beside = grid.bounds().lo.y + 1e-3;  // in the box, outside every sphere
+  EXPECT_FALSE(grid.intersect(Ray{{-1, beside, beside}, {1, 0, 0}}, kInfinity, &stats));
   EXPECT_EQ(stats.primTests, 690u);
-  EXPECT_EQ(stats.cellsVisited, 200u);
 }
 
-TEST(GridMailbox, PastItsCapacityAPrimitiveMayBeRetestedButTheAnswerStaysExact) {
-  // 1500 slivers in every one of 100 cells, the last of them hit: more distinct multi-cell
+TEST(GridMailbox, PastItsCapacityASphereMayBeRetestedButTheAnswerStaysExact) {
+  // 1500 spheres in most of 100 cells, then a wall that is hit: more distinct multi-cell
   // primitives than the mailbox holds.
-  std::vector<Triangle> tris;
+  std::vector<Sphere> spheres;
   for (int i = 0; i < 1500; ++i) {
-    const double y = 0.5 + 1e-4 * (i % 40), z = 0.5 + 1e-4 * (i / 40);
-    tris.push_back(Triangle::fromVertices({0, y, z}, {1, y + 1e-3, z}, {1, y, z + 1e-3}));
+    Sphere s;
+    s.center = {0.5, 0.5 + 1e-4 * (i % 40), 0.5 + 1e-4 * (i / 40)};
+    s.radius = 0.4;
+    spheres.push_back(s);
   }
-  tris.push_back(Triangle::fromVertices({0.95, 0, 0}, {0.95, 2, 0}, {0.95, 0, 2}));
+  const std::vector<Triangle> tris{Triangle::fromVertices({0.95, -1, -1}, {0.95, 3, -1}, {0.95, -1, 3})};
   Grid grid;
-  grid.build(tris, {}, GridSettings{{100, 1, 1}});
-  const double below = grid.bounds().lo.y * 0.5 + 0.5 * 0.5;
-  const Ray r{{-1, below, below}, {1, 0, 0}};
+  grid.build(tris, spheres, flatGrid({100, 1, 1}));
+  const double beside = 0.1 + 1e-3;
+  const Ray r{{-1, beside, beside}, {1, 0, 0}};
   TraversalStats stats;
   const auto h = grid.intersect(r, kInfinity, &stats);
-  const auto expected = testing::bruteForce(tris, {}, r, kInfinity);
+  const auto expected = testing::bruteForce(tris, spheres, r, kInfinity);
   ASSERT_TRUE(h);
   ASSERT_TRUE(expected);
   EXPECT_EQ(h->prim, expected->prim);
@@ -348,6 +377,79 @@ TEST(GridOutliers, AHugeFloorStaysOutOfTheCellsAndIsStillHit) {
   const auto few = testing::teapotInStadium(3, 1e3);
   grid.build(few.triangles, few.spheres, GridSettings{});
   EXPECT_TRUE(grid.outliers().empty());
+}
+
+TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCell) {
+  // Sparse spheres: most cells empty, at all sorts of distances from the occupied ones.
+  const auto scene = testing::randomSpheres(12, 0.02, 9);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, flatGrid({23, 17, 29}));
+  const GridResolution n = grid.resolution();
+  std::vector<std::array<int, 3>> occupied;
+  for (int z = 0; z < n.nz; ++z)
+    for (int y = 0; y < n.ny; ++y)
+      for (int x = 0; x < n.nx; ++x)
+        if (!grid.cell(x, y, z).empty()) occupied.push_back({x, y, z});
+  ASSERT_FALSE(occupied.empty());
+  int largest = 0;
+  for (int z = 0; z < n.nz; ++z)
+    for (int y = 0; y < n.ny; ++y)
+      for (int x = 0; x < n.nx; ++x) {
+        int d = 255;
+        for (const auto& o : occupied)
+          d = std::min(d, std::max({std::abs(x - o[0]), std::abs(y - o[1]), std::abs(z - o[2])}));
+        ASSERT_EQ(grid.emptyDistance(x, y, z), d) << x << "," << y << "," << z;
+        largest = std::max(largest, d);
+      }
+  EXPECT_GE(largest, 5);  // the scene exercised long distances, not only neighbours
+}
+
+TEST(GridEmptySpace, ARayLeapsAcrossEmptySpaceToTheHit) {
+  // Two small triangles in opposite corners of a 100^3 grid; a ray from one to the other crosses
+  // about 300 cells, nearly all empty, and visits a handful.
+  const std::vector<Triangle> tris{
+      Triangle::fromVertices({0, 0, 0}, {0.01, 0, 0}, {0, 0.01, 0}),
+      Triangle::fromVertices({1, 1, 1}, {0.99, 1, 1}, {1, 0.99, 1}),
+      Triangle::fromVertices({0.97, 0.97, 0.995}, {1.01, 0.97, 0.995}, {0.97, 1.01, 0.995})};
+  Grid grid;
+  grid.build(tris, {}, flatGrid({100, 100, 100}));
+  const Ray r{{0.002, 0.003, 0.001}, normalize(Vec3{0.98, 0.981, 0.99})};
+  TraversalStats stats;
+  const auto h = grid.intersect(r, kInfinity, &stats);
+  const auto expected = testing::bruteForce(tris, {}, r, kInfinity);
+  ASSERT_TRUE(h);
+  ASSERT_TRUE(expected);
+  EXPECT_EQ(h->prim, expected->prim);
+  EXPECT_EQ(h->t, expected->t);
+  EXPECT_LT(stats.cellsVisited, 40u);
+  EXPECT_TRUE(grid.occluded(r, kInfinity, nullptr));
+  EXPECT_FALSE(grid.occluded(r, h->t * 0.5, nullptr));
+}
+
+TEST(GridNesting, CrowdedCellsGetNestedGridsAndSparseOnesDoNot) {
+  // A dense mesh in one corner and a lone triangle far away, under a coarse top grid.
+  auto scene = testing::denseMesh(30, 0);
+  scene.triangles.push_back(Triangle::fromVertices({5, 5, 5}, {5.01, 5, 5}, {5, 5.01, 5}));
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{{4, 4, 4}});
+  const GridStats s = grid.occupancy();
+  EXPECT_GT(s.nestedGrids, 0u);
+  EXPECT_GT(s.leafCells, s.nonEmptyCells);
+  EXPECT_LT(s.maxRefsPerLeaf, s.maxRefsPerCell);
+  EXPECT_EQ(grid.nestedResolution(3, 3, 3), (GridResolution{1, 1, 1}));  // the lone triangle
+  EXPECT_EQ(grid.nestedResolution(-1, 0, 0), (GridResolution{0, 0, 0}));
+  // The union of a top cell's leaves is what the top level binned there.
+  Grid flat;
+  flat.build(scene.triangles, scene.spheres, flatGrid({4, 4, 4}));
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x) {
+        const auto nested = grid.cell(x, y, z), top = flat.cell(x, y, z);
+        // A leaf can only drop a primitive that touches its top cell within the top margin.
+        EXPECT_LE(nested.size(), top.size());
+        EXPECT_GE(nested.size() + 2, top.size());
+        EXPECT_TRUE(std::includes(top.begin(), top.end(), nested.begin(), nested.end()));
+      }
 }
 
 TEST(GridBinning, BigDiagonalTriangleDoesNotFillItsWholeBox) {

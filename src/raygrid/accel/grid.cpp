@@ -11,23 +11,18 @@ namespace raygrid {
 
 namespace {
 
-inline bool isOccupied(const std::uint64_t* bits, std::ptrdiff_t cell) {
-  return (bits[std::size_t(cell) >> 6] >> (std::size_t(cell) & 63)) & 1;
-}
-
 // What both queries share: the data they read, their counters and mailbox, and the loop over a
-// cell's references, which pairs triangles for the SSE2 test. Derived supplies test(ref) and
-// testPair(a, b), each returning true when the walk may stop at once, and mayStop(tExit), asked
-// after every cell.
+// leaf cell's references, which pairs triangles for the SSE2 test. Derived supplies test(ref)
+// and testPair(a, b), each returning true when the walk may stop at once, and mayStop(tExit),
+// asked after every cell. Only spheres go through the mailbox: two triangles are cheaper to test
+// again than to look up (measured: fewer instructions and branch misses, faster on every SPD
+// scene tried, the thin facets of rings included), and a repeated test cannot change the answer.
 template <class Derived>
 struct CellVisitor {
-  CellVisitor(const std::uint64_t* oc, const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr,
-              const Sphere* sp, const Ray& r, double tm)
-      : occupied(oc), offsets(o), refs(rf), triangles(tr), spheres(sp), ray(r), pairRay(r), tmax(tm) {}
+  CellVisitor(const Grid::Leaves& l, const Triangle* tr, const Sphere* sp, const Ray& r, double tm)
+      : leaves(l), triangles(tr), spheres(sp), ray(r), pairRay(r), tmax(tm) {}
 
-  const std::uint64_t* occupied;
-  const std::uint32_t* offsets;
-  const std::uint32_t* refs;
+  Grid::Leaves leaves;
   const Triangle* triangles;
   const Sphere* spheres;
   const Ray& ray;
@@ -36,38 +31,36 @@ struct CellVisitor {
   std::uint64_t cells = 0, tests = 0;
   Mailbox mailbox;
 
-  bool operator()(std::ptrdiff_t cell, double tExit) {
+  // Leaf cell `cell`, which the ray leaves at tExit.
+  bool leaf(std::uint32_t cell, double tExit) {
     Derived& self = static_cast<Derived&>(*this);
-    ++cells;
-    if (isOccupied(occupied, cell)) {
-      std::uint32_t waiting = 0;
-      bool haveWaiting = false;
-      for (std::uint32_t i = offsets[cell], end = offsets[cell + 1]; i < end; ++i) {
-        const std::uint32_t ref = refs[i];
+    std::uint32_t waiting = 0;
+    bool haveWaiting = false;
+    for (std::uint32_t i = leaves.offsets[cell], end = leaves.offsets[cell + 1]; i < end; ++i) {
+      const std::uint32_t ref = leaves.refs[i];
+      if (ref & gridref::kSphereBit) {
         if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-        if (ref & gridref::kSphereBit) {
-          if (self.test(ref)) return true;
-        } else if (haveWaiting) {
-          if (self.testPair(waiting, ref)) return true;
-          haveWaiting = false;
-        } else {
-          waiting = ref;
-          haveWaiting = true;
-        }
+        if (self.test(ref)) return true;
+      } else if (haveWaiting) {
+        if (self.testPair(waiting, ref)) return true;
+        haveWaiting = false;
+      } else {
+        waiting = ref;
+        haveWaiting = true;
       }
-      if (haveWaiting && self.test(waiting)) return true;
     }
+    if (haveWaiting && self.test(waiting)) return true;
     return self.mayStop(tExit);
   }
 };
 
 // Nearest hit with the brute force's answer on ties: among equal t the smallest reference key
 // (triangles before spheres, each by index) wins, as in a loop that accepts only t < best.
-// The order of the tests does not change the answer, so spheres go at once and triangles in pairs.
+// The order of the tests does not change the answer, so spheres go at once and triangles in
+// pairs, and a primitive tested twice changes nothing.
 struct NearestVisitor : CellVisitor<NearestVisitor> {
-  NearestVisitor(const std::uint64_t* oc, const std::uint32_t* o, const std::uint32_t* rf, const Triangle* tr,
-                 const Sphere* sp, const Ray& r, double tm)
-      : CellVisitor(oc, o, rf, tr, sp, r, tm), limit(tm) {}
+  NearestVisitor(const Grid::Leaves& l, const Triangle* tr, const Sphere* sp, const Ray& r, double tm)
+      : CellVisitor(l, tr, sp, r, tm), limit(tm) {}
 
   double limit;  // exclusive bound for candidates: tmax, then just above the best t
   bool found = false;
@@ -88,7 +81,8 @@ struct NearestVisitor : CellVisitor<NearestVisitor> {
     const std::uint32_t index = ref & gridref::kIndexMask;
     double t, u, v;
     if (ref & gridref::kSphereBit) {
-      if (intersectSphere(spheres[index], ray, 0, limit, t)) accept(t, gridref::key(ref), {PrimKind::Sphere, index}, 0, 0);
+      if (intersectSphere(spheres[index], ray, 0, limit, t))
+        accept(t, gridref::key(ref), {PrimKind::Sphere, index}, 0, 0);
     } else if (intersectTriangle(triangles[index], ray, 0, limit, t, u, v)) {
       accept(t, gridref::key(ref), {PrimKind::Triangle, index}, u, v);
     }
@@ -141,8 +135,7 @@ struct AnyVisitor : CellVisitor<AnyVisitor> {
 }  // namespace
 
 std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* stats) const {
-  NearestVisitor visit(m_occupied.data(), m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r,
-                       tmax);
+  NearestVisitor visit(leafView(), m_triangles.data(), m_spheres.data(), r, tmax);
   if (!(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return std::nullopt;
   for (std::uint32_t ref : m_outliers) visit.test(ref);
   walk(r, tmax, visit);
@@ -155,7 +148,7 @@ std::optional<Hit> Grid::intersect(const Ray& r, double tmax, TraversalStats* st
 }
 
 bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
-  AnyVisitor visit(m_occupied.data(), m_offsets.data(), m_refs.data(), m_triangles.data(), m_spheres.data(), r, tmax);
+  AnyVisitor visit(leafView(), m_triangles.data(), m_spheres.data(), r, tmax);
   if (!(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return false;
   for (std::uint32_t ref : m_outliers)
     if (visit.test(ref)) break;
@@ -168,32 +161,50 @@ bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
 }
 
 std::size_t Grid::memoryBytes() const {
-  return (m_offsets.size() + m_refs.size() + m_outliers.size()) * sizeof(std::uint32_t) +
-         m_occupied.size() * sizeof(std::uint64_t);
+  return m_distance.size() + m_top.size() * sizeof(TopCell) +
+         (m_leafOffsets.size() + m_leafRefs.size() + m_outliers.size()) * sizeof(std::uint32_t);
 }
 
 GridStats Grid::occupancy() const {
   GridStats s;
   s.cells = cellCount();
-  s.totalRefs = m_refs.size();
+  s.totalRefs = m_topRefs;
+  s.maxRefsPerCell = m_maxTopRefs;
   s.multiCellPrims = m_multiCellPrims;
   s.outliers = m_outliers.size();
-  if (m_offsets.size() < 2) return s;
-  for (std::size_t c = 0; c + 1 < m_offsets.size(); ++c) {
-    const std::size_t n = m_offsets[c + 1] - m_offsets[c];
-    s.nonEmptyCells += n > 0;
-    s.maxRefsPerCell = std::max(s.maxRefsPerCell, n);
-  }
+  s.nestedGrids = m_nestedGrids;
+  if (m_topRefs > 0) s.nonEmptyCells = std::size_t(std::count(m_distance.begin(), m_distance.end(), std::uint8_t(0)));
+  s.leafCells = m_leafOffsets.empty() ? 0 : m_leafOffsets.size() - 1;
+  s.leafRefs = m_leafRefs.size();
+  for (std::size_t l = 0; l < s.leafCells; ++l)
+    s.maxRefsPerLeaf = std::max<std::size_t>(s.maxRefsPerLeaf, m_leafOffsets[l + 1] - m_leafOffsets[l]);
   s.meanRefsPerCell = s.cells ? double(s.totalRefs) / double(s.cells) : 0;
   s.meanRefsPerNonEmptyCell = s.nonEmptyCells ? double(s.totalRefs) / double(s.nonEmptyCells) : 0;
   return s;
 }
 
-std::span<const std::uint32_t> Grid::cell(int x, int y, int z) const {
-  if (m_offsets.size() < 2 || x < 0 || y < 0 || z < 0 || x >= m_res.nx || y >= m_res.ny || z >= m_res.nz) return {};
-  const std::size_t c = (std::size_t(z) * m_res.ny + std::size_t(y)) * m_res.nx + std::size_t(x);
-  if (c + 1 >= m_offsets.size()) return {};
-  return std::span<const std::uint32_t>(m_refs).subspan(m_offsets[c], m_offsets[c + 1] - m_offsets[c]);
+int Grid::emptyDistance(int x, int y, int z) const {
+  if (m_distance.empty() || x < 0 || y < 0 || z < 0 || x >= m_res.nx || y >= m_res.ny || z >= m_res.nz) return 255;
+  return m_distance[topIndex(x, y, z)];
+}
+
+GridResolution Grid::nestedResolution(int x, int y, int z) const {
+  if (m_top.empty() || x < 0 || y < 0 || z < 0 || x >= m_res.nx || y >= m_res.ny || z >= m_res.nz) return {};
+  const TopCell& tc = m_top[topIndex(x, y, z)];
+  return {tc.n[0], tc.n[1], tc.n[2]};
+}
+
+std::vector<std::uint32_t> Grid::cell(int x, int y, int z) const {
+  const GridResolution n = nestedResolution(x, y, z);
+  std::vector<std::uint32_t> keys;
+  if (n.nx == 0) return keys;
+  const std::uint32_t first = m_top[topIndex(x, y, z)].firstLeaf;
+  const std::uint32_t leaves = std::uint32_t(n.nx * n.ny * n.nz);
+  for (std::uint32_t i = m_leafOffsets[first]; i < m_leafOffsets[first + leaves]; ++i)
+    keys.push_back(gridref::key(m_leafRefs[i]));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
 }
 
 }  // namespace raygrid

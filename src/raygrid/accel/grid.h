@@ -1,5 +1,6 @@
-// Uniform grid over triangles and spheres: flat cell offsets into one reference array, 3D-DDA.
-// Built once in two linear passes (count, fill); traversal is const, allocation-free, thread-safe.
+// Two-level uniform grid over triangles and spheres: a top grid whose crowded cells hold nested
+// grids, leaf cells as offsets into one reference array, 3D-DDA at both levels. Traversal is const,
+// allocation-free and thread-safe.
 #pragma once
 
 #include <cstddef>
@@ -27,21 +28,34 @@ struct GridResolution {
   constexpr bool operator==(const GridResolution&) const = default;
 };
 
+// The nested level: a top cell holding more than kNestThreshold references gets its own grid
+// of about kNestedLambda cells per reference (docs/grid.md has the measurement behind both).
+constexpr double kNestedLambda = 2.0;
+constexpr std::size_t kNestThreshold = 4;
+constexpr int kMaxNestedPerAxis = 32;
+
 struct GridSettings {
-  GridResolution resolution;                            // auto by default
+  GridResolution resolution;                            // of the top level; auto by default
   std::size_t memoryLimitBytes = std::size_t(4) << 30;  // refuse grids larger than this
+  double lambda = 0;                                    // top-level cells per primitive for auto; 0: kAutoLambda
+  double nestedLambda = kNestedLambda;                  // 0: a flat grid, no nested level
+  std::size_t nestThreshold = kNestThreshold;
 };
 
 // Occupancy of a built grid, for `raygrid info` and for tuning.
 struct GridStats {
   std::size_t cells = 0;
   std::size_t nonEmptyCells = 0;
-  std::size_t totalRefs = 0;          // sum over cells of the references they hold
+  std::size_t totalRefs = 0;  // sum over cells of the references they hold
   std::size_t maxRefsPerCell = 0;
-  double meanRefsPerCell = 0;         // over all cells
+  double meanRefsPerCell = 0;  // over all cells
   double meanRefsPerNonEmptyCell = 0;
-  std::size_t multiCellPrims = 0;     // primitives referenced from more than one cell
-  std::size_t outliers = 0;           // huge primitives kept out of the cells, tested on every ray
+  std::size_t multiCellPrims = 0;  // primitives referenced from more than one top cell
+  std::size_t outliers = 0;        // huge primitives kept out of the cells, tested on every ray
+  std::size_t nestedGrids = 0;     // top cells split into a nested grid
+  std::size_t leafCells = 0;       // cells holding references directly: nested cells and unsplit top cells
+  std::size_t leafRefs = 0;        // references in the leaf cells, what traversal reads
+  std::size_t maxRefsPerLeaf = 0;
 };
 
 // Cell references are 32 bits: the kind, whether the primitive lies in more than one cell (only
@@ -55,10 +69,10 @@ constexpr std::uint32_t kMaxIndex = kIndexMask - 1;  // keeps 0xffffffff free as
 constexpr std::uint32_t key(std::uint32_t ref) { return ref & ~kMultiCellBit; }
 }  // namespace gridref
 
-// The automatic rule: about lambda·N cells, cubic cells spread over the box's aspect, where an
+// The automatic rule (both levels): about lambda·N cells, cubic cells spread over the box's aspect, where an
 // axis thinner than a cell gets one cell and the others share the count. Each axis in
 // [1, maxPerAxis]. See docs/grid.md for the measurement behind kAutoLambda.
-constexpr double kAutoLambda = 2.0;
+constexpr double kAutoLambda = 1.0;
 constexpr int kAutoMaxPerAxis = 1024;
 GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, double lambda = kAutoLambda,
                               int maxPerAxis = kAutoMaxPerAxis);
@@ -87,15 +101,38 @@ class Grid {
   double buildSeconds() const { return m_buildSeconds; }
   GridStats occupancy() const;
 
-  // Raw cell contents, for tests and statistics: references of cell (x, y, z).
-  std::span<const std::uint32_t> cell(int x, int y, int z) const;
+  // Contents of top cell (x, y, z), for tests and statistics: the keys (gridref::key) of the
+  // references in its leaves, ascending, each once.
+  std::vector<std::uint32_t> cell(int x, int y, int z) const;
+  // For top cell (x, y, z): 0 when it holds references, else the Chebyshev distance in cells to
+  // the nearest one that does, at most 255 (what the walk leaps by).
+  int emptyDistance(int x, int y, int z) const;
+  // Cells of the nested grid of top cell (x, y, z): {1, 1, 1} for an unsplit cell, {0, 0, 0} for an empty one.
+  GridResolution nestedResolution(int x, int y, int z) const;
   // Primitives far larger than the rest (a floor under a small object), kept out of the cells
   // so that the grid covers the object; they are tested on every ray.
   std::span<const std::uint32_t> outliers() const { return m_outliers; }
 
+  // What the leaf visitors of grid.cpp read: leaf l is refs[offsets[l], offsets[l + 1]).
+  struct Leaves {
+    const std::uint32_t* offsets;
+    const std::uint32_t* refs;
+  };
+
  private:
+  Leaves leafView() const { return {m_leafOffsets.data(), m_leafRefs.data()}; }
+  // What a top cell holds: its first leaf cell and the nested resolution (1×1×1 when unsplit).
+  struct TopCell {
+    std::uint32_t firstLeaf = 0;
+    std::uint8_t n[3] = {0, 0, 0};
+    std::uint8_t pad = 0;
+  };
+
   template <class Visitor>
   void walk(const Ray& r, double tmax, Visitor& visit) const;
+  std::size_t topIndex(int x, int y, int z) const {
+    return (std::size_t(z) * m_res.ny + std::size_t(y)) * m_res.nx + std::size_t(x);
+  }
 
   std::span<const Triangle> m_triangles;
   std::span<const Sphere> m_spheres;
@@ -103,20 +140,25 @@ class Grid {
   Box m_bounds;
   Vec3 m_cellSize{1, 1, 1};
   Vec3 m_invCellSize{1, 1, 1};
-  std::vector<std::uint32_t> m_offsets;  // cellCount() + 1 entries; cell c is [m_offsets[c], m_offsets[c+1])
-  std::vector<std::uint32_t> m_refs;
-  // One bit per cell, set when the cell holds references: the walk checks it before touching
-  // m_offsets, so crossing empty space reads a cache-resident array 32 times smaller.
-  std::vector<std::uint64_t> m_occupied;
-  std::vector<std::uint32_t> m_outliers;  // references (no multi-cell bit), ascending
+  // Per top cell: 0 when it holds references, else the Chebyshev distance in cells to the nearest
+  // one that does (at most 255). The walk reads it before touching m_top, and leaps through empty
+  // space by it.
+  std::vector<std::uint8_t> m_distance;
+  std::vector<TopCell> m_top;                // per top cell
+  std::vector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
+  std::vector<std::uint32_t> m_leafRefs;
+
+  std::size_t m_nestedGrids = 0;
+  std::size_t m_topRefs = 0, m_maxTopRefs = 0;  // of the top level's binning, for occupancy()
+  std::vector<std::uint32_t> m_outliers;        // references (no multi-cell bit), ascending
   std::size_t m_multiCellPrims = 0;
   double m_buildSeconds = 0;
 };
 
-// Bytes of a grid with `cells` cells and `refs` references: offsets, references and the
-// occupancy bits (outliers, a few words, aside).
-constexpr std::size_t gridMemoryBytes(std::size_t cells, std::size_t refs) {
-  return (cells + 1) * sizeof(std::uint32_t) + refs * sizeof(std::uint32_t) + (cells + 63) / 64 * sizeof(std::uint64_t);
+// Bytes of a two-level grid: a distance byte and a record (8 bytes) per top cell, then the leaf
+// offsets and references (outliers, a few words, aside).
+constexpr std::size_t twoLevelMemoryBytes(std::size_t topCells, std::size_t leaves, std::size_t leafRefs) {
+  return topCells * 9 + (leaves + 1) * sizeof(std::uint32_t) + leafRefs * sizeof(std::uint32_t);
 }
 
 }  // namespace raygrid

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <utility>
 
@@ -38,6 +38,16 @@ class Binner {
     }
     m_magnitude = std::max(maxAbs(bounds.lo), maxAbs(bounds.hi));
   }
+  // A nested grid: cells computed as the walk computes them (grid_traverse.h), the margin's
+  // magnitude that of the whole grid.
+  Binner(const Vec3& lo, const Vec3& topCell, const Vec3& topInv, const std::uint8_t n[3], double magnitude)
+      : m_lo(lo), m_n{n[0], n[1], n[2]}, m_magnitude(magnitude) {
+    for (int a = 0; a < 3; ++a) {
+      m_cell[a] = topCell[a] / m_n[a];
+      m_inv[a] = m_n[a] * topInv[a];
+    }
+  }
+  double magnitude() const { return m_magnitude; }
 
   // Calls emit(linear cell index) once for every cell the triangle overlaps.
   template <class Emit>
@@ -174,12 +184,51 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, 
   return outliers;
 }
 
+// Per cell, the Chebyshev distance in cells to the nearest occupied one, 0 for an occupied cell,
+// capped at 255 (also when there is none). Two raster passes over the 26-neighbourhood (13
+// neighbours each way) give it exactly: every cell at distance d has a neighbour at d − 1 that
+// one of the two passes has already finished.
+template <class Occupied>
+std::vector<std::uint8_t> chebyshevDistance(GridResolution res, Occupied&& occupied) {
+  const int nx = res.nx, ny = res.ny, nz = res.nz;
+  const std::size_t cells = std::size_t(nx) * ny * nz;
+  std::vector<std::uint8_t> d(cells);
+  for (std::size_t c = 0; c < cells; ++c) d[c] = occupied(c) ? 0 : 255;
+  auto at = [&](int x, int y, int z) -> std::uint8_t& {
+    return d[(std::size_t(z) * ny + std::size_t(y)) * nx + std::size_t(x)];
+  };
+  auto relax = [&](int x, int y, int z, int sign) {
+    std::uint8_t& here = at(x, y, z);
+    if (here == 0) return;
+    int best = here;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          // Only the neighbours the pass has already visited: before this cell in raster order.
+          const int order = dz != 0 ? dz : (dy != 0 ? dy : dx);
+          if (order * sign >= 0) continue;
+          const int X = x + dx, Y = y + dy, Z = z + dz;
+          if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= nz) continue;
+          best = std::min(best, at(X, Y, Z) + 1);
+        }
+    here = std::uint8_t(std::min(best, 255));
+  };
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) relax(x, y, z, 1);
+  for (int z = nz - 1; z >= 0; --z)
+    for (int y = ny - 1; y >= 0; --y)
+      for (int x = nx - 1; x >= 0; --x) relax(x, y, z, -1);
+  return d;
+}
+
 [[noreturn]] void refuse(GridResolution res, double cells, double refs, bool atLeast, std::size_t limit) {
-  throw std::runtime_error(fmt::format(
-      "grid resolution {} needs {}{} ({:.0f} cells, {:.0f} references), over the memory limit of {}; "
-      "choose a coarser resolution or raise the limit (raygrid --grid-memory MiB)",
-      res.str(), atLeast ? "at least " : "", mib((cells + 1 + refs) * sizeof(std::uint32_t)), cells, refs,
-      mib(double(limit))));
+  throw std::runtime_error(
+      fmt::format("grid resolution {} needs {}{} ({:.0f} cells, {:.0f} references), over the memory limit of {}; "
+                  "choose a coarser resolution or raise the limit (raygrid --grid-memory MiB)",
+                  res.str(), atLeast ? "at least " : "",
+                  mib(double(twoLevelMemoryBytes(std::size_t(cells), std::size_t(cells), std::size_t(refs)))), cells,
+                  refs, mib(double(limit))));
 }
 
 }  // namespace
@@ -207,10 +256,10 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     const std::size_t count = role.size() - outliers.size();
     if (settings.resolution.isAuto()) {
       // Auto never refuses: it lowers λ until the cells alone take at most half the limit.
-      double lambda = kAutoLambda;
+      double lambda = settings.lambda > 0 ? settings.lambda : kAutoLambda;
       res = autoResolution(bounds, count, lambda);
       while (lambda > 1e-3 &&
-             gridMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0) > settings.memoryLimitBytes / 2) {
+             twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 2) {
         lambda /= 2;
         res = autoResolution(bounds, count, lambda);
       }
@@ -221,14 +270,24 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     }
   }
   const double cellsEstimate = double(res.nx) * res.ny * res.nz;
-  if ((cellsEstimate + 1) * sizeof(std::uint32_t) > double(settings.memoryLimitBytes))
+  if (cellsEstimate * 9 > double(settings.memoryLimitBytes))
     refuse(res, cellsEstimate, 0, true, settings.memoryLimitBytes);
 
-  std::vector<std::uint32_t> offsets;
-  std::vector<std::uint32_t> refs;
-  std::vector<std::uint64_t> occupied;
-  std::size_t multiCell = 0;
+  const Vec3 size = bounds.empty() ? Vec3(1) : bounds.size();
+  Vec3 cellSize, invCellSize;
+  for (int a = 0; a < 3; ++a) {
+    const int n = a == 0 ? res.nx : (a == 1 ? res.ny : res.nz);
+    cellSize[a] = size[a] / n;
+    invCellSize[a] = n / size[a];
+  }
+  std::vector<std::uint8_t> distance;
+  std::vector<TopCell> top;
+  std::vector<std::uint32_t> leafOffsets;
+  std::vector<std::uint32_t> leafRefs;
+  std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0, nestedGrids = 0;
   if (!bounds.empty()) {
+    std::vector<std::uint32_t> offsets;
+    std::vector<std::uint32_t> refs;
     const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
     const Binner binner(bounds, res);
     offsets.assign(cells + 1, 0);
@@ -245,8 +304,10 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     // Count pass: per-cell counts, and which primitives span several cells (only those need
     // the traversal's mailbox).
     std::atomic<std::size_t> total{0}, multi{0};
-    const std::size_t refLimit =
-        std::min<std::size_t>(settings.memoryLimitBytes / sizeof(std::uint32_t) - (cells + 1), 0xffffffffu);
+    const std::size_t refLimit = std::min<std::size_t>(
+        (settings.memoryLimitBytes - std::min(settings.memoryLimitBytes, twoLevelMemoryBytes(cells, cells, 0))) /
+            sizeof(std::uint32_t),
+        0xffffffffu);
     tbb::parallel_for(prims, [&](const tbb::blocked_range<std::size_t>& range) {
       std::size_t localTotal = 0, localMulti = 0;
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
@@ -263,7 +324,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
         localTotal += n;
         const std::size_t sofar = total.load(std::memory_order_relaxed) + localTotal;
         if (sofar > refLimit) {
-          if (sofar > 0xffffffffu && gridMemoryBytes(cells, sofar) <= settings.memoryLimitBytes)
+          if (sofar > 0xffffffffu && twoLevelMemoryBytes(cells, cells, sofar) <= settings.memoryLimitBytes)
             throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
           refuse(res, double(cells), double(sofar), true, settings.memoryLimitBytes);
         }
@@ -282,23 +343,133 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         if (role[i] == kOutlier) continue;
         const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
-        const std::uint32_t ref = i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
+        const std::uint32_t ref =
+            i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
         bin(i, [&](std::size_t c) {
           refs[std::atomic_ref<std::uint32_t>(offsets[c]).fetch_sub(1, std::memory_order_relaxed) - 1] = ref;
         });
       }
     });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t c = range.begin(); c != range.end(); ++c)
-        std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
-                  [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
-    });
-    occupied.assign((cells + 63) / 64, 0);
-    for (std::size_t c = 0; c < cells; ++c)
-      if (offsets[c + 1] > offsets[c]) occupied[c >> 6] |= std::uint64_t(1) << (c & 63);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c)
+                          std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
+                                    [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
+                      });
+    distance = chebyshevDistance(res, [&](std::size_t c) { return offsets[c + 1] > offsets[c]; });
+    topRefs = refs.size();
+    for (std::size_t c = 0; c < cells; ++c) maxTopRefs = std::max<std::size_t>(maxTopRefs, offsets[c + 1] - offsets[c]);
+
+    // The nested level, from the top cells' references: a crowded cell gets a grid of its own,
+    // binned with the same exact tests and a margin relative to its own cells. Returns false,
+    // building nothing, when the leaves would not fit in the memory limit; then the top cells
+    // serve as the leaves (a flat grid), which fits, since the top level alone was checked.
+    auto makeLeaves = [&](bool nest) {
+      top.assign(cells, TopCell{});
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                            const std::size_t n = offsets[c + 1] - offsets[c];
+                            if (n == 0) continue;
+                            GridResolution sub{1, 1, 1};
+                            if (nest && n > settings.nestThreshold)
+                              sub = autoResolution(Box{Vec3(0), cellSize}, n, settings.nestedLambda, kMaxNestedPerAxis);
+                            top[c].n[0] = std::uint8_t(sub.nx);
+                            top[c].n[1] = std::uint8_t(sub.ny);
+                            top[c].n[2] = std::uint8_t(sub.nz);
+                          }
+                        });
+      std::size_t leaves = 0;
+      std::vector<std::uint32_t> nestedCells;
+      for (std::size_t c = 0; c < cells; ++c) {
+        const std::size_t n = std::size_t(top[c].n[0]) * top[c].n[1] * top[c].n[2];
+        top[c].firstLeaf = std::uint32_t(leaves);
+        leaves += n;
+        if (n > 1) nestedCells.push_back(std::uint32_t(c));
+        if (leaves >= 0xffffffffu)
+          throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 cells", res.str()));
+      }
+      if (twoLevelMemoryBytes(cells, leaves, refs.size()) > settings.memoryLimitBytes) return false;
+      nestedGrids = nestedCells.size();
+      leafOffsets.assign(leaves + 1, 0);
+      std::vector<std::vector<std::uint32_t>> nestedRefs(nestedCells.size());
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, nestedCells.size(), 16),
+          [&](const tbb::blocked_range<std::size_t>& range) {
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;  // (leaf in this grid, reference)
+            std::vector<std::uint32_t> hit, start;
+            for (std::size_t k = range.begin(); k != range.end(); ++k) {
+              const std::size_t c = nestedCells[k];
+              const TopCell& tc = top[c];
+              const std::size_t cx = c % std::size_t(res.nx), cy = c / std::size_t(res.nx) % std::size_t(res.ny),
+                                cz = c / (std::size_t(res.nx) * std::size_t(res.ny));
+              // The cell's corner exactly as the walk computes it.
+              const Vec3 lo{bounds.lo.x + double(cx) * cellSize.x, bounds.lo.y + double(cy) * cellSize.y,
+                            bounds.lo.z + double(cz) * cellSize.z};
+              const Binner sub(lo, cellSize, invCellSize, tc.n, binner.magnitude());
+              binned.clear();
+              for (std::uint32_t i = offsets[c]; i < offsets[c + 1]; ++i) {
+                const std::uint32_t ref = refs[i], index = ref & gridref::kIndexMask;
+                hit.clear();
+                auto emit = [&](std::size_t l) { hit.push_back(std::uint32_t(l)); };
+                if (ref & gridref::kSphereBit)
+                  sub.sphere(spheres[index], emit);
+                else
+                  sub.triangle(triangles[index], emit);
+                // Multi-cell now means in more than one leaf: several top cells, or several of these.
+                const std::uint32_t leafRef = hit.size() > 1 ? (ref | gridref::kMultiCellBit) : ref;
+                for (std::uint32_t l : hit) binned.emplace_back(l, leafRef);
+              }
+              // A stable counting sort by leaf keeps each leaf's references in key order.
+              const std::size_t n = std::size_t(tc.n[0]) * tc.n[1] * tc.n[2];
+              start.assign(n + 1, 0);
+              for (const auto& [l, ref] : binned) ++start[l + 1];
+              for (std::size_t l = 0; l < n; ++l) {
+                leafOffsets[tc.firstLeaf + l] = start[l + 1];
+                start[l + 1] += start[l];
+              }
+              std::vector<std::uint32_t>& out = nestedRefs[k];
+              out.resize(binned.size());
+              for (const auto& [l, ref] : binned) out[start[l]++] = ref;
+            }
+          });
+      for (std::size_t c = 0; c < cells; ++c)
+        if (top[c].n[0] == 1 && top[c].n[1] == 1 && top[c].n[2] == 1)
+          leafOffsets[top[c].firstLeaf] = offsets[c + 1] - offsets[c];
+      // Counts become start offsets.
+      std::size_t leafTotal = 0;
+      for (std::size_t l = 0; l < leaves; ++l) {
+        const std::size_t n = leafOffsets[l];
+        leafOffsets[l] = std::uint32_t(leafTotal);
+        leafTotal += n;
+        if (leafTotal > 0xffffffffu)
+          throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
+      }
+      leafOffsets[leaves] = std::uint32_t(leafTotal);
+      if (twoLevelMemoryBytes(cells, leaves, leafTotal) > settings.memoryLimitBytes) return false;
+      leafRefs.resize(leafTotal);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t c = range.begin(); c != range.end(); ++c)
+                            if (top[c].n[0] == 1 && top[c].n[1] == 1 && top[c].n[2] == 1)
+                              std::copy(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
+                                        leafRefs.begin() + leafOffsets[top[c].firstLeaf]);
+                        });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 64),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t k = range.begin(); k != range.end(); ++k)
+                            std::copy(nestedRefs[k].begin(), nestedRefs[k].end(),
+                                      leafRefs.begin() + leafOffsets[top[nestedCells[k]].firstLeaf]);
+                        });
+      return true;
+    };
+    const bool nest = settings.nestedLambda > 0;
+    if (!makeLeaves(nest) && !(nest && makeLeaves(false)))
+      refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
   } else {
-    offsets.assign(2, 0);
-    occupied.assign(1, 0);
+    top.assign(1, TopCell{});
+    distance.assign(1, 1);
+    leafOffsets.assign(1, 0);
   }
 
   // Commit only now, so that a refused build leaves the grid as it was.
@@ -306,15 +477,15 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   m_spheres = spheres;
   m_res = res;
   m_bounds = bounds;
-  const Vec3 size = bounds.empty() ? Vec3(1) : bounds.size();
-  for (int a = 0; a < 3; ++a) {
-    const int n = a == 0 ? res.nx : (a == 1 ? res.ny : res.nz);
-    m_cellSize[a] = size[a] / n;
-    m_invCellSize[a] = n / size[a];
-  }
-  m_offsets = std::move(offsets);
-  m_refs = std::move(refs);
-  m_occupied = std::move(occupied);
+  m_cellSize = cellSize;
+  m_invCellSize = invCellSize;
+  m_distance = std::move(distance);
+  m_top = std::move(top);
+  m_leafOffsets = std::move(leafOffsets);
+  m_leafRefs = std::move(leafRefs);
+  m_nestedGrids = nestedGrids;
+  m_topRefs = topRefs;
+  m_maxTopRefs = maxTopRefs;
   m_outliers = std::move(outliers);
   m_multiCellPrims = multiCell;
   m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

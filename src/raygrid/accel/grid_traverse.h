@@ -1,5 +1,5 @@
-// The grid's 3D-DDA walk (Amanatides & Woo 1987) and the per-ray mailbox, shared by intersect
-// and occluded. Private to the accel layer: included by grid.cpp and the grid tests only.
+// The grid's 3D-DDA walk (Amanatides & Woo 1987) at both levels and the per-ray mailbox, shared
+// by intersect and occluded. Private to the accel layer: included by grid.cpp and the grid tests only.
 #pragma once
 
 #include <algorithm>
@@ -73,26 +73,129 @@ class Mailbox {
   std::uint32_t m_large[1 << kLargeBits];
 };
 
-// Visits the cells the ray crosses in order, from its entry into the grid (or its origin)
-// until the visitor returns true or the ray leaves the grid. visit(cell, tExit) gets the
-// linear cell index and the ray parameter at which the ray leaves that cell; the visitor
-// decides when to stop (tExit >= tmax, or its nearest hit lies before tExit).
+// One level of the grid as the walk sees it: the top grid, or the nested grid of one top cell.
+struct WalkLevel {
+  double lo[3], cs[3], ics[3];  // origin, cell size and its reciprocal per axis
+  int n[3];                     // cells per axis
+};
+
+// Visits the cells of `g` that the ray crosses between t0 and t1, in order, until the visitor
+// returns true (then so does the walk) or the ray leaves the level or reaches t1. The caller
+// has clipped [t0, t1] to the level's box; the first cell is the one holding the point at t0,
+// clamped into the level, so a walk always visits at least one cell. visit(cell, x, y, z,
+// tEnter, tExit) gets the linear cell index, the cell's coordinates and the ray parameters at
+// which the ray enters and leaves it; the visitor decides when to stop (tExit >= tmax, or its
+// nearest hit lies before tExit).
+//
+// With kSkipEmpty, `distance` holds per cell the Chebyshev distance in cells to the nearest
+// occupied cell (0 for an occupied one): from a cell at distance d the ray may leap to where it
+// leaves the empty cube of cells within d − 1 of it, asking visit.skip(tLeap) instead of
+// visiting the cells in between, and the walk starts afresh there ("proximity clouds", Cohen &
+// Sheffer 1994). A leap must move t forwards, so rounding can never make the walk loop.
 //
 // Boundaries are recomputed from the origin at every step rather than accumulated, so their
 // error stays at a few ulps however many cells are crossed; the cells' overlap margin (see
-// grid_build.cpp) is what makes that error harmless.
+// grid_build.cpp) is what makes that error harmless, at both levels.
 //
 // Written for speed (this loop is most of a ray's time): the per-axis state lives in plain
 // scalars, one copy of the stepping code per axis, so that nothing is indexed by a run-time
-// axis and the compiler keeps the loop in registers. The box clip shares the reciprocals.
+// axis and the compiler keeps the loop in registers. (A branch-free choice of the axis, with
+// the state indexed by it, measured faster for incoherent secondary rays but slower for primary
+// and shadow rays, whose steps the branch predictor follows.)
+template <bool kSkipEmpty, class Visitor>
+bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double org[3], const double dir[3],
+               const double inv[3], double t0, double t1, Visitor& visit) {
+  const std::ptrdiff_t sy = g.n[0], sz = std::ptrdiff_t(g.n[0]) * g.n[1];
+  // Per axis: the step (0 when the ray is parallel to the axis, which then never crosses its
+  // boundaries), the index past the last cell, and `up`, 1 when stepping towards +, so that the
+  // next boundary is the cell's upper one. Boundary k is crossed at (lo + k·cs − origin)·inv.
+  const double lo0 = g.lo[0], lo1 = g.lo[1], lo2 = g.lo[2];
+  const double cs0 = g.cs[0], cs1 = g.cs[1], cs2 = g.cs[2];
+  const int stx = dir[0] > 0 ? 1 : (dir[0] < 0 ? -1 : 0);
+  const int sty = dir[1] > 0 ? 1 : (dir[1] < 0 ? -1 : 0);
+  const int stz = dir[2] > 0 ? 1 : (dir[2] < 0 ? -1 : 0);
+  const int outx = stx > 0 ? g.n[0] : (stx < 0 ? -1 : -2);
+  const int outy = sty > 0 ? g.n[1] : (sty < 0 ? -1 : -2);
+  const int outz = stz > 0 ? g.n[2] : (stz < 0 ? -1 : -2);
+  const int upx = stx > 0, upy = sty > 0, upz = stz > 0;
+  int cx, cy, cz;
+  double tx, ty, tz;
+  std::ptrdiff_t linear;
+  auto boundary = [](double lo, double cs, int k, double o, double iv, int step) {
+    return step != 0 ? (lo + k * cs - o) * iv : kInfinity;
+  };
+  // Clamped first, then truncated: the same as floor then clamp, without a call to floor (which
+  // baseline x86-64 has no instruction for).
+  auto cellAt = [&](double t, int a) {
+    return int(std::clamp((org[a] + dir[a] * t - g.lo[a]) * g.ics[a], 0.0, double(g.n[a] - 1)));
+  };
+  auto enter = [&](double t) {
+    cx = cellAt(t, 0);
+    cy = cellAt(t, 1);
+    cz = cellAt(t, 2);
+    linear = cx + cy * sy + cz * sz;
+    tx = boundary(lo0, cs0, cx + upx, org[0], inv[0], stx);
+    ty = boundary(lo1, cs1, cy + upy, org[1], inv[1], sty);
+    tz = boundary(lo2, cs2, cz + upz, org[2], inv[2], stz);
+  };
+  enter(t0);
+  double tEnter = t0;
+  for (;;) {
+    if constexpr (kSkipEmpty) {
+      const int d = distance[linear];
+      if (d > 1) {
+        // Where the ray leaves the cube of cells within d − 1 of this one.
+        const double lx = boundary(lo0, cs0, stx > 0 ? cx + d : cx - d + 1, org[0], inv[0], stx);
+        const double ly = boundary(lo1, cs1, sty > 0 ? cy + d : cy - d + 1, org[1], inv[1], sty);
+        const double lz = boundary(lo2, cs2, stz > 0 ? cz + d : cz - d + 1, org[2], inv[2], stz);
+        const double leap = std::min(lx, std::min(ly, lz));
+        if (leap > tEnter) {
+          if (visit.skip(leap)) return true;
+          if (leap >= t1 || leap == kInfinity) return false;
+          enter(leap);
+          tEnter = leap;
+          continue;
+        }
+      }
+    }
+    // The same choice as the argmin of the exits with ties going to the later axis. One call
+    // site for the visitor, so that the compiler inlines it.
+    const int a = tx < ty ? (tx < tz ? 0 : 2) : (ty < tz ? 1 : 2);
+    const double tExit = a == 0 ? tx : (a == 1 ? ty : tz);
+    if (visit(linear, cx, cy, cz, tEnter, tExit)) return true;
+    // t1 is where the ray leaves the level or ends: the current cell is then the last. An
+    // infinite exit means no axis is ever crossed (a zero direction).
+    if (tExit >= t1 || tExit == kInfinity) return false;
+    tEnter = tExit;
+    if (a == 0) {
+      cx += stx;
+      if (cx == outx) return false;
+      linear += stx;
+      tx = (lo0 + (cx + upx) * cs0 - org[0]) * inv[0];
+    } else if (a == 1) {
+      cy += sty;
+      if (cy == outy) return false;
+      linear += sty * sy;
+      ty = (lo1 + (cy + upy) * cs1 - org[1]) * inv[1];
+    } else {
+      cz += stz;
+      if (cz == outz) return false;
+      linear += stz * sz;
+      tz = (lo2 + (cz + upz) * cs2 - org[2]) * inv[2];
+    }
+  }
+}
+
+// The walk over the top level: the slab clip of Box::clip with the same arithmetic (the same
+// reciprocal, the same NaN rule), then the cells from the ray's entry to its exit or tmax.
 template <class Visitor>
 void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
-  if (m_refs.empty() || !(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return;
+  if (m_topRefs == 0 || !(tmax > 0) || !isFinite(r.origin) || !isFinite(r.dir)) return;
   const double inv[3] = {1.0 / r.dir.x, 1.0 / r.dir.y, 1.0 / r.dir.z};
   const double org[3] = {r.origin.x, r.origin.y, r.origin.z};
+  const double dir[3] = {r.dir.x, r.dir.y, r.dir.z};
   const double lo[3] = {m_bounds.lo.x, m_bounds.lo.y, m_bounds.lo.z};
   const double hi[3] = {m_bounds.hi.x, m_bounds.hi.y, m_bounds.hi.z};
-  // The slab clip of Box::clip with the same arithmetic (the same reciprocal, the same NaN rule).
   double t0 = 0, t1 = tmax;
   for (int a = 0; a < 3; ++a) {
     double tn = (lo[a] - org[a]) * inv[a];
@@ -102,69 +205,45 @@ void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
     if (tf < t1) t1 = tf;
     if (t0 > t1) return;
   }
-  const double dir[3] = {r.dir.x, r.dir.y, r.dir.z};
-  const double cs[3] = {m_cellSize.x, m_cellSize.y, m_cellSize.z};
-  const double ics[3] = {m_invCellSize.x, m_invCellSize.y, m_invCellSize.z};
-  const int n[3] = {m_res.nx, m_res.ny, m_res.nz};
-  const std::ptrdiff_t stride[3] = {1, std::ptrdiff_t(n[0]), std::ptrdiff_t(n[0]) * n[1]};
-  const double entry[3] = {org[0] + dir[0] * t0, org[1] + dir[1] * t0, org[2] + dir[2] * t0};
-  int cell[3], step[3], out[3];
-  double tNext[3], invDir[3];
-  std::ptrdiff_t linear = 0, delta[3];
-  for (int a = 0; a < 3; ++a) {
-    const double f = std::floor((entry[a] - lo[a]) * ics[a]);
-    cell[a] = int(std::clamp(f, 0.0, double(n[a] - 1)));
-    linear += cell[a] * stride[a];
-    const double d = dir[a];
-    if (d > 0) {
-      step[a] = 1;
-      out[a] = n[a];
-      invDir[a] = inv[a];
-      tNext[a] = (lo[a] + (cell[a] + 1) * cs[a] - org[a]) * invDir[a];
-    } else if (d < 0) {
-      step[a] = -1;
-      out[a] = -1;
-      invDir[a] = inv[a];
-      tNext[a] = (lo[a] + cell[a] * cs[a] - org[a]) * invDir[a];
-    } else {
-      // Parallel to this axis (either sign of zero): never crosses its boundaries.
-      step[a] = 0;
-      out[a] = -2;
-      invDir[a] = 0;
-      tNext[a] = kInfinity;
+  const WalkLevel top{{lo[0], lo[1], lo[2]},
+                      {m_cellSize.x, m_cellSize.y, m_cellSize.z},
+                      {m_invCellSize.x, m_invCellSize.y, m_invCellSize.z},
+                      {m_res.nx, m_res.ny, m_res.nz}};
+  // A top cell with a nested grid: the same walk inside it, from where the ray enters the
+  // cell to where it leaves.
+  struct TopVisitor {
+    Visitor& visit;
+    const Grid& grid;
+    const WalkLevel& top;
+    const double* org;
+    const double* dir;
+    const double* inv;
+    bool skip(double tLeap) {
+      ++visit.cells;
+      return visit.mayStop(tLeap);
     }
-    delta[a] = step[a] * stride[a];
-  }
-  double tx = tNext[0], ty = tNext[1], tz = tNext[2];
-  int cx = cell[0], cy = cell[1], cz = cell[2];
-  // Boundary k of an axis is crossed at (lo + k·cs − origin)·invDir; `up` is 1 when stepping
-  // towards +, so that the next boundary is the cell's upper one.
-  const int upx = step[0] > 0, upy = step[1] > 0, upz = step[2] > 0;
-  for (;;) {
-    // The same choice as tNext's argmin with ties going to the later axis. One call site for
-    // the visitor, so that the compiler inlines it.
-    const int a = tx < ty ? (tx < tz ? 0 : 2) : (ty < tz ? 1 : 2);
-    const double tExit = a == 0 ? tx : (a == 1 ? ty : tz);
-    // t1 is where the ray leaves the grid or ends: the current cell is then the last. An
-    // infinite exit means no axis is ever crossed (a zero direction).
-    if (visit(linear, tExit) || tExit >= t1 || tExit == kInfinity) return;
-    if (a == 0) {
-      cx += step[0];
-      if (cx == out[0]) return;
-      linear += delta[0];
-      tx = (lo[0] + (cx + upx) * cs[0] - org[0]) * invDir[0];
-    } else if (a == 1) {
-      cy += step[1];
-      if (cy == out[1]) return;
-      linear += delta[1];
-      ty = (lo[1] + (cy + upy) * cs[1] - org[1]) * invDir[1];
-    } else {
-      cz += step[2];
-      if (cz == out[2]) return;
-      linear += delta[2];
-      tz = (lo[2] + (cz + upz) * cs[2] - org[2]) * invDir[2];
+    bool operator()(std::ptrdiff_t c, int x, int y, int z, double tEnter, double tExit) {
+      ++visit.cells;
+      if (grid.m_distance[std::size_t(c)] != 0) return visit.mayStop(tExit);
+      const TopCell tc = grid.m_top[std::size_t(c)];
+      if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1) return visit.leaf(tc.firstLeaf, tExit);
+      const int k[3] = {x, y, z};
+      WalkLevel nested;
+      for (int a = 0; a < 3; ++a) {
+        nested.lo[a] = top.lo[a] + k[a] * top.cs[a];
+        nested.cs[a] = top.cs[a] / tc.n[a];
+        nested.ics[a] = tc.n[a] * top.ics[a];
+        nested.n[a] = tc.n[a];
+      }
+      auto leafCell = [&](std::ptrdiff_t l, int, int, int, double, double tLeafExit) {
+        ++visit.cells;
+        return visit.leaf(tc.firstLeaf + std::uint32_t(l), tLeafExit);
+      };
+      return walkCells<false>(nested, nullptr, org, dir, inv, tEnter, tExit, leafCell) || visit.mayStop(tExit);
     }
-  }
+  };
+  TopVisitor topVisitor{visit, *this, top, org, dir, inv};
+  walkCells<true>(top, m_distance.data(), org, dir, inv, t0, t1, topVisitor);
 }
 
 }  // namespace raygrid

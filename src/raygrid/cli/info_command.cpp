@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 
 namespace raygrid {
@@ -14,6 +15,7 @@ namespace {
 struct InfoOptions {
   std::string scene;
   std::string grid = "auto";
+  double gridLambda = 0, gridNested = kNestedLambda;
   std::string dialect = "auto";
 };
 
@@ -23,6 +25,8 @@ int runInfo(const InfoOptions& opt) {
   const SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
   GridSettings gs;
   gs.resolution = GridResolution::parse(opt.grid);
+  gs.lambda = opt.gridLambda;
+  gs.nestedLambda = opt.gridNested;
   const World world = World::build(desc, gs);
   for (const auto& w : desc.warnings) fmt::print("{}\n", w);
   fmt::print("scene: {}\n", desc.sourcePath);
@@ -49,6 +53,11 @@ int runInfo(const InfoOptions& opt) {
       "{} primitives in more than one cell, {} huge primitives kept out of the cells (tested on every ray)\n",
       o.nonEmptyCells, o.cells ? 100.0 * double(o.nonEmptyCells) / double(o.cells) : 0.0, o.totalRefs,
       o.meanRefsPerCell, o.meanRefsPerNonEmptyCell, o.maxRefsPerCell, o.multiCellPrims, o.outliers);
+  fmt::print(
+      "nested: {} crowded cells split into nested grids; {} leaf cells, {} references, {:.2f} per leaf, at "
+      "most {}\n",
+      o.nestedGrids, o.leafCells, o.leafRefs, o.leafCells ? double(o.leafRefs) / double(o.leafCells) : 0.0,
+      o.maxRefsPerLeaf);
   return 0;
 }
 
@@ -60,6 +69,7 @@ void registerInfoCommand(CLI::App& app, int& exitCode) {
   auto opt = std::make_shared<InfoOptions>();
   cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--grid", opt->grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
+  addGridDensityOptions(*cmd, opt->gridLambda, opt->gridNested);
   cmd->add_option("--dialect", opt->dialect, ".ray conventions: auto, princeton or jhu")
       ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
       ->default_val("auto");

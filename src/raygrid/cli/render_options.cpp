@@ -1,5 +1,7 @@
 #include "raygrid/cli/render_options.h"
 
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 
 #include "raygrid/cli/scene_setup.h"
@@ -32,7 +34,18 @@ GridSettings RenderOptions::gridSettings() const {
   GridSettings g;
   g.resolution = GridResolution::parse(grid);
   g.memoryLimitBytes = std::size_t(gridMemoryMiB * 1024.0 * 1024.0);
+  g.lambda = gridLambda;
+  g.nestedLambda = gridNested;
   return g;
+}
+
+void addGridDensityOptions(CLI::App& cmd, double& lambda, double& nested) {
+  cmd.add_option("--grid-lambda", lambda,
+                 fmt::format("top-level grid cells per primitive when --grid is auto (default {})", kAutoLambda))
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--grid-nested", nested, "cells per reference in the nested grids of crowded cells; 0: a flat grid")
+      ->default_val(kNestedLambda)
+      ->check(CLI::Range(0.0, 64.0));
 }
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
@@ -49,6 +62,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
       ->default_val(5)
       ->check(CLI::Range(0, 255));
   cmd.add_option("--grid", opt.grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
+  addGridDensityOptions(cmd, opt.gridLambda, opt.gridNested);
   cmd.add_option("--grid-memory", opt.gridMemoryMiB, "refuse grids estimated above this many MiB")
       ->default_val(4096)
       ->check(CLI::PositiveNumber);

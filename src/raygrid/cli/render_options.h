@@ -20,7 +20,9 @@ struct RenderOptions {
   std::string output = "out.png";
   std::string resolution;  // empty: the scene's own, else 512x512
   std::string grid = "auto";
-  double gridMemoryMiB = 4096;  // grids estimated above this are refused
+  double gridMemoryMiB = 4096;        // grids estimated above this are refused
+  double gridLambda = 0;              // top-level cells per primitive for an automatic resolution; 0: the default
+  double gridNested = kNestedLambda;  // cells per reference in nested grids; 0: a flat grid
   std::string dialect = "auto";
   std::string aov = "color";
   int spp = 16;
@@ -37,10 +39,12 @@ struct RenderOptions {
 
   // The settings for this scene (its own resolution applies when none was given).
   RenderSettings settings(const SceneDesc& desc) const;
-  // The grid resolution and memory limit the options ask for.
+  // The grid resolution, densities and memory limit the options ask for.
   GridSettings gridSettings() const;
 };
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt);
+// --grid-lambda and --grid-nested, for every subcommand that builds a grid.
+void addGridDensityOptions(CLI::App& cmd, double& lambda, double& nested);
 
 }  // namespace raygrid
