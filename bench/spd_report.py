@@ -67,9 +67,9 @@ def bench(results_dir, md, png, res, repeat):
         "1 thread = thread CPU time, more threads = wall time. Embree 3.13 (Debian), default build quality, "
         "`rtcIntersect1`/`rtcOccluded1`. Ratio = raygrid time / Embree time (lower is better; < 1 means raygrid "
         "is faster). `disagree` = largest share of rays, over the three kinds, on which the two differ (hit vs miss "
-        "or t beyond 1e-4 relative); after the slash, the share that remains when t may also differ by 2^-16 of the "
-        "ray origin's magnitude (Embree's float resolution near a surface). Geometry and rays are rounded to float "
-        "for both peers, so both trace the same scene.",
+        "or t beyond 1e-4 relative); after the slash, the largest share on which raygrid differs from the double "
+        "brute force by the same rule (judged on up to 2000 disagreeing rays per kind). Geometry and rays are "
+        "rounded to float for both peers, so both trace the same scene.",
         "",
     ]
     geo = {}
@@ -83,7 +83,7 @@ def bench(results_dir, md, png, res, repeat):
         ]
         ratios = {"primary": [], "shadow": [], "secondary": []}
         for d in runs:
-            cells, worst, worst_float = [], 0.0, 0.0
+            cells, worst, worst_raygrid = [], 0.0, 0.0
             for kind in ("primary", "shadow", "secondary"):
                 r = row_of(d, kind, threads)
                 if r is None:
@@ -91,13 +91,13 @@ def bench(results_dir, md, png, res, repeat):
                     continue
                 ratios[kind].append(r["ratio"])
                 worst = max(worst, r["disagree"] / r["rays"] if r["rays"] else 0)
-                worst_float = max(worst_float, r.get("disagree_beyond_float", r["disagree"]) / r["rays"] if r["rays"] else 0)
+                worst_raygrid = max(worst_raygrid, r.get("raygrid_wrong", 0) / r["rays"] if r["rays"] else 0)
                 cells.append(f"{r['raygrid_mrays']:.2f} / {r['embree_mrays']:.2f} ({r['ratio']:.2f})")
             prims = d["triangles"] + d["spheres"] + d["planes"]
             lines.append(
                 f"| {d['name']} | {prims:,} | {d['grid']} | {d['raygrid_build_s']:.2f} / {d['embree_build_s']:.2f} "
                 f"| {d['raygrid_bytes'] / 2**20:.1f} / {d['embree_bytes'] / 2**20:.1f} | " + " | ".join(cells)
-                + f" | {100 * worst:.3f} % / {100 * worst_float:.3f} % |"
+                + f" | {100 * worst:.3f} % / {100 * worst_raygrid:.3f} % |"
             )
         geo[threads] = {k: geomean(v) for k, v in ratios.items()}
         g = geo[threads]

@@ -92,6 +92,7 @@ double agreement(const World& world, const EmbreeScene& embree, const BenchRaySe
 
 void expectAgreesOnBenchRays(const std::string& name, SceneDesc desc, int size) {
   roundGeometryToFloat(desc);  // as the bench does: both peers see the same float scene
+  putWidestCornerFirst(desc);
   const World world = World::build(desc);
   const EmbreeScene embree(world);
   const CameraDesc cam = desc.hasCamera ? desc.camera : frameBox(world.bounds());
@@ -178,7 +179,9 @@ TEST(EmbreeOracle, DefaultSceneAgreesWithEmbree) {
 TEST(EmbreeOracle, SpdScenesAgreeWithEmbree) {
   const std::string dir = std::string(RAYGRID_SHARED_SCENES) + "/spd";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << dir << " is absent";
-  for (const char* name : {"balls_size3.nff", "teapot_size6.nff", "tetra_size6.nff", "mount_size6.nff"}) {
+  // rings: 0.5M long thin cylinder facets, where Embree's float normal needs putWidestCornerFirst.
+  for (const char* name :
+       {"balls_size3.nff", "teapot_size6.nff", "tetra_size6.nff", "mount_size6.nff", "rings_size7.nff"}) {
     const std::string path = dir + "/" + name;
     if (!std::filesystem::exists(path)) continue;
     expectAgreesOnBenchRays(name, loadScene(path), 128);

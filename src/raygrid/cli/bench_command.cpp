@@ -6,6 +6,7 @@
 #include <ctime>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ namespace {
 
 // Above this share of disagreeing rays the two peers are not solving the same problem.
 constexpr double kMaxDisagreement = 0.0005;
+// Disagreeing rays per line judged against the brute force (about a millisecond each on 10^6
+// primitives): enough to say which peer is wrong without a broken build taking hours.
+constexpr std::size_t kMaxJudged = 2000;
 
 struct BenchOptions {
   std::string scene;
@@ -39,15 +43,23 @@ struct BenchOptions {
 
 // One measured line: a ray kind at a thread count, best of the repetitions for each peer.
 struct BenchRow {
-  BenchRayKind kind;
+  BenchRayKind kind = BenchRayKind::Primary;
   std::size_t rays = 0;
   int threads = 1;
   bool cpuTime = false;
   double raygridSeconds = 0, embreeSeconds = 0;  // embreeSeconds 0: no peer
   std::size_t disagree = 0;
-  std::size_t disagreeBeyondFloat = 0;
+  BenchArbitration judged;                  // which peer the brute force says is wrong, on disagreeing rays
   double cellsPerRay = 0, testsPerRay = 0;  // raygrid's grid, from an untimed pass
 };
+
+std::string primName(const std::optional<Hit>& h) {
+  if (!h) return "none";
+  const char* kind = h->prim.kind == PrimKind::Triangle ? "triangle"
+                     : h->prim.kind == PrimKind::Sphere ? "sphere"
+                                                        : "plane";
+  return fmt::format("{} {}", kind, h->prim.index);
+}
 
 double mrays(std::size_t rays, double seconds) { return seconds > 0 ? double(rays) / seconds * 1e-6 : 0.0; }
 double mib(std::size_t bytes) { return double(bytes) / (1024.0 * 1024.0); }
@@ -83,8 +95,9 @@ void printReport(const BenchReport& r) {
   fmt::print("scene: {} ({} triangles, {} spheres, {} planes), image {}x{}\n", r.scene, r.triangles, r.spheres,
              r.planes, r.width, r.height);
   fmt::print("{}\n", r.lightNote);
-  fmt::print("build: raygrid world {:.3f} s (grid {} in {:.3f} s, 1 thread), {:.1f} MiB (grid {:.1f} MiB)\n",
-             r.worldSeconds, r.gridRes, r.gridSeconds, mib(r.raygridBytes), mib(r.gridBytes));
+  fmt::print(
+      "build: raygrid world {:.3f} s (TBB, up to {} threads; grid {} in {:.3f} s), {:.1f} MiB (grid {:.1f} MiB)\n",
+      r.worldSeconds, r.nproc, r.gridRes, r.gridSeconds, mib(r.raygridBytes), mib(r.gridBytes));
   if (r.havePeer) {
     fmt::print("build: embree {:.3f} s (its own TBB threads, up to {}), {:.1f} MiB (memory monitor)\n", r.embreeSeconds,
                r.nproc, mib(r.embreeBytes));
@@ -101,10 +114,11 @@ void printReport(const BenchReport& r) {
   if (r.havePeer) fmt::print("geometry and rays: rounded to float for both peers, so that both trace the same scene\n");
   fmt::print("timing: best of {}; 1 thread = thread CPU time, more = wall time; peers interleaved\n", r.repeat);
   fmt::print(
-      "disagree: hit against miss, or t beyond 1e-4 relative; 'beyond float' also allows 2^-16 of the origin's "
-      "magnitude\n");
+      "disagree: hit against miss, or t beyond 1e-4 relative; 'wrong rg/em': of the disagreeing rays (up to {}), "
+      "those on which raygrid / Embree differ from the double brute force by the same rule\n",
+      kMaxJudged);
   fmt::print("{:<10} {:>9} {:>7} {:>14} {:>14} {:>16} {:>10} {:>9} {:>13} {:>11}\n", "rays", "count", "threads",
-             "raygrid Mray/s", "embree Mray/s", "time rg/embree", "disagree", "share", "beyond float", "cells/tests");
+             "raygrid Mray/s", "embree Mray/s", "time rg/embree", "disagree", "share", "wrong rg/em", "cells/tests");
   for (const BenchRow& row : r.rows) {
     const double share = row.rays ? double(row.disagree) / double(row.rays) : 0.0;
     if (r.havePeer)
@@ -112,7 +126,7 @@ void printReport(const BenchReport& r) {
                  benchRayKindName(row.kind), row.rays, row.threads, mrays(row.rays, row.raygridSeconds),
                  mrays(row.rays, row.embreeSeconds),
                  row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, 100 * share,
-                 row.disagreeBeyondFloat, row.cellsPerRay, row.testsPerRay,
+                 fmt::format("{}/{}", row.judged.raygridWrong, row.judged.peerWrong), row.cellsPerRay, row.testsPerRay,
                  share > kMaxDisagreement ? "  OVER 0.05 %: check before trusting these numbers" : "");
     else
       fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9} {:>13} {:>5.1f}/{:<5.1f}\n",
@@ -138,11 +152,13 @@ void writeJson(const BenchReport& r, const std::string& path) {
     fmt::print(f,
                "    {{\"kind\": \"{}\", \"rays\": {}, \"threads\": {}, \"raygrid_s\": {:.6f}, \"embree_s\": {:.6f}, "
                "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}, "
-               "\"disagree_beyond_float\": {}, \"cells_per_ray\": {:.3f}, \"tests_per_ray\": {:.3f}}}{}\n",
+               "\"judged\": {}, \"raygrid_wrong\": {}, \"embree_wrong\": {}, \"cells_per_ray\": {:.3f}, "
+               "\"tests_per_ray\": {:.3f}}}{}\n",
                benchRayKindName(row.kind), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
                mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
-               row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree,
-               row.disagreeBeyondFloat, row.cellsPerRay, row.testsPerRay, i + 1 < r.rows.size() ? "," : "");
+               row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, row.judged.judged,
+               row.judged.raygridWrong, row.judged.peerWrong, row.cellsPerRay, row.testsPerRay,
+               i + 1 < r.rows.size() ? "," : "");
   }
   fmt::print(f, "  ]\n}}\n");
   std::fclose(f);
@@ -162,7 +178,10 @@ int runBench(const BenchOptions& opt) {
 
   SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
 #ifdef RAYGRID_HAVE_EMBREE
-  if (opt.peer == "embree") roundGeometryToFloat(desc);  // both peers then hold the same float scene
+  if (opt.peer == "embree") {  // both peers then hold the same float scene
+    roundGeometryToFloat(desc);
+    putWidestCornerFirst(desc);
+  }
 #endif
   GridSettings gs;
   gs.resolution = GridResolution::parse(opt.grid);
@@ -196,7 +215,10 @@ int runBench(const BenchOptions& opt) {
     const int threads = t <= 0 ? report.nproc : t;
     for (const BenchRaySet* set : sets) {
       if (set->size() == 0) continue;
-      BenchRow row{set->kind, set->size(), threads};
+      BenchRow row;
+      row.kind = set->kind;
+      row.rays = set->size();
+      row.threads = threads;
       const TraversalStats counted = countRaygrid(world, *set);
       row.cellsPerRay = double(counted.cellsVisited) / double(set->size());
       row.testsPerRay = double(counted.primTests) / double(set->size());
@@ -215,23 +237,25 @@ int runBench(const BenchOptions& opt) {
       }
       if (report.havePeer) {
         row.disagree = countDisagreements(ours, theirs);
-        row.disagreeBeyondFloat = countDisagreementsBeyondFloat(ours, theirs, *set);
+        row.judged = arbitrate(world, *set, ours, theirs, kMaxJudged);
       }
       for (std::size_t i = 0, shown = 0; report.havePeer && i < set->size() && int(shown) < opt.dump; ++i)
         if (countDisagreements({ours[i]}, {theirs[i]})) {
           ++shown;
           const Ray& ray = set->rays[i];
+          // Nearest hits of all three, whatever the set's kind, so that the primitives can be compared.
           const auto brute = world.intersectBruteForce(ray, set->tmax[i]);
+          std::optional<Hit> peer;
 #ifdef RAYGRID_HAVE_EMBREE
-          if (const auto eh = embree->intersect(ray, set->tmax[i]))
-            fmt::print("  embree nearest: t {:.9g}, kind {}, index {}\n", eh->t, int(eh->prim.kind), eh->prim.index);
+          peer = embree->intersect(ray, set->tmax[i]);
 #endif
+          // %.9g gives floats back exactly: the rays are float.
           fmt::print(
-              "disagree {} #{}: raygrid t {:.9g}, embree t {:.9g}, brute force t {:.9g}, origin ({:.9g}, {:.9g}, "
-              "{:.9g}) dir ({:.6g}, "
-              "{:.6g}, {:.6g}) tmax {:.6g}\n",
-              benchRayKindName(set->kind), i, ours[i], theirs[i], brute ? brute->t : kInfinity, ray.origin.x,
-              ray.origin.y, ray.origin.z, ray.dir.x, ray.dir.y, ray.dir.z, set->tmax[i]);
+              "disagree {} #{}: raygrid {:.9g} ({}), embree {:.9g} ({}), brute force t {:.9g} ({}), origin ({:.9g}, "
+              "{:.9g}, {:.9g}) dir ({:.9g}, {:.9g}, {:.9g}) tmax {:.9g}\n",
+              benchRayKindName(set->kind), i, ours[i], primName(world.intersect(ray, set->tmax[i])), theirs[i],
+              primName(peer), brute ? brute->t : kInfinity, primName(brute), ray.origin.x, ray.origin.y, ray.origin.z,
+              ray.dir.x, ray.dir.y, ray.dir.z, set->tmax[i]);
         }
       report.rows.push_back(row);
     }
@@ -239,7 +263,7 @@ int runBench(const BenchOptions& opt) {
   printReport(report);
   if (!opt.json.empty()) writeJson(report, opt.json);
   for (const BenchRow& row : report.rows)
-    if (report.havePeer && row.rays && double(row.disagreeBeyondFloat) / double(row.rays) > kMaxDisagreement) return 3;
+    if (report.havePeer && row.rays && double(row.disagree) / double(row.rays) > kMaxDisagreement) return 3;
   return 0;
 }
 

@@ -21,7 +21,15 @@ namespace {
 // offsetRayOrigin pushes by 2^-32 of the magnitude; 2^14 more is 64 float ulps.
 constexpr double kFloatOffsetBoost = 0x1.0p14;
 
-Vec3 toFloat(const Vec3& v) { return {double(float(v.x)), double(float(v.y)), double(float(v.z))}; }
+// Through a volatile float, because GCC 12.2 at -O2 and above vectorizes the x, y pair of a
+// plain double(float(x)) round trip and then folds the pair away (the z lane keeps its
+// conversions): the "float" scene and rays were then double in x and y, and Embree, which
+// converts them, traced a different problem from raygrid's.
+double roundToFloat(double x) {
+  volatile float f = float(x);
+  return f;
+}
+Vec3 toFloat(const Vec3& v) { return {roundToFloat(v.x), roundToFloat(v.y), roundToFloat(v.z)}; }
 Ray toFloat(const Ray& r) { return {toFloat(r.origin), toFloat(r.dir)}; }
 
 // The offset origin for a ray leaving sp in direction d, rounded to float.
@@ -130,12 +138,30 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
   return out;
 }
 
+void putWidestCornerFirst(SceneDesc& desc) {
+  // Only narrow corners are moved: relabelling also changes which edge Möller–Trumbore tests as
+  // u + v <= 1, and on a large quad's diagonal that opens cracks of its own (with every triangle
+  // of rings relabelled, 13 of 512² eye rays went through its floor in raygrid and 39 disagreed).
+  constexpr double kNarrowSine = 1.0 / 16;
+  const auto sineAt = [](const TriangleDesc& t, int k) {
+    const Vec3 a = t.v[(k + 1) % 3].position - t.v[k].position, b = t.v[(k + 2) % 3].position - t.v[k].position;
+    const double lengths = length(a) * length(b);
+    return lengths > 0 ? length(cross(a, b)) / lengths : 0.0;
+  };
+  for (TriangleDesc& t : desc.triangles) {
+    if (sineAt(t, 0) >= kNarrowSine) continue;
+    const double s1 = sineAt(t, 1), s2 = sineAt(t, 2);
+    const int widest = s2 > s1 ? 2 : 1;
+    if (std::max(s1, s2) > sineAt(t, 0)) std::rotate(t.v, t.v + widest, t.v + 3);
+  }
+}
+
 void roundGeometryToFloat(SceneDesc& desc) {
   for (TriangleDesc& t : desc.triangles)
     for (VertexDesc& v : t.v) v.position = toFloat(v.position);
   for (SphereDesc& s : desc.spheres) {
     s.center = toFloat(s.center);
-    s.radius = double(float(s.radius));
+    s.radius = roundToFloat(s.radius);
   }
   for (PlaneDesc& p : desc.planes) p.point = toFloat(p.point);
 }
@@ -153,22 +179,19 @@ std::size_t countDisagreements(const BenchResults& a, const BenchResults& b, dou
   return n + (std::max(a.size(), b.size()) - common);
 }
 
-std::size_t countDisagreementsBeyondFloat(const BenchResults& a, const BenchResults& b, const BenchRaySet& set,
-                                          double relative) {
-  std::size_t n = 0;
-  const std::size_t common = std::min({a.size(), b.size(), set.size()});
-  for (std::size_t i = 0; i < common; ++i) {
-    const bool ha = std::isfinite(a[i]), hb = std::isfinite(b[i]);
-    if (ha != hb) {
-      ++n;
-      continue;
-    }
-    if (!ha) continue;
-    const Ray& r = set.rays[i];
-    const double absolute = 0x1.0p-16 * maxComponent(vabs(r.origin)) / length(r.dir);
-    if (std::abs(a[i] - b[i]) > std::max(relative * std::max(std::abs(a[i]), std::abs(b[i])), absolute)) ++n;
+BenchArbitration arbitrate(const World& world, const BenchRaySet& set, const BenchResults& ours,
+                           const BenchResults& theirs, std::size_t limit) {
+  BenchArbitration out;
+  const std::size_t common = std::min({ours.size(), theirs.size(), set.size()});
+  for (std::size_t i = 0; i < common && out.judged < limit; ++i) {
+    if (!countDisagreements({ours[i]}, {theirs[i]})) continue;
+    ++out.judged;
+    const auto brute = world.intersectBruteForce(set.rays[i], set.tmax[i]);
+    const double truth = !brute ? kInfinity : set.kind == BenchRayKind::Shadow ? 1.0 : brute->t;
+    out.raygridWrong += countDisagreements({ours[i]}, {truth});
+    out.peerWrong += countDisagreements({theirs[i]}, {truth});
   }
-  return n + (std::max(a.size(), b.size()) - common);
+  return out;
 }
 
 std::string cpuModel() {

@@ -51,6 +51,15 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& camera, int width,
 // and Embree and raygrid no longer intersect the same surfaces.
 void roundGeometryToFloat(SceneDesc& desc);
 
+// Turns a triangle's corners cyclically (same triangle, same winding, each vertex keeping its
+// normal and texture coordinates) when the angle at vertex 0 is narrow (sine under 1/16), so that
+// vertex 0 becomes the corner whose angle has the largest sine. Embree's float Möller–Trumbore
+// takes the face normal as the cross product of the two edges at vertex 0; at the 0.4° corner of
+// a cylinder facet that product loses 7 bits to cancellation and t moves by up to 1e-6 of the
+// facet's length (rings: 0.09 % of secondary rays beyond the 1e-4 rule). raygrid's double test
+// gives the same answer either way, to rounding.
+void putWidestCornerFirst(SceneDesc& desc);
+
 // Results of tracing one set: t of the nearest hit (kInfinity for a miss), or, for shadow
 // sets, 1 for occluded and kInfinity for unoccluded.
 using BenchResults = std::vector<double>;
@@ -58,11 +67,17 @@ using BenchResults = std::vector<double>;
 // Rays on which two results disagree: hit against miss, or t differing by more than `relative`
 // of the larger one.
 std::size_t countDisagreements(const BenchResults& a, const BenchResults& b, double relative = 1e-4);
-// The same, but two hits also agree when their t differ by less than 2^-16 of the ray's origin
-// magnitude over its direction's length: a few hundred float ulps, the resolution of Embree's
-// float arithmetic for hits a short way off a surface (touching spheres, cylinder facets).
-std::size_t countDisagreementsBeyondFloat(const BenchResults& a, const BenchResults& b, const BenchRaySet& set,
-                                          double relative = 1e-4);
+
+// Which peer is wrong on the rays where they disagree, by the same rule against the World's
+// double-precision brute force (every primitive tested). Brute force costs a pass over the
+// scene per ray, so only the first `limit` disagreeing rays are judged.
+struct BenchArbitration {
+  std::size_t judged = 0;        // disagreeing rays checked against the brute force
+  std::size_t raygridWrong = 0;  // of those, raygrid differs from the brute force
+  std::size_t peerWrong = 0;     // of those, the peer differs from the brute force
+};
+BenchArbitration arbitrate(const World& world, const BenchRaySet& set, const BenchResults& ours,
+                           const BenchResults& theirs, std::size_t limit);
 
 // Machine description for the report: CPU model from /proc/cpuinfo and the hardware threads.
 std::string cpuModel();
