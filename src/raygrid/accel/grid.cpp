@@ -2,6 +2,7 @@
 #include "raygrid/accel/grid.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "raygrid/accel/grid_traverse.h"
@@ -73,7 +74,8 @@ struct NearestVisitor : CellVisitor<NearestVisitor> {
     found = true;
     best = Hit{t, prim, u, v};
     bestKey = key;
-    limit = std::nextafter(t, kInfinity);
+    // nextafter(t, +inf) for the positive, finite t of a hit, without the library call.
+    limit = std::bit_cast<double>(std::bit_cast<std::uint64_t>(t) + 1);
   }
 
   bool test(std::uint32_t ref) {
