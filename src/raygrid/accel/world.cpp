@@ -1,7 +1,12 @@
 #include "raygrid/accel/world.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 namespace raygrid {
 
@@ -10,6 +15,16 @@ namespace {
 double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
 
 int resolveMaterial(int m, int count) { return (m < 0 || m >= count) ? count : m; }
+
+// Primitives per task of the build's parallel loops: large enough that a task's overhead
+// (a microsecond or so) is small against its work, small enough to balance two to 64 threads.
+constexpr std::size_t kBuildGrain = 8192;
+
+// +0 in both coordinates, bit for bit: a triangle whose six are all +0 needs none stored, since
+// interpolating zeros gives +0 exactly as stored ones would.
+bool isPositiveZero(const Vec2& v) {
+  return std::bit_cast<std::uint64_t>(v.x) == 0 && std::bit_cast<std::uint64_t>(v.y) == 0;
+}
 
 }  // namespace
 
@@ -23,52 +38,99 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   w.m_background = desc.background;
   w.m_ambient = desc.ambient;
 
-  w.m_triangles.reserve(desc.triangles.size());
-  w.m_triangleShading.reserve(desc.triangles.size());
-  for (const auto& td : desc.triangles) {
-    const Triangle tri = Triangle::fromVertices(td.v[0].position, td.v[1].position, td.v[2].position);
-    TriangleShading sh;
-    const Vec3 face = tri.faceNormal();
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 n = td.v[k].normal;
-      sh.n[k] = lengthSquared(n) > 0 ? normalize(n) : face;
-      sh.uv[k] = td.v[k].uv;
-    }
-    sh.hasUv = td.hasUv;
-    sh.material = resolveMaterial(td.material, defaultIndex);
-    sh.offsetScale = std::max({maxAbs(td.v[0].position), maxAbs(td.v[1].position), maxAbs(td.v[2].position)});
-    w.m_triangles.push_back(tri);
-    w.m_triangleShading.push_back(sh);
-    w.m_bounds.extend(tri.bounds());
-  }
-  for (const auto& sd : desc.spheres) {
-    Sphere s;
-    s.center = sd.center;
-    s.radius = sd.radius;
-    s.ellipsoid = sd.ellipsoid;
-    if (sd.ellipsoid) {
-      // Inverse of the 3x3 linear part by cofactors; readers have rejected singular matrices.
-      const auto& a = sd.linear;
-      const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                         a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-      const double id = 1.0 / det;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) s.linear[i][j] = a[i][j];
-      s.inv[0][0] = (a[1][1] * a[2][2] - a[1][2] * a[2][1]) * id;
-      s.inv[0][1] = (a[0][2] * a[2][1] - a[0][1] * a[2][2]) * id;
-      s.inv[0][2] = (a[0][1] * a[1][2] - a[0][2] * a[1][1]) * id;
-      s.inv[1][0] = (a[1][2] * a[2][0] - a[1][0] * a[2][2]) * id;
-      s.inv[1][1] = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) * id;
-      s.inv[1][2] = (a[0][2] * a[1][0] - a[0][0] * a[1][2]) * id;
-      s.inv[2][0] = (a[1][0] * a[2][1] - a[1][1] * a[2][0]) * id;
-      s.inv[2][1] = (a[0][1] * a[2][0] - a[0][0] * a[2][1]) * id;
-      s.inv[2][2] = (a[0][0] * a[1][1] - a[0][1] * a[1][0]) * id;
-    }
-    w.m_spheres.push_back(s);
-    w.m_sphereMaterial.push_back(resolveMaterial(sd.material, defaultIndex));
-    w.m_bounds.extend(s.bounds());
-  }
+  // Every element is computed from its own description alone, so the parallel loops give the
+  // same arrays as one thread; the box is a min/max reduction, exact in any order.
+  const std::size_t nt = desc.triangles.size(), ns = desc.spheres.size();
+  w.m_triangles.resize(nt);
+  w.m_triangleShading.resize(nt);
+  w.m_triangleNormals.resize(nt);  // written only where a triangle has normals: untouched pages cost nothing
+  w.m_triangleUvs.resize(nt);
+  w.m_spheres.resize(ns);
+  w.m_sphereMaterial.resize(ns);
+  struct Found {
+    Box bounds;
+    bool normals = false, uvs = false;
+  };
+  const auto join = [](Found a, const Found& b) {
+    a.bounds.extend(b.bounds);
+    a.normals |= b.normals;
+    a.uvs |= b.uvs;
+    return a;
+  };
+  const Found tris = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, nt, kBuildGrain), Found{},
+      [&](const tbb::blocked_range<std::size_t>& range, Found found) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          const TriangleDesc& td = desc.triangles[i];
+          const Triangle tri = Triangle::fromVertices(td.v[0].position, td.v[1].position, td.v[2].position);
+          TriangleShading& sh = w.m_triangleShading[i];
+          sh.hasUv = td.hasUv;
+          sh.material = resolveMaterial(td.material, defaultIndex);
+          sh.offsetScale = std::max({maxAbs(td.v[0].position), maxAbs(td.v[1].position), maxAbs(td.v[2].position)});
+          sh.normals = lengthSquared(td.v[0].normal) > 0 || lengthSquared(td.v[1].normal) > 0 ||
+                       lengthSquared(td.v[2].normal) > 0;
+          if (sh.normals) {
+            const Vec3 face = tri.faceNormal();
+            for (int k = 0; k < 3; ++k) {
+              const Vec3 n = td.v[k].normal;
+              w.m_triangleNormals[i][k] = lengthSquared(n) > 0 ? normalize(n) : face;
+            }
+          }
+          sh.uvs = !isPositiveZero(td.v[0].uv) || !isPositiveZero(td.v[1].uv) || !isPositiveZero(td.v[2].uv);
+          if (sh.uvs)
+            for (int k = 0; k < 3; ++k) w.m_triangleUvs[i][k] = td.v[k].uv;
+          w.m_triangles[i] = tri;
+          found.bounds.extend(tri.bounds());
+          found.normals |= sh.normals;
+          found.uvs |= sh.uvs;
+        }
+        return found;
+      },
+      join);
+  if (!tris.normals) w.m_triangleNormals = decltype(w.m_triangleNormals)();  // frees the untouched block
+  if (!tris.uvs) w.m_triangleUvs = decltype(w.m_triangleUvs)();
+
+  const Box sphereBounds = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, ns, kBuildGrain), Box{},
+      [&](const tbb::blocked_range<std::size_t>& range, Box box) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          const SphereDesc& sd = desc.spheres[i];
+          Sphere s;
+          s.center = sd.center;
+          s.radius = sd.radius;
+          s.ellipsoid = sd.ellipsoid;
+          if (sd.ellipsoid) {
+            // Inverse of the 3x3 linear part by cofactors; readers have rejected singular matrices.
+            const auto& a = sd.linear;
+            const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                               a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                               a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+            const double id = 1.0 / det;
+            for (int r = 0; r < 3; ++r)
+              for (int c = 0; c < 3; ++c) s.linear[r][c] = a[r][c];
+            s.inv[0][0] = (a[1][1] * a[2][2] - a[1][2] * a[2][1]) * id;
+            s.inv[0][1] = (a[0][2] * a[2][1] - a[0][1] * a[2][2]) * id;
+            s.inv[0][2] = (a[0][1] * a[1][2] - a[0][2] * a[1][1]) * id;
+            s.inv[1][0] = (a[1][2] * a[2][0] - a[1][0] * a[2][2]) * id;
+            s.inv[1][1] = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) * id;
+            s.inv[1][2] = (a[0][2] * a[1][0] - a[0][0] * a[1][2]) * id;
+            s.inv[2][0] = (a[1][0] * a[2][1] - a[1][1] * a[2][0]) * id;
+            s.inv[2][1] = (a[0][1] * a[2][0] - a[0][0] * a[2][1]) * id;
+            s.inv[2][2] = (a[0][0] * a[1][1] - a[0][1] * a[1][0]) * id;
+          }
+          w.m_spheres[i] = s;
+          w.m_sphereMaterial[i] = resolveMaterial(sd.material, defaultIndex);
+          box.extend(s.bounds());
+        }
+        return box;
+      },
+      [](Box a, const Box& b) {
+        a.extend(b);
+        return a;
+      });
+  w.m_bounds = tris.bounds;
+  w.m_bounds.extend(sphereBounds);
+
   for (const auto& pd : desc.planes) {
     w.m_planes.push_back(Plane{pd.point, normalize(pd.normal)});
     w.m_planeMaterial.push_back(resolveMaterial(pd.material, defaultIndex));
@@ -136,9 +198,15 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       const double w = 1 - h.u - h.v;
       sp.p = tri.p0 + tri.e1 * h.u + tri.e2 * h.v;
       sp.ng = tri.faceNormal();
-      sp.ns = normalize(sh.n[0] * w + sh.n[1] * h.u + sh.n[2] * h.v);
+      // Without stored normals every vertex has the face normal, interpolated all the same so
+      // that the result is what it was when the face normal was stored three times.
+      const std::array<Vec3, 3> face{sp.ng, sp.ng, sp.ng};
+      const std::array<Vec3, 3>& n = sh.normals ? m_triangleNormals[h.prim.index] : face;
+      sp.ns = normalize(n[0] * w + n[1] * h.u + n[2] * h.v);
       if (lengthSquared(sp.ns) == 0 || !isFinite(sp.ns)) sp.ns = sp.ng;
-      sp.uv = sh.uv[0] * w + sh.uv[1] * h.u + sh.uv[2] * h.v;
+      static constexpr std::array<Vec2, 3> kNoUv{};
+      const std::array<Vec2, 3>& uv = sh.uvs ? m_triangleUvs[h.prim.index] : kNoUv;
+      sp.uv = uv[0] * w + uv[1] * h.u + uv[2] * h.v;
       sp.hasUv = sh.hasUv;
       sp.material = sh.material;
       sp.offsetScale = sh.offsetScale;
@@ -152,7 +220,8 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       // Spherical (longitude, latitude) coordinates around the local y axis.
       const Vec3 local = s.ellipsoid ? Sphere::apply(s.inv, sp.p - s.center) : sp.p - s.center;
       const Vec3 d = normalize(local);
-      sp.uv = {0.5 + std::atan2(d.x, d.z) / (2 * 3.14159265358979323846), 0.5 + std::asin(std::clamp(d.y, -1.0, 1.0)) / 3.14159265358979323846};
+      sp.uv = {0.5 + std::atan2(d.x, d.z) / (2 * 3.14159265358979323846),
+               0.5 + std::asin(std::clamp(d.y, -1.0, 1.0)) / 3.14159265358979323846};
       sp.hasUv = true;
       sp.material = m_sphereMaterial[h.prim.index];
       sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
@@ -179,6 +248,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
 
 std::size_t World::geometryBytes() const {
   return m_triangles.size() * (sizeof(Triangle) + sizeof(TriangleShading)) +
+         m_triangleNormals.size() * sizeof(m_triangleNormals[0]) + m_triangleUvs.size() * sizeof(m_triangleUvs[0]) +
          m_spheres.size() * (sizeof(Sphere) + sizeof(int)) + m_planes.size() * (sizeof(Plane) + sizeof(int));
 }
 

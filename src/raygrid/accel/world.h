@@ -2,11 +2,13 @@
 // uniform Grid, planes in a short list beside it, and read-only lights, materials, textures.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "raygrid/accel/bulk_allocator.h"
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/plane.h"
@@ -18,22 +20,24 @@ namespace raygrid {
 
 // What shading needs at the nearest hit, derived once from a Hit.
 struct SurfacePoint {
-  Vec3 p;              // on the surface (reconstructed, not origin + t·dir)
-  Vec3 ng;             // geometric normal, unit, in the primitive's own orientation
-  Vec3 ns;             // shading normal, unit, on the same side as ng
-  Vec2 uv;             // texture coordinates
+  Vec3 p;   // on the surface (reconstructed, not origin + t·dir)
+  Vec3 ng;  // geometric normal, unit, in the primitive's own orientation
+  Vec3 ns;  // shading normal, unit, on the same side as ng
+  Vec2 uv;  // texture coordinates
   bool hasUv = false;
-  int material = 0;    // index into World::materials() (never -1)
+  int material = 0;        // index into World::materials() (never -1)
   double offsetScale = 0;  // magnitude of the primitive's coordinates, for ray offsets
 };
 
-// Per-triangle data needed only for shading, kept apart from the hot intersection data.
+// Per-triangle data needed only for shading, kept apart from the hot intersection data. Vertex
+// normals and texture coordinates sit in arrays of their own that stay empty when no triangle of
+// the scene has any: flat, untextured meshes then cost 16 bytes here instead of 136.
 struct TriangleShading {
-  Vec3 n[3];  // unit vertex normals, already replaced by the face normal where absent
-  Vec2 uv[3];
-  bool hasUv = false;
-  int material = 0;
   double offsetScale = 0;
+  int material = 0;
+  bool hasUv = false;    // texture coordinates were given (the scene's flag)
+  bool normals = false;  // World's normal array holds this triangle's; otherwise the face normal
+  bool uvs = false;      // World's coordinate array holds this triangle's; otherwise all +0
 };
 
 // Move-only: the grid refers into the primitive arrays, which a move keeps in place.
@@ -73,10 +77,18 @@ class World {
   std::size_t geometryBytes() const;
 
  private:
-  std::vector<Triangle> m_triangles;
-  std::vector<TriangleShading> m_triangleShading;
-  std::vector<Sphere> m_spheres;
-  std::vector<int> m_sphereMaterial;
+  template <class T>
+  using Bulk = std::vector<T, BulkAllocator<T>>;
+
+  Bulk<Triangle> m_triangles;
+  Bulk<TriangleShading> m_triangleShading;
+  // Indexed like m_triangles but written only where TriangleShading says so (elsewhere never
+  // read); empty when no triangle needs them. Normals are unit, the face normal where a vertex
+  // of a triangle with normals has none.
+  Bulk<std::array<Vec3, 3>> m_triangleNormals;
+  Bulk<std::array<Vec2, 3>> m_triangleUvs;
+  Bulk<Sphere> m_spheres;
+  Bulk<int> m_sphereMaterial;
   std::vector<Plane> m_planes;
   std::vector<int> m_planeMaterial;
   std::vector<MaterialDesc> m_materials;  // the scene's, then the default material last

@@ -1,0 +1,69 @@
+// Allocator for the World's large primitive arrays: transparent huge pages for big blocks, and
+// elements left unconstructed by resize() so that parallel loops write every element once.
+#pragma once
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
+#include <utility>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace raygrid {
+
+// Blocks from 2 MiB up are 2 MiB aligned and advised MADV_HUGEPAGE: on the VM this was measured
+// on, fresh 4 KiB pages cost ~10 µs each to fault in (2.7 ms per MiB, far more than all the
+// arithmetic of the World's build), huge pages 0.1–1 ms per MiB. Smaller blocks: operator new.
+//
+// resize() leaves elements of trivially copyable, trivially destructible types (implicit-lifetime
+// types: the allocation creates them) as the memory was: the caller must write every one, which
+// the World's build does from parallel loops. Without it, resize would zero the whole array on one
+// thread first, faulting in every page from there.
+template <class T>
+struct BulkAllocator {
+  using value_type = T;
+  static constexpr std::size_t kHugePage = std::size_t(2) << 20;
+
+  BulkAllocator() = default;
+  template <class U>
+  BulkAllocator(const BulkAllocator<U>&) noexcept {}
+
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kHugePage) return static_cast<T*>(::operator new(bytes));
+    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* p = std::aligned_alloc(kHugePage, rounded);
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    (void)madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without it the pages are just small
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < kHugePage)
+      ::operator delete(p);
+    else
+      std::free(p);
+  }
+
+  template <class U>
+  void construct(U* p) noexcept {
+    static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>,
+                  "BulkAllocator leaves elements unconstructed: only for plain data");
+    (void)p;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+
+  template <class U>
+  bool operator==(const BulkAllocator<U>&) const noexcept {
+    return true;
+  }
+};
+
+}  // namespace raygrid
