@@ -27,10 +27,9 @@ done
 spd=../shared/scenes/spd
 [ -d "$spd" ] || { echo "spd-bench: $spd is absent" >&2; exit 1; }
 tools/apt-install.sh spd-bench gnuplot-nox python3
-if [ ! -x "$build/raygrid" ]; then
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRAYGRID_VIEWER=OFF >/dev/null
-  cmake --build "$build" -j"$(nproc)" --target raygrid_cli
-fi
+# Always (re)build: an incremental build is quick, and a stale binary would measure old code.
+[ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRAYGRID_VIEWER=OFF >/dev/null
+cmake --build "$build" -j"$(nproc)" --target raygrid_cli >/dev/null
 
 out=out/spd-bench
 mkdir -p "$out" docs/images
