@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <span>
 #include <stdexcept>
+#include <utility>
 
 #include "grid_test_scenes.h"
 #include "raygrid/accel/grid.h"
@@ -208,6 +210,22 @@ TEST(GridDegenerate, NonFiniteRaysAndTmaxMissQuietly) {
   EXPECT_FALSE(grid.occluded(Ray{{0.5, 0.5, 0.5}, {0, 0, 1}}, 0, nullptr));
 }
 
+// Requires the grid's nearest hit on r to exist and be the brute force's; returns its t and what
+// the walk counted.
+std::pair<double, TraversalStats> expectBruteForceHit(const Grid& grid, std::span<const Triangle> tris,
+                                                      std::span<const Sphere> spheres, const Ray& r) {
+  TraversalStats stats;
+  const auto h = grid.intersect(r, kInfinity, &stats);
+  const auto expected = testing::bruteForce(tris, spheres, r, kInfinity);
+  EXPECT_TRUE(h);
+  EXPECT_TRUE(expected);
+  if (!h || !expected) return {0, stats};
+  EXPECT_EQ(h->prim, expected->prim);
+  EXPECT_EQ(h->t, expected->t);
+  EXPECT_TRUE(grid.occluded(r, kInfinity, nullptr));
+  return {h->t, stats};
+}
+
 // A grid without the nested level, for tests about the top cells themselves.
 GridSettings flatGrid(GridResolution res) {
   GridSettings s;
@@ -290,16 +308,8 @@ TEST(GridMailbox, PastItsCapacityASphereMayBeRetestedButTheAnswerStaysExact) {
   Grid grid;
   grid.build(tris, spheres, flatGrid({100, 1, 1}));
   const double beside = 0.1 + 1e-3;
-  const Ray r{{-1, beside, beside}, {1, 0, 0}};
-  TraversalStats stats;
-  const auto h = grid.intersect(r, kInfinity, &stats);
-  const auto expected = testing::bruteForce(tris, spheres, r, kInfinity);
-  ASSERT_TRUE(h);
-  ASSERT_TRUE(expected);
-  EXPECT_EQ(h->prim, expected->prim);
-  EXPECT_EQ(h->t, expected->t);
+  const auto [t, stats] = expectBruteForceHit(grid, tris, spheres, Ray{{-1, beside, beside}, {1, 0, 0}});
   EXPECT_GE(stats.primTests, 1501u);
-  EXPECT_TRUE(grid.occluded(r, kInfinity, nullptr));
 }
 
 TEST(GridTraversal, StopsInTheCellOfTheNearestHit) {
@@ -414,16 +424,9 @@ TEST(GridEmptySpace, ARayLeapsAcrossEmptySpaceToTheHit) {
   Grid grid;
   grid.build(tris, {}, flatGrid({100, 100, 100}));
   const Ray r{{0.002, 0.003, 0.001}, normalize(Vec3{0.98, 0.981, 0.99})};
-  TraversalStats stats;
-  const auto h = grid.intersect(r, kInfinity, &stats);
-  const auto expected = testing::bruteForce(tris, {}, r, kInfinity);
-  ASSERT_TRUE(h);
-  ASSERT_TRUE(expected);
-  EXPECT_EQ(h->prim, expected->prim);
-  EXPECT_EQ(h->t, expected->t);
+  const auto [t, stats] = expectBruteForceHit(grid, tris, {}, r);
   EXPECT_LT(stats.cellsVisited, 40u);
-  EXPECT_TRUE(grid.occluded(r, kInfinity, nullptr));
-  EXPECT_FALSE(grid.occluded(r, h->t * 0.5, nullptr));
+  EXPECT_FALSE(grid.occluded(r, t * 0.5, nullptr));
 }
 
 TEST(GridNesting, CrowdedCellsGetNestedGridsAndSparseOnesDoNot) {
@@ -450,6 +453,35 @@ TEST(GridNesting, CrowdedCellsGetNestedGridsAndSparseOnesDoNot) {
         EXPECT_GE(nested.size() + 2, top.size());
         EXPECT_TRUE(std::includes(top.begin(), top.end(), nested.begin(), nested.end()));
       }
+}
+
+TEST(GridNesting, LongThinPrimitivesGetACoarserNestedGrid) {
+  // 100 slivers along the cell's diagonal, each touching every cell of any nested grid by its
+  // bounding box: the nested grid is coarsened until that count is at most 16 per reference.
+  std::vector<Triangle> tris;
+  for (int i = 0; i < 100; ++i) {
+    const double s = 1e-3 * i;
+    tris.push_back(Triangle::fromVertices({s, 0, 0}, {1, 1, 1 - s}, {1, 1 - 1e-3, 1 - s}));
+  }
+  Grid grid;
+  grid.build(tris, {}, GridSettings{{1, 1, 1}});
+  const GridResolution n = grid.nestedResolution(0, 0, 0);
+  EXPECT_GT(n.nx * n.ny * n.nz, 1);
+  EXPECT_LE(n.nx * n.ny * n.nz, 16);
+  testing::Draw d(8);
+  int hits = 0;
+  for (int i = 0; i < 300; ++i) {
+    // Aimed at a point of one sliver, from anywhere around it.
+    const Triangle& t = tris[std::size_t(i) % tris.size()];
+    const Vec3 target = t.p0 + t.e1 * 0.5 + t.e2 * 0.25, dir = d.direction();
+    const Ray r{target - dir * 3, dir};
+    const auto expected = testing::bruteForce(tris, {}, r, kInfinity);
+    const auto h = grid.intersect(r, kInfinity, nullptr);
+    ASSERT_EQ(h.has_value(), expected.has_value());
+    if (h) EXPECT_EQ(h->t, expected->t);
+    hits += h.has_value();
+  }
+  EXPECT_GT(hits, 10);
 }
 
 TEST(GridBinning, BigDiagonalTriangleDoesNotFillItsWholeBox) {

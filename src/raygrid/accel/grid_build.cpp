@@ -48,6 +48,12 @@ class Binner {
     }
   }
   double magnitude() const { return m_magnitude; }
+  // How many cells the box touches, grown by the margin as the binning grows it.
+  std::size_t boxCells(const Box& box) const {
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return 0;
+    int lo[3], hi[3];
+    return range(box, marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi))), lo, hi);
+  }
 
   // Calls emit(linear cell index) once for every cell the triangle overlaps.
   template <class Emit>
@@ -121,6 +127,7 @@ class Binner {
 };
 
 constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2;
+constexpr std::size_t kMaxNestedGrowth = 16;
 constexpr std::size_t kPrimGrain = 2048;  // primitives per task: small scenes stay on one thread
 
 double surfaceArea(const Box& b) {
@@ -364,21 +371,50 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     // binned with the same exact tests and a margin relative to its own cells. Returns false,
     // building nothing, when the leaves would not fit in the memory limit; then the top cells
     // serve as the leaves (a flat grid), which fits, since the top level alone was checked.
+    // A top cell's corner exactly as the walk computes it.
+    auto cellCorner = [&](std::size_t c) {
+      const std::size_t cx = c % std::size_t(res.nx), cy = c / std::size_t(res.nx) % std::size_t(res.ny),
+                        cz = c / (std::size_t(res.nx) * std::size_t(res.ny));
+      return Vec3{bounds.lo.x + double(cx) * cellSize.x, bounds.lo.y + double(cy) * cellSize.y,
+                  bounds.lo.z + double(cz) * cellSize.z};
+    };
+    // Long primitives (the thin facets of a tessellated cylinder) lie in many nested cells each.
+    // A nested grid whose references, counted by their bounding boxes, would pass
+    // kMaxNestedGrowth times the cell's own is coarsened, every axis halved, until it does not:
+    // on rings_size7 the uncapped grids took 7 references per top-level one, 150 MiB and a 5.5 s
+    // build; capped at 16, 2.2 references, 45 MiB and 1.3 s, for 15 % slower rays (docs/grid.md).
+    auto capNestedGrowth = [&](std::size_t c, GridResolution sub) {
+      const std::size_t n = offsets[c + 1] - offsets[c];
+      const Vec3 lo = cellCorner(c);
+      while (std::size_t(sub.nx) * sub.ny * sub.nz > 1) {
+        const std::uint8_t nn[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
+        const Binner nested(lo, cellSize, invCellSize, nn, binner.magnitude());
+        std::size_t estimate = 0;
+        for (std::uint32_t i = offsets[c]; i < offsets[c + 1]; ++i) {
+          const std::uint32_t ref = refs[i], index = ref & gridref::kIndexMask;
+          estimate += nested.boxCells(ref & gridref::kSphereBit ? spheres[index].bounds() : triangles[index].bounds());
+        }
+        if (estimate <= kMaxNestedGrowth * n) break;
+        sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
+      }
+      return sub;
+    };
     auto makeLeaves = [&](bool nest) {
       top.assign(cells, TopCell{});
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t c = range.begin(); c != range.end(); ++c) {
-                            const std::size_t n = offsets[c + 1] - offsets[c];
-                            if (n == 0) continue;
-                            GridResolution sub{1, 1, 1};
-                            if (nest && n > settings.nestThreshold)
-                              sub = autoResolution(Box{Vec3(0), cellSize}, n, settings.nestedLambda, kMaxNestedPerAxis);
-                            top[c].n[0] = std::uint8_t(sub.nx);
-                            top[c].n[1] = std::uint8_t(sub.ny);
-                            top[c].n[2] = std::uint8_t(sub.nz);
-                          }
-                        });
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t c = range.begin(); c != range.end(); ++c) {
+              const std::size_t n = offsets[c + 1] - offsets[c];
+              if (n == 0) continue;
+              GridResolution sub{1, 1, 1};
+              if (nest && n > settings.nestThreshold)
+                sub = capNestedGrowth(
+                    c, autoResolution(Box{Vec3(0), cellSize}, n, settings.nestedLambda, kMaxNestedPerAxis));
+              top[c].n[0] = std::uint8_t(sub.nx);
+              top[c].n[1] = std::uint8_t(sub.ny);
+              top[c].n[2] = std::uint8_t(sub.nz);
+            }
+          });
       std::size_t leaves = 0;
       std::vector<std::uint32_t> nestedCells;
       for (std::size_t c = 0; c < cells; ++c) {
@@ -401,12 +437,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
             for (std::size_t k = range.begin(); k != range.end(); ++k) {
               const std::size_t c = nestedCells[k];
               const TopCell& tc = top[c];
-              const std::size_t cx = c % std::size_t(res.nx), cy = c / std::size_t(res.nx) % std::size_t(res.ny),
-                                cz = c / (std::size_t(res.nx) * std::size_t(res.ny));
-              // The cell's corner exactly as the walk computes it.
-              const Vec3 lo{bounds.lo.x + double(cx) * cellSize.x, bounds.lo.y + double(cy) * cellSize.y,
-                            bounds.lo.z + double(cz) * cellSize.z};
-              const Binner sub(lo, cellSize, invCellSize, tc.n, binner.magnitude());
+              const Binner sub(cellCorner(c), cellSize, invCellSize, tc.n, binner.magnitude());
               binned.clear();
               for (std::uint32_t i = offsets[c]; i < offsets[c + 1]; ++i) {
                 const std::uint32_t ref = refs[i], index = ref & gridref::kIndexMask;
