@@ -93,8 +93,8 @@ struct WalkLevel {
 // visiting the cells in between, and the walk starts afresh there ("proximity clouds", Cohen &
 // Sheffer 1994). A leap must move t forwards, so rounding can never make the walk loop.
 //
-// Boundaries are recomputed from the origin at every step rather than accumulated, so their
-// error stays at a few ulps however many cells are crossed; the cells' overlap margin (see
+// Boundaries are computed afresh at every step (base + k·delta) rather than accumulated, so
+// their error stays at a few ulps however many cells are crossed; the cells' overlap margin (see
 // grid_build.cpp) is what makes that error harmless, at both levels.
 //
 // Written for speed (this loop is most of a ray's time): the per-axis state lives in plain
@@ -108,9 +108,9 @@ bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double or
   const std::ptrdiff_t sy = g.n[0], sz = std::ptrdiff_t(g.n[0]) * g.n[1];
   // Per axis: the step (0 when the ray is parallel to the axis, which then never crosses its
   // boundaries), the index past the last cell, and `up`, 1 when stepping towards +, so that the
-  // next boundary is the cell's upper one. Boundary k is crossed at (lo + k·cs − origin)·inv.
-  const double lo0 = g.lo[0], lo1 = g.lo[1], lo2 = g.lo[2];
-  const double cs0 = g.cs[0], cs1 = g.cs[1], cs2 = g.cs[2];
+  // next boundary is the cell's upper one. Boundary k is crossed at t = base + k·delta, with
+  // base = (lo − origin)·inv and delta = cs·inv: the same cancellation as (lo + k·cs − origin)·inv,
+  // in two operations instead of four. A parallel axis gets base = ∞, delta = 0.
   const int stx = dir[0] > 0 ? 1 : (dir[0] < 0 ? -1 : 0);
   const int sty = dir[1] > 0 ? 1 : (dir[1] < 0 ? -1 : 0);
   const int stz = dir[2] > 0 ? 1 : (dir[2] < 0 ? -1 : 0);
@@ -118,12 +118,12 @@ bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double or
   const int outy = sty > 0 ? g.n[1] : (sty < 0 ? -1 : -2);
   const int outz = stz > 0 ? g.n[2] : (stz < 0 ? -1 : -2);
   const int upx = stx > 0, upy = sty > 0, upz = stz > 0;
+  const double bx = stx ? (g.lo[0] - org[0]) * inv[0] : kInfinity, dx = stx ? g.cs[0] * inv[0] : 0;
+  const double by = sty ? (g.lo[1] - org[1]) * inv[1] : kInfinity, dy = sty ? g.cs[1] * inv[1] : 0;
+  const double bz = stz ? (g.lo[2] - org[2]) * inv[2] : kInfinity, dz = stz ? g.cs[2] * inv[2] : 0;
   int cx, cy, cz;
   double tx, ty, tz;
   std::ptrdiff_t linear;
-  auto boundary = [](double lo, double cs, int k, double o, double iv, int step) {
-    return step != 0 ? (lo + k * cs - o) * iv : kInfinity;
-  };
   // Clamped first, then truncated: the same as floor then clamp, without a call to floor (which
   // baseline x86-64 has no instruction for).
   auto cellAt = [&](double t, int a) {
@@ -134,9 +134,9 @@ bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double or
     cy = cellAt(t, 1);
     cz = cellAt(t, 2);
     linear = cx + cy * sy + cz * sz;
-    tx = boundary(lo0, cs0, cx + upx, org[0], inv[0], stx);
-    ty = boundary(lo1, cs1, cy + upy, org[1], inv[1], sty);
-    tz = boundary(lo2, cs2, cz + upz, org[2], inv[2], stz);
+    tx = bx + (cx + upx) * dx;
+    ty = by + (cy + upy) * dy;
+    tz = bz + (cz + upz) * dz;
   };
   enter(t0);
   double tEnter = t0;
@@ -145,9 +145,9 @@ bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double or
       const int d = distance[linear];
       if (d > 1) {
         // Where the ray leaves the cube of cells within d − 1 of this one.
-        const double lx = boundary(lo0, cs0, stx > 0 ? cx + d : cx - d + 1, org[0], inv[0], stx);
-        const double ly = boundary(lo1, cs1, sty > 0 ? cy + d : cy - d + 1, org[1], inv[1], sty);
-        const double lz = boundary(lo2, cs2, stz > 0 ? cz + d : cz - d + 1, org[2], inv[2], stz);
+        const double lx = bx + (stx > 0 ? cx + d : cx - d + 1) * dx;
+        const double ly = by + (sty > 0 ? cy + d : cy - d + 1) * dy;
+        const double lz = bz + (stz > 0 ? cz + d : cz - d + 1) * dz;
         const double leap = std::min(lx, std::min(ly, lz));
         if (leap > tEnter) {
           if (visit.skip(leap)) return true;
@@ -171,17 +171,17 @@ bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double or
       cx += stx;
       if (cx == outx) return false;
       linear += stx;
-      tx = (lo0 + (cx + upx) * cs0 - org[0]) * inv[0];
+      tx = bx + (cx + upx) * dx;
     } else if (a == 1) {
       cy += sty;
       if (cy == outy) return false;
       linear += sty * sy;
-      ty = (lo1 + (cy + upy) * cs1 - org[1]) * inv[1];
+      ty = by + (cy + upy) * dy;
     } else {
       cz += stz;
       if (cz == outz) return false;
       linear += stz * sz;
-      tz = (lo2 + (cz + upz) * cs2 - org[2]) * inv[2];
+      tz = bz + (cz + upz) * dz;
     }
   }
 }
