@@ -187,6 +187,25 @@ TEST(InfoCommand, PrintsDialectCountsBoundsAndGrid) {
   EXPECT_NE(text.find("1 planes"), std::string::npos) << text;
   EXPECT_NE(text.find("grid: "), std::string::npos) << text;
   EXPECT_NE(text.find("occupancy: "), std::string::npos) << text;
+  EXPECT_NE(text.find("nested: "), std::string::npos) << text;
+}
+
+TEST(RenderCommand, GridDensityOptionsGiveTheSameImage) {
+  // A flat grid, a coarse top level and a finely nested one: the grid answers as the brute force
+  // does whatever its shape, so the images are identical to the byte.
+  const fs::path dir = tempDir();
+  const std::string base = kBinary + " render " + kDefaultScene + " --res 40x30 --spp 2 --seed 5 -q";
+  ASSERT_EQ(run(base + " -o " + (dir / "d.pfm").string()), 0);
+  ASSERT_EQ(run(base + " --grid-nested 0 -o " + (dir / "flat.pfm").string()), 0);
+  ASSERT_EQ(run(base + " --grid-lambda 0.05 --grid-nested 8 -o " + (dir / "fine.pfm").string()), 0);
+  const std::string a = readBytes(dir / "d.pfm");
+  EXPECT_GT(a.size(), 40u * 30u * 12u);
+  EXPECT_EQ(a, readBytes(dir / "flat.pfm"));
+  EXPECT_EQ(a, readBytes(dir / "fine.pfm"));
+  // Out of range: refused with the option's name, no image.
+  EXPECT_NE(run(base + " --grid-nested -1 -o " + (dir / "bad.pfm").string()), 0);
+  EXPECT_NE(lastStderr().find("--grid-nested"), std::string::npos) << lastStderr();
+  EXPECT_FALSE(fs::exists(dir / "bad.pfm"));
 }
 
 }  // namespace

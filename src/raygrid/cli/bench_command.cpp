@@ -16,6 +16,7 @@
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 
 namespace raygrid {
@@ -35,6 +36,7 @@ struct BenchOptions {
   std::string peer = "embree";
   std::string json;
   std::string grid = "auto";
+  double gridLambda = 0, gridNested = kNestedLambda;
   std::string dialect = "auto";
   int repeat = 3;
   std::uint64_t seed = 1;
@@ -185,6 +187,8 @@ int runBench(const BenchOptions& opt) {
 #endif
   GridSettings gs;
   gs.resolution = GridResolution::parse(opt.grid);
+  gs.lambda = opt.gridLambda;
+  gs.nestedLambda = opt.gridNested;
   const auto w0 = std::chrono::steady_clock::now();
   const World world = World::build(desc, gs);
   report.worldSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
@@ -281,6 +285,7 @@ void registerBenchCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--peer", opt->peer, "embree, or none for raygrid alone")->default_val("embree");
   cmd->add_option("--json", opt->json, "also write the results as JSON to this file");
   cmd->add_option("--grid", opt->grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
+  addGridDensityOptions(*cmd, opt->gridLambda, opt->gridNested);
   cmd->add_option("--dialect", opt->dialect, ".ray conventions: auto, princeton or jhu")
       ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
       ->default_val("auto");
