@@ -478,7 +478,9 @@ TEST(GridNesting, LongThinPrimitivesGetACoarserNestedGrid) {
     const auto expected = testing::bruteForce(tris, {}, r, kInfinity);
     const auto h = grid.intersect(r, kInfinity, nullptr);
     ASSERT_EQ(h.has_value(), expected.has_value());
-    if (h) EXPECT_EQ(h->t, expected->t);
+    if (h) {
+      EXPECT_EQ(h->t, expected->t);
+    }
     hits += h.has_value();
   }
   EXPECT_GT(hits, 10);

@@ -31,7 +31,7 @@ struct GridResolution {
 // The nested level: a top cell holding more than kNestThreshold references gets its own grid
 // of about kNestedLambda cells per reference (docs/grid.md has the measurement behind both).
 constexpr double kNestedLambda = 2.0;
-constexpr std::size_t kNestThreshold = 4;
+constexpr std::size_t kNestThreshold = 16;
 constexpr int kMaxNestedPerAxis = 32;
 
 struct GridSettings {
