@@ -163,7 +163,7 @@ bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
 }
 
 std::size_t Grid::memoryBytes() const {
-  return m_distance.size() + m_top.size() * sizeof(TopCell) +
+  return m_distance.size() + m_top.size() * sizeof(GridTopCell) +
          (m_leafOffsets.size() + m_leafRefs.size() + m_outliers.size()) * sizeof(std::uint32_t);
 }
 
@@ -192,7 +192,7 @@ int Grid::emptyDistance(int x, int y, int z) const {
 
 GridResolution Grid::nestedResolution(int x, int y, int z) const {
   if (m_top.empty() || x < 0 || y < 0 || z < 0 || x >= m_res.nx || y >= m_res.ny || z >= m_res.nz) return {};
-  const TopCell& tc = m_top[topIndex(x, y, z)];
+  const GridTopCell& tc = m_top[topIndex(x, y, z)];
   return {tc.n[0], tc.n[1], tc.n[2]};
 }
 

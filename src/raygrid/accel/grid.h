@@ -81,6 +81,14 @@ GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, dou
 // largest extent, so that a flat box (one planar quad) still has thickness on every axis.
 Box cushionedBounds(const Box& primitives);
 
+// What a top cell holds: its first leaf cell and the nested resolution (1×1×1 when unsplit,
+// 0×0×0 when empty).
+struct GridTopCell {
+  std::uint32_t firstLeaf = 0;
+  std::uint8_t n[3] = {0, 0, 0};
+  std::uint8_t pad = 0;
+};
+
 class Grid {
  public:
   // Keeps views of the arrays: they must outlive the grid and stay in place (World owns them).
@@ -121,13 +129,6 @@ class Grid {
 
  private:
   Leaves leafView() const { return {m_leafOffsets.data(), m_leafRefs.data()}; }
-  // What a top cell holds: its first leaf cell and the nested resolution (1×1×1 when unsplit).
-  struct TopCell {
-    std::uint32_t firstLeaf = 0;
-    std::uint8_t n[3] = {0, 0, 0};
-    std::uint8_t pad = 0;
-  };
-
   template <class Visitor>
   void walk(const Ray& r, double tmax, Visitor& visit) const;
   std::size_t topIndex(int x, int y, int z) const {
@@ -144,7 +145,7 @@ class Grid {
   // one that does (at most 255). The walk reads it before touching m_top, and leaps through empty
   // space by it.
   std::vector<std::uint8_t> m_distance;
-  std::vector<TopCell> m_top;                // per top cell
+  std::vector<GridTopCell> m_top;            // per top cell
   std::vector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
   std::vector<std::uint32_t> m_leafRefs;
 

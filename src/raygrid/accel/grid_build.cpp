@@ -1,10 +1,12 @@
-// Grid construction: bounds with a cushion, the resolution, then a counting pass and a fill
-// pass over the primitives (linear in the number of references), with exact overlap tests.
+// Grid construction: outliers, bounds with a cushion, the resolution, a counting pass and a fill
+// pass over the primitives (linear in the number of references), the distance field, then the
+// nested level (grid_nested.cpp).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -13,121 +15,16 @@
 #include <tbb/parallel_for.h>
 
 #include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_overlap.h"
+#include "raygrid/accel/grid_binner.h"
+#include "raygrid/accel/grid_nested.h"
 
 namespace raygrid {
 
 namespace {
 
-double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
-
 std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0)); }
 
-// Maps primitives to the cells they overlap. Cells are tested grown by a margin so that
-// rounding in the overlap tests, in the hit routines and in the DDA's cell boundaries can never
-// leave a primitive out of a cell the ray's computed hit lies in: the margin is a millionth of
-// a cell plus 1e-11 of the coordinates' magnitude, thousands of times the rounding error of
-// either, and costs only the rare extra reference for a primitive within it of a cell boundary.
-class Binner {
- public:
-  Binner(const Box& bounds, GridResolution res) : m_lo(bounds.lo), m_n{res.nx, res.ny, res.nz} {
-    const Vec3 size = bounds.size();
-    for (int a = 0; a < 3; ++a) {
-      m_cell[a] = size[a] / m_n[a];
-      m_inv[a] = m_n[a] / size[a];
-    }
-    m_magnitude = std::max(maxAbs(bounds.lo), maxAbs(bounds.hi));
-  }
-  // A nested grid: cells computed as the walk computes them (grid_traverse.h), the margin's
-  // magnitude that of the whole grid.
-  Binner(const Vec3& lo, const Vec3& topCell, const Vec3& topInv, const std::uint8_t n[3], double magnitude)
-      : m_lo(lo), m_n{n[0], n[1], n[2]}, m_magnitude(magnitude) {
-    for (int a = 0; a < 3; ++a) {
-      m_cell[a] = topCell[a] / m_n[a];
-      m_inv[a] = m_n[a] * topInv[a];
-    }
-  }
-  double magnitude() const { return m_magnitude; }
-  // How many cells the box touches, grown by the margin as the binning grows it.
-  std::size_t boxCells(const Box& box) const {
-    if (!isFinite(box.lo) || !isFinite(box.hi)) return 0;
-    int lo[3], hi[3];
-    return range(box, marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi))), lo, hi);
-  }
-
-  // Calls emit(linear cell index) once for every cell the triangle overlaps.
-  template <class Emit>
-  void triangle(const Triangle& t, Emit&& emit) const {
-    const Vec3 a = t.vertex(0), b = t.vertex(1), c = t.vertex(2);
-    Box box = t.bounds();
-    if (!isFinite(box.lo) || !isFinite(box.hi)) return;  // NaN or infinite: never hit
-    const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
-    int lo[3], hi[3];
-    if (range(box, margin, lo, hi) == 1) {
-      emit(linear(lo[0], lo[1], lo[2]));
-      return;
-    }
-    const Vec3 half = m_cell * 0.5 + margin;
-    for (int z = lo[2]; z <= hi[2]; ++z)
-      for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int x = lo[0]; x <= hi[0]; ++x)
-          if (triangleOverlapsBoxSat(a, b, c, centre(x, y, z), half)) emit(linear(x, y, z));
-  }
-
-  template <class Emit>
-  void sphere(const Sphere& s, Emit&& emit) const {
-    const Box box = s.bounds();
-    if (!isFinite(box.lo) || !isFinite(box.hi) || !std::isfinite(s.radius)) return;
-    const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
-    int lo[3], hi[3];
-    if (range(box, margin, lo, hi) == 1) {
-      emit(linear(lo[0], lo[1], lo[2]));
-      return;
-    }
-    const double radius = boundingRadius(s);
-    for (int z = lo[2]; z <= hi[2]; ++z)
-      for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int x = lo[0]; x <= hi[0]; ++x) {
-          const Vec3 c = centre(x, y, z);
-          const Box cellBox{c - m_cell * 0.5 - margin, c + m_cell * 0.5 + margin};
-          if (sphereOverlapsBox(s.center, radius, cellBox)) emit(linear(x, y, z));
-        }
-  }
-
- private:
-  Vec3 marginFor(double primMagnitude) const {
-    const double absolute = 1e-11 * std::max(m_magnitude, primMagnitude);
-    return m_cell * 1e-6 + Vec3(absolute);
-  }
-
-  // Cells overlapping the grown box, clamped to the grid; returns how many.
-  std::size_t range(const Box& box, const Vec3& margin, int lo[3], int hi[3]) const {
-    std::size_t count = 1;
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = index(box.lo[a] - margin[a], a);
-      hi[a] = index(box.hi[a] + margin[a], a);
-      count *= std::size_t(hi[a] - lo[a] + 1);
-    }
-    return count;
-  }
-  int index(double coord, int a) const {
-    const double f = std::floor((coord - m_lo[a]) * m_inv[a]);
-    return int(std::clamp(f, 0.0, double(m_n[a] - 1)));
-  }
-  Vec3 centre(int x, int y, int z) const {
-    return {m_lo.x + (x + 0.5) * m_cell.x, m_lo.y + (y + 0.5) * m_cell.y, m_lo.z + (z + 0.5) * m_cell.z};
-  }
-  std::size_t linear(int x, int y, int z) const {
-    return (std::size_t(z) * m_n[1] + std::size_t(y)) * m_n[0] + std::size_t(x);
-  }
-
-  Vec3 m_lo, m_cell, m_inv;
-  int m_n[3];
-  double m_magnitude = 0;
-};
-
 constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2;
-constexpr std::size_t kMaxNestedGrowth = 16;
 constexpr std::size_t kPrimGrain = 2048;  // primitives per task: small scenes stay on one thread
 
 double surfaceArea(const Box& b) {
@@ -288,7 +185,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     invCellSize[a] = n / size[a];
   }
   std::vector<std::uint8_t> distance;
-  std::vector<TopCell> top;
+  std::vector<GridTopCell> top;
   std::vector<std::uint32_t> leafOffsets;
   std::vector<std::uint32_t> leafRefs;
   std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0, nestedGrids = 0;
@@ -367,138 +264,20 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     topRefs = refs.size();
     for (std::size_t c = 0; c < cells; ++c) maxTopRefs = std::max<std::size_t>(maxTopRefs, offsets[c + 1] - offsets[c]);
 
-    // The nested level, from the top cells' references: a crowded cell gets a grid of its own,
-    // binned with the same exact tests and a margin relative to its own cells. Returns false,
-    // building nothing, when the leaves would not fit in the memory limit; then the top cells
-    // serve as the leaves (a flat grid), which fits, since the top level alone was checked.
-    // A top cell's corner exactly as the walk computes it.
-    auto cellCorner = [&](std::size_t c) {
-      const std::size_t cx = c % std::size_t(res.nx), cy = c / std::size_t(res.nx) % std::size_t(res.ny),
-                        cz = c / (std::size_t(res.nx) * std::size_t(res.ny));
-      return Vec3{bounds.lo.x + double(cx) * cellSize.x, bounds.lo.y + double(cy) * cellSize.y,
-                  bounds.lo.z + double(cz) * cellSize.z};
-    };
-    // Long primitives (the thin facets of a tessellated cylinder) lie in many nested cells each.
-    // A nested grid whose references, counted by their bounding boxes, would pass
-    // kMaxNestedGrowth times the cell's own is coarsened, every axis halved, until it does not:
-    // on rings_size7 the uncapped grids took 7 references per top-level one, 150 MiB and a 5.5 s
-    // build; capped at 16, 2.2 references, 45 MiB and 1.3 s, for 15 % slower rays (docs/grid.md).
-    auto capNestedGrowth = [&](std::size_t c, GridResolution sub) {
-      const std::size_t n = offsets[c + 1] - offsets[c];
-      const Vec3 lo = cellCorner(c);
-      while (std::size_t(sub.nx) * sub.ny * sub.nz > 1) {
-        const std::uint8_t nn[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
-        const Binner nested(lo, cellSize, invCellSize, nn, binner.magnitude());
-        std::size_t estimate = 0;
-        for (std::uint32_t i = offsets[c]; i < offsets[c + 1]; ++i) {
-          const std::uint32_t ref = refs[i], index = ref & gridref::kIndexMask;
-          estimate += nested.boxCells(ref & gridref::kSphereBit ? spheres[index].bounds() : triangles[index].bounds());
-        }
-        if (estimate <= kMaxNestedGrowth * n) break;
-        sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
-      }
-      return sub;
-    };
-    auto makeLeaves = [&](bool nest) {
-      top.assign(cells, TopCell{});
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-            for (std::size_t c = range.begin(); c != range.end(); ++c) {
-              const std::size_t n = offsets[c + 1] - offsets[c];
-              if (n == 0) continue;
-              GridResolution sub{1, 1, 1};
-              if (nest && n > settings.nestThreshold)
-                sub = capNestedGrowth(
-                    c, autoResolution(Box{Vec3(0), cellSize}, n, settings.nestedLambda, kMaxNestedPerAxis));
-              top[c].n[0] = std::uint8_t(sub.nx);
-              top[c].n[1] = std::uint8_t(sub.ny);
-              top[c].n[2] = std::uint8_t(sub.nz);
-            }
-          });
-      std::size_t leaves = 0;
-      std::vector<std::uint32_t> nestedCells;
-      for (std::size_t c = 0; c < cells; ++c) {
-        const std::size_t n = std::size_t(top[c].n[0]) * top[c].n[1] * top[c].n[2];
-        top[c].firstLeaf = std::uint32_t(leaves);
-        leaves += n;
-        if (n > 1) nestedCells.push_back(std::uint32_t(c));
-        if (leaves >= 0xffffffffu)
-          throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 cells", res.str()));
-      }
-      if (twoLevelMemoryBytes(cells, leaves, refs.size()) > settings.memoryLimitBytes) return false;
-      nestedGrids = nestedCells.size();
-      leafOffsets.assign(leaves + 1, 0);
-      std::vector<std::vector<std::uint32_t>> nestedRefs(nestedCells.size());
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, nestedCells.size(), 16),
-          [&](const tbb::blocked_range<std::size_t>& range) {
-            std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;  // (leaf in this grid, reference)
-            std::vector<std::uint32_t> hit, start;
-            for (std::size_t k = range.begin(); k != range.end(); ++k) {
-              const std::size_t c = nestedCells[k];
-              const TopCell& tc = top[c];
-              const Binner sub(cellCorner(c), cellSize, invCellSize, tc.n, binner.magnitude());
-              binned.clear();
-              for (std::uint32_t i = offsets[c]; i < offsets[c + 1]; ++i) {
-                const std::uint32_t ref = refs[i], index = ref & gridref::kIndexMask;
-                hit.clear();
-                auto emit = [&](std::size_t l) { hit.push_back(std::uint32_t(l)); };
-                if (ref & gridref::kSphereBit)
-                  sub.sphere(spheres[index], emit);
-                else
-                  sub.triangle(triangles[index], emit);
-                // Multi-cell now means in more than one leaf: several top cells, or several of these.
-                const std::uint32_t leafRef = hit.size() > 1 ? (ref | gridref::kMultiCellBit) : ref;
-                for (std::uint32_t l : hit) binned.emplace_back(l, leafRef);
-              }
-              // A stable counting sort by leaf keeps each leaf's references in key order.
-              const std::size_t n = std::size_t(tc.n[0]) * tc.n[1] * tc.n[2];
-              start.assign(n + 1, 0);
-              for (const auto& [l, ref] : binned) ++start[l + 1];
-              for (std::size_t l = 0; l < n; ++l) {
-                leafOffsets[tc.firstLeaf + l] = start[l + 1];
-                start[l + 1] += start[l];
-              }
-              std::vector<std::uint32_t>& out = nestedRefs[k];
-              out.resize(binned.size());
-              for (const auto& [l, ref] : binned) out[start[l]++] = ref;
-            }
-          });
-      for (std::size_t c = 0; c < cells; ++c)
-        if (top[c].n[0] == 1 && top[c].n[1] == 1 && top[c].n[2] == 1)
-          leafOffsets[top[c].firstLeaf] = offsets[c + 1] - offsets[c];
-      // Counts become start offsets.
-      std::size_t leafTotal = 0;
-      for (std::size_t l = 0; l < leaves; ++l) {
-        const std::size_t n = leafOffsets[l];
-        leafOffsets[l] = std::uint32_t(leafTotal);
-        leafTotal += n;
-        if (leafTotal > 0xffffffffu)
-          throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
-      }
-      leafOffsets[leaves] = std::uint32_t(leafTotal);
-      if (twoLevelMemoryBytes(cells, leaves, leafTotal) > settings.memoryLimitBytes) return false;
-      leafRefs.resize(leafTotal);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t c = range.begin(); c != range.end(); ++c)
-                            if (top[c].n[0] == 1 && top[c].n[1] == 1 && top[c].n[2] == 1)
-                              std::copy(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
-                                        leafRefs.begin() + leafOffsets[top[c].firstLeaf]);
-                        });
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 64),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t k = range.begin(); k != range.end(); ++k)
-                            std::copy(nestedRefs[k].begin(), nestedRefs[k].end(),
-                                      leafRefs.begin() + leafOffsets[top[nestedCells[k]].firstLeaf]);
-                        });
-      return true;
-    };
+    const TopBinning binning{triangles,          spheres, res, bounds.lo, cellSize, invCellSize,
+                             binner.magnitude(), offsets, refs};
+    // Nested grids if asked for; a flat grid when they would not fit in the memory limit (it
+    // fits: the count pass checked the top level against it).
     const bool nest = settings.nestedLambda > 0;
-    if (!makeLeaves(nest) && !(nest && makeLeaves(false)))
-      refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
+    std::optional<LeafLevel> leafLevel = buildLeafLevel(binning, settings, nest);
+    if (!leafLevel && nest) leafLevel = buildLeafLevel(binning, settings, false);
+    if (!leafLevel) refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
+    top = std::move(leafLevel->top);
+    leafOffsets = std::move(leafLevel->leafOffsets);
+    leafRefs = std::move(leafLevel->leafRefs);
+    nestedGrids = leafLevel->nestedGrids;
   } else {
-    top.assign(1, TopCell{});
+    top.assign(1, GridTopCell{});
     distance.assign(1, 1);
     leafOffsets.assign(1, 0);
   }

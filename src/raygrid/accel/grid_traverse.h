@@ -225,7 +225,7 @@ void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
     bool operator()(std::ptrdiff_t c, int x, int y, int z, double tEnter, double tExit) {
       ++visit.cells;
       if (grid.m_distance[std::size_t(c)] != 0) return visit.mayStop(tExit);
-      const TopCell tc = grid.m_top[std::size_t(c)];
+      const GridTopCell tc = grid.m_top[std::size_t(c)];
       if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1) return visit.leaf(tc.firstLeaf, tExit);
       const int k[3] = {x, y, z};
       WalkLevel nested;

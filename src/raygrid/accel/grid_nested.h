@@ -1,0 +1,39 @@
+// The grid's nested level: crowded top cells split into uniform grids of their own, and the
+// leaf cells traversal reads. Private to the accel layer: built by Grid::build (grid_build.cpp).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "raygrid/accel/grid.h"
+
+namespace raygrid {
+
+// What the top level's binning hands the nested level: the primitives, the top grid's geometry
+// and its references, cell c holding refs[offsets[c], offsets[c + 1]) in key order.
+struct TopBinning {
+  std::span<const Triangle> triangles;
+  std::span<const Sphere> spheres;
+  GridResolution res;
+  Vec3 lo, cellSize, invCellSize;
+  double magnitude = 0;  // of the grid's coordinates, for the overlap margin
+  std::span<const std::uint32_t> offsets, refs;
+};
+
+// The leaves: per top cell its record, and the leaf offsets and references.
+struct LeafLevel {
+  std::vector<GridTopCell> top;
+  std::vector<std::uint32_t> leafOffsets, leafRefs;
+  std::size_t nestedGrids = 0;
+};
+
+// With `nest`, a top cell holding more than settings.nestThreshold references gets a grid of about
+// settings.nestedLambda cells per reference (coarsened for long primitives, see grid_nested.cpp);
+// without, every occupied top cell is one leaf (a flat grid). std::nullopt when the leaves would
+// pass settings.memoryLimitBytes. Throws std::runtime_error past 2^32 leaves or references.
+std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest);
+
+}  // namespace raygrid
