@@ -276,16 +276,22 @@ TEST(GridMailbox, TrianglesAreRetestedInEveryLeafYetTheAnswerStaysExact) {
   }
 }
 
-TEST(GridMailbox, StaysExactWhenARayMeetsHundredsOfMultiCellSpheres) {
-  // 690 big spheres, nearly concentric, each in 160 of the 200 cells; a ray along x beside them
-  // meets every one in every cell and must test each once (the table grows past 40 entries).
+// n spheres of radius 0.4 about (0.5, 0.5, 0.5), their centres 10^-4 apart on a grid `perRow` wide in y, z.
+std::vector<Sphere> nearlyConcentricSpheres(int n, int perRow) {
   std::vector<Sphere> spheres;
-  for (int i = 0; i < 690; ++i) {
+  for (int i = 0; i < n; ++i) {
     Sphere s;
-    s.center = {0.5, 0.5 + 1e-4 * (i % 30), 0.5 + 1e-4 * (i / 30)};
+    s.center = {0.5, 0.5 + 1e-4 * (i % perRow), 0.5 + 1e-4 * (i / perRow)};
     s.radius = 0.4;
     spheres.push_back(s);
   }
+  return spheres;
+}
+
+TEST(GridMailbox, StaysExactWhenARayMeetsHundredsOfMultiCellSpheres) {
+  // 690 big spheres, nearly concentric, each in 160 of the 200 cells; a ray along x beside them
+  // meets every one in every cell and must test each once (the table grows past 40 entries).
+  const std::vector<Sphere> spheres = nearlyConcentricSpheres(690, 30);
   Grid grid;
   grid.build({}, spheres, flatGrid({200, 1, 1}));  // nested grids would resolve the ray clear of the spheres
   TraversalStats stats;
@@ -297,13 +303,7 @@ TEST(GridMailbox, StaysExactWhenARayMeetsHundredsOfMultiCellSpheres) {
 TEST(GridMailbox, PastItsCapacityASphereMayBeRetestedButTheAnswerStaysExact) {
   // 1500 spheres in most of 100 cells, then a wall that is hit: more distinct multi-cell
   // primitives than the mailbox holds.
-  std::vector<Sphere> spheres;
-  for (int i = 0; i < 1500; ++i) {
-    Sphere s;
-    s.center = {0.5, 0.5 + 1e-4 * (i % 40), 0.5 + 1e-4 * (i / 40)};
-    s.radius = 0.4;
-    spheres.push_back(s);
-  }
+  const std::vector<Sphere> spheres = nearlyConcentricSpheres(1500, 40);
   const std::vector<Triangle> tris{Triangle::fromVertices({0.95, -1, -1}, {0.95, 3, -1}, {0.95, -1, 3})};
   Grid grid;
   grid.build(tris, spheres, flatGrid({100, 1, 1}));
