@@ -9,6 +9,7 @@
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/scene/scene_desc.h"
 
@@ -26,6 +27,7 @@ struct ViewArgs {
   int scale = 4;
   int refreshMs = 100;
   std::string grid = "auto";
+  double gridLambda = 0, gridNested = kNestedLambda;
   int spp = 16;
   std::uint64_t seed = 0;
   int threads = 0;
@@ -37,14 +39,16 @@ struct ViewArgs {
 int runView(const ViewArgs& a) {
   // Options are checked the same way with or without a viewer, so a typo is reported first.
   int width = 0, height = 0;
-  GridResolution grid;
+  GridSettings grid;
   Dialect dialect = Dialect::Auto;
   try {
     const Resolution res = parseResolution(a.res);
     width = res.width;
     height = res.height;
     checkFilmFits(width, height);
-    grid = GridResolution::parse(a.grid);
+    grid.resolution = GridResolution::parse(a.grid);
+    grid.lambda = a.gridLambda;
+    grid.nestedLambda = a.gridNested;
     dialect = parseDialect(a.dialect);
   } catch (const std::exception& e) {
     fmt::print(stderr, "raygrid view: {}\n", e.what());
@@ -84,6 +88,7 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::Range(1, 60000))
       ->capture_default_str();
   cmd->add_option("--grid", args->grid, "grid resolution: auto, N or NXxNYxNZ")->capture_default_str();
+  addGridDensityOptions(*cmd, args->gridLambda, args->gridNested);
   cmd->add_option("--spp", args->spp, "samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();
   cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
   cmd->add_option("--threads", args->threads, "render threads (0: every core)")->check(CLI::NonNegativeNumber);

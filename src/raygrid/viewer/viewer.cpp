@@ -83,9 +83,7 @@ int runViewer(const ViewerOptions& options) {
   for (const auto& w : scene.warnings) fmt::print(stderr, "{}\n", w);
 
   try {
-    GridSettings grid;
-    grid.resolution = options.grid;
-    World world = World::build(scene, grid);
+    World world = World::build(scene, options.grid);
     ViewerApp app(options, std::move(scene), std::move(world));
     return app.run();
   } catch (const std::exception& e) {

@@ -16,7 +16,7 @@ struct ViewerOptions {
   int width = 128, height = 128;  // film resolution; the window is scale times larger
   int scale = 4;                  // window pixels per film pixel (nearest neighbour)
   int refreshMs = 100;            // screen refresh period, whatever the renderer is doing
-  GridResolution grid;            // auto by default
+  GridSettings grid;              // resolution auto by default; its densities serve the G key's rebuilds too
   int spp = 16;
   std::uint64_t seed = 0;
   int threads = 0;                // 0 = every core

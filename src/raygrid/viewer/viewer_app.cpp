@@ -376,12 +376,13 @@ void ViewerApp::startGridRebuild(bool finer) {
   m_rebuilding = true;
   showMessage(fmt::format("building grid {}...", m_rebuildTarget.str()), 1e12);
   World* world = &m_world;
-  const GridResolution target = m_rebuildTarget;
+  GridSettings target = m_options.grid;  // the densities and memory limit the viewer started with
+  target.resolution = m_rebuildTarget;
   m_rebuild = std::async(std::launch::async, [world, target] {
     RebuildResult r;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      world->rebuildGrid(GridSettings{target});
+      world->rebuildGrid(target);
       r.ok = true;
     } catch (const std::exception& e) {
       r.message = e.what();  // the old grid stays valid
