@@ -190,6 +190,17 @@ TEST(InfoCommand, PrintsDialectCountsBoundsAndGrid) {
   EXPECT_NE(text.find("nested: "), std::string::npos) << text;
 }
 
+TEST(Subcommands, EverySceneReaderTakesTheSameGridAndDialectOptions) {
+  // One definition (render_options.h) serves render, info, bench and view.
+  for (const char* sub : {"render", "info", "bench", "view"}) {
+    const fs::path out = tempDir() / (std::string(sub) + "_help.txt");
+    ASSERT_EQ(run(kBinary + " " + sub + " --help > " + out.string()), 0) << sub;
+    const std::string help = readBytes(out);
+    for (const char* option : {"--grid ", "--grid-lambda", "--grid-nested", "--dialect"})
+      EXPECT_NE(help.find(option), std::string::npos) << sub << " lacks " << option;
+  }
+}
+
 TEST(RenderCommand, GridDensityOptionsGiveTheSameImage) {
   // A flat grid, a coarse top level and a finely nested one: the grid answers as the brute force
   // does whatever its shape, so the images are identical to the byte.

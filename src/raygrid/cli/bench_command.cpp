@@ -284,11 +284,8 @@ void registerBenchCommand(CLI::App& app, int& exitCode) {
       ->default_str("1,0");
   cmd->add_option("--peer", opt->peer, "embree, or none for raygrid alone")->default_val("embree");
   cmd->add_option("--json", opt->json, "also write the results as JSON to this file");
-  cmd->add_option("--grid", opt->grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
-  addGridDensityOptions(*cmd, opt->gridLambda, opt->gridNested);
-  cmd->add_option("--dialect", opt->dialect, ".ray conventions: auto, princeton or jhu")
-      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
-      ->default_val("auto");
+  addGridOptions(*cmd, opt->grid, opt->gridLambda, opt->gridNested);
+  addDialectOption(*cmd, opt->dialect);
   cmd->add_option("--repeat", opt->repeat, "repetitions; the best time of each peer counts")
       ->default_val(3)
       ->check(CLI::Range(1, 100));

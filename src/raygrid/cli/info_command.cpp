@@ -68,11 +68,8 @@ void registerInfoCommand(CLI::App& app, int& exitCode) {
       app.add_subcommand("info", "print a scene's dialect, counts, bounds, camera, grid resolution and occupancy");
   auto opt = std::make_shared<InfoOptions>();
   cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--grid", opt->grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
-  addGridDensityOptions(*cmd, opt->gridLambda, opt->gridNested);
-  cmd->add_option("--dialect", opt->dialect, ".ray conventions: auto, princeton or jhu")
-      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
-      ->default_val("auto");
+  addGridOptions(*cmd, opt->grid, opt->gridLambda, opt->gridNested);
+  addDialectOption(*cmd, opt->dialect);
   cmd->callback([opt, &exitCode] {
     try {
       exitCode = runInfo(*opt);

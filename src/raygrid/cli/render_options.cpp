@@ -39,13 +39,20 @@ GridSettings RenderOptions::gridSettings() const {
   return g;
 }
 
-void addGridDensityOptions(CLI::App& cmd, double& lambda, double& nested) {
+void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& nested) {
+  cmd.add_option("--grid", grid, "top-level grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
   cmd.add_option("--grid-lambda", lambda,
                  fmt::format("top-level grid cells per primitive when --grid is auto (default {})", kAutoLambda))
       ->check(CLI::NonNegativeNumber);
   cmd.add_option("--grid-nested", nested, "cells per reference in the nested grids of crowded cells; 0: a flat grid")
       ->default_val(kNestedLambda)
       ->check(CLI::Range(0.0, 64.0));
+}
+
+void addDialectOption(CLI::App& cmd, std::string& dialect) {
+  cmd.add_option("--dialect", dialect, ".ray conventions: auto, princeton, jhu or uva")
+      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
+      ->default_val("auto");
 }
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
@@ -61,14 +68,11 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("--max-depth", opt.maxDepth, "reflection/refraction depth limit")
       ->default_val(5)
       ->check(CLI::Range(0, 255));
-  cmd.add_option("--grid", opt.grid, "grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
-  addGridDensityOptions(cmd, opt.gridLambda, opt.gridNested);
+  addGridOptions(cmd, opt.grid, opt.gridLambda, opt.gridNested);
   cmd.add_option("--grid-memory", opt.gridMemoryMiB, "refuse grids estimated above this many MiB")
       ->default_val(4096)
       ->check(CLI::PositiveNumber);
-  cmd.add_option("--dialect", opt.dialect, ".ray conventions: auto, princeton or jhu")
-      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
-      ->default_val("auto");
+  addDialectOption(cmd, opt.dialect);
   cmd.add_option("--light-radius", opt.lightRadius, "radius of every point and spot light (soft shadows)")
       ->check(CLI::NonNegativeNumber);
   cmd.add_option("--gloss", opt.gloss,

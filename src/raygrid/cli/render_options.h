@@ -44,7 +44,9 @@ struct RenderOptions {
 };
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt);
-// --grid-lambda and --grid-nested, for every subcommand that builds a grid.
-void addGridDensityOptions(CLI::App& cmd, double& lambda, double& nested);
+// --grid, --grid-lambda and --grid-nested, for every subcommand that builds a grid.
+void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& nested);
+// --dialect, for every subcommand that reads a scene.
+void addDialectOption(CLI::App& cmd, std::string& dialect);
 
 }  // namespace raygrid

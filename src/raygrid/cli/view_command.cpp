@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/cli/commands.h"
@@ -83,18 +83,19 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<ViewArgs>();
   cmd->add_option("scene", args->scene, "scene file (.ray, .nff, .obj)")->required();
   cmd->add_option("--res", args->res, "film resolution WIDTHxHEIGHT")->capture_default_str();
-  cmd->add_option("--scale", args->scale, "window pixels per film pixel")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--scale", args->scale, "window pixels per film pixel")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   cmd->add_option("--refresh-ms", args->refreshMs, "screen refresh period in ms")
       ->check(CLI::Range(1, 60000))
       ->capture_default_str();
-  cmd->add_option("--grid", args->grid, "grid resolution: auto, N or NXxNYxNZ")->capture_default_str();
-  addGridDensityOptions(*cmd, args->gridLambda, args->gridNested);
+  addGridOptions(*cmd, args->grid, args->gridLambda, args->gridNested);
   cmd->add_option("--spp", args->spp, "samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();
   cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
   cmd->add_option("--threads", args->threads, "render threads (0: every core)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--script", args->script, "replay timed input events from FILE (see docs/viewer.md)");
   cmd->add_option("--dump-frames", args->dumpDir, "write every displayed frame as PNG into DIR, with index.tsv");
-  cmd->add_option("--dialect", args->dialect, ".ray conventions: auto, princeton or jhu")->capture_default_str();
+  addDialectOption(*cmd, args->dialect);
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 
