@@ -54,15 +54,32 @@ class Binner {
     if (!isFinite(box.lo) || !isFinite(box.hi)) return;  // NaN or infinite: never hit
     const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
     int lo[3], hi[3];
-    if (range(box, margin, lo, hi) == 1) {
+    const std::size_t cells = range(box, margin, lo, hi);
+    if (cells == 1) {
       emit(linear(lo[0], lo[1], lo[2]));
       return;
     }
     const Vec3 half = m_cell * 0.5 + margin;
+    if (cells <= kExactTestsUpTo) {
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x)
+            if (triangleOverlapsBoxSat(a, b, c, centre(x, y, z), half)) emit(linear(x, y, z));
+      return;
+    }
+    // Every coordinate below, relative to the first cell's centre, is within the triangle's
+    // extent plus two cells.
+    const Vec3 origin = centre(lo[0], lo[1], lo[2]);
+    const TriangleBoxSieve sieve(a, b, c, origin, half, maxComponent(box.size() + m_cell * 2));
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int x = lo[0]; x <= hi[0]; ++x)
-          if (triangleOverlapsBoxSat(a, b, c, centre(x, y, z), half)) emit(linear(x, y, z));
+        for (int x = lo[0]; x <= hi[0]; ++x) {
+          const Vec3 cellCentre = centre(x, y, z);
+          const auto verdict = sieve.classify(cellCentre - origin);
+          if (verdict == TriangleBoxSieve::kOverlaps ||
+              (verdict == TriangleBoxSieve::kUnsure && triangleOverlapsBoxSat(a, b, c, cellCentre, half)))
+            emit(linear(x, y, z));
+        }
   }
 
   template <class Emit>
@@ -86,6 +103,10 @@ class Binner {
   }
 
  private:
+  // Up to this many cells the exact test costs less than setting up the sieve: callgrind on
+  // tetra_size8 counted fewer build instructions at 2 than at 8.
+  static constexpr std::size_t kExactTestsUpTo = 2;
+
   Vec3 marginFor(double primMagnitude) const {
     const double absolute = 1e-11 * std::max(m_magnitude, primMagnitude);
     return m_cell * 1e-6 + Vec3(absolute);
