@@ -389,7 +389,7 @@ TEST(GridOutliers, AHugeFloorStaysOutOfTheCellsAndIsStillHit) {
   EXPECT_TRUE(grid.outliers().empty());
 }
 
-TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCell) {
+TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCellAhead) {
   // Sparse spheres: most cells empty, at all sorts of distances from the occupied ones.
   const auto scene = testing::randomSpheres(12, 0.02, 9);
   Grid grid;
@@ -401,17 +401,51 @@ TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCell
       for (int x = 0; x < n.nx; ++x)
         if (!grid.cell(x, y, z).empty()) occupied.push_back({x, y, z});
   ASSERT_FALSE(occupied.empty());
-  int largest = 0;
-  for (int z = 0; z < n.nz; ++z)
-    for (int y = 0; y < n.ny; ++y)
-      for (int x = 0; x < n.nx; ++x) {
-        int d = 255;
-        for (const auto& o : occupied)
-          d = std::min(d, std::max({std::abs(x - o[0]), std::abs(y - o[1]), std::abs(z - o[2])}));
-        ASSERT_EQ(grid.emptyDistance(x, y, z), d) << x << "," << y << "," << z;
-        largest = std::max(largest, d);
-      }
-  EXPECT_GE(largest, 5);  // the scene exercised long distances, not only neighbours
+  // Per octant: only the occupied cells ahead count, those whose offset from the cell has the
+  // octant's sign (or zero) on every axis.
+  for (int octant = 0; octant < 8; ++octant) {
+    const int s[3] = {octant & 1 ? -1 : 1, octant & 2 ? -1 : 1, octant & 4 ? -1 : 1};
+    int largest = 0, unbounded = 0;
+    for (int z = 0; z < n.nz; ++z)
+      for (int y = 0; y < n.ny; ++y)
+        for (int x = 0; x < n.nx; ++x) {
+          const int c[3] = {x, y, z};
+          int d = 255;
+          for (const auto& o : occupied) {
+            int k = 0;
+            bool ahead = true;
+            for (int a = 0; a < 3; ++a) {
+              ahead = ahead && (o[a] - c[a]) * s[a] >= 0;
+              k = std::max(k, std::abs(o[a] - c[a]));
+            }
+            if (ahead) d = std::min(d, k);
+          }
+          ASSERT_EQ(grid.emptyDistance(x, y, z, octant), d) << x << "," << y << "," << z << " octant " << octant;
+          if (d == 255) ++unbounded;
+          else largest = std::max(largest, d);
+        }
+    EXPECT_GE(largest, 5) << octant;  // the scene exercised long distances, not only neighbours
+    EXPECT_GT(unbounded, 0) << octant;  // and cells with nothing ahead at all
+  }
+}
+
+TEST(GridEmptySpace, WhatLiesBehindARayDoesNotShortenItsLeaps) {
+  // A wall of small triangles at x = 0 and one target at the far corner of a 100^3 grid. A ray
+  // leaving the wall (a shadow ray's shape) has the wall right behind it all the way: with one
+  // symmetric distance field its leaps would stay short near the wall; with a field per octant the
+  // first leap takes it most of the way.
+  std::vector<Triangle> tris;
+  for (int j = 0; j < 20; ++j)
+    for (int k = 0; k < 20; ++k)
+      tris.push_back(Triangle::fromVertices({0, j * 0.05, k * 0.05}, {0, j * 0.05 + 0.04, k * 0.05},
+                                            {0, j * 0.05, k * 0.05 + 0.04}));
+  tris.push_back(Triangle::fromVertices({1, 0.97, 0.97}, {1, 1, 0.97}, {1, 0.97, 1}));
+  Grid grid;
+  grid.build(tris, {}, flatGrid({100, 100, 100}));
+  const Ray r{{1e-3, 0.02, 0.02}, normalize(Vec3{0.999, 0.96, 0.96})};
+  const auto [t, stats] = expectBruteForceHit(grid, tris, {}, r);
+  EXPECT_LE(stats.cellsVisited, 6u);  // 3 with a field per octant; 15 with one symmetric field
+  EXPECT_FALSE(grid.occluded(r, t * 0.5, nullptr));
 }
 
 TEST(GridEmptySpace, ARayLeapsAcrossEmptySpaceToTheHit) {

@@ -175,7 +175,8 @@ GridStats Grid::occupancy() const {
   s.multiCellPrims = m_multiCellPrims;
   s.outliers = m_outliers.size();
   s.nestedGrids = m_nestedGrids;
-  if (m_topRefs > 0) s.nonEmptyCells = std::size_t(std::count(m_distance.begin(), m_distance.end(), std::uint8_t(0)));
+  if (m_topRefs > 0)
+    s.nonEmptyCells = std::size_t(std::count(m_distance.begin(), m_distance.begin() + std::ptrdiff_t(s.cells), 0));
   s.leafCells = m_leafOffsets.empty() ? 0 : m_leafOffsets.size() - 1;
   s.leafRefs = m_leafRefs.size();
   for (std::size_t l = 0; l < s.leafCells; ++l)
@@ -185,9 +186,9 @@ GridStats Grid::occupancy() const {
   return s;
 }
 
-int Grid::emptyDistance(int x, int y, int z) const {
+int Grid::emptyDistance(int x, int y, int z, int octant) const {
   if (m_distance.empty() || x < 0 || y < 0 || z < 0 || x >= m_res.nx || y >= m_res.ny || z >= m_res.nz) return 255;
-  return m_distance[topIndex(x, y, z)];
+  return m_distance[std::size_t(octant & 7) * cellCount() + topIndex(x, y, z)];
 }
 
 GridResolution Grid::nestedResolution(int x, int y, int z) const {

@@ -112,9 +112,10 @@ class Grid {
   // Contents of top cell (x, y, z), for tests and statistics: the keys (gridref::key) of the
   // references in its leaves, ascending, each once.
   std::vector<std::uint32_t> cell(int x, int y, int z) const;
-  // For top cell (x, y, z): 0 when it holds references, else the Chebyshev distance in cells to
-  // the nearest one that does, at most 255 (what the walk leaps by).
-  int emptyDistance(int x, int y, int z) const;
+  // For top cell (x, y, z) and a ray direction in `octant` (bit a: component a negative): 0 when
+  // the cell holds references, else the Chebyshev distance in cells to the nearest one that does
+  // among the cells ahead of it in that octant, at most 255 (what the walk leaps by).
+  int emptyDistance(int x, int y, int z, int octant) const;
   // Cells of the nested grid of top cell (x, y, z): {1, 1, 1} for an unsplit cell, {0, 0, 0} for an empty one.
   GridResolution nestedResolution(int x, int y, int z) const;
   // Primitives far larger than the rest (a floor under a small object), kept out of the cells
@@ -141,8 +142,9 @@ class Grid {
   Box m_bounds;
   Vec3 m_cellSize{1, 1, 1};
   Vec3 m_invCellSize{1, 1, 1};
-  // Per top cell: 0 when it holds references, else the Chebyshev distance in cells to the nearest
-  // one that does (at most 255). The walk reads it before touching m_top, and leaps through empty
+  // Eight fields of a byte per top cell, one per octant of directions (octant-major): 0 when the
+  // cell holds references, else the Chebyshev distance to the nearest one that does ahead of it
+  // (at most 255). A walk reads its ray's octant before touching m_top, and leaps through empty
   // space by it.
   std::vector<std::uint8_t> m_distance;
   std::vector<GridTopCell> m_top;            // per top cell
@@ -156,10 +158,10 @@ class Grid {
   double m_buildSeconds = 0;
 };
 
-// Bytes of a two-level grid: a distance byte and a record (8 bytes) per top cell, then the leaf
-// offsets and references (outliers, a few words, aside).
+// Bytes of a two-level grid: eight distance bytes and a record (8 bytes) per top cell, then the
+// leaf offsets and references (outliers, a few words, aside).
 constexpr std::size_t twoLevelMemoryBytes(std::size_t topCells, std::size_t leaves, std::size_t leafRefs) {
-  return topCells * 9 + (leaves + 1) * sizeof(std::uint32_t) + leafRefs * sizeof(std::uint32_t);
+  return topCells * 16 + (leaves + 1) * sizeof(std::uint32_t) + leafRefs * sizeof(std::uint32_t);
 }
 
 }  // namespace raygrid

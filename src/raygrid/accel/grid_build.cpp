@@ -1,5 +1,5 @@
 // Grid construction: outliers, bounds with a cushion, the resolution, a counting pass and a fill
-// pass over the primitives (linear in the number of references), the distance field, then the
+// pass over the primitives (linear in the number of references), the distance fields, then the
 // nested level (grid_nested.cpp).
 #include <algorithm>
 #include <atomic>
@@ -16,6 +16,7 @@
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/grid_binner.h"
+#include "raygrid/accel/grid_distance.h"
 #include "raygrid/accel/grid_nested.h"
 
 namespace raygrid {
@@ -88,44 +89,6 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, 
   return outliers;
 }
 
-// Per cell, the Chebyshev distance in cells to the nearest occupied one, 0 for an occupied cell,
-// capped at 255 (also when there is none). Two raster passes over the 26-neighbourhood (13
-// neighbours each way) give it exactly: every cell at distance d has a neighbour at d − 1 that
-// one of the two passes has already finished.
-template <class Occupied>
-std::vector<std::uint8_t> chebyshevDistance(GridResolution res, Occupied&& occupied) {
-  const int nx = res.nx, ny = res.ny, nz = res.nz;
-  const std::size_t cells = std::size_t(nx) * ny * nz;
-  std::vector<std::uint8_t> d(cells);
-  for (std::size_t c = 0; c < cells; ++c) d[c] = occupied(c) ? 0 : 255;
-  auto at = [&](int x, int y, int z) -> std::uint8_t& {
-    return d[(std::size_t(z) * ny + std::size_t(y)) * nx + std::size_t(x)];
-  };
-  auto relax = [&](int x, int y, int z, int sign) {
-    std::uint8_t& here = at(x, y, z);
-    if (here == 0) return;
-    int best = here;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          // Only the neighbours the pass has already visited: before this cell in raster order.
-          const int order = dz != 0 ? dz : (dy != 0 ? dy : dx);
-          if (order * sign >= 0) continue;
-          const int X = x + dx, Y = y + dy, Z = z + dz;
-          if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= nz) continue;
-          best = std::min(best, at(X, Y, Z) + 1);
-        }
-    here = std::uint8_t(std::min(best, 255));
-  };
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) relax(x, y, z, 1);
-  for (int z = nz - 1; z >= 0; --z)
-    for (int y = ny - 1; y >= 0; --y)
-      for (int x = nx - 1; x >= 0; --x) relax(x, y, z, -1);
-  return d;
-}
-
 [[noreturn]] void refuse(GridResolution res, double cells, double refs, bool atLeast, std::size_t limit) {
   throw std::runtime_error(
       fmt::format("grid resolution {} needs {}{} ({:.0f} cells, {:.0f} references), over the memory limit of {}; "
@@ -174,7 +137,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     }
   }
   const double cellsEstimate = double(res.nx) * res.ny * res.nz;
-  if (cellsEstimate * 9 > double(settings.memoryLimitBytes))
+  if (cellsEstimate * 16 > double(settings.memoryLimitBytes))
     refuse(res, cellsEstimate, 0, true, settings.memoryLimitBytes);
 
   const Vec3 size = bounds.empty() ? Vec3(1) : bounds.size();
@@ -260,7 +223,9 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
                           std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
                                     [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
                       });
-    distance = chebyshevDistance(res, [&](std::size_t c) { return offsets[c + 1] > offsets[c]; });
+    std::vector<std::uint8_t> occupied(cells);
+    for (std::size_t c = 0; c < cells; ++c) occupied[c] = offsets[c + 1] > offsets[c];
+    distance = octantDistances(res, occupied);
     topRefs = refs.size();
     for (std::size_t c = 0; c < cells; ++c) maxTopRefs = std::max<std::size_t>(maxTopRefs, offsets[c + 1] - offsets[c]);
 
@@ -278,7 +243,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     nestedGrids = leafLevel->nestedGrids;
   } else {
     top.assign(1, GridTopCell{});
-    distance.assign(1, 1);
+    distance.assign(8, 1);
     leafOffsets.assign(1, 0);
   }
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid_distance.h"
 
 namespace raygrid {
 
@@ -88,10 +89,12 @@ struct WalkLevel {
 // nearest hit lies before tExit).
 //
 // With kSkipEmpty, `distance` holds per cell the Chebyshev distance in cells to the nearest
-// occupied cell (0 for an occupied one): from a cell at distance d the ray may leap to where it
-// leaves the empty cube of cells within d − 1 of it, asking visit.skip(tLeap) instead of
-// visiting the cells in between, and the walk starts afresh there ("proximity clouds", Cohen &
-// Sheffer 1994). A leap must move t forwards, so rounding can never make the walk loop.
+// occupied cell ahead of it in the ray's octant (0 for an occupied one; grid_distance.h): from a
+// cell at distance d the ray may leap to where it leaves the empty cube of cells from this one to
+// d − 1 further along each axis, asking visit.skip(tLeap) instead of visiting the cells in
+// between, and the walk starts afresh there ("proximity clouds", Cohen & Sheffer 1994, with one
+// field per octant so that what lies behind the ray does not shorten its leaps). A leap must move
+// t forwards, so rounding can never make the walk loop.
 //
 // Boundaries are computed afresh at every step (base + k·delta) rather than accumulated, so
 // their error stays at a few ulps however many cells are crossed; the cells' overlap margin (see
@@ -215,6 +218,7 @@ void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
     Visitor& visit;
     const Grid& grid;
     const WalkLevel& top;
+    const std::uint8_t* distance;
     const double* org;
     const double* dir;
     const double* inv;
@@ -224,7 +228,7 @@ void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
     }
     bool operator()(std::ptrdiff_t c, int x, int y, int z, double tEnter, double tExit) {
       ++visit.cells;
-      if (grid.m_distance[std::size_t(c)] != 0) return visit.mayStop(tExit);
+      if (distance[c] != 0) return visit.mayStop(tExit);
       const GridTopCell tc = grid.m_top[std::size_t(c)];
       if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1) return visit.leaf(tc.firstLeaf, tExit);
       const int k[3] = {x, y, z};
@@ -242,8 +246,9 @@ void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
       return walkCells<false>(nested, nullptr, org, dir, inv, tEnter, tExit, leafCell) || visit.mayStop(tExit);
     }
   };
-  TopVisitor topVisitor{visit, *this, top, org, dir, inv};
-  walkCells<true>(top, m_distance.data(), org, dir, inv, t0, t1, topVisitor);
+  const std::uint8_t* distance = m_distance.data() + std::size_t(directionOctant(dir[0], dir[1], dir[2])) * cellCount();
+  TopVisitor topVisitor{visit, *this, top, distance, org, dir, inv};
+  walkCells<true>(top, distance, org, dir, inv, t0, t1, topVisitor);
 }
 
 }  // namespace raygrid

@@ -1,0 +1,72 @@
+// The octant distance fields: one backwards raster pass per octant over the 7 neighbours ahead.
+#include "raygrid/accel/grid_distance.h"
+
+#include <algorithm>
+#include <cstddef>
+
+#include <tbb/parallel_for.h>
+
+namespace raygrid {
+
+namespace {
+
+// The cube from c to c + k·s is c itself and the cubes from each of c's 7 neighbours ahead
+// (c + e·s, e ∈ {0, 1}³ \ {0}) to k − 1 beyond them, so D(c) = 1 + the least D of those
+// neighbours, and a pass from the far corner backwards meets every neighbour finished. Per row,
+// the six neighbours in the row and plane ahead are done first, across the row at once (a
+// vectorizable minimum); the one neighbour in the same row then runs along it.
+void fillOctant(GridResolution res, const std::uint8_t* occupied, int octant, std::uint8_t* d) {
+  const int n[3] = {res.nx, res.ny, res.nz};
+  const int s[3] = {octant & 1 ? -1 : 1, octant & 2 ? -1 : 1, octant & 4 ? -1 : 1};
+  const std::size_t nx = std::size_t(n[0]), plane = nx * std::size_t(n[1]);
+  std::vector<std::uint8_t> ahead(nx), rowAheadY(nx + 1, 255), rowAheadZ(nx + 1, 255), rowAheadYZ(nx + 1, 255);
+  // Rows are stored with x ascending; along x the neighbour ahead is x + s[0].
+  for (int zi = 0; zi < n[2]; ++zi) {
+    const int z = s[2] > 0 ? n[2] - 1 - zi : zi;
+    const int zNext = z + s[2];
+    const bool hasZ = zNext >= 0 && zNext < n[2];
+    for (int yi = 0; yi < n[1]; ++yi) {
+      const int y = s[1] > 0 ? n[1] - 1 - yi : yi;
+      const int yNext = y + s[1];
+      const bool hasY = yNext >= 0 && yNext < n[1];
+      const std::uint8_t* rowY = hasY ? d + std::size_t(z) * plane + std::size_t(yNext) * nx : nullptr;
+      const std::uint8_t* rowZ = hasZ ? d + std::size_t(zNext) * plane + std::size_t(y) * nx : nullptr;
+      const std::uint8_t* rowYZ = hasY && hasZ ? d + std::size_t(zNext) * plane + std::size_t(yNext) * nx : nullptr;
+      // Each neighbour row padded with 255 on the side beyond the grid, so x and x + s[0] are
+      // both read without a bounds check.
+      const std::size_t pad = s[0] > 0 ? 0 : 1;
+      auto load = [&](std::vector<std::uint8_t>& dst, const std::uint8_t* src) {
+        std::fill(dst.begin(), dst.end(), std::uint8_t(255));
+        if (src) std::copy(src, src + nx, dst.begin() + std::ptrdiff_t(pad));
+      };
+      load(rowAheadY, rowY);
+      load(rowAheadZ, rowZ);
+      load(rowAheadYZ, rowYZ);
+      for (std::size_t x = 0; x < nx; ++x) {
+        const std::size_t here = x + pad, next = s[0] > 0 ? here + 1 : here - 1;
+        ahead[x] = std::min(
+            {rowAheadY[here], rowAheadY[next], rowAheadZ[here], rowAheadZ[next], rowAheadYZ[here], rowAheadYZ[next]});
+      }
+      std::uint8_t* row = d + std::size_t(z) * plane + std::size_t(y) * nx;
+      const std::uint8_t* occ = occupied + std::size_t(z) * plane + std::size_t(y) * nx;
+      std::uint8_t inRow = 255;  // D of the neighbour ahead along x, 255 beyond the grid
+      for (std::size_t xi = 0; xi < nx; ++xi) {
+        const std::size_t x = s[0] > 0 ? nx - 1 - xi : xi;
+        const int best = std::min(ahead[x], inRow);
+        row[x] = occ[x] ? 0 : std::uint8_t(std::min(best + 1, 255));
+        inRow = row[x];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> octantDistances(GridResolution res, const std::vector<std::uint8_t>& occupied) {
+  const std::size_t cells = std::size_t(res.nx) * std::size_t(res.ny) * std::size_t(res.nz);
+  std::vector<std::uint8_t> d(8 * cells);
+  tbb::parallel_for(0, 8, [&](int octant) { fillOctant(res, occupied.data(), octant, d.data() + octant * cells); });
+  return d;
+}
+
+}  // namespace raygrid
