@@ -13,11 +13,14 @@ namespace raygrid {
 namespace {
 
 // What both queries share: the data they read, their counters and mailbox, and the loop over a
-// leaf cell's references, which pairs triangles for the SSE2 test. Derived supplies test(ref)
-// and testPair(a, b), each returning true when the walk may stop at once, and mayStop(tExit),
-// asked after every cell. Only spheres go through the mailbox: two triangles are cheaper to test
-// again than to look up (measured: fewer instructions and branch misses, faster on every SPD
-// scene tried, the thin facets of rings included), and a repeated test cannot change the answer.
+// leaf cell's references. Derived supplies test(ref) for spheres and testPair(a, b) for two
+// triangles, each returning true when the walk may stop at once, and mayStop(tExit), asked after
+// every cell. A leaf holds its triangles first, an even number of them (grid_leaf_pairs.h: an odd
+// run repeats its last triangle), so they go two at a time through the SSE2 test with no scalar
+// test and no branch for an odd one out; then its spheres. Only spheres go through the mailbox:
+// two triangles are cheaper to test again than to look up (measured: fewer instructions and
+// branch misses, faster on every SPD scene tried, the thin facets of rings included), and a
+// repeated test cannot change the answer.
 template <class Derived>
 struct CellVisitor {
   CellVisitor(const Grid::Leaves& l, const Triangle* tr, const Sphere* sp, const Ray& r, double tm)
@@ -35,22 +38,18 @@ struct CellVisitor {
   // Leaf cell `cell`, which the ray leaves at tExit.
   bool leaf(std::uint32_t cell, double tExit) {
     Derived& self = static_cast<Derived&>(*this);
-    std::uint32_t waiting = 0;
-    bool haveWaiting = false;
-    for (std::uint32_t i = leaves.offsets[cell], end = leaves.offsets[cell + 1]; i < end; ++i) {
+    std::uint32_t i = leaves.offsets[cell];
+    const std::uint32_t end = leaves.offsets[cell + 1];
+    for (; i < end; i += 2) {
       const std::uint32_t ref = leaves.refs[i];
-      if (ref & gridref::kSphereBit) {
-        if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
-        if (self.test(ref)) return true;
-      } else if (haveWaiting) {
-        if (self.testPair(waiting, ref)) return true;
-        haveWaiting = false;
-      } else {
-        waiting = ref;
-        haveWaiting = true;
-      }
+      if (ref & gridref::kSphereBit) break;
+      if (self.testPair(ref, leaves.refs[i + 1])) return true;
     }
-    if (haveWaiting && self.test(waiting)) return true;
+    for (; i < end; ++i) {
+      const std::uint32_t ref = leaves.refs[i];
+      if ((ref & gridref::kMultiCellBit) && !mailbox.firstVisit(ref)) continue;
+      if (self.test(ref)) return true;
+    }
     return self.mayStop(tExit);
   }
 };
