@@ -42,8 +42,12 @@ class Binner {
   // How many cells the box touches, grown by the margin as the binning grows it.
   std::size_t boxCells(const Box& box) const {
     if (!isFinite(box.lo) || !isFinite(box.hi)) return 0;
+    return boxCells(box, std::max(maxAbs(box.lo), maxAbs(box.hi)));
+  }
+  // The same for a finite box whose largest coordinate magnitude is already known.
+  std::size_t boxCells(const Box& box, double boxMagnitude) const {
     int lo[3], hi[3];
-    return range(box, marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi))), lo, hi);
+    return range(box, marginFor(boxMagnitude), lo, hi);
   }
 
   // Calls emit(linear cell index) once for every cell the triangle overlaps.
@@ -61,25 +65,38 @@ class Binner {
     }
     const Vec3 half = m_cell * 0.5 + margin;
     if (cells <= kExactTestsUpTo) {
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-          for (int x = lo[0]; x <= hi[0]; ++x)
-            if (triangleOverlapsBoxSat(a, b, c, centre(x, y, z), half)) emit(linear(x, y, z));
+      exactTests(a, b, c, half, lo, hi, emit);
       return;
     }
     // Every coordinate below, relative to the first cell's centre, is within the triangle's
     // extent plus two cells.
     const Vec3 origin = centre(lo[0], lo[1], lo[2]);
-    const TriangleBoxSieve sieve(a, b, c, origin, half, maxComponent(box.size() + m_cell * 2));
-    for (int z = lo[2]; z <= hi[2]; ++z)
-      for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int x = lo[0]; x <= hi[0]; ++x) {
-          const Vec3 cellCentre = centre(x, y, z);
-          const auto verdict = sieve.classify(cellCentre - origin);
-          if (verdict == TriangleBoxSieve::kOverlaps ||
-              (verdict == TriangleBoxSieve::kUnsure && triangleOverlapsBoxSat(a, b, c, cellCentre, half)))
-            emit(linear(x, y, z));
-        }
+    const double scale = maxComponent(box.size() + m_cell * 2);
+    const TriangleBoxSieve sieve(a, b, c, origin, half, scale);
+    // Rows along the sieve's row axis: only the boxes its rowSpan() leaves are classified. The
+    // pad dwarfs the rounding of the centres (ulps of the grid's magnitude) and of the
+    // projections (ulps of scale), and is still a billionth of them.
+    const double pad = 1e-9 * (m_magnitude + scale);
+    if (sieve.rowAxis() == 0)
+      sieveRows<0>(sieve, a, b, c, origin, half, pad, lo, hi, emit);
+    else if (sieve.rowAxis() == 1)
+      sieveRows<1>(sieve, a, b, c, origin, half, pad, lo, hi, emit);
+    else
+      sieveRows<2>(sieve, a, b, c, origin, half, pad, lo, hi, emit);
+  }
+
+  // What triangle() computes, the slow way: the exact test on every cell of the bounding box.
+  template <class Emit>
+  void triangleByExactTests(const Triangle& t, Emit&& emit) const {
+    const Box box = t.bounds();
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return;
+    const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
+    int lo[3], hi[3];
+    if (range(box, margin, lo, hi) == 1) {
+      emit(linear(lo[0], lo[1], lo[2]));
+      return;
+    }
+    exactTests(t.vertex(0), t.vertex(1), t.vertex(2), m_cell * 0.5 + margin, lo, hi, emit);
   }
 
   template <class Emit>
@@ -107,6 +124,59 @@ class Binner {
   // tetra_size8 counted fewer build instructions at 2 than at 8.
   static constexpr std::size_t kExactTestsUpTo = 2;
 
+  template <class Emit>
+  void exactTests(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& half, const int lo[3], const int hi[3],
+                  Emit&& emit) const {
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x)
+          if (triangleOverlapsBoxSat(a, b, c, centre(x, y, z), half)) emit(linear(x, y, z));
+  }
+
+  // The cells lo..hi classified row by row along axis A, the sieve's row axis.
+  template <int A, class Emit>
+  void sieveRows(const TriangleBoxSieve& sieve, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& origin,
+                 const Vec3& half, double pad, const int lo[3], const int hi[3], Emit&& emit) const {
+    constexpr int B = A == 0 ? 1 : 0, C = A == 2 ? 1 : 2;
+    const double rowLo = componentOf<A>(m_lo), rowCell = componentOf<A>(m_cell), rowInv = componentOf<A>(m_inv);
+    const double rowOrigin = componentOf<A>(origin);
+    const std::size_t stride = A == 0 ? 1 : (A == 1 ? std::size_t(m_n[0]) : std::size_t(m_n[0]) * m_n[1]);
+    int cell[3];
+    for (cell[C] = lo[C]; cell[C] <= hi[C]; ++cell[C])
+      for (cell[B] = lo[B]; cell[B] <= hi[B]; ++cell[B]) {
+        cell[A] = lo[A];
+        // Only the A component changes along the row; each is computed as centre() - origin
+        // computes it, so classification sees the same values.
+        Vec3 rel = centre(cell[0], cell[1], cell[2]) - origin;
+        double spanLo, spanHi;
+        bool rowSure;
+        if (!sieve.rowSpan<A>(rel, pad, spanLo, spanHi, rowSure)) continue;
+        // Cells whose centre lies in [spanLo, spanHi] (relative to origin) along the row: from
+        // the ceiling of the first's position in cells to the floor of the last's, clamped to
+        // the row (where both are at least 0, so that truncation gives them).
+        const double first = (spanLo + rowOrigin - rowLo) * rowInv - 0.5;
+        const double last = (spanHi + rowOrigin - rowLo) * rowInv - 0.5;
+        int from = lo[A], to = hi[A];
+        if (first > lo[A]) from = first > hi[A] ? hi[A] + 1 : int(first) + (double(int(first)) < first);
+        if (last < hi[A]) to = last < lo[A] ? lo[A] - 1 : int(last);
+        cell[A] = from;
+        std::size_t index = linear(cell[0], cell[1], cell[2]);
+        for (int i = from; i <= to; ++i, index += stride) {
+          const double along = rowLo + (i + 0.5) * rowCell;
+          if constexpr (A == 0) rel.x = along - rowOrigin;
+          if constexpr (A == 1) rel.y = along - rowOrigin;
+          if constexpr (A == 2) rel.z = along - rowOrigin;
+          const auto verdict = sieve.classifyInRow<A>(rel, rowSure);
+          if (verdict == TriangleBoxSieve::kOverlaps) {
+            emit(index);
+          } else if (verdict == TriangleBoxSieve::kUnsure) {
+            cell[A] = i;
+            if (triangleOverlapsBoxSat(a, b, c, centre(cell[0], cell[1], cell[2]), half)) emit(index);
+          }
+        }
+      }
+  }
+
   Vec3 marginFor(double primMagnitude) const {
     const double absolute = 1e-11 * std::max(m_magnitude, primMagnitude);
     return m_cell * 1e-6 + Vec3(absolute);
@@ -122,9 +192,13 @@ class Binner {
     }
     return count;
   }
+  // floor((coord - lo) / cell) clamped to the grid; inside it truncation is the floor, and
+  // costs a conversion where std::floor (no SSE4.1) costs a dozen instructions.
   int index(double coord, int a) const {
-    const double f = std::floor((coord - m_lo[a]) * m_inv[a]);
-    return int(std::clamp(f, 0.0, double(m_n[a] - 1)));
+    const double f = (coord - m_lo[a]) * m_inv[a];
+    if (!(f > 0)) return 0;
+    if (f >= double(m_n[a] - 1)) return m_n[a] - 1;
+    return int(f);
   }
   Vec3 centre(int x, int y, int z) const {
     return {m_lo.x + (x + 0.5) * m_cell.x, m_lo.y + (y + 0.5) * m_cell.y, m_lo.z + (z + 0.5) * m_cell.z};

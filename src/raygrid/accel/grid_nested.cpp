@@ -40,16 +40,28 @@ Binner nestedBinner(const TopBinning& in, std::size_t c, const std::uint8_t n[3]
 // uncapped grids took 7 references per top-level one, 150 MiB and a 5.5 s build; capped at 16,
 // 2.2 references, 45 MiB and 1.3 s, for 15 % slower rays (docs/grid.md).
 GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResolution sub) {
+  if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) return sub;
+  // The boxes do not depend on the resolution: taken once, not at every halving.
+  struct RefBox {
+    Box box;
+    double magnitude;
+  };
+  std::vector<RefBox> boxes;
+  boxes.reserve(refCount(in, c));
+  for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) {
+    const std::uint32_t ref = in.refs[i], index = ref & gridref::kIndexMask;
+    const Box box = ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds();
+    if (isFinite(box.lo) && isFinite(box.hi)) boxes.push_back({box, std::max(maxAbs(box.lo), maxAbs(box.hi))});
+  }
   while (std::size_t(sub.nx) * sub.ny * sub.nz > 1) {
     const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
     const Binner nested = nestedBinner(in, c, n);
+    // The sum only grows: once past the cap, the rest cannot bring it back.
+    const std::size_t cap = kMaxNestedGrowth * refCount(in, c);
     std::size_t estimate = 0;
-    for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) {
-      const std::uint32_t ref = in.refs[i], index = ref & gridref::kIndexMask;
-      estimate +=
-          nested.boxCells(ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds());
-    }
-    if (estimate <= kMaxNestedGrowth * refCount(in, c)) break;
+    for (std::size_t k = 0; k < boxes.size() && estimate <= cap; ++k)
+      estimate += nested.boxCells(boxes[k].box, boxes[k].magnitude);
+    if (estimate <= cap) break;
     sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
   }
   return sub;

@@ -37,12 +37,25 @@ inline bool triangleOverlapsBoxSat(const Vec3& a, const Vec3& b, const Vec3& c, 
   return true;
 }
 
+// Component I of v, I known at compile time.
+template <int I>
+constexpr double componentOf(const Vec3& v) {
+  if constexpr (I == 0) return v.x;
+  if constexpr (I == 1) return v.y;
+  return v.z;
+}
+
 // The separating-axis test above, for one triangle against many boxes of the same half-size:
 // the triangle's axes and its projections on them are computed once, relative to a nearby
 // origin, and each box then costs a projection of its centre on each axis. Its rounding differs
 // from the exact test's, so it answers kOverlaps or kSeparate only when every axis clears the
 // exact test's threshold by `slack` (far more than either test's rounding error), and kUnsure,
 // leaving the exact test to decide, otherwise. So it never contradicts the exact test.
+//
+// Boxes come in rows along rowAxis(), the triangle normal's largest component: rowSpan() tells
+// which boxes of a row classify() can call anything but kSeparate, so that the rest of the row
+// is never classified. That saves most of a big triangle's bounding box (a plane crosses a row
+// in one or two boxes) and changes no verdict.
 class TriangleBoxSieve {
  public:
   enum Verdict { kSeparate, kOverlaps, kUnsure };
@@ -57,58 +70,122 @@ class TriangleBoxSieve {
     m_normal = cross(f[0], f[1]);
     const double np = dot(m_normal, v[0]), nr = dot(half, vabs(m_normal)), planeSlack = 1e-10 * scale * scale * scale;
     m_plane = {np - nr - planeSlack, np - nr + planeSlack, np + nr - planeSlack, np + nr + planeSlack};
+    const Vec3 an = vabs(m_normal);
+    m_rowAxis = an.x >= an.y && an.x >= an.z ? 0 : (an.y >= an.z ? 1 : 2);
     const Vec3 vertex[3] = {a, b, c};
-    for (int e = 0; e < 3; ++e) {
-      const Vec3& fe = f[e];
-      const Vec3 axes[3] = {{0, -fe.z, fe.y}, {fe.z, 0, -fe.x}, {-fe.y, fe.x, 0}};
-      for (int j = 0; j < 3; ++j) {
-        const Vec3& ax = axes[j];
-        if (alongAxis(vertex[e], vertex[(e + 1) % 3], j)) {
-          // The exact test's axis is exactly zero too, and a zero axis separates nothing.
-          m_axis[3 * e + j] = Vec3(0);
-          m_range[3 * e + j] = {-kInfinity, -kInfinity, kInfinity, kInfinity};
-          continue;
-        }
-        // The edge's own two vertices project alike; the third one is the other end.
-        const double p0 = dot(ax, v[e]), p1 = dot(ax, v[(e + 2) % 3]);
-        const double lo = std::min(p0, p1), hi = std::max(p0, p1), r = dot(half, vabs(ax));
-        m_axis[3 * e + j] = ax;
-        m_range[3 * e + j] = {lo - r - edgeSlack, lo - r + edgeSlack, hi + r - edgeSlack, hi + r + edgeSlack};
-      }
-    }
+    setEdgeAxes<0>(v, f, vertex, half, edgeSlack);
+    setEdgeAxes<1>(v, f, vertex, half, edgeSlack);
+    setEdgeAxes<2>(v, f, vertex, half, edgeSlack);
   }
 
   // For a box whose centre is `centre` relative to the origin.
   Verdict classify(const Vec3& centre) const {
-    bool sure = inside(dot(m_normal, centre), m_plane);
-    if (!sure && outside(dot(m_normal, centre), m_plane)) return kSeparate;
-    for (int k = 0; k < 9; ++k) {
-      const double t = dot(m_axis[k], centre);
-      if (outside(t, m_range[k])) return kSeparate;
-      sure = sure && inside(t, m_range[k]);
+    const double d = dot(m_normal, centre);
+    bool sure = inside(d, m_plane.lo[1], m_plane.hi[0]);
+    if (!sure && outside(d, m_plane.lo[0], m_plane.hi[1])) return kSeparate;
+    if (!edgeAxesMeet<0>(centre, sure) || !edgeAxesMeet<1>(centre, sure) || !edgeAxesMeet<2>(centre, sure))
+      return kSeparate;
+    return sure ? kOverlaps : kUnsure;
+  }
+
+  int rowAxis() const { return m_rowAxis; }
+
+  // For the row of boxes along axis A == rowAxis() whose centres (relative to the origin) share
+  // rowCentre's other two coordinates: false when classify() answers kSeparate for every box of
+  // the row, else [lo, hi] holds the centre coordinate along A of every box it may not. The
+  // edge axes without an A component project the whole row alike, with classify()'s own
+  // arithmetic (rowSure: whether they all surely meet); the plane bounds the coordinate, widened
+  // by `pad`, which must exceed both rounding errors here and in classify() (a few ulps of the
+  // coordinates' magnitude).
+  template <int A>
+  bool rowSpan(const Vec3& rowCentre, double pad, double& lo, double& hi, bool& rowSure) const {
+    rowSure = true;
+    if (!edgeAxesMeet<A>(rowCentre, rowSure)) return false;
+    lo = -kInfinity;
+    hi = kInfinity;
+    constexpr int U = A == 0 ? 1 : 0, W = A == 2 ? 1 : 2;
+    const double na = componentOf<A>(m_normal);
+    if (!(std::abs(na) > 0) || !std::isfinite(na)) return true;  // degenerate: no plane to bound by
+    const double rest =
+        componentOf<U>(m_normal) * componentOf<U>(rowCentre) + componentOf<W>(m_normal) * componentOf<W>(rowCentre);
+    const double t0 = (m_plane.lo[0] - rest) / na, t1 = (m_plane.hi[1] - rest) / na;
+    lo = std::min(t0, t1) - pad;
+    hi = std::max(t0, t1) + pad;
+    if (!(lo <= hi)) {  // NaN: bound nothing
+      lo = -kInfinity;
+      hi = kInfinity;
     }
+    return true;
+  }
+
+  // classify() for a box of a row along A that rowSpan() kept, without the axes it tested.
+  template <int A>
+  Verdict classifyInRow(const Vec3& centre, bool rowSure) const {
+    const double d = dot(m_normal, centre);
+    if (outside(d, m_plane.lo[0], m_plane.hi[1])) return kSeparate;
+    bool sure = rowSure && inside(d, m_plane.lo[1], m_plane.hi[0]);
+    constexpr int U = A == 0 ? 1 : 0, W = A == 2 ? 1 : 2;
+    if (!edgeAxesMeet<U>(centre, sure) || !edgeAxesMeet<W>(centre, sure)) return kSeparate;
     return sure ? kOverlaps : kUnsure;
   }
 
  private:
-  // Where the box centre's projection may lie for the projections to meet: surely outside below
-  // lo[0] or above hi[1], surely inside between lo[1] and hi[0].
+  // An edge axis's two nonzero components (on the two other box axes, ascending), and where the
+  // box centre's projection may lie for the projections to meet: surely outside below lo0 or
+  // above hi1, surely inside between lo1 and hi0.
+  struct EdgeAxis {
+    double cu, cw, lo0, lo1, hi0, hi1;
+  };
   struct Range {
     double lo[2], hi[2];
     Range() = default;
     Range(double l0, double l1, double h0, double h1) : lo{l0, l1}, hi{h0, h1} {}
   };
-  // Whether p and q differ only along axis j, so that the edge's cross product with it is zero.
-  static bool alongAxis(const Vec3& p, const Vec3& q, int j) {
-    return (j == 0 || p.x == q.x) && (j == 1 || p.y == q.y) && (j == 2 || p.z == q.z);
+  // The axes unit(J) × edge: (0, -f.z, f.y), (f.z, 0, -f.x), (-f.y, f.x, 0). They have no J
+  // component, so of the exact test's three-term dot products only the terms on U < W remain,
+  // and adding its zero term changes no value: the projections here are the full products'.
+  template <int J>
+  void setEdgeAxes(const Vec3 v[3], const Vec3 f[3], const Vec3 vertex[3], const Vec3& half, double slack) {
+    constexpr int U = J == 0 ? 1 : 0, W = J == 2 ? 1 : 2;
+    for (int e = 0; e < 3; ++e) {
+      const Vec3& fe = f[e];
+      const Vec3 &start = vertex[e], &end = vertex[(e + 1) % 3];
+      if (componentOf<U>(start) == componentOf<U>(end) && componentOf<W>(start) == componentOf<W>(end)) {
+        // The edge runs along axis J: the exact test's axis is exactly zero too, and a zero
+        // axis separates nothing.
+        m_edge[J][e] = {0, 0, -kInfinity, -kInfinity, kInfinity, kInfinity};
+        continue;
+      }
+      const double cu = J == 0 ? -fe.z : (J == 1 ? fe.z : -fe.y);
+      const double cw = J == 0 ? fe.y : (J == 1 ? -fe.x : fe.x);
+      // The edge's own two vertices project alike; the third one is the other end.
+      const Vec3 &p = v[e], &q = v[(e + 2) % 3];
+      const double p0 = cu * componentOf<U>(p) + cw * componentOf<W>(p);
+      const double p1 = cu * componentOf<U>(q) + cw * componentOf<W>(q);
+      const double lo = std::min(p0, p1), hi = std::max(p0, p1);
+      const double r = componentOf<U>(half) * std::abs(cu) + componentOf<W>(half) * std::abs(cw);
+      m_edge[J][e] = {cu, cw, lo - r - slack, lo - r + slack, hi + r - slack, hi + r + slack};
+    }
   }
-  static bool outside(double t, const Range& r) { return t < r.lo[0] || t > r.hi[1]; }
-  static bool inside(double t, const Range& r) { return t > r.lo[1] && t < r.hi[0]; }
+  // Whether no axis unit(J) × edge surely separates; clears `sure` unless each surely meets.
+  template <int J>
+  bool edgeAxesMeet(const Vec3& centre, bool& sure) const {
+    constexpr int U = J == 0 ? 1 : 0, W = J == 2 ? 1 : 2;
+    const double cu = componentOf<U>(centre), cw = componentOf<W>(centre);
+    for (const EdgeAxis& ax : m_edge[J]) {
+      const double t = ax.cu * cu + ax.cw * cw;
+      if (outside(t, ax.lo0, ax.hi1)) return false;
+      sure = sure && inside(t, ax.lo1, ax.hi0);
+    }
+    return true;
+  }
+  static bool outside(double t, double below, double above) { return t < below || t > above; }
+  static bool inside(double t, double above, double below) { return t > above && t < below; }
 
   Vec3 m_normal;
   Range m_plane;
-  Vec3 m_axis[9];
-  Range m_range[9];
+  EdgeAxis m_edge[3][3];  // [box axis j][edge e]: unit(j) × edge e
+  int m_rowAxis = 0;
 };
 
 // Sphere against a box: the squared distance from the centre to the box against the radius.

@@ -1,0 +1,89 @@
+// The binner's fast path (the sieve, row by row) against the exact test on every cell of the
+// triangle's box: the same cells, at both levels' kinds of grid and far from the origin.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "grid_test_scenes.h"
+#include "raygrid/accel/grid_binner.h"
+
+namespace raygrid {
+namespace {
+
+std::vector<std::size_t> cellsOf(const Binner& binner, const Triangle& t, bool exact) {
+  std::vector<std::size_t> cells;
+  auto emit = [&](std::size_t c) { cells.push_back(c); };
+  if (exact)
+    binner.triangleByExactTests(t, emit);
+  else
+    binner.triangle(t, emit);
+  std::sort(cells.begin(), cells.end());
+  return cells;
+}
+
+// Triangles of every kind the scenes hold: small and large, long slivers, edges along the grid
+// axes, in planes of the grid, degenerate ones, and ones touching cell boundaries.
+Triangle drawTriangle(testing::Draw& d, const Box& box) {
+  const Vec3 size = box.size();
+  const Vec3 a = d.inBox(box);
+  const double extent = maxComponent(size) * d.range(0.001, 0.8);
+  Vec3 b = a + d.direction() * extent, c = a + d.direction() * extent;
+  switch (int(d.range(0, 6))) {
+    case 0:
+      c = a + (b - a) * d.range(0.2, 0.8) + d.direction() * (extent * 1e-3);
+      break;  // sliver
+    case 1:
+      b = {a.x, a.y, a.z + extent};
+      break;  // edge along z
+    case 2:
+      b.y = a.y, c.y = a.y;
+      break;  // in a y plane
+    case 3:
+      c = a + (b - a) * 0.5;
+      break;   // a segment
+    case 4: {  // vertices on cell boundaries
+      const Vec3 cell = size * (1.0 / 8);
+      auto snap = [&](Vec3 p) {
+        for (int k = 0; k < 3; ++k) p[k] = box.lo[k] + std::round((p[k] - box.lo[k]) / cell[k]) * cell[k];
+        return p;
+      };
+      b = snap(b);
+      c = snap(c);
+      break;
+    }
+    default:
+      break;
+  }
+  return Triangle::fromVertices(a, b, c);
+}
+
+TEST(GridBinner, SievedRowsGiveTheCellsOfTheExactTest) {
+  testing::Draw d(77);
+  const Vec3 offsets[] = {{0, 0, 0}, {-3, 2, 5}, {1e4, -2e4, 3e3}};
+  const GridResolution resolutions[] = {{8, 8, 8}, {32, 5, 17}, {1, 30, 30}, {3, 3, 3}};
+  std::size_t cellsSeen = 0, sieved = 0;
+  for (const Vec3& offset : offsets)
+    for (const GridResolution& res : resolutions) {
+      const Box bounds{offset + Vec3(-1, -0.5, -2), offset + Vec3(1.5, 1, 1)};
+      const Binner top(bounds, res);
+      // A nested grid of one cell of a 4³ grid, as grid_nested.cpp sets it up.
+      const Vec3 cell = bounds.size() * 0.25, inv{4 / bounds.size().x, 4 / bounds.size().y, 4 / bounds.size().z};
+      const std::uint8_t n[3] = {std::uint8_t(res.nx), std::uint8_t(res.ny), std::uint8_t(res.nz)};
+      const Binner nested(bounds.lo + cell, cell, inv, n, top.magnitude());
+      for (int i = 0; i < 400; ++i) {
+        const Triangle t = drawTriangle(d, bounds);
+        for (const Binner* binner : {&top, &nested}) {
+          const std::vector<std::size_t> exact = cellsOf(*binner, t, true);
+          ASSERT_EQ(cellsOf(*binner, t, false), exact) << "triangle " << i << " offset " << offset.x;
+          cellsSeen += exact.size();
+          sieved += binner->boxCells(t.bounds()) > 2;
+        }
+      }
+    }
+  EXPECT_GT(sieved, 5000u);
+  EXPECT_GT(cellsSeen, 50000u);
+}
+
+}  // namespace
+}  // namespace raygrid
