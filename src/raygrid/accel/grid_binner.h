@@ -192,13 +192,11 @@ class Binner {
     }
     return count;
   }
-  // floor((coord - lo) / cell) clamped to the grid; inside it truncation is the floor, and
-  // costs a conversion where std::floor (no SSE4.1) costs a dozen instructions.
+  // floor((coord - lo) / cell) clamped to the grid: clamped first, where truncation is the
+  // floor. Cheaper than std::floor (no SSE4.1: a dozen instructions) and branch-free.
   int index(double coord, int a) const {
     const double f = (coord - m_lo[a]) * m_inv[a];
-    if (!(f > 0)) return 0;
-    if (f >= double(m_n[a] - 1)) return m_n[a] - 1;
-    return int(f);
+    return int(std::min(double(m_n[a] - 1), std::max(0.0, f)));
   }
   Vec3 centre(int x, int y, int z) const {
     return {m_lo.x + (x + 0.5) * m_cell.x, m_lo.y + (y + 0.5) * m_cell.y, m_lo.z + (z + 0.5) * m_cell.z};

@@ -73,18 +73,18 @@ std::vector<std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, co
                                          std::uint32_t* counts) {
   const Binner sub = nestedBinner(in, c, tc.n);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;  // (leaf in this grid, reference)
-  std::vector<std::uint32_t> hit;
+  binned.reserve(2 * refCount(in, c));
   for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) {
     const std::uint32_t ref = in.refs[i], index = ref & gridref::kIndexMask;
-    hit.clear();
-    auto emit = [&](std::size_t l) { hit.push_back(std::uint32_t(l)); };
+    const std::size_t first = binned.size();
+    auto emit = [&](std::size_t l) { binned.emplace_back(std::uint32_t(l), ref); };
     if (ref & gridref::kSphereBit)
       sub.sphere(in.spheres[index], emit);
     else
       sub.triangle(in.triangles[index], emit);
     // Multi-cell now means in more than one leaf: several top cells, or several of these.
-    const std::uint32_t leafRef = hit.size() > 1 ? (ref | gridref::kMultiCellBit) : ref;
-    for (std::uint32_t l : hit) binned.emplace_back(l, leafRef);
+    if (binned.size() - first > 1)
+      for (std::size_t k = first; k < binned.size(); ++k) binned[k].second |= gridref::kMultiCellBit;
   }
   const std::size_t n = std::size_t(tc.n[0]) * tc.n[1] * tc.n[2];
   std::vector<std::uint32_t> start(n + 1, 0);
