@@ -102,14 +102,14 @@ TEST(GridMemory, RefusesAResolutionOverTheLimitNamingItAndTheNumbers) {
 }
 
 TEST(GridMemory, CountsReferencesTowardsTheLimit) {
-  // A quad filling a 100x100x1 grid: the 90 kB of top-cell records fit under 120 kB, the leaves
-  // (offsets and two references per cell) on top do not.
+  // A quad filling a 100x100x1 grid: the 240 kB of top-cell distances and records fit under
+  // 250 kB, the leaves (offsets and two references per cell) on top do not.
   const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 0, 0}, {0, 1, 0}),
                                    Triangle::fromVertices({1, 1, 0}, {1, 0, 0}, {0, 1, 0})};
   Grid grid;
-  EXPECT_THROW(grid.build(tris, {}, GridSettings{{100, 100, 1}, 120'000}), std::runtime_error);
-  grid.build(tris, {}, GridSettings{{100, 100, 1}, 300'000});
-  EXPECT_LE(grid.memoryBytes(), 300'000u);
+  EXPECT_THROW(grid.build(tris, {}, GridSettings{{100, 100, 1}, 250'000}), std::runtime_error);
+  grid.build(tris, {}, GridSettings{{100, 100, 1}, 400'000});
+  EXPECT_LE(grid.memoryBytes(), 400'000u);
   const GridStats s = grid.occupancy();
   EXPECT_EQ(s.leafCells, 10'000u);  // two references a cell: none is crowded enough to nest
   EXPECT_EQ(grid.memoryBytes(), twoLevelMemoryBytes(grid.cellCount(), s.leafCells, s.leafRefs));
@@ -387,6 +387,39 @@ TEST(GridOutliers, AHugeFloorStaysOutOfTheCellsAndIsStillHit) {
   const auto few = testing::teapotInStadium(3, 1e3);
   grid.build(few.triangles, few.spheres, GridSettings{});
   EXPECT_TRUE(grid.outliers().empty());
+}
+
+TEST(GridCellBox, ARayCrossingAnOccupiedCellAwayFromItsPrimitivesTestsNone) {
+  // Cell (0, 0, 0) of a 2x2x2 grid holds four triangles in its corner near the origin, the far
+  // cell one more; the rest is empty. A ray down the z axis through (0.4, 0.4) crosses the
+  // occupied cell where nothing is: its box skips the tests. One through the corner hits.
+  std::vector<Triangle> tris;
+  for (int i = 0; i < 4; ++i) {
+    const double z = 0.02 * i;
+    tris.push_back(Triangle::fromVertices({0, 0, z}, {0.1, 0, z}, {0, 0.1, z}));
+  }
+  tris.push_back(Triangle::fromVertices({1, 1, 1}, {0.9, 1, 1}, {1, 0.9, 1}));
+  Grid grid;
+  grid.build(tris, {}, flatGrid({2, 2, 2}));
+  ASSERT_EQ(grid.cell(0, 0, 0).size(), 4u);
+  TraversalStats stats;
+  const Ray past{{0.4, 0.4, -1}, {0, 0, 1}};
+  EXPECT_FALSE(grid.intersect(past, kInfinity, &stats));
+  EXPECT_FALSE(grid.occluded(past, kInfinity, &stats));
+  EXPECT_EQ(stats.primTests, 0u);
+  EXPECT_GE(stats.cellsVisited, 2u);  // it did cross the occupied cell
+  const auto [t, through] = expectBruteForceHit(grid, tris, {}, Ray{{0.02, 0.03, -1}, {0, 0, 1}});
+  EXPECT_DOUBLE_EQ(t, 1.0);
+  EXPECT_GE(through.primTests, 4u);
+  // Grazing the box's faces exactly, along them: still the brute force's answer.
+  for (const double x : {0.0, 0.1, 0.05})
+    for (const double y : {0.0, 0.1, 0.05}) {
+      const Ray along{{x, y, -1}, {0, 0, 1}};
+      const auto h = grid.intersect(along, kInfinity, nullptr);
+      const auto expected = testing::bruteForce(tris, {}, along, kInfinity);
+      ASSERT_EQ(bool(h), bool(expected)) << x << "," << y;
+      if (h) EXPECT_EQ(h->t, expected->t) << x << "," << y;
+    }
 }
 
 TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCellAhead) {

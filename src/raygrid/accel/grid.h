@@ -81,12 +81,15 @@ GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, dou
 // largest extent, so that a flat box (one planar quad) still has thickness on every axis.
 Box cushionedBounds(const Box& primitives);
 
-// What a top cell holds: its first leaf cell and the nested resolution (1×1×1 when unsplit,
-// 0×0×0 when empty).
+// What a top cell holds: its first leaf cell, the nested resolution (1×1×1 when unsplit, 0×0×0
+// when empty), and the box its primitives occupy within it: per axis (x, y, z lower, then x, y, z
+// upper) in 255ths of the cell's frame, the cell grown by kCellBoxFrame of a cell on each side
+// (grid_cell_bounds.h). A ray that misses the box skips the cell's tests; one that meets it walks
+// only the part of a nested grid inside it.
 struct GridTopCell {
   std::uint32_t firstLeaf = 0;
   std::uint8_t n[3] = {0, 0, 0};
-  std::uint8_t pad = 0;
+  std::uint8_t box[6] = {0, 0, 0, 255, 255, 255};
 };
 
 class Grid {
@@ -142,6 +145,8 @@ class Grid {
   Box m_bounds;
   Vec3 m_cellSize{1, 1, 1};
   Vec3 m_invCellSize{1, 1, 1};
+  Vec3 m_boxFrameGrowth{0, 0, 0};  // how far a top cell's box frame reaches beyond the cell, per side
+  Vec3 m_boxStep{1, 1, 1};         // a 255th of the frame's size
   // Eight fields of a byte per top cell, one per octant of directions (octant-major): 0 when the
   // cell holds references, else the Chebyshev distance to the nearest one that does ahead of it
   // (at most 255). A walk reads its ray's octant before touching m_top, and leaps through empty
@@ -158,10 +163,10 @@ class Grid {
   double m_buildSeconds = 0;
 };
 
-// Bytes of a two-level grid: eight distance bytes and a record (8 bytes) per top cell, then the
+// Bytes of a two-level grid: eight distance bytes and a record (16 bytes) per top cell, then the
 // leaf offsets and references (outliers, a few words, aside).
 constexpr std::size_t twoLevelMemoryBytes(std::size_t topCells, std::size_t leaves, std::size_t leafRefs) {
-  return topCells * 16 + (leaves + 1) * sizeof(std::uint32_t) + leafRefs * sizeof(std::uint32_t);
+  return topCells * (8 + sizeof(GridTopCell)) + (leaves + 1) * sizeof(std::uint32_t) + leafRefs * sizeof(std::uint32_t);
 }
 
 }  // namespace raygrid

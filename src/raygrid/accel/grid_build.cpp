@@ -16,6 +16,7 @@
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/grid_binner.h"
+#include "raygrid/accel/grid_cell_bounds.h"
 #include "raygrid/accel/grid_distance.h"
 #include "raygrid/accel/grid_leaf_pairs.h"
 #include "raygrid/accel/grid_nested.h"
@@ -123,11 +124,12 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   if (!bounds.empty()) {
     const std::size_t count = role.size() - outliers.size();
     if (settings.resolution.isAuto()) {
-      // Auto never refuses: it lowers λ until the cells alone take at most half the limit.
+      // Auto lowers λ until the cells alone take at most a quarter of the limit, which leaves the
+      // references (padded to pairs) room in any scene but a pathological one.
       double lambda = settings.lambda > 0 ? settings.lambda : kAutoLambda;
       res = autoResolution(bounds, count, lambda);
       while (lambda > 1e-3 &&
-             twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 2) {
+             twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 4) {
         lambda /= 2;
         res = autoResolution(bounds, count, lambda);
       }
@@ -138,7 +140,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     }
   }
   const double cellsEstimate = double(res.nx) * res.ny * res.nz;
-  if (cellsEstimate * 16 > double(settings.memoryLimitBytes))
+  if (cellsEstimate * double(8 + sizeof(GridTopCell)) > double(settings.memoryLimitBytes))
     refuse(res, cellsEstimate, 0, true, settings.memoryLimitBytes);
 
   const Vec3 size = bounds.empty() ? Vec3(1) : bounds.size();
@@ -150,6 +152,7 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   }
   std::vector<std::uint8_t> distance;
   std::vector<GridTopCell> top;
+  CellBoxFrame boxFrame{Vec3(0), Vec3(1)};
   std::vector<std::uint32_t> leafOffsets;
   std::vector<std::uint32_t> leafRefs;
   std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0, nestedGrids = 0;
@@ -249,6 +252,8 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
     std::optional<LeafLevel> leafLevel = leavesFor(nest);
     if (!leafLevel && nest) leafLevel = leavesFor(false);
     if (!leafLevel) refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
+    boxFrame = cellBoxFrame(cellSize, binner.magnitude());
+    boundTopCells(binning, boxFrame, leafLevel->top);
     top = std::move(leafLevel->top);
     leafOffsets = std::move(leafLevel->leafOffsets);
     leafRefs = std::move(leafLevel->leafRefs);
@@ -266,6 +271,8 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   m_bounds = bounds;
   m_cellSize = cellSize;
   m_invCellSize = invCellSize;
+  m_boxFrameGrowth = boxFrame.growth;
+  m_boxStep = boxFrame.step;
   m_distance = std::move(distance);
   m_top = std::move(top);
   m_leafOffsets = std::move(leafOffsets);

@@ -230,11 +230,26 @@ void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
       ++visit.cells;
       if (distance[c] != 0) return visit.mayStop(tExit);
       const GridTopCell tc = grid.m_top[std::size_t(c)];
-      if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1) return visit.leaf(tc.firstLeaf, tExit);
       const int k[3] = {x, y, z};
+      double cellLo[3];
+      for (int a = 0; a < 3; ++a) cellLo[a] = top.lo[a] + k[a] * top.cs[a];
+      // The part of [tEnter, tExit] inside the box of the cell's primitives. A NaN (a ray in the
+      // plane of a face, parallel to it) fails its comparison and leaves the bound as it was.
+      double t0 = tEnter, t1 = tExit;
+      for (int a = 0; a < 3; ++a) {
+        const double frameLo = cellLo[a] - grid.m_boxFrameGrowth[a];
+        const double lo = frameLo + tc.box[a] * grid.m_boxStep[a];
+        const double hi = frameLo + tc.box[3 + a] * grid.m_boxStep[a];
+        const double tLo = (lo - org[a]) * inv[a], tHi = (hi - org[a]) * inv[a];
+        const double tNear = inv[a] >= 0 ? tLo : tHi, tFar = inv[a] >= 0 ? tHi : tLo;
+        if (tNear > t0) t0 = tNear;
+        if (tFar < t1) t1 = tFar;
+      }
+      if (t0 > t1) return visit.mayStop(tExit);
+      if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1) return visit.leaf(tc.firstLeaf, tExit);
       WalkLevel nested;
       for (int a = 0; a < 3; ++a) {
-        nested.lo[a] = top.lo[a] + k[a] * top.cs[a];
+        nested.lo[a] = cellLo[a];
         nested.cs[a] = top.cs[a] / tc.n[a];
         nested.ics[a] = tc.n[a] * top.ics[a];
         nested.n[a] = tc.n[a];
@@ -243,7 +258,7 @@ void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
         ++visit.cells;
         return visit.leaf(tc.firstLeaf + std::uint32_t(l), tLeafExit);
       };
-      return walkCells<false>(nested, nullptr, org, dir, inv, tEnter, tExit, leafCell) || visit.mayStop(tExit);
+      return walkCells<false>(nested, nullptr, org, dir, inv, t0, t1, leafCell) || visit.mayStop(tExit);
     }
   };
   const std::uint8_t* distance = m_distance.data() + std::size_t(directionOctant(dir[0], dir[1], dir[2])) * cellCount();
