@@ -418,7 +418,9 @@ TEST(GridCellBox, ARayCrossingAnOccupiedCellAwayFromItsPrimitivesTestsNone) {
       const auto h = grid.intersect(along, kInfinity, nullptr);
       const auto expected = testing::bruteForce(tris, {}, along, kInfinity);
       ASSERT_EQ(bool(h), bool(expected)) << x << "," << y;
-      if (h) EXPECT_EQ(h->t, expected->t) << x << "," << y;
+      if (h) {
+        EXPECT_EQ(h->t, expected->t) << x << "," << y;
+      }
     }
 }
 
