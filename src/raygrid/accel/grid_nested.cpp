@@ -154,6 +154,8 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   offsets[leaves] = std::uint32_t(total);
   if (twoLevelMemoryBytes(cells, leaves, total) > settings.memoryLimitBytes) return std::nullopt;
 
+  // Room for a repeated triangle per leaf (grid_leaf_pairs.h pads the leaves in place).
+  out.leafRefs.reserve(total + leaves);
   out.leafRefs.resize(total);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c)
