@@ -117,10 +117,21 @@ TEST(GridMemory, CountsReferencesTowardsTheLimit) {
 }
 
 TEST(GridMemory, AutoLowersItsResolutionInsteadOfRefusing) {
+  // 64 KiB: the cells of the first λ fit in half of it, their references do not (an explicit
+  // resolution of that size is refused); auto halves λ again until the whole grid fits.
   const auto scene = testing::randomTriangles(5000, 0.01, 2);
   Grid grid;
   grid.build(scene.triangles, scene.spheres, GridSettings{{}, 64 * 1024});
   EXPECT_LE(grid.memoryBytes(), 64u * 1024);
+  const GridResolution chosen = grid.resolution();
+  GridSettings first{{}, std::size_t(1) << 30};
+  first.lambda = kAutoLambda / 4;  // the first λ whose cells (24 bytes each) fit in 32 KiB
+  Grid unlimited;
+  unlimited.build(scene.triangles, scene.spheres, first);
+  EXPECT_GT(unlimited.memoryBytes(), 64u * 1024);
+  EXPECT_THROW(grid.build(scene.triangles, scene.spheres, GridSettings{unlimited.resolution(), 64 * 1024}),
+               std::runtime_error);
+  EXPECT_LT(std::size_t(chosen.nx) * chosen.ny * chosen.nz, unlimited.cellCount());
 }
 
 TEST(GridMemory, WorldBuildAndRebuildReportRefusalAndKeepTheOldGrid) {

@@ -95,8 +95,9 @@ struct GridTopCell {
 class Grid {
  public:
   // Keeps views of the arrays: they must outlive the grid and stay in place (World owns them).
-  // Throws std::runtime_error when the grid would exceed settings.memoryLimitBytes, or when
-  // there are more primitives than references can address.
+  // Throws std::runtime_error when the grid would exceed settings.memoryLimitBytes (an automatic
+  // resolution first halves λ until it fits, down to 10⁻³), or when there are more primitives
+  // than references can address.
   void build(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings& settings);
 
   // Nearest hit among triangles and spheres with t in (0, tmax): the same Hit (t, primitive,
@@ -132,6 +133,9 @@ class Grid {
   };
 
  private:
+  // One build at settings' resolution; throws (a refusal) when over the memory limit, leaving
+  // the grid as it was.
+  void buildOnce(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings& settings);
   Leaves leafView() const { return {m_leafOffsets.data(), m_leafRefs.data()}; }
   template <class Visitor>
   void walk(const Ray& r, double tmax, Visitor& visit) const;

@@ -91,8 +91,13 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, 
   return outliers;
 }
 
+// A grid over the memory limit: the automatic resolution answers it with a coarser grid.
+struct MemoryRefusal : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 [[noreturn]] void refuse(GridResolution res, double cells, double refs, bool atLeast, std::size_t limit) {
-  throw std::runtime_error(
+  throw MemoryRefusal(
       fmt::format("grid resolution {} needs {}{} ({:.0f} cells, {:.0f} references), over the memory limit of {}; "
                   "choose a coarser resolution or raise the limit (raygrid --grid-memory MiB)",
                   res.str(), atLeast ? "at least " : "",
@@ -103,7 +108,25 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, 
 }  // namespace
 
 void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings& settings) {
+  // The automatic resolution never refuses while λ can halve: the cells' own estimate below keeps
+  // them to half the limit, and when the references still do not fit, half the cells again.
   const auto start = std::chrono::steady_clock::now();
+  GridSettings attempt = settings;
+  for (;;) {
+    try {
+      buildOnce(triangles, spheres, attempt);
+      break;
+    } catch (const MemoryRefusal&) {
+      if (!settings.resolution.isAuto()) throw;
+      attempt.lambda = (attempt.lambda > 0 ? attempt.lambda : kAutoLambda) / 2;
+      if (attempt.lambda < 1e-3) throw;
+    }
+  }
+  m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere> spheres,
+                     const GridSettings& settings) {
   if (triangles.size() > gridref::kMaxIndex || spheres.size() > gridref::kMaxIndex)
     throw std::runtime_error(fmt::format("grid: {} triangles and {} spheres; at most {} of each can be referenced",
                                          triangles.size(), spheres.size(), gridref::kMaxIndex));
@@ -124,12 +147,12 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   if (!bounds.empty()) {
     const std::size_t count = role.size() - outliers.size();
     if (settings.resolution.isAuto()) {
-      // Auto lowers λ until the cells alone take at most a quarter of the limit, which leaves the
-      // references (padded to pairs) room in any scene but a pathological one.
+      // Auto lowers λ until the cells alone take at most half the limit (and Grid::build halves it
+      // further when the references do not fit in the rest).
       double lambda = settings.lambda > 0 ? settings.lambda : kAutoLambda;
       res = autoResolution(bounds, count, lambda);
       while (lambda > 1e-3 &&
-             twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 4) {
+             twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 2) {
         lambda /= 2;
         res = autoResolution(bounds, count, lambda);
       }
@@ -282,7 +305,6 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
   m_maxTopRefs = maxTopRefs;
   m_outliers = std::move(outliers);
   m_multiCellPrims = multiCell;
-  m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace raygrid
