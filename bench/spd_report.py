@@ -15,6 +15,10 @@ import subprocess
 import sys
 
 FAMILIES = ["teapot", "tetra", "balls"]
+# The size each SPD program writes by default (../shared/scenes/spd/README.md): the set the
+# issue's bar is stated on. The other sizes show how each family scales.
+DEFAULT_SIZES = {"balls_size4", "gears_size4", "mount_size6", "rings_size7", "teapot_size6", "tetra_size6",
+                 "tree_size11"}
 
 
 def replace_section(path, name, text):
@@ -72,7 +76,7 @@ def bench(results_dir, md, png, res, repeat):
         "rounded to float for both peers, so both trace the same scene.",
         "",
     ]
-    geo = {}
+    geo, default_geo = {}, {}
     for threads in thread_counts:
         lines += [
             f"### {threads} thread{'s' if threads > 1 else ''}",
@@ -82,6 +86,7 @@ def bench(results_dir, md, png, res, repeat):
             "|---|---|---|---|---|---|---|---|---|",
         ]
         ratios = {"primary": [], "shadow": [], "secondary": []}
+        default_ratios = {"primary": [], "shadow": [], "secondary": []}
         for d in runs:
             cells, worst, worst_raygrid = [], 0.0, 0.0
             for kind in ("primary", "shadow", "secondary"):
@@ -90,6 +95,8 @@ def bench(results_dir, md, png, res, repeat):
                     cells.append("-")
                     continue
                 ratios[kind].append(r["ratio"])
+                if d["name"] in DEFAULT_SIZES:
+                    default_ratios[kind].append(r["ratio"])
                 worst = max(worst, r["disagree"] / r["rays"] if r["rays"] else 0)
                 worst_raygrid = max(worst_raygrid, r.get("raygrid_wrong", 0) / r["rays"] if r["rays"] else 0)
                 cells.append(f"{r['raygrid_mrays']:.2f} / {r['embree_mrays']:.2f} ({r['ratio']:.2f})")
@@ -100,13 +107,21 @@ def bench(results_dir, md, png, res, repeat):
                 + f" | {100 * worst:.3f} % / {100 * worst_raygrid:.3f} % |"
             )
         geo[threads] = {k: geomean(v) for k, v in ratios.items()}
+        default_geo[threads] = ({k: geomean(v) for k, v in default_ratios.items()}, len(default_ratios["primary"]))
         g = geo[threads]
-        lines += ["", f"Geometric mean of the time ratio raygrid/Embree, {threads} thread(s): primary "
-                  f"{g['primary']:.2f}, shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}.", ""]
+        dg, dn = default_geo[threads]
+        lines += ["", f"Geometric mean of the time ratio raygrid/Embree, {threads} thread(s), all {len(runs)} files: "
+                  f"primary {g['primary']:.2f}, shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}; "
+                  f"the {dn} default-size scenes: primary {dg['primary']:.2f}, shadow {dg['shadow']:.2f}, "
+                  f"secondary {dg['secondary']:.2f}.", ""]
     lines += ["![Mrays/s against primitive count, 1 thread](images/spd-mrays.png)", ""]
     replace_section(md, "spd-bench", "\n".join(lines))
     plot(runs, png, res)
     g = geo.get(1) or geo[thread_counts[0]]
+    dg, dn = default_geo.get(1) or default_geo[thread_counts[0]]
+    if dn:
+        print(f"default-size scenes ({dn}): geomean time ratio raygrid/embree (1 thread): primary "
+              f"{dg['primary']:.2f}, shadow {dg['shadow']:.2f}, secondary {dg['secondary']:.2f}")
     print(f"geomean time ratio raygrid/embree (1 thread): primary {g['primary']:.2f}, "
           f"shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}")
 

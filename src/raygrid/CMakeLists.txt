@@ -8,6 +8,12 @@ foreach(layer ${RAYGRID_LAYERS})
 endforeach()
 
 add_library(raygrid STATIC ${RAYGRID_SOURCES})
+# The AVX quad test: this file alone is compiled for AVX, and called only where the processor has
+# it, so the binary still runs on any x86-64. No FMA contraction: it must round as the SSE2 test.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accel/grid_triangle_quad_avx.cpp
+                              PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
+endif()
 target_include_directories(raygrid PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(raygrid PUBLIC fmt::fmt TBB::tbb Threads::Threads
                       PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader)

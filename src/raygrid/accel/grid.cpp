@@ -24,13 +24,20 @@ namespace {
 template <class Derived>
 struct CellVisitor {
   CellVisitor(const Grid::Leaves& l, const Triangle* tr, const Sphere* sp, const Ray& r, double tm)
-      : leaves(l), triangles(tr), spheres(sp), ray(r), pairRay(r), tmax(tm) {}
+      : leaves(l),
+        triangles(tr),
+        spheres(sp),
+        ray(r),
+        pairRay(r),
+        quadRay{{r.origin.x, r.origin.y, r.origin.z}, {r.dir.x, r.dir.y, r.dir.z}},
+        tmax(tm) {}
 
   Grid::Leaves leaves;
   const Triangle* triangles;
   const Sphere* spheres;
   const Ray& ray;
   PairRay pairRay;
+  QuadRay quadRay;
   double tmax;
   std::uint64_t cells = 0, tests = 0;
   Mailbox mailbox;
@@ -38,8 +45,15 @@ struct CellVisitor {
   // Leaf cell `cell`, which the ray leaves at tExit.
   bool leaf(std::uint32_t cell, double tExit) {
     Derived& self = static_cast<Derived&>(*this);
-    std::uint32_t i = leaves.offsets[cell];
-    const std::uint32_t end = leaves.offsets[cell + 1];
+    const std::uint32_t first = leaves.offsets[cell];
+    std::uint32_t i = first & gridleaf::kOffsetMask;
+    const std::uint32_t end = leaves.offsets[cell + 1] & gridleaf::kOffsetMask;
+    if (first & gridleaf::kBlocked) {
+      const std::uint32_t block = leaves.refs[i], blocks = leaves.refs[i + 1];
+      i += 2;
+      for (std::uint32_t b = block; b < block + blocks; ++b, i += 4)
+        if (self.testQuad(leaves.quads[b], leaves.refs + i)) return true;
+    }
     for (; i < end; i += 2) {
       const std::uint32_t ref = leaves.refs[i];
       if (ref & gridref::kSphereBit) break;
@@ -102,6 +116,17 @@ struct NearestVisitor : CellVisitor<NearestVisitor> {
     return false;
   }
 
+  // Four triangles of a block, refs their references: the same as testing them one by one.
+  bool testQuad(const TriangleQuad& q, const std::uint32_t* refs) {
+    tests += 4;
+    double t[4], u[4], v[4];
+    const int mask = intersectTriangleQuadAvx(q, quadRay, limit, t, u, v);
+    for (int k = 0; k < 4; ++k)
+      if ((mask >> k & 1) && t[k] < limit)
+        accept(t[k], gridref::key(refs[k]), {PrimKind::Triangle, refs[k] & gridref::kIndexMask}, u[k], v[k]);
+    return false;
+  }
+
   // Every primitive that could be hit before tExit overlaps a cell visited so far (or is an
   // outlier, all tested before the walk).
   bool mayStop(double tExit) const { return (found ? best.t : tmax) <= tExit; }
@@ -127,6 +152,13 @@ struct AnyVisitor : CellVisitor<AnyVisitor> {
     double t[2], u[2], v[2];
     hit = intersectTrianglePair(triangles[a & gridref::kIndexMask], triangles[b & gridref::kIndexMask], pairRay, tmax,
                                 t, u, v) != 0;
+    return hit;
+  }
+
+  bool testQuad(const TriangleQuad& q, const std::uint32_t*) {
+    tests += 4;
+    double t[4], u[4], v[4];
+    hit = intersectTriangleQuadAvx(q, quadRay, tmax, t, u, v) != 0;
     return hit;
   }
 
@@ -163,7 +195,8 @@ bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
 
 std::size_t Grid::memoryBytes() const {
   return m_distance.size() + m_top.size() * sizeof(GridTopCell) +
-         (m_leafOffsets.size() + m_leafRefs.size() + m_outliers.size()) * sizeof(std::uint32_t);
+         (m_leafOffsets.size() + m_leafRefs.size() + m_outliers.size()) * sizeof(std::uint32_t) +
+         m_quads.size() * sizeof(TriangleQuad);
 }
 
 GridStats Grid::occupancy() const {
@@ -177,9 +210,14 @@ GridStats Grid::occupancy() const {
   if (m_topRefs > 0)
     s.nonEmptyCells = std::size_t(std::count(m_distance.begin(), m_distance.begin() + std::ptrdiff_t(s.cells), 0));
   s.leafCells = m_leafOffsets.empty() ? 0 : m_leafOffsets.size() - 1;
-  s.leafRefs = m_leafRefs.size();
-  for (std::size_t l = 0; l < s.leafCells; ++l)
-    s.maxRefsPerLeaf = std::max<std::size_t>(s.maxRefsPerLeaf, m_leafOffsets[l + 1] - m_leafOffsets[l]);
+  s.leafRefs = m_leafRefs.size() - 2 * m_blockedLeaves;
+  for (std::size_t l = 0; l < s.leafCells; ++l) {
+    const auto [begin, end] = leafRefRange(l);
+    s.maxRefsPerLeaf = std::max<std::size_t>(s.maxRefsPerLeaf, end - begin);
+  }
+  s.leafBlocks = m_quads.size();
+  s.leafBlockBytes = m_quads.size() * sizeof(TriangleQuad);
+  s.minTrianglesPerBlockedLeaf = m_minBlockedLeafTriangles;
   s.meanRefsPerCell = s.cells ? double(s.totalRefs) / double(s.cells) : 0;
   s.meanRefsPerNonEmptyCell = s.nonEmptyCells ? double(s.totalRefs) / double(s.nonEmptyCells) : 0;
   return s;
@@ -188,6 +226,12 @@ GridStats Grid::occupancy() const {
 int Grid::emptyDistance(int x, int y, int z, int octant) const {
   if (m_distance.empty() || x < 0 || y < 0 || z < 0 || x >= m_res.nx || y >= m_res.ny || z >= m_res.nz) return 255;
   return m_distance[std::size_t(octant & 7) * cellCount() + topIndex(x, y, z)];
+}
+
+std::pair<std::uint32_t, std::uint32_t> Grid::leafRefRange(std::size_t leaf) const {
+  const std::uint32_t first = m_leafOffsets[leaf];
+  const std::uint32_t begin = (first & gridleaf::kOffsetMask) + (first & gridleaf::kBlocked ? 2 : 0);
+  return {begin, m_leafOffsets[leaf + 1] & gridleaf::kOffsetMask};
 }
 
 GridResolution Grid::nestedResolution(int x, int y, int z) const {
@@ -202,8 +246,10 @@ std::vector<std::uint32_t> Grid::cell(int x, int y, int z) const {
   if (n.nx == 0) return keys;
   const std::uint32_t first = m_top[topIndex(x, y, z)].firstLeaf;
   const std::uint32_t leaves = std::uint32_t(n.nx * n.ny * n.nz);
-  for (std::uint32_t i = m_leafOffsets[first]; i < m_leafOffsets[first + leaves]; ++i)
-    keys.push_back(gridref::key(m_leafRefs[i]));
+  for (std::uint32_t l = first; l < first + leaves; ++l) {
+    const auto [begin, end] = leafRefRange(l);
+    for (std::uint32_t i = begin; i < end; ++i) keys.push_back(gridref::key(m_leafRefs[i]));
+  }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   return keys;

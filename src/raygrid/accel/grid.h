@@ -9,8 +9,10 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"
@@ -56,6 +58,9 @@ struct GridStats {
   std::size_t leafCells = 0;       // cells holding references directly: nested cells and unsplit top cells
   std::size_t leafRefs = 0;        // references in the leaf cells, what traversal reads
   std::size_t maxRefsPerLeaf = 0;
+  std::size_t leafBlocks = 0;                  // blocks of four triangles for the quad test
+  std::size_t minTrianglesPerBlockedLeaf = 0;  // the smallest leaf given blocks
+  std::size_t leafBlockBytes = 0;
 };
 
 // Cell references are 32 bits: the kind, whether the primitive lies in more than one cell (only
@@ -126,17 +131,22 @@ class Grid {
   // so that the grid covers the object; they are tested on every ray.
   std::span<const std::uint32_t> outliers() const { return m_outliers; }
 
-  // What the leaf visitors of grid.cpp read: leaf l is refs[offsets[l], offsets[l + 1]).
+  // What the leaf visitors of grid.cpp read: leaf l is refs[offsets[l], offsets[l + 1]) with the
+  // offsets' gridleaf::kBlocked bit masked off; where that bit is set, the leaf's first two words
+  // are the first block and the number of blocks holding its first triangles (grid_leaf_blocks.h).
   struct Leaves {
     const std::uint32_t* offsets;
     const std::uint32_t* refs;
+    const TriangleQuad* quads;
   };
 
  private:
   // One build at settings' resolution; throws (a refusal) when over the memory limit, leaving
   // the grid as it was.
   void buildOnce(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings& settings);
-  Leaves leafView() const { return {m_leafOffsets.data(), m_leafRefs.data()}; }
+  // Leaf l's references (without the two words naming its blocks): [first, second) of m_leafRefs.
+  std::pair<std::uint32_t, std::uint32_t> leafRefRange(std::size_t leaf) const;
+  Leaves leafView() const { return {m_leafOffsets.data(), m_leafRefs.data(), m_quads.data()}; }
   template <class Visitor>
   void walk(const Ray& r, double tmax, Visitor& visit) const;
   std::size_t topIndex(int x, int y, int z) const {
@@ -159,6 +169,9 @@ class Grid {
   std::vector<GridTopCell> m_top;            // per top cell
   std::vector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
   std::vector<std::uint32_t> m_leafRefs;
+  std::vector<TriangleQuad> m_quads;        // blocks of four triangles of the crowded leaves
+  std::size_t m_blockedLeaves = 0;          // leaves with blocks: two words each in m_leafRefs
+  std::uint32_t m_minBlockedLeafTriangles = 0;
 
   std::size_t m_nestedGrids = 0;
   std::size_t m_topRefs = 0, m_maxTopRefs = 0;  // of the top level's binning, for occupancy()
@@ -168,9 +181,15 @@ class Grid {
 };
 
 // Bytes of a two-level grid: eight distance bytes and a record (16 bytes) per top cell, then the
-// leaf offsets and references (outliers, a few words, aside).
+// leaf offsets and references (outliers, a few words, and the blocks, sized afterwards, aside).
 constexpr std::size_t twoLevelMemoryBytes(std::size_t topCells, std::size_t leaves, std::size_t leafRefs) {
   return topCells * (8 + sizeof(GridTopCell)) + (leaves + 1) * sizeof(std::uint32_t) + leafRefs * sizeof(std::uint32_t);
 }
+
+// A leaf offset's top bit: the leaf starts with two words naming its blocks (grid_leaf_blocks.h).
+namespace gridleaf {
+constexpr std::uint32_t kBlocked = 0x80000000u;
+constexpr std::uint32_t kOffsetMask = 0x7fffffffu;
+}  // namespace gridleaf
 
 }  // namespace raygrid

@@ -18,6 +18,7 @@
 #include "raygrid/accel/grid_binner.h"
 #include "raygrid/accel/grid_cell_bounds.h"
 #include "raygrid/accel/grid_distance.h"
+#include "raygrid/accel/grid_leaf_blocks.h"
 #include "raygrid/accel/grid_leaf_pairs.h"
 #include "raygrid/accel/grid_nested.h"
 
@@ -178,6 +179,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
   CellBoxFrame boxFrame{Vec3(0), Vec3(1)};
   std::vector<std::uint32_t> leafOffsets;
   std::vector<std::uint32_t> leafRefs;
+  LeafBlocks blocks;
   std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0, nestedGrids = 0;
   if (!bounds.empty()) {
     std::vector<std::uint32_t> offsets;
@@ -281,6 +283,10 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     leafOffsets = std::move(leafLevel->leafOffsets);
     leafRefs = std::move(leafLevel->leafRefs);
     nestedGrids = leafLevel->nestedGrids;
+    const std::size_t used = twoLevelMemoryBytes(cells, leafOffsets.size() - 1, leafRefs.size());
+    if (quadTestAvailable())
+      blocks = addLeafBlocks(triangles, leafOffsets, leafRefs,
+                             settings.memoryLimitBytes - std::min(settings.memoryLimitBytes, used));
   } else {
     top.assign(1, GridTopCell{});
     distance.assign(8, 1);
@@ -300,6 +306,9 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
   m_top = std::move(top);
   m_leafOffsets = std::move(leafOffsets);
   m_leafRefs = std::move(leafRefs);
+  m_quads = std::move(blocks.quads);
+  m_blockedLeaves = blocks.blockedLeaves;
+  m_minBlockedLeafTriangles = blocks.minTriangles;
   m_nestedGrids = nestedGrids;
   m_topRefs = topRefs;
   m_maxTopRefs = maxTopRefs;

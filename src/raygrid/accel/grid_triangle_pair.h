@@ -20,17 +20,16 @@ struct PairRay {
         dz(_mm_set1_pd(r.dir.z)) {}
 };
 
-// Tests a and b against the ray with t in (0, tmax); returns a bit mask (1: a, 2: b) of the
-// hits and their t, u, v. Every value is computed with the same operations in the same order
-// as intersectTriangle (IEEE double arithmetic is the same in a vector lane as in a scalar
-// register, and C++ without -ffast-math contracts nothing), and a lane hits exactly when the
-// scalar test would return true. What it saves is the scalar test's early exits: their
-// branches are unpredictable in a grid cell, where a ray misses most triangles it meets.
-inline int intersectTrianglePair(const Triangle& a, const Triangle& b, const PairRay& r, double tmax, double t[2],
-                                 double u[2], double v[2]) {
-  const __m128d e1x = _mm_set_pd(b.e1.x, a.e1.x), e1y = _mm_set_pd(b.e1.y, a.e1.y), e1z = _mm_set_pd(b.e1.z, a.e1.z);
-  const __m128d e2x = _mm_set_pd(b.e2.x, a.e2.x), e2y = _mm_set_pd(b.e2.y, a.e2.y), e2z = _mm_set_pd(b.e2.z, a.e2.z);
-  const __m128d p0x = _mm_set_pd(b.p0.x, a.p0.x), p0y = _mm_set_pd(b.p0.y, a.p0.y), p0z = _mm_set_pd(b.p0.z, a.p0.z);
+// The test of two triangles given lane by lane (edge 1, edge 2, vertex 0 per axis): returns a bit
+// mask (1: lane 0, 2: lane 1) of the hits with t in (0, tmax) and, when any, their t, u, v. Every
+// value is computed with the same operations in the same order as intersectTriangle (IEEE double
+// arithmetic is the same in a vector lane as in a scalar register, and C++ without -ffast-math
+// contracts nothing), and a lane hits exactly when the scalar test would return true. What it
+// saves is the scalar test's early exits: their branches are unpredictable in a grid cell, where
+// a ray misses most triangles it meets.
+inline int intersectTriangleLanes(__m128d e1x, __m128d e1y, __m128d e1z, __m128d e2x, __m128d e2y, __m128d e2z,
+                                  __m128d p0x, __m128d p0y, __m128d p0z, const PairRay& r, double tmax, double t[2],
+                                  double u[2], double v[2]) {
   // pvec = cross(dir, e2), as Vec3's cross writes it.
   const __m128d px = _mm_sub_pd(_mm_mul_pd(r.dy, e2z), _mm_mul_pd(r.dz, e2y));
   const __m128d py = _mm_sub_pd(_mm_mul_pd(r.dz, e2x), _mm_mul_pd(r.dx, e2z));
@@ -64,6 +63,15 @@ inline int intersectTrianglePair(const Triangle& a, const Triangle& b, const Pai
     _mm_storeu_pd(v, vv);
   }
   return mask;
+}
+
+// Tests a and b against the ray with t in (0, tmax): intersectTriangleLanes with a in lane 0.
+inline int intersectTrianglePair(const Triangle& a, const Triangle& b, const PairRay& r, double tmax, double t[2],
+                                 double u[2], double v[2]) {
+  return intersectTriangleLanes(_mm_set_pd(b.e1.x, a.e1.x), _mm_set_pd(b.e1.y, a.e1.y), _mm_set_pd(b.e1.z, a.e1.z),
+                                _mm_set_pd(b.e2.x, a.e2.x), _mm_set_pd(b.e2.y, a.e2.y), _mm_set_pd(b.e2.z, a.e2.z),
+                                _mm_set_pd(b.p0.x, a.p0.x), _mm_set_pd(b.p0.y, a.p0.y), _mm_set_pd(b.p0.z, a.p0.z), r,
+                                tmax, t, u, v);
 }
 
 }  // namespace raygrid

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
@@ -58,6 +59,9 @@ int runInfo(const InfoOptions& opt) {
       "most {}\n",
       o.nestedGrids, o.leafCells, o.leafRefs, o.leafCells ? double(o.leafRefs) / double(o.leafCells) : 0.0,
       o.maxRefsPerLeaf);
+  fmt::print("blocks: {} blocks of four triangles (AVX) in the leaves of at least {} triangles, {:.2f} MiB{}\n",
+             o.leafBlocks, o.leafBlocks ? o.minTrianglesPerBlockedLeaf : 0, double(o.leafBlockBytes) / (1024.0 * 1024.0),
+             quadTestAvailable() ? "" : " (none: no AVX, or RAYGRID_SIMD=sse2)");
   return 0;
 }
 

@@ -1,0 +1,111 @@
+// Blocks of four triangles for the crowded leaves: a count per leaf, a threshold, the leaves laid
+// out again with their two words, then the blocks filled in parallel.
+#include "raygrid/accel/grid_leaf_blocks.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "raygrid/accel/grid.h"
+
+namespace raygrid {
+
+namespace {
+
+constexpr std::size_t kLeafGrain = 4096;
+
+// How many of the references [begin, end) are triangles: they come first (grid_leaf_pairs.h).
+std::uint32_t leadingTriangles(const std::vector<std::uint32_t>& refs, std::uint32_t begin, std::uint32_t end) {
+  std::uint32_t i = begin;
+  while (i < end && !(refs[i] & gridref::kSphereBit)) ++i;
+  return i - begin;
+}
+
+}  // namespace
+
+std::size_t blockBudget(std::size_t byteLimit) {
+  if (const char* e = std::getenv("RAYGRID_BLOCK_MIB")) return std::size_t(std::atof(e) * 1048576);
+  return std::min(byteLimit, kMaxBlockBudget);
+}
+
+LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, std::vector<std::uint32_t>& leafOffsets,
+                         std::vector<std::uint32_t>& leafRefs, std::size_t byteLimit) {
+  LeafBlocks out;
+  if (leafOffsets.size() < 2) return out;
+  const std::size_t leaves = leafOffsets.size() - 1;
+  std::vector<std::uint32_t> blocks(leaves);  // triangles per leaf, then blocks per leaf
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, kLeafGrain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t l = range.begin(); l != range.end(); ++l)
+                        blocks[l] = leadingTriangles(leafRefs, leafOffsets[l], leafOffsets[l + 1]);
+                    });
+  // Bytes per triangle count (the last bucket gathers every larger count), then the threshold.
+  constexpr std::uint32_t kBuckets = 1024;
+  std::vector<std::size_t> bytesOf(kBuckets + 1, 0);
+  for (std::size_t l = 0; l < leaves; ++l)
+    if (blocks[l] >= 4)
+      bytesOf[std::min(blocks[l], kBuckets)] += blocks[l] / 4 * sizeof(TriangleQuad) + 2 * sizeof(std::uint32_t);
+  const std::size_t budget = blockBudget(byteLimit);
+  std::uint32_t threshold = 0xffffffffu;  // none, until a bucket fits
+  for (std::size_t n = kBuckets, total = 0; n >= 4; --n) {
+    total += bytesOf[n];
+    if (total > budget) break;
+    threshold = std::uint32_t(n);
+  }
+  std::size_t quads = 0, blocked = 0;
+  for (std::size_t l = 0; l < leaves; ++l) {
+    blocks[l] = blocks[l] >= threshold ? blocks[l] / 4 : 0;
+    quads += blocks[l];
+    blocked += blocks[l] > 0;
+  }
+  // The offsets' top bit marks the blocked leaves, so the references must stay below it.
+  if (quads == 0 || leafRefs.size() + 2 * blocked > gridleaf::kOffsetMask) return out;
+
+  // New offsets and each blocked leaf's first block, in one pass; then the references moved.
+  std::vector<std::uint32_t> offsets(leaves + 1), firstBlock(leaves);
+  std::uint32_t shift = 0, block = 0;
+  for (std::size_t l = 0; l < leaves; ++l) {
+    offsets[l] = leafOffsets[l] + shift;
+    firstBlock[l] = block;
+    if (blocks[l]) {
+      offsets[l] |= gridleaf::kBlocked;
+      shift += 2;
+      block += blocks[l];
+    }
+  }
+  offsets[leaves] = leafOffsets[leaves] + shift;
+  std::vector<std::uint32_t> refs(leafRefs.size() + 2 * blocked);
+  out.quads.resize(quads);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, kLeafGrain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t l = range.begin(); l != range.end(); ++l) {
+                        std::uint32_t to = offsets[l] & gridleaf::kOffsetMask;
+                        if (blocks[l]) {
+                          refs[to++] = firstBlock[l];
+                          refs[to++] = blocks[l];
+                        }
+                        std::copy(leafRefs.begin() + leafOffsets[l], leafRefs.begin() + leafOffsets[l + 1],
+                                  refs.begin() + to);
+                        for (std::uint32_t b = 0; b < blocks[l]; ++b) {
+                          TriangleQuad& q = out.quads[firstBlock[l] + b];
+                          for (int k = 0; k < 4; ++k) {
+                            const Triangle& t = triangles[leafRefs[leafOffsets[l] + 4 * b + k] & gridref::kIndexMask];
+                            for (int a = 0; a < 3; ++a) {
+                              q.e1[a][k] = t.e1[a];
+                              q.e2[a][k] = t.e2[a];
+                              q.p0[a][k] = t.p0[a];
+                            }
+                          }
+                        }
+                      }
+                    });
+  leafOffsets = std::move(offsets);
+  leafRefs = std::move(refs);
+  out.blockedLeaves = blocked;
+  out.minTriangles = threshold;
+  return out;
+}
+
+}  // namespace raygrid

@@ -1,0 +1,40 @@
+// The triangles of crowded leaves copied lane by lane into blocks of four, so that a leaf's
+// triangles are tested four at a time with no gather. Private to the accel layer.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "raygrid/accel/grid_triangle_quad.h"
+#include "raygrid/geometry/triangle.h"
+
+namespace raygrid {
+
+struct LeafBlocks {
+  std::vector<TriangleQuad> quads;
+  std::size_t blockedLeaves = 0;   // leaves given blocks
+  std::uint32_t minTriangles = 0;  // the threshold: leaves of fewer triangles have none
+};
+
+// Gives every leaf of n ≥ T triangles floor(n / 4) blocks, lane k of a block being the k-th of the
+// four references it covers: such a leaf's offset gets the gridleaf::kBlocked bit, and its
+// references are preceded by two words, its first block and its number of blocks; the rest of its
+// triangles (two at most, leaves being padded to pairs) and its spheres are tested from the
+// references. T is the smallest threshold from 4 up whose blocks and words fit in
+// blockBudget(), the leaves with the most triangles (where a ray meeting the leaf tests the most)
+// being served first. Leaves without blocks pay nothing: their offsets and references are as
+// they were. Changes nothing when even the largest leaves' blocks do not fit.
+LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, std::vector<std::uint32_t>& leafOffsets,
+                         std::vector<std::uint32_t>& leafRefs, std::size_t byteLimit);
+
+// What the blocks may take: at most kMaxBlockBudget (the blocks copy the triangles they cover,
+// and measured on the SPD scenes, copies beyond the caches' reach cost more than the gathers
+// they save), never more than byteLimit (the grid's own memory limit, minus what the rest of it
+// takes). The environment variable RAYGRID_BLOCK_MIB replaces
+// the 4 MiB, for measuring the trade.
+constexpr std::size_t kMaxBlockBudget = std::size_t(4) << 20;
+std::size_t blockBudget(std::size_t byteLimit);
+
+}  // namespace raygrid
