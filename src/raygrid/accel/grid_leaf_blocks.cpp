@@ -52,7 +52,7 @@ LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, std::vector<std::u
   for (std::size_t n = kBuckets, total = 0; n >= 4; --n) {
     total += bytesOf[n];
     if (total > budget) break;
-    threshold = std::uint32_t(n);
+    if (bytesOf[n] > 0) threshold = std::uint32_t(n);  // the smallest leaf served, as reported
   }
   std::size_t quads = 0, blocked = 0;
   for (std::size_t l = 0; l < leaves; ++l) {
