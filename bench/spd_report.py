@@ -38,6 +38,16 @@ def geomean(values):
     return math.exp(sum(math.log(v) for v in values) / len(values)) if values else float("nan")
 
 
+def simd_note(runs):
+    notes = {d.get("raygrid_simd", "") for d in runs}
+    if any("AVX" in n for n in notes):
+        return ("raygrid's triangle tests: SSE2 pairs, and AVX fours from the blocks of its most crowded leaves "
+                "(chosen at run time; `raygrid bench` prints how many per scene).")
+    if any(notes):
+        return "raygrid's triangle tests: SSE2 pairs (no AVX blocks in this run)."
+    return ""
+
+
 def scene_key(name):
     family, _, size = name.partition("_size")
     return (family, int(size) if size.isdigit() else 0)
@@ -73,7 +83,7 @@ def bench(results_dir, md, png, res, repeat):
         "is faster). `disagree` = largest share of rays, over the three kinds, on which the two differ (hit vs miss "
         "or t beyond 1e-4 relative); after the slash, the largest share on which raygrid differs from the double "
         "brute force by the same rule (judged on up to 2000 disagreeing rays per kind). Geometry and rays are "
-        "rounded to float for both peers, so both trace the same scene.",
+        "rounded to float for both peers, so both trace the same scene. " + simd_note(runs),
         "",
     ]
     geo, default_geo = {}, {}

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"
 #include "raygrid/cli/commands.h"
@@ -83,7 +84,7 @@ std::string jsonString(const std::string& s) {
 }
 
 struct BenchReport {
-  std::string machine, scene, when, layout, lightNote, gridRes;
+  std::string machine, scene, when, layout, lightNote, gridRes, simd;
   int width = 0, height = 0, nproc = 1, repeat = 1;
   std::size_t triangles = 0, spheres = 0, planes = 0;
   double worldSeconds = 0, gridSeconds = 0, embreeSeconds = 0;
@@ -100,6 +101,7 @@ void printReport(const BenchReport& r) {
   fmt::print(
       "build: raygrid world {:.3f} s (TBB, up to {} threads; grid {} in {:.3f} s), {:.1f} MiB (grid {:.1f} MiB)\n",
       r.worldSeconds, r.nproc, r.gridRes, r.gridSeconds, mib(r.raygridBytes), mib(r.gridBytes));
+  fmt::print("raygrid triangle tests: {}\n", r.simd);
   if (r.havePeer) {
     fmt::print("build: embree {:.3f} s (its own TBB threads, up to {}), {:.1f} MiB (memory monitor)\n", r.embreeSeconds,
                r.nproc, mib(r.embreeBytes));
@@ -146,6 +148,7 @@ void writeJson(const BenchReport& r, const std::string& path) {
              jsonString(r.scene), r.triangles, r.spheres, r.planes, r.width, r.height);
   fmt::print(f, "  \"grid\": {}, \"raygrid_build_s\": {:.6f}, \"grid_build_s\": {:.6f}, \"raygrid_bytes\": {},\n",
              jsonString(r.gridRes), r.worldSeconds, r.gridSeconds, r.raygridBytes);
+  fmt::print(f, "  \"raygrid_simd\": {},\n", jsonString(r.simd));
   fmt::print(f, "  \"peer\": {}, \"embree_build_s\": {:.6f}, \"embree_bytes\": {}, \"repeat\": {},\n",
              r.havePeer ? "\"embree\"" : "null", r.embreeSeconds, r.embreeBytes, r.repeat);
   fmt::print(f, "  \"results\": [\n");
@@ -196,6 +199,14 @@ int runBench(const BenchOptions& opt) {
   report.gridRes = world.grid().resolution().str();
   report.raygridBytes = world.geometryBytes() + world.grid().memoryBytes();
   report.gridBytes = world.grid().memoryBytes();
+  const GridStats occupancy = world.grid().occupancy();
+  report.simd = occupancy.leafBlocks
+                    ? fmt::format("SSE2 pairs, and AVX fours in {} blocks ({:.1f} MiB) of the leaves of at least {} "
+                                  "triangles",
+                                  occupancy.leafBlocks, mib(occupancy.leafBlockBytes),
+                                  occupancy.minTrianglesPerBlockedLeaf)
+                    : std::string(quadTestAvailable() ? "SSE2 pairs (no leaf crowded enough for blocks)"
+                                                      : "SSE2 pairs (no AVX, or RAYGRID_SIMD=sse2)");
   report.scene = desc.sourcePath.empty() ? opt.scene : desc.sourcePath;
   report.triangles = world.triangles().size();
   report.spheres = world.spheres().size();
