@@ -404,13 +404,13 @@ TEST(GridOutliers, AHugeFloorStaysOutOfTheCellsAndIsStillHit) {
 TEST(GridLeafPairs, OddTriangleRunsRepeatTheirLastTriangleInPlace) {
   // Leaves: empty; one triangle; two; three and a sphere; spheres only; five triangles.
   const std::uint32_t s = gridref::kSphereBit;
-  std::vector<std::uint32_t> refs{7, 1, 2, 3, 4, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14};
-  std::vector<std::uint32_t> offsets{0, 0, 1, 3, 7, 9, 14};
+  BulkVector<std::uint32_t> refs{7, 1, 2, 3, 4, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14};
+  BulkVector<std::uint32_t> offsets{0, 0, 1, 3, 7, 9, 14};
   refs.reserve(refs.size() + offsets.size());
   const std::uint32_t* storage = refs.data();
   padTriangleRunsToPairs(offsets, refs);
-  EXPECT_EQ(offsets, (std::vector<std::uint32_t>{0, 0, 2, 4, 9, 11, 17}));
-  EXPECT_EQ(refs, (std::vector<std::uint32_t>{7, 7, 1, 2, 3, 4, 5, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14, 14}));
+  EXPECT_EQ(offsets, (BulkVector<std::uint32_t>{0, 0, 2, 4, 9, 11, 17}));
+  EXPECT_EQ(refs, (BulkVector<std::uint32_t>{7, 7, 1, 2, 3, 4, 5, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14, 14}));
   EXPECT_EQ(refs.data(), storage);  // grown in place, into the reserved room
   // Already even: nothing moves.
   const auto before = refs;

@@ -1,5 +1,5 @@
-// Allocator for the World's large primitive arrays: transparent huge pages for big blocks, and
-// elements left unconstructed by resize() so that parallel loops write every element once.
+// Allocator for large arrays (the World's primitives, the grid's cells and references): transparent
+// huge pages for big blocks, and elements left unconstructed by resize() for parallel loops to write.
 #pragma once
 
 #include <cstddef>
@@ -7,6 +7,7 @@
 #include <new>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -65,5 +66,8 @@ struct BulkAllocator {
     return true;
   }
 };
+
+template <class T>
+using BulkVector = std::vector<T, BulkAllocator<T>>;
 
 }  // namespace raygrid

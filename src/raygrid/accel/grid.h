@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "raygrid/accel/bulk_allocator.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"
@@ -155,10 +156,11 @@ class Grid {
   // cell holds references, else the Chebyshev distance to the nearest one that does ahead of it
   // (at most 255). A walk reads its ray's octant before touching m_top, and leaps through empty
   // space by it.
-  std::vector<std::uint8_t> m_distance;
-  std::vector<GridTopCell> m_top;            // per top cell
-  std::vector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
-  std::vector<std::uint32_t> m_leafRefs;
+  // The big arrays are BulkVectors: huge pages, and written once by the build's parallel loops.
+  BulkVector<std::uint8_t> m_distance;
+  BulkVector<GridTopCell> m_top;            // per top cell
+  BulkVector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
+  BulkVector<std::uint32_t> m_leafRefs;
 
   std::size_t m_nestedGrids = 0;
   std::size_t m_topRefs = 0, m_maxTopRefs = 0;  // of the top level's binning, for occupancy()

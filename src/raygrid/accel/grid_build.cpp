@@ -173,15 +173,15 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     cellSize[a] = size[a] / n;
     invCellSize[a] = n / size[a];
   }
-  std::vector<std::uint8_t> distance;
-  std::vector<GridTopCell> top;
+  BulkVector<std::uint8_t> distance;
+  BulkVector<GridTopCell> top;
   CellBoxFrame boxFrame{Vec3(0), Vec3(1)};
-  std::vector<std::uint32_t> leafOffsets;
-  std::vector<std::uint32_t> leafRefs;
+  BulkVector<std::uint32_t> leafOffsets;
+  BulkVector<std::uint32_t> leafRefs;
   std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0, nestedGrids = 0;
   if (!bounds.empty()) {
-    std::vector<std::uint32_t> offsets;
-    std::vector<std::uint32_t> refs;
+    BulkVector<std::uint32_t> offsets;
+    BulkVector<std::uint32_t> refs;
     const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
     const Binner binner(bounds, res);
     offsets.assign(cells + 1, 0);
@@ -250,7 +250,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
                           std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
                                     [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
                       });
-    std::vector<std::uint8_t> occupied(cells);
+    BulkVector<std::uint8_t> occupied(cells);
     for (std::size_t c = 0; c < cells; ++c) occupied[c] = offsets[c + 1] > offsets[c];
     distance = octantDistances(res, occupied);
     topRefs = refs.size();

@@ -23,7 +23,7 @@ CellBoxFrame cellBoxFrame(const Vec3& cellSize, double magnitude) {
   return {growth, (cellSize + growth * 2.0) * (1.0 / 255)};
 }
 
-void boundTopCells(const TopBinning& in, const CellBoxFrame& frame, std::vector<GridTopCell>& top) {
+void boundTopCells(const TopBinning& in, const CellBoxFrame& frame, BulkVector<GridTopCell>& top) {
   const Vec3 margin = bindingMargin(in.cellSize, in.magnitude);
   const std::size_t nx = std::size_t(in.res.nx), ny = std::size_t(in.res.ny);
   tbb::parallel_for(

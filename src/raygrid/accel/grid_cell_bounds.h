@@ -19,6 +19,6 @@ CellBoxFrame cellBoxFrame(const Vec3& cellSize, double magnitude);
 
 // Sets top[c].box for every occupied top cell c of `in`: the union of its primitives' bounding
 // boxes, grown by the binning margin, clipped to the frame, rounded outwards to the steps.
-void boundTopCells(const TopBinning& in, const CellBoxFrame& frame, std::vector<GridTopCell>& top);
+void boundTopCells(const TopBinning& in, const CellBoxFrame& frame, BulkVector<GridTopCell>& top);
 
 }  // namespace raygrid

@@ -62,9 +62,9 @@ void fillOctant(GridResolution res, const std::uint8_t* occupied, int octant, st
 
 }  // namespace
 
-std::vector<std::uint8_t> octantDistances(GridResolution res, const std::vector<std::uint8_t>& occupied) {
+BulkVector<std::uint8_t> octantDistances(GridResolution res, const BulkVector<std::uint8_t>& occupied) {
   const std::size_t cells = std::size_t(res.nx) * std::size_t(res.ny) * std::size_t(res.nz);
-  std::vector<std::uint8_t> d(8 * cells);
+  BulkVector<std::uint8_t> d(8 * cells);  // every byte written below
   tbb::parallel_for(0, 8, [&](int octant) { fillOctant(res, occupied.data(), octant, d.data() + octant * cells); });
   return d;
 }

@@ -17,6 +17,6 @@ inline int directionOctant(double dx, double dy, double dz) { return (dx < 0) | 
 // else the smallest k such that the cube of cells from c to c + k·s (s the octant's signs)
 // holds an occupied cell, at most 255 (also when there is none). A ray in c going into octant o
 // stays in cells that are all empty until it leaves the cube from c to c + (k − 1)·s.
-std::vector<std::uint8_t> octantDistances(GridResolution res, const std::vector<std::uint8_t>& occupied);
+BulkVector<std::uint8_t> octantDistances(GridResolution res, const BulkVector<std::uint8_t>& occupied);
 
 }  // namespace raygrid

@@ -19,7 +19,7 @@ std::uint32_t triangleCount(const std::uint32_t* begin, const std::uint32_t* end
 
 }  // namespace
 
-void padTriangleRunsToPairs(std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& refs) {
+void padTriangleRunsToPairs(BulkVector<std::uint32_t>& offsets, BulkVector<std::uint32_t>& refs) {
   if (offsets.size() < 2) return;
   const std::size_t leaves = offsets.size() - 1;
   // The repeats are counted first, so that the array grows once (in place when the nested level

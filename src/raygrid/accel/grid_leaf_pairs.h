@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "raygrid/accel/bulk_allocator.h"
+
 namespace raygrid {
 
 // Leaf l is refs[offsets[l], offsets[l + 1]), triangles first (in key order), then spheres. After
@@ -12,6 +14,6 @@ namespace raygrid {
 // its last triangle a second time, right after it (the order stays ascending). Testing a triangle
 // twice cannot change a query's answer; it replaces a scalar test and the branch that chose it.
 // Throws std::runtime_error past 2^32 references.
-void padTriangleRunsToPairs(std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& refs);
+void padTriangleRunsToPairs(BulkVector<std::uint32_t>& offsets, BulkVector<std::uint32_t>& refs);
 
 }  // namespace raygrid

@@ -131,7 +131,7 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   out.nestedGrids = nestedCells.size();
 
   // Per leaf its count first, then its start offset.
-  std::vector<std::uint32_t>& offsets = out.leafOffsets;
+  BulkVector<std::uint32_t>& offsets = out.leafOffsets;
   offsets.assign(leaves + 1, 0);
   std::vector<std::vector<std::uint32_t>> nestedRefs(nestedCells.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 16),

@@ -25,8 +25,8 @@ struct TopBinning {
 
 // The leaves: per top cell its record, and the leaf offsets and references.
 struct LeafLevel {
-  std::vector<GridTopCell> top;
-  std::vector<std::uint32_t> leafOffsets, leafRefs;
+  BulkVector<GridTopCell> top;
+  BulkVector<std::uint32_t> leafOffsets, leafRefs;
   std::size_t nestedGrids = 0;
 };
 
