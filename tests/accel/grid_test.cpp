@@ -10,7 +10,10 @@
 
 #include "grid_test_scenes.h"
 #include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid_binner.h"
+#include "raygrid/accel/grid_cell_bounds.h"
 #include "raygrid/accel/grid_leaf_pairs.h"
+#include "raygrid/accel/grid_nested.h"
 #include "raygrid/accel/world.h"
 
 namespace raygrid {
@@ -401,21 +404,88 @@ TEST(GridOutliers, AHugeFloorStaysOutOfTheCellsAndIsStillHit) {
   EXPECT_TRUE(grid.outliers().empty());
 }
 
-TEST(GridLeafPairs, OddTriangleRunsRepeatTheirLastTriangleInPlace) {
+TEST(GridLeafPairs, OddTriangleRunsRepeatTheirLastTriangle) {
   // Leaves: empty; one triangle; two; three and a sphere; spheres only; five triangles.
   const std::uint32_t s = gridref::kSphereBit;
-  BulkVector<std::uint32_t> refs{7, 1, 2, 3, 4, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14};
-  BulkVector<std::uint32_t> offsets{0, 0, 1, 3, 7, 9, 14};
-  refs.reserve(refs.size() + offsets.size());
-  const std::uint32_t* storage = refs.data();
-  padTriangleRunsToPairs(offsets, refs);
-  EXPECT_EQ(offsets, (BulkVector<std::uint32_t>{0, 0, 2, 4, 9, 11, 17}));
-  EXPECT_EQ(refs, (BulkVector<std::uint32_t>{7, 7, 1, 2, 3, 4, 5, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14, 14}));
-  EXPECT_EQ(refs.data(), storage);  // grown in place, into the reserved room
-  // Already even: nothing moves.
-  const auto before = refs;
-  padTriangleRunsToPairs(offsets, refs);
-  EXPECT_EQ(refs, before);
+  const std::vector<std::uint32_t> refs{7, 1, 2, 3, 4, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14};
+  const std::vector<std::uint32_t> offsets{0, 0, 1, 3, 7, 9, 14};
+  std::vector<std::uint32_t> paired(refs.size() + offsets.size(), 0xdeadu);
+  std::uint32_t at = 0;
+  std::vector<std::uint32_t> pairedOffsets{0};
+  for (std::size_t l = 0; l + 1 < offsets.size(); ++l) {
+    const std::uint32_t* begin = refs.data() + offsets[l];
+    const std::uint32_t* end = refs.data() + offsets[l + 1];
+    copyPairedLeaf(begin, end, paired.data() + at);
+    at += pairedSize(begin, end);
+    pairedOffsets.push_back(at);
+  }
+  EXPECT_EQ(pairedOffsets, (std::vector<std::uint32_t>{0, 0, 2, 4, 9, 11, 17}));
+  paired.resize(at);
+  EXPECT_EQ(paired, (std::vector<std::uint32_t>{7, 7, 1, 2, 3, 4, 5, 5, s | 9, s | 1, s | 2, 10, 11, 12, 13, 14, 14}));
+}
+
+// The nested level on one top cell, nested and flat: every leaf is the exact test's cells in key
+// order, its triangle run padded to even, with the multi-cell bit where a primitive lies in
+// several leaves, and the cell's box holds every primitive.
+TEST(GridLeafLevel, LeavesAreTheExactCellsInKeyOrderPaddedToPairs) {
+  testing::GeneratedScene scene = testing::randomTriangles(41, 0.12, 7);
+  for (int i = 0; i < 5; ++i) scene.spheres.push_back(Sphere{Vec3(0.2 * i + 0.1, 0.5, 0.5), 0.07});
+  const Box bounds = cushionedBounds(scene.bounds());
+  const GridResolution res{1, 1, 1};
+  std::vector<std::uint32_t> offsets{0}, refs;
+  for (std::uint32_t i = 0; i < scene.triangles.size(); ++i) refs.push_back(i);
+  for (std::uint32_t i = 0; i < scene.spheres.size(); ++i) refs.push_back(gridref::kSphereBit | i);
+  offsets.push_back(std::uint32_t(refs.size()));
+  const Binner top(bounds, res);
+  const TopBinning in{scene.triangles, scene.spheres, res,         bounds.lo, bounds.size(),
+                      Vec3(1) / bounds.size(), top.magnitude(), offsets, refs};
+  for (const bool nest : {true, false}) {
+    SCOPED_TRACE(nest ? "nested" : "flat");
+    const std::optional<LeafLevel> level = buildLeafLevel(in, GridSettings{}, nest);
+    ASSERT_TRUE(level);
+    const GridTopCell& tc = level->top[0];
+    const std::size_t leaves = std::size_t(tc.n[0]) * tc.n[1] * tc.n[2];
+    EXPECT_EQ(leaves > 1, nest);
+    ASSERT_EQ(level->leafOffsets.size(), leaves + 1);
+    // The expected leaves, from the exact tests on every nested cell.
+    std::vector<std::vector<std::uint32_t>> expected(leaves);
+    const Binner sub(bounds.lo, bounds.size(), Vec3(1) / bounds.size(), tc.n, top.magnitude());
+    for (std::uint32_t ref : refs) {
+      std::vector<std::size_t> cells;
+      auto emit = [&](std::size_t l) { cells.push_back(l); };
+      if (ref & gridref::kSphereBit)
+        sub.sphere(scene.spheres[ref & gridref::kIndexMask], emit);
+      else
+        sub.triangleByExactTests(scene.triangles[ref], emit);
+      for (std::size_t l : cells) expected[l].push_back(ref | (cells.size() > 1 ? gridref::kMultiCellBit : 0));
+    }
+    std::size_t padded = 0;
+    for (std::size_t l = 0; l < leaves; ++l) {
+      const std::vector<std::uint32_t> leaf(level->leafRefs.begin() + level->leafOffsets[l],
+                                            level->leafRefs.begin() + level->leafOffsets[l + 1]);
+      std::vector<std::uint32_t> want = expected[l];
+      const std::uint32_t triangles = triangleRun(want.data(), want.data() + want.size());
+      if (triangles % 2) {
+        want.insert(want.begin() + triangles, want[triangles - 1]);
+        ++padded;
+      }
+      EXPECT_EQ(leaf, want) << "leaf " << l;
+    }
+    EXPECT_GT(padded, 0u);  // the scene exercises the padding
+    // The box: every primitive inside, in 255ths of the frame.
+    const CellBoxFrame frame = cellBoxFrame(bounds.size(), top.magnitude());
+    for (const Box& b : [&] {
+           std::vector<Box> boxes;
+           for (const Triangle& t : scene.triangles) boxes.push_back(t.bounds());
+           for (const Sphere& s : scene.spheres) boxes.push_back(s.bounds());
+           return boxes;
+         }())
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_LE(bounds.lo[a] - frame.growth[a] + tc.box[a] * frame.step[a], b.lo[a]);
+        EXPECT_GE(bounds.lo[a] - frame.growth[a] + tc.box[3 + a] * frame.step[a], b.hi[a]);
+      }
+    EXPECT_LT(tc.box[0] + tc.box[1] + tc.box[2], 3 * 8);  // and it is tight: near the frame's corner
+  }
 }
 
 TEST(GridCellBox, ARayCrossingAnOccupiedCellAwayFromItsPrimitivesTestsNone) {

@@ -18,7 +18,6 @@
 #include "raygrid/accel/grid_binner.h"
 #include "raygrid/accel/grid_cell_bounds.h"
 #include "raygrid/accel/grid_distance.h"
-#include "raygrid/accel/grid_leaf_pairs.h"
 #include "raygrid/accel/grid_nested.h"
 
 namespace raygrid {
@@ -258,25 +257,13 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
 
     const TopBinning binning{triangles,          spheres, res, bounds.lo, cellSize, invCellSize,
                              binner.magnitude(), offsets, refs};
-    // Nested grids if asked for; a flat grid when they would not fit in the memory limit (it
-    // fits: the count pass checked the top level against it).
-    // The leaves' triangles padded to pairs for traversal's pair test (grid_leaf_pairs.h).
+    // Nested grids if asked for; a flat grid when they would not fit in the memory limit, and a
+    // refusal when even that, padded to pairs, does not.
     const bool nest = settings.nestedLambda > 0;
-    auto leavesFor = [&](bool nested) {
-      std::optional<LeafLevel> level = buildLeafLevel(binning, settings, nested);
-      if (level) {
-        padTriangleRunsToPairs(level->leafOffsets, level->leafRefs);
-        if (twoLevelMemoryBytes(cells, level->leafOffsets.size() - 1, level->leafRefs.size()) >
-            settings.memoryLimitBytes)
-          level.reset();
-      }
-      return level;
-    };
-    std::optional<LeafLevel> leafLevel = leavesFor(nest);
-    if (!leafLevel && nest) leafLevel = leavesFor(false);
+    std::optional<LeafLevel> leafLevel = buildLeafLevel(binning, settings, nest);
+    if (!leafLevel && nest) leafLevel = buildLeafLevel(binning, settings, false);
     if (!leafLevel) refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
     boxFrame = cellBoxFrame(cellSize, binner.magnitude());
-    boundTopCells(binning, boxFrame, leafLevel->top);
     top = std::move(leafLevel->top);
     leafOffsets = std::move(leafLevel->leafOffsets);
     leafRefs = std::move(leafLevel->leafRefs);

@@ -2,7 +2,7 @@
 // tests of a cell it crosses only where nothing is. Private to the accel layer.
 #pragma once
 
-#include <vector>
+#include <cstddef>
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/grid_nested.h"
@@ -17,8 +17,15 @@ struct CellBoxFrame {
 };
 CellBoxFrame cellBoxFrame(const Vec3& cellSize, double magnitude);
 
-// Sets top[c].box for every occupied top cell c of `in`: the union of its primitives' bounding
-// boxes, grown by the binning margin, clipped to the frame, rounded outwards to the steps.
-void boundTopCells(const TopBinning& in, const CellBoxFrame& frame, BulkVector<GridTopCell>& top);
+// The binner's margin (grid_binner.h) for any primitive inside the grid: a millionth of a cell
+// plus 1e-11 of the coordinates' magnitude, which bounds every in-grid primitive's own. A cell's
+// box is the union of its primitives' bounding boxes grown by it.
+inline Vec3 cellBoxMargin(const Vec3& cellSize, double magnitude) {
+  return cellSize * 1e-6 + Vec3(1e-11 * magnitude);
+}
+
+// Sets tc.box for top cell c of `in` from `box`, the union of its primitives' grown boxes:
+// clipped to the frame, rounded outwards to the steps.
+void quantizeCellBox(const TopBinning& in, const CellBoxFrame& frame, std::size_t c, const Box& box, GridTopCell& tc);
 
 }  // namespace raygrid

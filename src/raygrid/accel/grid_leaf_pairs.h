@@ -2,18 +2,33 @@
 // triangle, so that traversal tests triangles two at a time with no odd one out. Private to accel.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
-#include <vector>
 
-#include "raygrid/accel/bulk_allocator.h"
+#include "raygrid/accel/grid.h"
 
 namespace raygrid {
 
-// Leaf l is refs[offsets[l], offsets[l + 1]), triangles first (in key order), then spheres. After
-// the call every leaf holds an even number of triangle references: a leaf with an odd number gets
-// its last triangle a second time, right after it (the order stays ascending). Testing a triangle
-// twice cannot change a query's answer; it replaces a scalar test and the branch that chose it.
-// Throws std::runtime_error past 2^32 references.
-void padTriangleRunsToPairs(BulkVector<std::uint32_t>& offsets, BulkVector<std::uint32_t>& refs);
+// A leaf's references in key order hold its triangles first: how many there are.
+inline std::uint32_t triangleRun(const std::uint32_t* begin, const std::uint32_t* end) {
+  return std::uint32_t(std::find_if(begin, end, [](std::uint32_t r) { return (r & gridref::kSphereBit) != 0; }) -
+                       begin);
+}
+
+// The references leaf [begin, end) takes once padded: one more when its triangle run is odd.
+inline std::uint32_t pairedSize(const std::uint32_t* begin, const std::uint32_t* end) {
+  return std::uint32_t(end - begin) + (triangleRun(begin, end) & 1);
+}
+
+// Copies leaf [begin, end) (key order) to dst, pairedSize() references: an odd triangle run gets
+// its last triangle a second time, right after it, so the order stays ascending. Testing a
+// triangle twice cannot change a query's answer; it replaces a scalar test and the branch that
+// chose it.
+inline void copyPairedLeaf(const std::uint32_t* begin, const std::uint32_t* end, std::uint32_t* dst) {
+  const std::uint32_t triangles = triangleRun(begin, end);
+  dst = std::copy(begin, begin + triangles, dst);
+  if (triangles & 1) *dst++ = begin[triangles - 1];
+  std::copy(begin + triangles, end, dst);
+}
 
 }  // namespace raygrid

@@ -1,5 +1,6 @@
-// The nested level: per top cell a resolution, then each crowded cell's references binned into
-// its own grid, in parallel over the top cells, and the leaves laid out after one prefix sum.
+// The nested level: per top cell a resolution, then in parallel over the top cells their leaves
+// (a crowded cell's references binned into its own grid), padded to pairs, and their boxes; the
+// leaves are laid out after one prefix sum.
 #include "raygrid/accel/grid_nested.h"
 
 #include <algorithm>
@@ -11,6 +12,8 @@
 #include <tbb/parallel_for.h>
 
 #include "raygrid/accel/grid_binner.h"
+#include "raygrid/accel/grid_cell_bounds.h"
+#include "raygrid/accel/grid_leaf_pairs.h"
 
 namespace raygrid {
 
@@ -67,34 +70,62 @@ GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResoluti
   return sub;
 }
 
-// One nested cell's references, grouped by leaf in key order (a stable counting sort); writes
-// the per-leaf counts into counts[0, leaves).
-std::vector<std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, const GridTopCell& tc,
-                                         std::uint32_t* counts) {
+Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
+  const std::uint32_t index = ref & gridref::kIndexMask;
+  return ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds();
+}
+
+// One nested cell's leaves, each in key order and padded to pairs (grid_leaf_pairs.h), one after
+// the other; writes the per-leaf sizes into sizes[0, leaves) and the union of the references'
+// boxes grown by `margin` into box (the cell's box, while its primitives are at hand).
+std::vector<std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, const GridTopCell& tc, const Vec3& margin,
+                                         std::uint32_t* sizes, Box& box) {
   const Binner sub = nestedBinner(in, c, tc.n);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;  // (leaf in this grid, reference)
+  // Scratch reused across the cells a thread bins: (leaf in this grid, reference), then per leaf
+  // its references and its triangles.
+  thread_local std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;
+  thread_local std::vector<std::uint32_t> start, triangles;
+  binned.clear();
   binned.reserve(2 * refCount(in, c));
+  std::size_t firstSphere = std::size_t(-1);
   for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) {
     const std::uint32_t ref = in.refs[i], index = ref & gridref::kIndexMask;
     const std::size_t first = binned.size();
     auto emit = [&](std::size_t l) { binned.emplace_back(std::uint32_t(l), ref); };
-    if (ref & gridref::kSphereBit)
+    const Box b = primitiveBox(in, ref);
+    box.extend(b.lo - margin);
+    box.extend(b.hi + margin);
+    if (ref & gridref::kSphereBit) {
+      firstSphere = std::min(firstSphere, first);
       sub.sphere(in.spheres[index], emit);
-    else
+    } else {
       sub.triangle(in.triangles[index], emit);
+    }
     // Multi-cell now means in more than one leaf: several top cells, or several of these.
     if (binned.size() - first > 1)
       for (std::size_t k = first; k < binned.size(); ++k) binned[k].second |= gridref::kMultiCellBit;
   }
+  firstSphere = std::min(firstSphere, binned.size());
+  // A stable counting sort by leaf keeps each leaf in key order: the cell's references come in
+  // key order, triangles before spheres, so each leaf's triangles come first too.
   const std::size_t n = std::size_t(tc.n[0]) * tc.n[1] * tc.n[2];
-  std::vector<std::uint32_t> start(n + 1, 0);
+  start.assign(n + 1, 0);
+  triangles.assign(n, 0);
+  for (std::size_t k = 0; k < firstSphere; ++k) ++triangles[binned[k].first];
   for (const auto& [l, ref] : binned) ++start[l + 1];
   for (std::size_t l = 0; l < n; ++l) {
-    counts[l] = start[l + 1];
-    start[l + 1] += start[l];
+    sizes[l] = start[l + 1] + (triangles[l] & 1);
+    start[l + 1] = start[l] + sizes[l];
   }
-  std::vector<std::uint32_t> out(binned.size());
-  for (const auto& [l, ref] : binned) out[start[l]++] = ref;
+  std::vector<std::uint32_t> out(start[n]);
+  for (std::size_t k = 0; k < firstSphere; ++k) out[start[binned[k].first]++] = binned[k].second;
+  // An odd triangle run repeats its last triangle (its run is complete now), before the spheres.
+  for (std::size_t l = 0; l < n; ++l)
+    if (triangles[l] & 1) {
+      out[start[l]] = out[start[l] - 1];
+      ++start[l];
+    }
+  for (std::size_t k = firstSphere; k < binned.size(); ++k) out[start[binned[k].first]++] = binned[k].second;
   return out;
 }
 
@@ -103,9 +134,11 @@ std::vector<std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, co
 std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest) {
   const std::size_t cells = cellCount(in);
   LeafLevel out;
-  out.top.assign(cells, GridTopCell{});
+  // Every record is written by the loop below, empty cells' too: no serial pass to initialise them.
+  out.top.resize(cells);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
+      out.top[c] = GridTopCell{};
       const std::size_t n = refCount(in, c);
       if (n == 0) continue;
       GridResolution sub{1, 1, 1};
@@ -130,19 +163,39 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   if (twoLevelMemoryBytes(cells, leaves, in.refs.size()) > settings.memoryLimitBytes) return std::nullopt;
   out.nestedGrids = nestedCells.size();
 
-  // Per leaf its count first, then its start offset.
+  // Per leaf its size first (every leaf belongs to one occupied cell, which writes it), then its
+  // start offset.
   BulkVector<std::uint32_t>& offsets = out.leafOffsets;
-  offsets.assign(leaves + 1, 0);
+  offsets.resize(leaves + 1);
+  const CellBoxFrame frame = cellBoxFrame(in.cellSize, in.magnitude);
+  const Vec3 margin = cellBoxMargin(in.cellSize, in.magnitude);
   std::vector<std::vector<std::uint32_t>> nestedRefs(nestedCells.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 16),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 4),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const GridTopCell& tc = out.top[nestedCells[k]];
-                        nestedRefs[k] = binNestedCell(in, nestedCells[k], tc, &offsets[tc.firstLeaf]);
+                        const std::size_t c = nestedCells[k];
+                        GridTopCell& tc = out.top[c];
+                        Box box;
+                        nestedRefs[k] = binNestedCell(in, c, tc, margin, &offsets[tc.firstLeaf], box);
+                        quantizeCellBox(in, frame, c, box, tc);
                       }
                     });
-  for (std::size_t c = 0; c < cells; ++c)
-    if (unsplit(out.top[c])) offsets[out.top[c].firstLeaf] = std::uint32_t(refCount(in, c));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t c = range.begin(); c != range.end(); ++c) {
+      GridTopCell& tc = out.top[c];
+      if (!unsplit(tc)) continue;
+      const std::uint32_t* begin = in.refs.data() + in.offsets[c];
+      const std::uint32_t* end = in.refs.data() + in.offsets[c + 1];
+      offsets[tc.firstLeaf] = pairedSize(begin, end);
+      Box box;
+      for (const std::uint32_t* r = begin; r != end; ++r) {
+        const Box b = primitiveBox(in, *r);
+        box.extend(b.lo - margin);
+        box.extend(b.hi + margin);
+      }
+      quantizeCellBox(in, frame, c, box, tc);
+    }
+  });
   std::size_t total = 0;
   for (std::size_t l = 0; l < leaves; ++l) {
     const std::size_t n = offsets[l];
@@ -154,14 +207,12 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   offsets[leaves] = std::uint32_t(total);
   if (twoLevelMemoryBytes(cells, leaves, total) > settings.memoryLimitBytes) return std::nullopt;
 
-  // Room for a repeated triangle per leaf (grid_leaf_pairs.h pads the leaves in place).
-  out.leafRefs.reserve(total + leaves);
-  out.leafRefs.resize(total);
+  out.leafRefs.resize(total);  // every reference written below
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c)
       if (unsplit(out.top[c]))
-        std::copy(in.refs.begin() + in.offsets[c], in.refs.begin() + in.offsets[c + 1],
-                  out.leafRefs.begin() + offsets[out.top[c].firstLeaf]);
+        copyPairedLeaf(in.refs.data() + in.offsets[c], in.refs.data() + in.offsets[c + 1],
+                       out.leafRefs.data() + offsets[out.top[c].firstLeaf]);
   });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {

@@ -23,7 +23,8 @@ struct TopBinning {
   std::span<const std::uint32_t> offsets, refs;
 };
 
-// The leaves: per top cell its record, and the leaf offsets and references.
+// The leaves: per top cell its record (first leaf, nested resolution, box), and the leaf offsets
+// and references, each leaf padded to pairs (grid_leaf_pairs.h).
 struct LeafLevel {
   BulkVector<GridTopCell> top;
   BulkVector<std::uint32_t> leafOffsets, leafRefs;
@@ -32,8 +33,9 @@ struct LeafLevel {
 
 // With `nest`, a top cell holding more than settings.nestThreshold references gets a grid of about
 // settings.nestedLambda cells per reference (coarsened for long primitives, see grid_nested.cpp);
-// without, every occupied top cell is one leaf (a flat grid). std::nullopt when the leaves would
-// pass settings.memoryLimitBytes. Throws std::runtime_error past 2^32 leaves or references.
+// without, every occupied top cell is one leaf (a flat grid). Each occupied cell's box
+// (grid_cell_bounds.h) is set on the way. std::nullopt when the leaves would pass
+// settings.memoryLimitBytes. Throws std::runtime_error past 2^32 leaves or references.
 std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest);
 
 }  // namespace raygrid
