@@ -2,17 +2,20 @@
 // pass over the primitives (linear in the number of references), the distance fields, then the
 // nested level (grid_nested.cpp).
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <utility>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/grid_binner.h"
@@ -43,33 +46,81 @@ double surfaceArea(const Box& b) {
 // are outliers, provided that removing them at least halves the area.
 constexpr std::size_t kMaxOutliers = 16, kMinPrimsPerOutlier = 64;
 
+// The box of the finite primitives i with keep(i), in parallel (a union: any split gives the same box).
+template <class PrimBox, class Keep>
+Box finiteBox(std::size_t count, const PrimBox& primBox, const Keep& keep) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, count, kPrimGrain), Box{},
+      [&](const tbb::blocked_range<std::size_t>& range, Box box) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          if (!keep(i)) continue;
+          const Box b = primBox(i);
+          if (isFinite(b.lo) && isFinite(b.hi)) box.extend(b);
+        }
+        return box;
+      },
+      [](Box x, const Box& y) {
+        x.extend(y);
+        return x;
+      });
+}
+
+// The k largest (extent, index) pairs, ascending: the same set whatever the split, since the pairs
+// are distinct. Replaces a sort of all of them, and its 16 bytes a primitive of fresh memory.
+struct Largest {
+  std::array<std::pair<double, std::uint32_t>, kMaxOutliers> v;
+  std::size_t n = 0, k = 0;
+  void add(const std::pair<double, std::uint32_t>& p) {
+    if (n < k) {
+      v[n++] = p;
+      std::sort(v.begin(), v.begin() + std::ptrdiff_t(n));
+      return;
+    }
+    if (!(v[0] < p)) return;  // no larger than the smallest kept: most primitives stop here
+    v[0] = p;
+    for (std::size_t j = 0; j + 1 < n && v[j + 1] < v[j]; ++j) std::swap(v[j], v[j + 1]);
+  }
+};
+
+// Returns the outliers; `inGrid` gets the box of the finite primitives that stay in the grid.
 template <class PrimBox>
-std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, std::vector<std::uint8_t>& role) {
+std::vector<std::uint32_t> chooseOutliers(std::size_t count, const PrimBox& primBox, std::vector<std::uint8_t>& role,
+                                          Box& inGrid) {
   const std::size_t k = std::min(kMaxOutliers, count / kMinPrimsPerOutlier);
-  if (k == 0) return {};
+  if (k == 0) {
+    inGrid = finiteBox(count, primBox, [](std::size_t) { return true; });
+    return {};
+  }
   auto extent = [&](std::size_t i) {
     const Box b = primBox(i);
     const double e = maxComponent(b.size());
     return std::isfinite(e) ? e : -1.0;
   };
-  std::vector<std::pair<double, std::uint32_t>> order;  // (extent, index), largest first
-  order.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) order.emplace_back(extent(i), std::uint32_t(i));
-  std::nth_element(order.begin(), order.begin() + std::ptrdiff_t(k - 1), order.end(), std::greater<>());
-  order.resize(k);
-  std::sort(order.begin(), order.end());  // smallest candidate first
+  Largest none;
+  none.k = k;
+  const Largest largest = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, count, kPrimGrain), none,
+      [&](const tbb::blocked_range<std::size_t>& range, Largest top) {
+        // Backwards: among equal extents the larger index ranks higher, so in a mesh of equal
+        // triangles the first ones met are kept and the rest stop at the first comparison.
+        for (std::size_t i = range.end(); i-- > range.begin();) top.add({extent(i), std::uint32_t(i)});
+        return top;
+      },
+      [](Largest x, const Largest& y) {
+        for (std::size_t j = 0; j < y.n; ++j) x.add(y.v[j]);
+        return x;
+      });
+  const std::span<const std::pair<double, std::uint32_t>> order(largest.v.data(), largest.n);  // smallest first
   for (const auto& [e, i] : order) role[i] = kOutlier;
-  Box core;
-  for (std::size_t i = 0; i < count; ++i) {
-    const Box b = primBox(i);
-    if (role[i] != kOutlier && isFinite(b.lo) && isFinite(b.hi)) core.extend(b);
-  }
-  Box all = core;
+  Box core = finiteBox(count, primBox, [&](std::size_t i) { return role[i] != kOutlier; });
+  Box all = core, unranked;
   std::vector<std::uint32_t> outliers;
   for (const auto& [e, i] : order) {
     const Box b = primBox(i);
     if (e < 0) {
       role[i] = kInGrid;  // non-finite: the binner skips it, and it can never be hit
+      // Finite corners but an extent that overflows: no part in the choice, but in the grid's box.
+      if (isFinite(b.lo) && isFinite(b.hi)) unranked.extend(b);
       continue;
     }
     Box grown = core;
@@ -84,8 +135,12 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, 
   }
   if (outliers.empty() || core.empty() || !(surfaceArea(core) <= 0.5 * surfaceArea(all))) {
     for (std::uint32_t i : outliers) role[i] = kInGrid;
+    inGrid = all;
+    inGrid.extend(unranked);
     return {};
   }
+  inGrid = core;
+  inGrid.extend(unranked);
   std::sort(outliers.begin(), outliers.end());
   return outliers;
 }
@@ -133,13 +188,9 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
   auto primBox = [&](std::size_t i) { return i < nt ? triangles[i].bounds() : spheres[i - nt].bounds(); };
   // Per primitive: kInGrid, kMultiCell (set by the count pass) or kOutlier.
   std::vector<std::uint8_t> role(nt + spheres.size(), kInGrid);
-  std::vector<std::uint32_t> outliers = chooseOutliers(role.size(), primBox, role);
-  for (std::uint32_t& o : outliers) o = o < nt ? o : (gridref::kSphereBit | std::uint32_t(o - nt));
   Box primitives;
-  for (std::size_t i = 0; i < role.size(); ++i) {
-    const Box b = primBox(i);
-    if (role[i] != kOutlier && isFinite(b.lo) && isFinite(b.hi)) primitives.extend(b);
-  }
+  std::vector<std::uint32_t> outliers = chooseOutliers(role.size(), primBox, role, primitives);
+  for (std::uint32_t& o : outliers) o = o < nt ? o : (gridref::kSphereBit | std::uint32_t(o - nt));
   const Box bounds = cushionedBounds(primitives);
 
   GridResolution res{1, 1, 1};
