@@ -37,42 +37,31 @@ Binner nestedBinner(const TopBinning& in, std::size_t c, const std::uint8_t n[3]
   return Binner(cellCorner(in, c), in.cellSize, in.invCellSize, n, in.magnitude);
 }
 
+Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
+  const std::uint32_t index = ref & gridref::kIndexMask;
+  return ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds();
+}
+
 // Long primitives (the thin facets of a tessellated cylinder) lie in many nested cells each. A
 // nested grid whose references, counted by their bounding boxes, would pass kMaxNestedGrowth
 // times the cell's own is coarsened, every axis halved, until it does not: on rings_size7 the
 // uncapped grids took 7 references per top-level one, 150 MiB and a 5.5 s build; capped at 16,
 // 2.2 references, 45 MiB and 1.3 s, for 15 % slower rays (docs/grid.md).
 GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResolution sub) {
-  if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) return sub;
-  // The boxes do not depend on the resolution: taken once, not at every halving.
-  struct RefBox {
-    Box box;
-    double magnitude;
-  };
-  std::vector<RefBox> boxes;
-  boxes.reserve(refCount(in, c));
-  for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) {
-    const std::uint32_t ref = in.refs[i], index = ref & gridref::kIndexMask;
-    const Box box = ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds();
-    if (isFinite(box.lo) && isFinite(box.hi)) boxes.push_back({box, std::max(maxAbs(box.lo), maxAbs(box.hi))});
-  }
+  // The boxes are taken anew at each halving rather than kept: most cells pass at the first try,
+  // and a copy of every box cost more than taking it again.
   while (std::size_t(sub.nx) * sub.ny * sub.nz > 1) {
     const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
     const Binner nested = nestedBinner(in, c, n);
     // The sum only grows: once past the cap, the rest cannot bring it back.
     const std::size_t cap = kMaxNestedGrowth * refCount(in, c);
     std::size_t estimate = 0;
-    for (std::size_t k = 0; k < boxes.size() && estimate <= cap; ++k)
-      estimate += nested.boxCells(boxes[k].box, boxes[k].magnitude);
+    for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1] && estimate <= cap; ++i)
+      estimate += nested.boxCells(primitiveBox(in, in.refs[i]));
     if (estimate <= cap) break;
     sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
   }
   return sub;
-}
-
-Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
-  const std::uint32_t index = ref & gridref::kIndexMask;
-  return ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds();
 }
 
 // One nested cell's leaves, each in key order and padded to pairs (grid_leaf_pairs.h), one after
