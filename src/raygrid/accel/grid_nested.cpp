@@ -4,11 +4,13 @@
 #include "raygrid/accel/grid_nested.h"
 
 #include <algorithm>
+#include <span>
 #include <stdexcept>
 #include <utility>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "raygrid/accel/grid_binner.h"
@@ -64,11 +66,32 @@ GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResoluti
   return sub;
 }
 
+// Where a thread keeps the leaves of the nested cells it bins until they are laid out: blocks of
+// huge pages, filled one after the other. Per-cell vectors had cost a malloc each and a fault per
+// fresh 4 KiB page (some 10 µs on the VM measured; rings_size7's cells hold 39 MB).
+class LeafArena {
+ public:
+  std::span<std::uint32_t> take(std::size_t n) {
+    if (m_blocks.empty() || m_used + n > m_blocks.back().size()) {
+      m_blocks.emplace_back(std::max(n, kBlock));  // left unwritten: the caller fills it
+      m_used = 0;
+    }
+    m_used += n;
+    return {m_blocks.back().data() + (m_used - n), n};
+  }
+
+ private:
+  static constexpr std::size_t kBlock = std::size_t(1) << 20;  // references: 4 MiB
+  std::vector<BulkVector<std::uint32_t>> m_blocks;
+  std::size_t m_used = 0;
+};
+
 // One nested cell's leaves, each in key order and padded to pairs (grid_leaf_pairs.h), one after
-// the other; writes the per-leaf sizes into sizes[0, leaves) and the union of the references'
-// boxes grown by `margin` into box (the cell's box, while its primitives are at hand).
-std::vector<std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, const GridTopCell& tc, const Vec3& margin,
-                                         std::uint32_t* sizes, Box& box) {
+// the other, in room taken from `arena`; writes the per-leaf sizes into sizes[0, leaves) and the
+// union of the references' boxes grown by `margin` into box (the cell's box, while its
+// primitives are at hand).
+std::span<const std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, const GridTopCell& tc,
+                                             const Vec3& margin, LeafArena& arena, std::uint32_t* sizes, Box& box) {
   const Binner sub = nestedBinner(in, c, tc.n);
   // Scratch reused across the cells a thread bins: (leaf in this grid, reference), then per leaf
   // its references and its triangles.
@@ -106,7 +129,7 @@ std::vector<std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, co
     sizes[l] = start[l + 1] + (triangles[l] & 1);
     start[l + 1] = start[l] + sizes[l];
   }
-  std::vector<std::uint32_t> out(start[n]);
+  const std::span<std::uint32_t> out = arena.take(start[n]);
   for (std::size_t k = 0; k < firstSphere; ++k) out[start[binned[k].first]++] = binned[k].second;
   // An odd triangle run repeats its last triangle (its run is complete now), before the spheres.
   for (std::size_t l = 0; l < n; ++l)
@@ -158,14 +181,15 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   offsets.resize(leaves + 1);
   const CellBoxFrame frame = cellBoxFrame(in.cellSize, in.magnitude);
   const Vec3 margin = cellBoxMargin(in.cellSize, in.magnitude);
-  std::vector<std::vector<std::uint32_t>> nestedRefs(nestedCells.size());
+  std::vector<std::span<const std::uint32_t>> nestedRefs(nestedCells.size());
+  tbb::enumerable_thread_specific<LeafArena> arenas;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 4),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
                         const std::size_t c = nestedCells[k];
                         GridTopCell& tc = out.top[c];
                         Box box;
-                        nestedRefs[k] = binNestedCell(in, c, tc, margin, &offsets[tc.firstLeaf], box);
+                        nestedRefs[k] = binNestedCell(in, c, tc, margin, arenas.local(), &offsets[tc.firstLeaf], box);
                         quantizeCellBox(in, frame, c, box, tc);
                       }
                     });
