@@ -119,6 +119,27 @@ TEST(GridMemory, CountsReferencesTowardsTheLimit) {
   EXPECT_EQ(grid.memoryBytes(), twoLevelMemoryBytes(grid.cellCount(), s.leafCells, s.leafRefs));
 }
 
+TEST(GridMemory, FillsTheSameCellsWhenTheCountPassCannotLogThem) {
+  // Four big diagonal triangles in a 32³ grid: their bounding boxes cover all 32768 cells each,
+  // the separating axes leave a few thousand. The count pass logs each primitive's cells for the
+  // fill pass in room for its box's cells; at this limit the references fit (6272) but
+  // that room (131072) does not, so the fill pass bins again, and must fill the same cells.
+  const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 1, 0}, {0.5, 0.5, 1}),
+                                   Triangle::fromVertices({1, 0, 0}, {0, 1, 0}, {0.5, 0.5, 1}),
+                                   Triangle::fromVertices({0, 0, 1}, {1, 1, 1}, {0.5, 0.5, 0}),
+                                   Triangle::fromVertices({1, 0, 1}, {0, 1, 1}, {0.5, 0.5, 0})};
+  const GridResolution res{32, 32, 32};
+  const std::size_t limit = twoLevelMemoryBytes(32768, 32768, 0) + 4 * 50'000;  // room for 50000 references
+  Grid logged, binnedTwice;
+  logged.build(tris, {}, GridSettings{res});
+  binnedTwice.build(tris, {}, GridSettings{res, limit});
+  ASSERT_GT(logged.occupancy().totalRefs, 5'000u);
+  EXPECT_EQ(binnedTwice.occupancy().totalRefs, logged.occupancy().totalRefs);
+  for (int z = 0; z < res.nz; ++z)
+    for (int y = 0; y < res.ny; ++y)
+      for (int x = 0; x < res.nx; ++x) ASSERT_EQ(binnedTwice.cell(x, y, z), logged.cell(x, y, z)) << x << " " << y << " " << z;
+}
+
 TEST(GridMemory, AutoLowersItsResolutionInsteadOfRefusing) {
   // 64 KiB: the cells of the first λ fit in half of it, their references do not (an explicit
   // resolution of that size is refused); auto halves λ again until the whole grid fits.

@@ -244,7 +244,6 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
       else
         binner.sphere(spheres[i - nt], emit);
     };
-    const tbb::blocked_range<std::size_t> prims(0, role.size(), kPrimGrain);
     // Count pass: per-cell counts, and which primitives span several cells (only those need
     // the traversal's mailbox).
     std::atomic<std::size_t> total{0}, multi{0};
@@ -252,15 +251,36 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
         (settings.memoryLimitBytes - std::min(settings.memoryLimitBytes, twoLevelMemoryBytes(cells, cells, 0))) /
             sizeof(std::uint32_t),
         0xffffffffu);
-    tbb::parallel_for(prims, [&](const tbb::blocked_range<std::size_t>& range) {
-      std::size_t localTotal = 0, localMulti = 0;
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    // The count pass also logs each primitive's cells, and the fill pass replays the log instead
+    // of binning again: the overlap tests are most of either pass. Each chunk of primitives logs
+    // into a stretch of its own, as long as the cells of its primitives' bounding boxes (which
+    // the tests only thin out). When that passes the references' share of the memory limit
+    // (huge boxes at a fine resolution), the fill pass bins again instead.
+    const std::size_t chunks = (role.size() + kPrimGrain - 1) / kPrimGrain;
+    auto chunkRange = [&](std::size_t j) {
+      return std::pair{j * kPrimGrain, std::min(role.size(), (j + 1) * kPrimGrain)};
+    };
+    std::vector<std::size_t> logStart(chunks + 1, 0);
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
+      std::size_t n = 0;
+      for (auto [i, end] = chunkRange(j); i != end; ++i)
+        if (role[i] != kOutlier) n += binner.boxCells(primBox(i));
+      logStart[j + 1] = n;
+    });
+    for (std::size_t j = 0; j < chunks; ++j) logStart[j + 1] += logStart[j];
+    const bool replay = logStart[chunks] <= refLimit && cells <= 0xffffffffu;
+    BulkVector<std::uint32_t> log(replay ? logStart[chunks] : 0), logCount(replay ? role.size() : 0);
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
+      std::size_t localTotal = 0, localMulti = 0, at = logStart[j];
+      for (auto [i, end] = chunkRange(j); i != end; ++i) {
         if (role[i] == kOutlier) continue;
         std::size_t n = 0;
         bin(i, [&](std::size_t c) {
           std::atomic_ref<std::uint32_t>(offsets[c]).fetch_add(1, std::memory_order_relaxed);
+          if (replay) log[at++] = std::uint32_t(c);
           ++n;
         });
+        if (replay) logCount[i] = std::uint32_t(n);
         if (n > 1) {
           role[i] = kMultiCell;
           ++localMulti;
@@ -283,15 +303,20 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
     offsets[cells] = running;
     refs.resize(total);
-    tbb::parallel_for(prims, [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
+      std::size_t at = logStart[j];
+      for (auto [i, end] = chunkRange(j); i != end; ++i) {
         if (role[i] == kOutlier) continue;
         const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
         const std::uint32_t ref =
             i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
-        bin(i, [&](std::size_t c) {
+        auto put = [&](std::size_t c) {
           refs[std::atomic_ref<std::uint32_t>(offsets[c]).fetch_sub(1, std::memory_order_relaxed) - 1] = ref;
-        });
+        };
+        if (replay)
+          for (std::uint32_t k = 0; k < logCount[i]; ++k) put(log[at++]);
+        else
+          bin(i, put);
       }
     });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
