@@ -29,7 +29,9 @@ namespace {
 
 std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0)); }
 
-constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2;
+// kNoCell: in the grid, but in no cell (a non-finite primitive), so not in the count pass's log.
+constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2, kNoCell = 3;
+constexpr std::uint32_t kLastCell = 0x80000000u;  // in the log: the last cell of its primitive
 constexpr std::size_t kPrimGrain = 2048;  // primitives per task: small scenes stay on one thread
 
 double surfaceArea(const Box& b) {
@@ -186,7 +188,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
                                          triangles.size(), spheres.size(), gridref::kMaxIndex));
   const std::size_t nt = triangles.size();
   auto primBox = [&](std::size_t i) { return i < nt ? triangles[i].bounds() : spheres[i - nt].bounds(); };
-  // Per primitive: kInGrid, kMultiCell (set by the count pass) or kOutlier.
+  // Per primitive: kInGrid, kMultiCell or kNoCell (set by the count pass), or kOutlier.
   std::vector<std::uint8_t> role(nt + spheres.size(), kInGrid);
   Box primitives;
   std::vector<std::uint32_t> outliers = chooseOutliers(role.size(), primBox, role, primitives);
@@ -268,8 +270,8 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
       logStart[j + 1] = n;
     });
     for (std::size_t j = 0; j < chunks; ++j) logStart[j + 1] += logStart[j];
-    const bool replay = logStart[chunks] <= refLimit && cells <= 0xffffffffu;
-    BulkVector<std::uint32_t> log(replay ? logStart[chunks] : 0), logCount(replay ? role.size() : 0);
+    const bool replay = logStart[chunks] <= refLimit && cells <= kLastCell;
+    BulkVector<std::uint32_t> log(replay ? logStart[chunks] : 0);
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
       std::size_t localTotal = 0, localMulti = 0, at = logStart[j];
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
@@ -280,7 +282,8 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
           if (replay) log[at++] = std::uint32_t(c);
           ++n;
         });
-        if (replay) logCount[i] = std::uint32_t(n);
+        if (replay && n > 0) log[at - 1] |= kLastCell;
+        if (n == 0) role[i] = kNoCell;
         if (n > 1) {
           role[i] = kMultiCell;
           ++localMulti;
@@ -306,16 +309,20 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
       std::size_t at = logStart[j];
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
-        if (role[i] == kOutlier) continue;
+        if (role[i] == kOutlier || role[i] == kNoCell) continue;
         const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
         const std::uint32_t ref =
             i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
         auto put = [&](std::size_t c) {
           refs[std::atomic_ref<std::uint32_t>(offsets[c]).fetch_sub(1, std::memory_order_relaxed) - 1] = ref;
         };
-        if (replay)
-          for (std::uint32_t k = 0; k < logCount[i]; ++k) put(log[at++]);
-        else
+        if (replay) {
+          std::uint32_t entry;
+          do {
+            entry = log[at++];
+            put(entry & ~kLastCell);
+          } while (!(entry & kLastCell));
+        } else
           bin(i, put);
       }
     });
