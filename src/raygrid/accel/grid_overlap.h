@@ -17,6 +17,11 @@ namespace raygrid {
 // caller, which only visits cells overlapping the triangle's bounding box. Degenerate triangles
 // (a segment, a point) have zero normal and zero cross products for their parallel axes; those
 // axes then separate nothing, and the remaining ones are still valid separating axes.
+//
+// Whether a vertex lies deep inside the box (edgeAxesCannotSeparate below) settles the nine edge
+// axes without testing them; the answer is the same bit for bit.
+inline bool edgeAxesCannotSeparate(const Vec3 v[3], const Vec3 f[3], const Vec3& half);
+
 inline bool triangleOverlapsBoxSat(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre, const Vec3& half) {
   const Vec3 v0 = a - centre, v1 = b - centre, v2 = c - centre;
   const Vec3 f[3] = {v1 - v0, v2 - v1, v0 - v2};
@@ -24,6 +29,8 @@ inline bool triangleOverlapsBoxSat(const Vec3& a, const Vec3& b, const Vec3& c, 
   const Vec3 n = cross(f[0], f[1]);
   const double planeRadius = half.x * std::abs(n.x) + half.y * std::abs(n.y) + half.z * std::abs(n.z);
   if (std::abs(dot(n, v0)) > planeRadius) return false;
+  const Vec3 v[3] = {v0, v1, v2};
+  if (edgeAxesCannotSeparate(v, f, half)) return true;
   for (int e = 0; e < 3; ++e) {
     const Vec3& fe = f[e];
     // axis = unit(x) × fe = (0, -fe.z, fe.y); and likewise for y and z, written out.
@@ -35,6 +42,28 @@ inline bool triangleOverlapsBoxSat(const Vec3& a, const Vec3& b, const Vec3& c, 
     }
   }
   return true;
+}
+
+// True only when no edge axis of the test above can separate: some vertex v (relative to the box
+// centre, as computed there) lies inside the box by at least d = 1e-12 of its largest half-size
+// on every axis. For any axis w, the box's radius is R = Σ half_i·|w_i| and |w·v| ≤ R − d·|w|₁,
+// while the computed projections and radius are off by at most 3 ulps of |w|₁·(|v| + half), some
+// 10⁻¹⁵ of |w|₁·half: so the vertex's computed projection lies strictly inside the computed
+// interval, and the interval of the three vertices' meets it on both sides. Half-sizes outside
+// [1e-100, 1e100] and edge components outside [1e-200, 1e100] (other than zero) answer false, so
+// that no product underflows or overflows enough to matter.
+inline bool edgeAxesCannotSeparate(const Vec3 v[3], const Vec3 f[3], const Vec3& half) {
+  const double h = std::max({half.x, half.y, half.z});
+  if (!(h >= 1e-100 && h <= 1e100)) return false;
+  for (int e = 0; e < 3; ++e)
+    for (int i = 0; i < 3; ++i) {
+      const double x = std::abs(f[e][i]);
+      if (x != 0 && !(x >= 1e-200 && x <= 1e100)) return false;
+    }
+  const Vec3 inner = half - Vec3(1e-12 * h);
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(v[k].x) <= inner.x && std::abs(v[k].y) <= inner.y && std::abs(v[k].z) <= inner.z) return true;
+  return false;
 }
 
 // Component I of v, I known at compile time.
