@@ -23,18 +23,25 @@ namespace raygrid {
 // types: the allocation creates them) as the memory was: the caller must write every one, which
 // the World's build does from parallel loops. Without it, resize would zero the whole array on one
 // thread first, faulting in every page from there.
-template <class T>
+//
+// kHugePages = false keeps the small pages, for an array written only in scattered stretches (the
+// grid's count-pass log): a huge page is resident as soon as one byte of it is written.
+template <class T, bool kHugePages = true>
 struct BulkAllocator {
   using value_type = T;
   static constexpr std::size_t kHugePage = std::size_t(2) << 20;
+  template <class U>
+  struct rebind {
+    using other = BulkAllocator<U, kHugePages>;
+  };
 
   BulkAllocator() = default;
   template <class U>
-  BulkAllocator(const BulkAllocator<U>&) noexcept {}
+  BulkAllocator(const BulkAllocator<U, kHugePages>&) noexcept {}
 
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < kHugePage) return static_cast<T*>(::operator new(bytes));
+    if (!kHugePages || bytes < kHugePage) return static_cast<T*>(::operator new(bytes));
     const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     void* p = std::aligned_alloc(kHugePage, rounded);
     if (!p) throw std::bad_alloc();
@@ -44,7 +51,7 @@ struct BulkAllocator {
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < kHugePage)
+    if (!kHugePages || n * sizeof(T) < kHugePage)
       ::operator delete(p);
     else
       std::free(p);
@@ -62,12 +69,12 @@ struct BulkAllocator {
   }
 
   template <class U>
-  bool operator==(const BulkAllocator<U>&) const noexcept {
+  bool operator==(const BulkAllocator<U, kHugePages>&) const noexcept {
     return true;
   }
 };
 
-template <class T>
-using BulkVector = std::vector<T, BulkAllocator<T>>;
+template <class T, bool kHugePages = true>
+using BulkVector = std::vector<T, BulkAllocator<T, kHugePages>>;
 
 }  // namespace raygrid

@@ -271,7 +271,9 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     });
     for (std::size_t j = 0; j < chunks; ++j) logStart[j + 1] += logStart[j];
     const bool replay = logStart[chunks] <= refLimit && cells <= kLastCell;
-    BulkVector<std::uint32_t> log(replay ? logStart[chunks] : 0);
+    // Small pages: each chunk writes only the start of its stretch, and a huge page would be
+    // resident whole (rings_size7: 60 MB of stretches for 17 MB of cells).
+    BulkVector<std::uint32_t, false> log(replay ? logStart[chunks] : 0);
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
       std::size_t localTotal = 0, localMulti = 0, at = logStart[j];
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
