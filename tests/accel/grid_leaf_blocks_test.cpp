@@ -13,7 +13,7 @@ namespace {
 // Leaves of 2, 12, 4 and 8 triangles (then a sphere in the last), triangle i at x = i.
 struct Layout {
   std::vector<Triangle> triangles;
-  std::vector<std::uint32_t> offsets{0}, refs;
+  BulkVector<std::uint32_t> offsets{0}, refs;
   Layout() {
     std::uint32_t next = 0;
     for (const int n : {2, 12, 4, 8}) {

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "raygrid/accel/bulk_allocator.h"
 #include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/sphere.h"
@@ -165,10 +166,11 @@ class Grid {
   // cell holds references, else the Chebyshev distance to the nearest one that does ahead of it
   // (at most 255). A walk reads its ray's octant before touching m_top, and leaps through empty
   // space by it.
-  std::vector<std::uint8_t> m_distance;
-  std::vector<GridTopCell> m_top;            // per top cell
-  std::vector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
-  std::vector<std::uint32_t> m_leafRefs;
+  // The big arrays are BulkVectors: huge pages, and written once by the build's parallel loops.
+  BulkVector<std::uint8_t> m_distance;
+  BulkVector<GridTopCell> m_top;            // per top cell
+  BulkVector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
+  BulkVector<std::uint32_t> m_leafRefs;
   std::vector<TriangleQuad> m_quads;        // blocks of four triangles of the crowded leaves
   std::size_t m_blockedLeaves = 0;          // leaves with blocks: two words each in m_leafRefs
   std::uint32_t m_minBlockedLeafTriangles = 0;

@@ -2,24 +2,26 @@
 // pass over the primitives (linear in the number of references), the distance fields, then the
 // nested level (grid_nested.cpp).
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <utility>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/grid_binner.h"
 #include "raygrid/accel/grid_cell_bounds.h"
 #include "raygrid/accel/grid_distance.h"
 #include "raygrid/accel/grid_leaf_blocks.h"
-#include "raygrid/accel/grid_leaf_pairs.h"
 #include "raygrid/accel/grid_nested.h"
 
 namespace raygrid {
@@ -28,7 +30,9 @@ namespace {
 
 std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0)); }
 
-constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2;
+// kNoCell: in the grid, but in no cell (a non-finite primitive), so not in the count pass's log.
+constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2, kNoCell = 3;
+constexpr std::uint32_t kLastCell = 0x80000000u;  // in the log: the last cell of its primitive
 constexpr std::size_t kPrimGrain = 2048;  // primitives per task: small scenes stay on one thread
 
 double surfaceArea(const Box& b) {
@@ -45,33 +49,81 @@ double surfaceArea(const Box& b) {
 // are outliers, provided that removing them at least halves the area.
 constexpr std::size_t kMaxOutliers = 16, kMinPrimsPerOutlier = 64;
 
+// The box of the finite primitives i with keep(i), in parallel (a union: any split gives the same box).
+template <class PrimBox, class Keep>
+Box finiteBox(std::size_t count, const PrimBox& primBox, const Keep& keep) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, count, kPrimGrain), Box{},
+      [&](const tbb::blocked_range<std::size_t>& range, Box box) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          if (!keep(i)) continue;
+          const Box b = primBox(i);
+          if (isFinite(b.lo) && isFinite(b.hi)) box.extend(b);
+        }
+        return box;
+      },
+      [](Box x, const Box& y) {
+        x.extend(y);
+        return x;
+      });
+}
+
+// The k largest (extent, index) pairs, ascending: the same set whatever the split, since the pairs
+// are distinct. Replaces a sort of all of them, and its 16 bytes a primitive of fresh memory.
+struct Largest {
+  std::array<std::pair<double, std::uint32_t>, kMaxOutliers> v;
+  std::size_t n = 0, k = 0;
+  void add(const std::pair<double, std::uint32_t>& p) {
+    if (n < k) {
+      v[n++] = p;
+      std::sort(v.begin(), v.begin() + std::ptrdiff_t(n));
+      return;
+    }
+    if (!(v[0] < p)) return;  // no larger than the smallest kept: most primitives stop here
+    v[0] = p;
+    for (std::size_t j = 0; j + 1 < n && v[j + 1] < v[j]; ++j) std::swap(v[j], v[j + 1]);
+  }
+};
+
+// Returns the outliers; `inGrid` gets the box of the finite primitives that stay in the grid.
 template <class PrimBox>
-std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, std::vector<std::uint8_t>& role) {
+std::vector<std::uint32_t> chooseOutliers(std::size_t count, const PrimBox& primBox, std::vector<std::uint8_t>& role,
+                                          Box& inGrid) {
   const std::size_t k = std::min(kMaxOutliers, count / kMinPrimsPerOutlier);
-  if (k == 0) return {};
+  if (k == 0) {
+    inGrid = finiteBox(count, primBox, [](std::size_t) { return true; });
+    return {};
+  }
   auto extent = [&](std::size_t i) {
     const Box b = primBox(i);
     const double e = maxComponent(b.size());
     return std::isfinite(e) ? e : -1.0;
   };
-  std::vector<std::pair<double, std::uint32_t>> order;  // (extent, index), largest first
-  order.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) order.emplace_back(extent(i), std::uint32_t(i));
-  std::nth_element(order.begin(), order.begin() + std::ptrdiff_t(k - 1), order.end(), std::greater<>());
-  order.resize(k);
-  std::sort(order.begin(), order.end());  // smallest candidate first
+  Largest none;
+  none.k = k;
+  const Largest largest = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, count, kPrimGrain), none,
+      [&](const tbb::blocked_range<std::size_t>& range, Largest top) {
+        // Backwards: among equal extents the larger index ranks higher, so in a mesh of equal
+        // triangles the first ones met are kept and the rest stop at the first comparison.
+        for (std::size_t i = range.end(); i-- > range.begin();) top.add({extent(i), std::uint32_t(i)});
+        return top;
+      },
+      [](Largest x, const Largest& y) {
+        for (std::size_t j = 0; j < y.n; ++j) x.add(y.v[j]);
+        return x;
+      });
+  const std::span<const std::pair<double, std::uint32_t>> order(largest.v.data(), largest.n);  // smallest first
   for (const auto& [e, i] : order) role[i] = kOutlier;
-  Box core;
-  for (std::size_t i = 0; i < count; ++i) {
-    const Box b = primBox(i);
-    if (role[i] != kOutlier && isFinite(b.lo) && isFinite(b.hi)) core.extend(b);
-  }
-  Box all = core;
+  Box core = finiteBox(count, primBox, [&](std::size_t i) { return role[i] != kOutlier; });
+  Box all = core, unranked;
   std::vector<std::uint32_t> outliers;
   for (const auto& [e, i] : order) {
     const Box b = primBox(i);
     if (e < 0) {
       role[i] = kInGrid;  // non-finite: the binner skips it, and it can never be hit
+      // Finite corners but an extent that overflows: no part in the choice, but in the grid's box.
+      if (isFinite(b.lo) && isFinite(b.hi)) unranked.extend(b);
       continue;
     }
     Box grown = core;
@@ -86,8 +138,12 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, PrimBox&& primBox, 
   }
   if (outliers.empty() || core.empty() || !(surfaceArea(core) <= 0.5 * surfaceArea(all))) {
     for (std::uint32_t i : outliers) role[i] = kInGrid;
+    inGrid = all;
+    inGrid.extend(unranked);
     return {};
   }
+  inGrid = core;
+  inGrid.extend(unranked);
   std::sort(outliers.begin(), outliers.end());
   return outliers;
 }
@@ -133,15 +189,11 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
                                          triangles.size(), spheres.size(), gridref::kMaxIndex));
   const std::size_t nt = triangles.size();
   auto primBox = [&](std::size_t i) { return i < nt ? triangles[i].bounds() : spheres[i - nt].bounds(); };
-  // Per primitive: kInGrid, kMultiCell (set by the count pass) or kOutlier.
+  // Per primitive: kInGrid, kMultiCell or kNoCell (set by the count pass), or kOutlier.
   std::vector<std::uint8_t> role(nt + spheres.size(), kInGrid);
-  std::vector<std::uint32_t> outliers = chooseOutliers(role.size(), primBox, role);
-  for (std::uint32_t& o : outliers) o = o < nt ? o : (gridref::kSphereBit | std::uint32_t(o - nt));
   Box primitives;
-  for (std::size_t i = 0; i < role.size(); ++i) {
-    const Box b = primBox(i);
-    if (role[i] != kOutlier && isFinite(b.lo) && isFinite(b.hi)) primitives.extend(b);
-  }
+  std::vector<std::uint32_t> outliers = chooseOutliers(role.size(), primBox, role, primitives);
+  for (std::uint32_t& o : outliers) o = o < nt ? o : (gridref::kSphereBit | std::uint32_t(o - nt));
   const Box bounds = cushionedBounds(primitives);
 
   GridResolution res{1, 1, 1};
@@ -174,16 +226,16 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     cellSize[a] = size[a] / n;
     invCellSize[a] = n / size[a];
   }
-  std::vector<std::uint8_t> distance;
-  std::vector<GridTopCell> top;
+  BulkVector<std::uint8_t> distance;
+  BulkVector<GridTopCell> top;
   CellBoxFrame boxFrame{Vec3(0), Vec3(1)};
-  std::vector<std::uint32_t> leafOffsets;
-  std::vector<std::uint32_t> leafRefs;
+  BulkVector<std::uint32_t> leafOffsets;
+  BulkVector<std::uint32_t> leafRefs;
   LeafBlocks blocks;
   std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0, nestedGrids = 0;
   if (!bounds.empty()) {
-    std::vector<std::uint32_t> offsets;
-    std::vector<std::uint32_t> refs;
+    BulkVector<std::uint32_t> offsets;
+    BulkVector<std::uint32_t> refs;
     const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
     const Binner binner(bounds, res);
     offsets.assign(cells + 1, 0);
@@ -196,7 +248,6 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
       else
         binner.sphere(spheres[i - nt], emit);
     };
-    const tbb::blocked_range<std::size_t> prims(0, role.size(), kPrimGrain);
     // Count pass: per-cell counts, and which primitives span several cells (only those need
     // the traversal's mailbox).
     std::atomic<std::size_t> total{0}, multi{0};
@@ -204,15 +255,39 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
         (settings.memoryLimitBytes - std::min(settings.memoryLimitBytes, twoLevelMemoryBytes(cells, cells, 0))) /
             sizeof(std::uint32_t),
         0xffffffffu);
-    tbb::parallel_for(prims, [&](const tbb::blocked_range<std::size_t>& range) {
-      std::size_t localTotal = 0, localMulti = 0;
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    // The count pass also logs each primitive's cells, and the fill pass replays the log instead
+    // of binning again: the overlap tests are most of either pass. Each chunk of primitives logs
+    // into a stretch of its own, as long as the cells of its primitives' bounding boxes (which
+    // the tests only thin out). When that passes the references' share of the memory limit
+    // (huge boxes at a fine resolution), the fill pass bins again instead.
+    const std::size_t chunks = (role.size() + kPrimGrain - 1) / kPrimGrain;
+    auto chunkRange = [&](std::size_t j) {
+      return std::pair{j * kPrimGrain, std::min(role.size(), (j + 1) * kPrimGrain)};
+    };
+    std::vector<std::size_t> logStart(chunks + 1, 0);
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
+      std::size_t n = 0;
+      for (auto [i, end] = chunkRange(j); i != end; ++i)
+        if (role[i] != kOutlier) n += binner.boxCells(primBox(i));
+      logStart[j + 1] = n;
+    });
+    for (std::size_t j = 0; j < chunks; ++j) logStart[j + 1] += logStart[j];
+    const bool replay = logStart[chunks] <= refLimit && cells <= kLastCell;
+    // Small pages: each chunk writes only the start of its stretch, and a huge page would be
+    // resident whole (rings_size7: 60 MB of stretches for 17 MB of cells).
+    BulkVector<std::uint32_t, false> log(replay ? logStart[chunks] : 0);
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
+      std::size_t localTotal = 0, localMulti = 0, at = logStart[j];
+      for (auto [i, end] = chunkRange(j); i != end; ++i) {
         if (role[i] == kOutlier) continue;
         std::size_t n = 0;
         bin(i, [&](std::size_t c) {
           std::atomic_ref<std::uint32_t>(offsets[c]).fetch_add(1, std::memory_order_relaxed);
+          if (replay) log[at++] = std::uint32_t(c);
           ++n;
         });
+        if (replay && n > 0) log[at - 1] |= kLastCell;
+        if (n == 0) role[i] = kNoCell;
         if (n > 1) {
           role[i] = kMultiCell;
           ++localMulti;
@@ -235,15 +310,24 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
     offsets[cells] = running;
     refs.resize(total);
-    tbb::parallel_for(prims, [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        if (role[i] == kOutlier) continue;
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
+      std::size_t at = logStart[j];
+      for (auto [i, end] = chunkRange(j); i != end; ++i) {
+        if (role[i] == kOutlier || role[i] == kNoCell) continue;
         const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
         const std::uint32_t ref =
             i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
-        bin(i, [&](std::size_t c) {
+        auto put = [&](std::size_t c) {
           refs[std::atomic_ref<std::uint32_t>(offsets[c]).fetch_sub(1, std::memory_order_relaxed) - 1] = ref;
-        });
+        };
+        if (replay) {
+          std::uint32_t entry;
+          do {
+            entry = log[at++];
+            put(entry & ~kLastCell);
+          } while (!(entry & kLastCell));
+        } else
+          bin(i, put);
       }
     });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
@@ -252,7 +336,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
                           std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
                                     [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
                       });
-    std::vector<std::uint8_t> occupied(cells);
+    BulkVector<std::uint8_t> occupied(cells);
     for (std::size_t c = 0; c < cells; ++c) occupied[c] = offsets[c + 1] > offsets[c];
     distance = octantDistances(res, occupied);
     topRefs = refs.size();
@@ -260,25 +344,13 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
 
     const TopBinning binning{triangles,          spheres, res, bounds.lo, cellSize, invCellSize,
                              binner.magnitude(), offsets, refs};
-    // Nested grids if asked for; a flat grid when they would not fit in the memory limit (it
-    // fits: the count pass checked the top level against it).
-    // The leaves' triangles padded to pairs for traversal's pair test (grid_leaf_pairs.h).
+    // Nested grids if asked for; a flat grid when they would not fit in the memory limit, and a
+    // refusal when even that, padded to pairs, does not.
     const bool nest = settings.nestedLambda > 0;
-    auto leavesFor = [&](bool nested) {
-      std::optional<LeafLevel> level = buildLeafLevel(binning, settings, nested);
-      if (level) {
-        padTriangleRunsToPairs(level->leafOffsets, level->leafRefs);
-        if (twoLevelMemoryBytes(cells, level->leafOffsets.size() - 1, level->leafRefs.size()) >
-            settings.memoryLimitBytes)
-          level.reset();
-      }
-      return level;
-    };
-    std::optional<LeafLevel> leafLevel = leavesFor(nest);
-    if (!leafLevel && nest) leafLevel = leavesFor(false);
+    std::optional<LeafLevel> leafLevel = buildLeafLevel(binning, settings, nest);
+    if (!leafLevel && nest) leafLevel = buildLeafLevel(binning, settings, false);
     if (!leafLevel) refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
     boxFrame = cellBoxFrame(cellSize, binner.magnitude());
-    boundTopCells(binning, boxFrame, leafLevel->top);
     top = std::move(leafLevel->top);
     leafOffsets = std::move(leafLevel->leafOffsets);
     leafRefs = std::move(leafLevel->leafRefs);

@@ -17,7 +17,7 @@ namespace {
 constexpr std::size_t kLeafGrain = 4096;
 
 // How many of the references [begin, end) are triangles: they come first (grid_leaf_pairs.h).
-std::uint32_t leadingTriangles(const std::vector<std::uint32_t>& refs, std::uint32_t begin, std::uint32_t end) {
+std::uint32_t leadingTriangles(const BulkVector<std::uint32_t>& refs, std::uint32_t begin, std::uint32_t end) {
   std::uint32_t i = begin;
   while (i < end && !(refs[i] & gridref::kSphereBit)) ++i;
   return i - begin;
@@ -30,8 +30,8 @@ std::size_t blockBudget(std::size_t byteLimit) {
   return std::min(byteLimit, kMaxBlockBudget);
 }
 
-LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, std::vector<std::uint32_t>& leafOffsets,
-                         std::vector<std::uint32_t>& leafRefs, std::size_t byteLimit) {
+LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::uint32_t>& leafOffsets,
+                         BulkVector<std::uint32_t>& leafRefs, std::size_t byteLimit) {
   LeafBlocks out;
   if (leafOffsets.size() < 2) return out;
   const std::size_t leaves = leafOffsets.size() - 1;
@@ -64,7 +64,9 @@ LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, std::vector<std::u
   if (quads == 0 || leafRefs.size() + 2 * blocked > gridleaf::kOffsetMask) return out;
 
   // New offsets and each blocked leaf's first block, in one pass; then the references moved.
-  std::vector<std::uint32_t> offsets(leaves + 1), firstBlock(leaves);
+  // Both written whole below: BulkVectors, so no zero-fill first.
+  BulkVector<std::uint32_t> offsets(leaves + 1);
+  std::vector<std::uint32_t> firstBlock(leaves);
   std::uint32_t shift = 0, block = 0;
   for (std::size_t l = 0; l < leaves; ++l) {
     offsets[l] = leafOffsets[l] + shift;
@@ -76,7 +78,7 @@ LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, std::vector<std::u
     }
   }
   offsets[leaves] = leafOffsets[leaves] + shift;
-  std::vector<std::uint32_t> refs(leafRefs.size() + 2 * blocked);
+  BulkVector<std::uint32_t> refs(leafRefs.size() + 2 * blocked);
   out.quads.resize(quads);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, kLeafGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "raygrid/accel/bulk_allocator.h"
 #include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/geometry/triangle.h"
 
@@ -26,8 +27,8 @@ struct LeafBlocks {
 // blockBudget(), the leaves with the most triangles (where a ray meeting the leaf tests the most)
 // being served first. Leaves without blocks pay nothing: their offsets and references are as
 // they were. Changes nothing when even the largest leaves' blocks do not fit.
-LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, std::vector<std::uint32_t>& leafOffsets,
-                         std::vector<std::uint32_t>& leafRefs, std::size_t byteLimit);
+LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::uint32_t>& leafOffsets,
+                         BulkVector<std::uint32_t>& leafRefs, std::size_t byteLimit);
 
 // What the blocks may take: at most kMaxBlockBudget (the blocks copy the triangles they cover,
 // and measured on the SPD scenes, copies beyond the caches' reach cost more than the gathers
