@@ -188,6 +188,13 @@ TEST(InfoCommand, PrintsDialectCountsBoundsAndGrid) {
   EXPECT_NE(text.find("grid: "), std::string::npos) << text;
   EXPECT_NE(text.find("occupancy: "), std::string::npos) << text;
   EXPECT_NE(text.find("nested: "), std::string::npos) << text;
+  EXPECT_NE(text.find("blocks: "), std::string::npos) << text;
+  // RAYGRID_SIMD=sse2 turns the blocks off, and info says so.
+  ASSERT_EQ(run("RAYGRID_SIMD=sse2 " + kBinary + " info " + kDefaultScene + " > " + (tempDir() / "info2.txt").string()),
+            0);
+  const std::string baseline = readBytes(tempDir() / "info2.txt");
+  EXPECT_NE(baseline.find("blocks: 0 blocks"), std::string::npos) << baseline;
+  EXPECT_NE(baseline.find("RAYGRID_SIMD=sse2"), std::string::npos) << baseline;
 }
 
 TEST(Subcommands, EverySceneReaderTakesTheSameGridAndDialectOptions) {
