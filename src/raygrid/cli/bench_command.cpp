@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <exception>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,7 @@
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/io/atomic_file.h"
 
 namespace raygrid {
 
@@ -140,33 +142,35 @@ void printReport(const BenchReport& r) {
 }
 
 void writeJson(const BenchReport& r, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error(fmt::format("bench: cannot write {}", path));
-  fmt::print(f, "{{\n  \"machine\": {}, \"nproc\": {}, \"date\": {},\n", jsonString(r.machine), r.nproc,
-             jsonString(r.when));
-  fmt::print(f, "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"planes\": {}, \"width\": {}, \"height\": {},\n",
-             jsonString(r.scene), r.triangles, r.spheres, r.planes, r.width, r.height);
-  fmt::print(f, "  \"grid\": {}, \"raygrid_build_s\": {:.6f}, \"grid_build_s\": {:.6f}, \"raygrid_bytes\": {},\n",
-             jsonString(r.gridRes), r.worldSeconds, r.gridSeconds, r.raygridBytes);
-  fmt::print(f, "  \"raygrid_simd\": {},\n", jsonString(r.simd));
-  fmt::print(f, "  \"peer\": {}, \"embree_build_s\": {:.6f}, \"embree_bytes\": {}, \"repeat\": {},\n",
-             r.havePeer ? "\"embree\"" : "null", r.embreeSeconds, r.embreeBytes, r.repeat);
-  fmt::print(f, "  \"results\": [\n");
+  std::string out;
+  auto f = std::back_inserter(out);
+  fmt::format_to(f, "{{\n  \"machine\": {}, \"nproc\": {}, \"date\": {},\n", jsonString(r.machine), r.nproc,
+                 jsonString(r.when));
+  fmt::format_to(
+      f, "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"planes\": {}, \"width\": {}, \"height\": {},\n",
+      jsonString(r.scene), r.triangles, r.spheres, r.planes, r.width, r.height);
+  fmt::format_to(f, "  \"grid\": {}, \"raygrid_build_s\": {:.6f}, \"grid_build_s\": {:.6f}, \"raygrid_bytes\": {},\n",
+                 jsonString(r.gridRes), r.worldSeconds, r.gridSeconds, r.raygridBytes);
+  fmt::format_to(f, "  \"raygrid_simd\": {},\n", jsonString(r.simd));
+  fmt::format_to(f, "  \"peer\": {}, \"embree_build_s\": {:.6f}, \"embree_bytes\": {}, \"repeat\": {},\n",
+                 r.havePeer ? "\"embree\"" : "null", r.embreeSeconds, r.embreeBytes, r.repeat);
+  fmt::format_to(f, "  \"results\": [\n");
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const BenchRow& row = r.rows[i];
-    fmt::print(f,
-               "    {{\"kind\": \"{}\", \"rays\": {}, \"threads\": {}, \"raygrid_s\": {:.6f}, \"embree_s\": {:.6f}, "
-               "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}, "
-               "\"judged\": {}, \"raygrid_wrong\": {}, \"embree_wrong\": {}, \"cells_per_ray\": {:.3f}, "
-               "\"tests_per_ray\": {:.3f}}}{}\n",
-               benchRayKindName(row.kind), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
-               mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
-               row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, row.judged.judged,
-               row.judged.raygridWrong, row.judged.peerWrong, row.cellsPerRay, row.testsPerRay,
-               i + 1 < r.rows.size() ? "," : "");
+    fmt::format_to(
+        f,
+        "    {{\"kind\": \"{}\", \"rays\": {}, \"threads\": {}, \"raygrid_s\": {:.6f}, \"embree_s\": {:.6f}, "
+        "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}, "
+        "\"judged\": {}, \"raygrid_wrong\": {}, \"embree_wrong\": {}, \"cells_per_ray\": {:.3f}, "
+        "\"tests_per_ray\": {:.3f}}}{}\n",
+        benchRayKindName(row.kind), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
+        mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
+        row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, row.judged.judged,
+        row.judged.raygridWrong, row.judged.peerWrong, row.cellsPerRay, row.testsPerRay,
+        i + 1 < r.rows.size() ? "," : "");
   }
-  fmt::print(f, "  ]\n}}\n");
-  std::fclose(f);
+  fmt::format_to(f, "  ]\n}}\n");
+  writeFileAtomically(path, out, "bench: JSON file '" + path + "'");
 }
 
 int runBench(const BenchOptions& opt) {
@@ -201,10 +205,10 @@ int runBench(const BenchOptions& opt) {
   report.gridBytes = world.grid().memoryBytes();
   const GridStats occupancy = world.grid().occupancy();
   report.simd = occupancy.leafBlocks
-                    ? fmt::format("SSE2 pairs, and AVX fours in {} blocks ({:.1f} MiB) of the leaves of at least {} "
-                                  "triangles",
-                                  occupancy.leafBlocks, mib(occupancy.leafBlockBytes),
-                                  occupancy.minTrianglesPerBlockedLeaf)
+                    ? fmt::format(
+                          "SSE2 pairs, and AVX fours in {} blocks ({:.1f} MiB) of the leaves of at least {} "
+                          "triangles",
+                          occupancy.leafBlocks, mib(occupancy.leafBlockBytes), occupancy.minTrianglesPerBlockedLeaf)
                     : std::string(quadTestAvailable() ? "SSE2 pairs (no leaf crowded enough for blocks)"
                                                       : "SSE2 pairs (no AVX, or RAYGRID_SIMD=sse2)");
   report.scene = desc.sourcePath.empty() ? opt.scene : desc.sourcePath;

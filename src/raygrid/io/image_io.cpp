@@ -1,10 +1,11 @@
 #include "raygrid/io/image_io.h"
 
+#include "raygrid/io/atomic_file.h"
+
 #include <stb_image.h>
 #include <stb_image_write.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cctype>
 #include <cerrno>
@@ -17,10 +18,8 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
-#include <system_error>
+#include <string_view>
 #include <vector>
-
-#include <unistd.h>
 
 namespace raygrid {
 namespace {
@@ -184,34 +183,9 @@ std::vector<unsigned char> encodePfm(const Image& image) {
   return out;
 }
 
-// A name unique within this process and across processes writing into the same folder.
-std::filesystem::path temporaryBeside(const std::filesystem::path& target) {
-  static std::atomic<unsigned> counter{0};
-  std::filesystem::path tmp = target;
-  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
-  return tmp;
-}
-
 void writeAtomically(const std::string& path, const std::vector<unsigned char>& bytes) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = temporaryBeside(target);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) fail(path, "cannot create temporary file '" + tmp.string() + "': " + std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const int writeErrno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    fail(path, std::string("write failed: ") + std::strerror(written ? errno : writeErrno));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    fail(path, "cannot rename temporary file into place: " + ec.message());
-  }
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                      "image '" + path + "'");
 }
 
 }  // namespace
@@ -246,7 +220,8 @@ void checkOutputPath(const std::string& path) {
   if (ext != ".png" && ext != ".ppm" && ext != ".pfm")
     fail(path, "unknown output extension '" + ext + "' (supported: .png, .ppm, .pfm)");
   const auto folder = std::filesystem::path(path).parent_path();
-  if (!folder.empty() && !std::filesystem::is_directory(folder)) fail(path, "the folder '" + folder.string() + "' does not exist");
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    fail(path, "the folder '" + folder.string() + "' does not exist");
 }
 
 void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options) {
@@ -256,9 +231,12 @@ void saveImage(const Image& image, const std::string& path, const ImageWriteOpti
     fail(path, "image is empty or its pixel count does not match its size");
 
   std::vector<unsigned char> bytes;
-  if (ext == ".png") bytes = encodePng(image, options.srgb, path);
-  else if (ext == ".ppm") bytes = encodePpm(image, options.srgb);
-  else bytes = encodePfm(image);
+  if (ext == ".png")
+    bytes = encodePng(image, options.srgb, path);
+  else if (ext == ".ppm")
+    bytes = encodePpm(image, options.srgb);
+  else
+    bytes = encodePfm(image);
   writeAtomically(path, bytes);
 }
 
