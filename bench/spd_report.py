@@ -5,6 +5,7 @@
 # usage: spd_report.py bench  RESULTS_DIR PERFORMANCE_MD PLOT_PNG RES REPEAT
 #        spd_report.py povray RESULTS_TSV PERFORMANCE_MD
 # Each mode rewrites only its own section, between <!-- NAME:begin --> and <!-- NAME:end -->.
+# PLOT_PNG "-" leaves the plot out (gnuplot is then not needed); its data file goes to RESULTS_DIR.
 import datetime
 import glob
 import json
@@ -126,7 +127,8 @@ def bench(results_dir, md, png, res, repeat):
                   f"secondary {dg['secondary']:.2f}.", ""]
     lines += ["![Mrays/s against primitive count, 1 thread](images/spd-mrays.png)", ""]
     replace_section(md, "spd-bench", "\n".join(lines))
-    plot(runs, png, res)
+    if png != "-":
+        plot(runs, png, res, results_dir)
     g = geo.get(1) or geo[thread_counts[0]]
     dg, dn = default_geo.get(1) or default_geo[thread_counts[0]]
     if dn:
@@ -136,9 +138,8 @@ def bench(results_dir, md, png, res, repeat):
           f"shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}")
 
 
-def plot(runs, png, res):
-    data = os.path.splitext(png)[0] + ".dat"
-    data = os.path.join("out", "spd-bench", os.path.basename(data))
+def plot(runs, png, res, data_dir):
+    data = os.path.join(data_dir, os.path.splitext(os.path.basename(png))[0] + ".dat")
     blocks = []
     for family in FAMILIES:
         rows = []
