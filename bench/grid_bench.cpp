@@ -237,7 +237,7 @@ int run(int argc, char** argv) {
       hits += testing::bruteForce(s.triangles, s.spheres, rays[i].ray, rays[i].tmax).has_value();
     const double bruteRate = n / seconds(t0, Clock::now());
     g_sink += hits;
-    const Run autoRun = trace(s, rays, GridSettings{}.resolution, kAutoLambda);
+    const Run autoRun = trace(s, rays, GridSettings{}.resolution, autoLambda(gridPrims));
     fmt::print("\nauto {}: {:.2f} Mrays/s; brute force {:.4f} Mrays/s; speedup {:.0f}x\n", autoRun.res.str(),
                autoRun.mrays, bruteRate * 1e-6, autoRun.mrays * 1e6 / bruteRate);
     std::fflush(stdout);

@@ -70,8 +70,38 @@ TEST(GridAutoResolution, GivesAFlatBoxOneCellAcrossAndTheCountToTheOtherAxes) {
 TEST(GridAutoResolution, ClampsEveryAxis) {
   const GridResolution r = autoResolution(Box{{0, 0, 0}, {1, 1, 1}}, 1'000'000'000, 8.0, 100);
   EXPECT_EQ(r, (GridResolution{100, 100, 100}));
-  EXPECT_EQ(autoResolution(Box{}, 10), (GridResolution{1, 1, 1}));
-  EXPECT_EQ(autoResolution(Box{{0, 0, 0}, {1, 1, 1}}, 0), (GridResolution{1, 1, 1}));
+  EXPECT_EQ(autoResolution(Box{}, 10, 4.0), (GridResolution{1, 1, 1}));
+  EXPECT_EQ(autoResolution(Box{{0, 0, 0}, {1, 1, 1}}, 0, 4.0), (GridResolution{1, 1, 1}));
+}
+
+TEST(GridAutoResolution, FineTopLevelUntilItsCellBudgetThenNeverBelowTheMinimum) {
+  EXPECT_EQ(autoLambda(1), kMaxAutoLambda);
+  EXPECT_EQ(autoLambda(std::size_t(kAutoTopCells / kMaxAutoLambda)), kMaxAutoLambda);
+  // Between the two: the budget, kAutoTopCells cells in all.
+  const std::size_t mid = std::size_t(kAutoTopCells / 2.5);
+  EXPECT_GT(autoLambda(mid), kMinAutoLambda);
+  EXPECT_LT(autoLambda(mid), kMaxAutoLambda);
+  EXPECT_NEAR(autoLambda(mid) * double(mid), kAutoTopCells, 1.0);
+  EXPECT_EQ(autoLambda(std::size_t(kAutoTopCells)), kMinAutoLambda);
+  EXPECT_EQ(autoLambda(std::size_t(10 * kAutoTopCells)), kMinAutoLambda);
+  // The densities are ordered, or the rule means nothing.
+  for (std::size_t n = 1; n < std::size_t(4 * kAutoTopCells); n = n * 3 + 1)
+    EXPECT_GE(autoLambda(n), autoLambda(3 * n + 1)) << n;
+}
+
+TEST(GridAutoResolution, TheBuiltTopLevelFollowsAutoLambda) {
+  // 5000 small triangles in a cube: about autoLambda(5000)·5000 cubic cells, outliers none.
+  const auto scene = testing::randomTriangles(5000, 0.01, 3);
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, GridSettings{});
+  EXPECT_TRUE(grid.outliers().empty());
+  const double target = autoLambda(5000) * 5000;
+  EXPECT_NEAR(double(grid.cellCount()), target, 0.3 * target);
+  GridSettings one;
+  one.lambda = 1;
+  Grid coarse;
+  coarse.build(scene.triangles, scene.spheres, one);
+  EXPECT_NEAR(double(coarse.cellCount()), 5000, 0.3 * 5000);
 }
 
 TEST(GridBounds, CushionGrowsEveryAxisIncludingFlatOnes) {
@@ -149,7 +179,7 @@ TEST(GridMemory, AutoLowersItsResolutionInsteadOfRefusing) {
   EXPECT_LE(grid.memoryBytes(), 64u * 1024);
   const GridResolution chosen = grid.resolution();
   GridSettings first{{}, std::size_t(1) << 30};
-  first.lambda = kAutoLambda / 4;  // the first λ whose cells (24 bytes each) fit in 32 KiB
+  first.lambda = autoLambda(5000) / 16;  // the first λ whose cells (24 bytes each) fit in 32 KiB
   Grid unlimited;
   unlimited.build(scene.triangles, scene.spheres, first);
   EXPECT_GT(unlimited.memoryBytes(), 64u * 1024);

@@ -186,6 +186,7 @@ TEST(InfoCommand, PrintsDialectCountsBoundsAndGrid) {
   EXPECT_NE(text.find("3 spheres"), std::string::npos) << text;
   EXPECT_NE(text.find("1 planes"), std::string::npos) << text;
   EXPECT_NE(text.find("grid: "), std::string::npos) << text;
+  EXPECT_NE(text.find(" per primitive) over "), std::string::npos) << text;  // the density auto chose
   EXPECT_NE(text.find("occupancy: "), std::string::npos) << text;
   EXPECT_NE(text.find("nested: "), std::string::npos) << text;
   EXPECT_NE(text.find("blocks: "), std::string::npos) << text;

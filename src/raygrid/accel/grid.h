@@ -40,7 +40,7 @@ constexpr int kMaxNestedPerAxis = 32;
 struct GridSettings {
   GridResolution resolution;                            // of the top level; auto by default
   std::size_t memoryLimitBytes = std::size_t(4) << 30;  // refuse grids larger than this
-  double lambda = 0;                                    // top-level cells per primitive for auto; 0: kAutoLambda
+  double lambda = 0;                                    // top-level cells per primitive for auto; 0: autoLambda(N)
   double nestedLambda = kNestedLambda;                  // 0: a flat grid, no nested level
   std::size_t nestThreshold = kNestThreshold;
 };
@@ -77,11 +77,19 @@ constexpr std::uint32_t key(std::uint32_t ref) { return ref & ~kMultiCellBit; }
 
 // The automatic rule (both levels): about lambda·N cells, cubic cells spread over the box's aspect, where an
 // axis thinner than a cell gets one cell and the others share the count. Each axis in
-// [1, maxPerAxis]. See docs/grid.md for the measurement behind kAutoLambda.
-constexpr double kAutoLambda = 1.0;
+// [1, maxPerAxis].
 constexpr int kAutoMaxPerAxis = 1024;
-GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, double lambda = kAutoLambda,
+GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, double lambda,
                               int maxPerAxis = kAutoMaxPerAxis);
+
+// The top level's density when --grid is auto and no λ is given: kMaxAutoLambda cells per
+// primitive while that keeps the top level within kAutoTopCells cells (its records and distance
+// fields take 24 bytes a cell), then kAutoTopCells cells in all, but never fewer than
+// kMinAutoLambda per primitive. Fine cells pay while the top level stays in cache; past it, each
+// cell a ray crosses costs a miss. docs/grid.md has the measurement behind the three numbers.
+constexpr double kMaxAutoLambda = 4.0, kMinAutoLambda = 1.0;
+constexpr double kAutoTopCells = double(1 << 20);
+double autoLambda(std::size_t primitiveCount);
 
 // Grid bounds for a box of primitives (outliers excluded): the box grown on every side by a cushion relative to its
 // largest extent, so that a flat box (one planar quad) still has thickness on every axis.

@@ -175,7 +175,8 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
       break;
     } catch (const MemoryRefusal&) {
       if (!settings.resolution.isAuto()) throw;
-      attempt.lambda = (attempt.lambda > 0 ? attempt.lambda : kAutoLambda) / 2;
+      // All primitives, outliers included: never above the λ the attempt used.
+      attempt.lambda = (attempt.lambda > 0 ? attempt.lambda : autoLambda(triangles.size() + spheres.size())) / 2;
       if (attempt.lambda < 1e-3) throw;
     }
   }
@@ -202,7 +203,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     if (settings.resolution.isAuto()) {
       // Auto lowers λ until the cells alone take at most half the limit (and Grid::build halves it
       // further when the references do not fit in the rest).
-      double lambda = settings.lambda > 0 ? settings.lambda : kAutoLambda;
+      double lambda = settings.lambda > 0 ? settings.lambda : autoLambda(count);
       res = autoResolution(bounds, count, lambda);
       while (lambda > 1e-3 &&
              twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 2) {

@@ -65,6 +65,11 @@ Box cushionedBounds(const Box& primitives) {
   return b;
 }
 
+double autoLambda(std::size_t primitiveCount) {
+  if (primitiveCount == 0) return kMaxAutoLambda;
+  return std::clamp(kAutoTopCells / double(primitiveCount), kMinAutoLambda, kMaxAutoLambda);
+}
+
 GridResolution autoResolution(const Box& bounds, std::size_t primitiveCount, double lambda, int maxPerAxis) {
   if (bounds.empty() || primitiveCount == 0) return {1, 1, 1};
   const Vec3 size = bounds.size();

@@ -47,7 +47,10 @@ int runInfo(const InfoOptions& opt) {
              vec(cam.eye), vec(cam.dir), vec(cam.up), cam.halfAngle);
   const Grid& g = world.grid();
   const GridStats o = g.occupancy();
-  fmt::print("grid: {} = {} cells over {} to {}, built in {:.3f} s, {:.2f} MiB\n", g.resolution().str(), g.cellCount(),
+  // Per primitive in the grid (outliers excluded): what --grid-lambda sets, and autoLambda chose.
+  const std::size_t inGrid = world.triangles().size() + world.spheres().size() - o.outliers;
+  fmt::print("grid: {} = {} cells ({:.2f} per primitive) over {} to {}, built in {:.3f} s, {:.2f} MiB\n",
+             g.resolution().str(), g.cellCount(), inGrid ? double(g.cellCount()) / double(inGrid) : 0.0,
              vec(g.bounds().lo), vec(g.bounds().hi), g.buildSeconds(), double(g.memoryBytes()) / (1024.0 * 1024.0));
   fmt::print(
       "occupancy: {} non-empty cells ({:.1f} %), {} references, {:.2f} per cell, {:.2f} per non-empty cell, max {}, "

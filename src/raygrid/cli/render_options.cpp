@@ -41,8 +41,12 @@ GridSettings RenderOptions::gridSettings() const {
 
 void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& nested) {
   cmd.add_option("--grid", grid, "top-level grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
-  cmd.add_option("--grid-lambda", lambda,
-                 fmt::format("top-level grid cells per primitive when --grid is auto (default {})", kAutoLambda))
+  cmd.add_option(
+         "--grid-lambda", lambda,
+         fmt::format(
+             "top-level grid cells per primitive when --grid is auto (default {} for up to {:.0f} primitives, then "
+             "{:.0f} cells in all, at least {} per primitive)",
+             kMaxAutoLambda, kAutoTopCells / kMaxAutoLambda, kAutoTopCells, kMinAutoLambda))
       ->check(CLI::NonNegativeNumber);
   cmd.add_option("--grid-nested", nested, "cells per reference in the nested grids of crowded cells; 0: a flat grid")
       ->default_val(kNestedLambda)
