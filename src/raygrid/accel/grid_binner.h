@@ -53,20 +53,27 @@ class Binner {
   // Calls emit(linear cell index) once for every cell the triangle overlaps.
   template <class Emit>
   void triangle(const Triangle& t, Emit&& emit) const {
+    triangle(t, t.bounds(), emit, [](std::size_t) { return true; });
+  }
+  // The same for a triangle whose bounding box (t.bounds()) the caller already has, and only
+  // if admit(boxCells(box)) says so (a finite box); returns boxCells(box). The nested level's
+  // growth cap sums those counts as it bins, so that it need not take the boxes again.
+  template <class Emit, class Admit>
+  std::size_t triangle(const Triangle& t, const Box& box, Emit&& emit, Admit&& admit) const {
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return 0;  // NaN or infinite: never hit
     const Vec3 a = t.vertex(0), b = t.vertex(1), c = t.vertex(2);
-    Box box = t.bounds();
-    if (!isFinite(box.lo) || !isFinite(box.hi)) return;  // NaN or infinite: never hit
     const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
     int lo[3], hi[3];
     const std::size_t cells = range(box, margin, lo, hi);
+    if (!admit(cells)) return cells;
     if (cells == 1) {
       emit(linear(lo[0], lo[1], lo[2]));
-      return;
+      return cells;
     }
     const Vec3 half = m_cell * 0.5 + margin;
     if (cells <= kExactTestsUpTo) {
       exactTests(a, b, c, half, lo, hi, emit);
-      return;
+      return cells;
     }
     // Every coordinate below, relative to the first cell's centre, is within the triangle's
     // extent plus two cells.
@@ -83,6 +90,7 @@ class Binner {
       sieveRows<1>(sieve, a, b, c, origin, half, pad, lo, hi, emit);
     else
       sieveRows<2>(sieve, a, b, c, origin, half, pad, lo, hi, emit);
+    return cells;
   }
 
   // What triangle() computes, the slow way: the exact test on every cell of the bounding box.
@@ -101,13 +109,20 @@ class Binner {
 
   template <class Emit>
   void sphere(const Sphere& s, Emit&& emit) const {
-    const Box box = s.bounds();
-    if (!isFinite(box.lo) || !isFinite(box.hi) || !std::isfinite(s.radius)) return;
+    sphere(s, s.bounds(), emit, [](std::size_t) { return true; });
+  }
+  // The same for a sphere whose bounding box (s.bounds()) the caller already has, with admit as
+  // in triangle(); returns boxCells(box).
+  template <class Emit, class Admit>
+  std::size_t sphere(const Sphere& s, const Box& box, Emit&& emit, Admit&& admit) const {
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return 0;
     const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
     int lo[3], hi[3];
-    if (range(box, margin, lo, hi) == 1) {
+    const std::size_t cells = range(box, margin, lo, hi);
+    if (!admit(cells) || !std::isfinite(s.radius)) return cells;  // no radius: a box but in no cell
+    if (cells == 1) {
       emit(linear(lo[0], lo[1], lo[2]));
-      return;
+      return cells;
     }
     const double radius = boundingRadius(s);
     for (int z = lo[2]; z <= hi[2]; ++z)
@@ -117,6 +132,7 @@ class Binner {
           const Box cellBox{c - m_cell * 0.5 - margin, c + m_cell * 0.5 + margin};
           if (sphereOverlapsBox(s.center, radius, cellBox)) emit(linear(x, y, z));
         }
+    return cells;
   }
 
  private:

@@ -4,6 +4,7 @@
 #include "raygrid/accel/grid_nested.h"
 
 #include <algorithm>
+#include <atomic>
 #include <span>
 #include <stdexcept>
 #include <utility>
@@ -48,18 +49,17 @@ Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
 // nested grid whose references, counted by their bounding boxes, would pass kMaxNestedGrowth
 // times the cell's own is coarsened, every axis halved, until it does not: on rings_size7 the
 // uncapped grids took 7 references per top-level one, 150 MiB and a 5.5 s build; capped at 16,
-// 2.2 references, 45 MiB and 1.3 s, for 15 % slower rays (docs/grid.md).
-GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResolution sub) {
-  // The boxes are taken anew at each halving rather than kept: most cells pass at the first try,
-  // and a copy of every box cost more than taking it again.
+// 2.2 references, 45 MiB and 1.3 s, for 15 % slower rays (docs/grid.md). `boxes` are the cell's
+// references' bounding boxes, in order: the cells that get here are those the cap coarsens, often
+// more than once, and the boxes, per-thread scratch, are taken once for all the halvings.
+GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResolution sub, std::span<const Box> boxes) {
   while (std::size_t(sub.nx) * sub.ny * sub.nz > 1) {
     const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
     const Binner nested = nestedBinner(in, c, n);
     // The sum only grows: once past the cap, the rest cannot bring it back.
     const std::size_t cap = kMaxNestedGrowth * refCount(in, c);
     std::size_t estimate = 0;
-    for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1] && estimate <= cap; ++i)
-      estimate += nested.boxCells(primitiveBox(in, in.refs[i]));
+    for (std::size_t i = 0; i < boxes.size() && estimate <= cap; ++i) estimate += nested.boxCells(boxes[i]);
     if (estimate <= cap) break;
     sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
   }
@@ -86,20 +86,40 @@ class LeafArena {
   std::size_t m_used = 0;
 };
 
-// One nested cell's leaves, each in key order and padded to pairs (grid_leaf_pairs.h), one after
-// the other, in room taken from `arena`; writes the per-leaf sizes into sizes[0, leaves) and the
-// union of the references' boxes grown by `margin` into box (the cell's box, while its
-// primitives are at hand).
-std::span<const std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c, const GridTopCell& tc,
-                                             const Vec3& margin, LeafArena& arena, std::uint32_t* sizes, Box& box) {
-  const Binner sub = nestedBinner(in, c, tc.n);
-  // Scratch reused across the cells a thread bins: (leaf in this grid, reference), then per leaf
-  // its references and its triangles.
-  thread_local std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;
-  thread_local std::vector<std::uint32_t> start, triangles;
+// A nested cell's leaves until they are laid out: per leaf its size, and the references.
+struct NestedLeaves {
+  std::span<const std::uint32_t> sizes, refs;
+};
+
+// Scratch reused across the cells a thread bins: (leaf in this grid, reference), then per leaf
+// its references and its triangles.
+struct BinScratch {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;
+  std::vector<std::uint32_t> start, triangles;
+  std::vector<Box> boxes;  // for the growth cap
+};
+
+// One nested cell's leaves at resolution n, each in key order and padded to pairs
+// (grid_leaf_pairs.h), one after the other, in room taken from `arena`, with the per-leaf sizes
+// in room of their own; and the union of the references' boxes grown by `margin` (the cell's box,
+// while its primitives are at hand). The references' bounding-box cells are summed on the way,
+// so that the growth cap's estimate costs no pass of its own at the resolution most cells keep:
+// past `cap` the cell gives up before taking any room (kOverCap). So does it, without knowing
+// (kGaveUp), when the sum outruns the cap's pace (cap / references per reference, allowing 8
+// references' worth from the start): binning a cell that the cap then coarsens is wasted
+// (rings_size7's long facets: 26 % more build instructions when only the cap stopped it), and
+// the cap's own estimate costs far less than the binning.
+enum class Binned { kDone, kOverCap, kGaveUp };
+Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3], std::size_t cap, const Vec3& margin,
+                     LeafArena& arena, BinScratch& scratch, NestedLeaves& leaves, Box& box) {
+  const Binner sub = nestedBinner(in, c, n);
+  auto& binned = scratch.binned;
+  auto& start = scratch.start;
+  auto& triangles = scratch.triangles;
   binned.clear();
   binned.reserve(2 * refCount(in, c));
-  std::size_t firstSphere = std::size_t(-1);
+  std::size_t firstSphere = std::size_t(-1), estimate = 0;
+  const std::size_t total = refCount(in, c);
   for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) {
     const std::uint32_t ref = in.refs[i], index = ref & gridref::kIndexMask;
     const std::size_t first = binned.size();
@@ -107,12 +127,25 @@ std::span<const std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c
     const Box b = primitiveBox(in, ref);
     box.extend(b.lo - margin);
     box.extend(b.hi + margin);
+    // The sum only grows: once past the cap, the rest cannot bring it back. Checked before the
+    // reference is binned, so that a cell given up has binned only references within the pace.
+    const std::size_t seen = i + 1 - in.offsets[c];
+    Binned verdict = Binned::kDone;
+    auto admit = [&](std::size_t cells) {
+      estimate += cells;
+      if (estimate > cap)
+        verdict = Binned::kOverCap;
+      else if (estimate * total > cap * std::max<std::size_t>(seen, 8))
+        verdict = Binned::kGaveUp;
+      return verdict == Binned::kDone;
+    };
     if (ref & gridref::kSphereBit) {
       firstSphere = std::min(firstSphere, first);
-      sub.sphere(in.spheres[index], emit);
+      sub.sphere(in.spheres[index], b, emit, admit);
     } else {
-      sub.triangle(in.triangles[index], emit);
+      sub.triangle(in.triangles[index], b, emit, admit);
     }
+    if (verdict != Binned::kDone) return verdict;
     // Multi-cell now means in more than one leaf: several top cells, or several of these.
     if (binned.size() - first > 1)
       for (std::size_t k = first; k < binned.size(); ++k) binned[k].second |= gridref::kMultiCellBit;
@@ -120,25 +153,27 @@ std::span<const std::uint32_t> binNestedCell(const TopBinning& in, std::size_t c
   firstSphere = std::min(firstSphere, binned.size());
   // A stable counting sort by leaf keeps each leaf in key order: the cell's references come in
   // key order, triangles before spheres, so each leaf's triangles come first too.
-  const std::size_t n = std::size_t(tc.n[0]) * tc.n[1] * tc.n[2];
-  start.assign(n + 1, 0);
-  triangles.assign(n, 0);
+  const std::size_t count = std::size_t(n[0]) * n[1] * n[2];
+  start.assign(count + 1, 0);
+  triangles.assign(count, 0);
   for (std::size_t k = 0; k < firstSphere; ++k) ++triangles[binned[k].first];
   for (const auto& [l, ref] : binned) ++start[l + 1];
-  for (std::size_t l = 0; l < n; ++l) {
+  const std::span<std::uint32_t> sizes = arena.take(count);
+  for (std::size_t l = 0; l < count; ++l) {
     sizes[l] = start[l + 1] + (triangles[l] & 1);
     start[l + 1] = start[l] + sizes[l];
   }
-  const std::span<std::uint32_t> out = arena.take(start[n]);
+  const std::span<std::uint32_t> out = arena.take(start[count]);
   for (std::size_t k = 0; k < firstSphere; ++k) out[start[binned[k].first]++] = binned[k].second;
   // An odd triangle run repeats its last triangle (its run is complete now), before the spheres.
-  for (std::size_t l = 0; l < n; ++l)
+  for (std::size_t l = 0; l < count; ++l)
     if (triangles[l] & 1) {
       out[start[l]] = out[start[l] - 1];
       ++start[l];
     }
   for (std::size_t k = firstSphere; k < binned.size(); ++k) out[start[binned[k].first]++] = binned[k].second;
-  return out;
+  leaves = {sizes, out};
+  return Binned::kDone;
 }
 
 }  // namespace
@@ -151,46 +186,81 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
       out.top[c] = GridTopCell{};
-      const std::size_t n = refCount(in, c);
-      if (n == 0) continue;
-      GridResolution sub{1, 1, 1};
-      if (nest && n > settings.nestThreshold)
-        sub = capNestedGrowth(in, c,
-                              autoResolution(Box{Vec3(0), in.cellSize}, n, settings.nestedLambda, kMaxNestedPerAxis));
-      out.top[c].n[0] = std::uint8_t(sub.nx);
-      out.top[c].n[1] = std::uint8_t(sub.ny);
-      out.top[c].n[2] = std::uint8_t(sub.nz);
+      if (refCount(in, c) > 0) out.top[c].n[0] = out.top[c].n[1] = out.top[c].n[2] = 1;
     }
   });
-  std::size_t leaves = 0;
-  std::vector<std::uint32_t> nestedCells;
+  std::vector<std::uint32_t> crowded;
+  if (nest)
+    for (std::size_t c = 0; c < cells; ++c)
+      if (refCount(in, c) > settings.nestThreshold) crowded.push_back(std::uint32_t(c));
+
+  // The crowded cells are binned before the leaves are numbered: a cell's resolution is known
+  // only once its growth cap has been checked, and the check sums what the binning computes
+  // anyway. Their leaves wait in per-thread arenas; the binning gives up (and the level is
+  // refused, as it would be once laid out) as soon as the references it has taken alone pass the
+  // memory limit.
+  const CellBoxFrame frame = cellBoxFrame(in.cellSize, in.magnitude);
+  const Vec3 margin = cellBoxMargin(in.cellSize, in.magnitude);
+  std::vector<NestedLeaves> nestedLeaves(crowded.size());
+  tbb::enumerable_thread_specific<LeafArena> arenas;
+  std::atomic<std::size_t> taken{0};
+  std::atomic<bool> overLimit{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 4), [&](const tbb::blocked_range<std::size_t>& range) {
+    thread_local BinScratch scratch;
+    for (std::size_t k = range.begin(); k != range.end() && !overLimit.load(std::memory_order_relaxed); ++k) {
+      const std::size_t c = crowded[k];
+      GridResolution sub =
+          autoResolution(Box{Vec3(0), in.cellSize}, refCount(in, c), settings.nestedLambda, kMaxNestedPerAxis);
+      if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) continue;  // unsplit
+      const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
+      Box box;
+      const Binned binned =
+          binNestedCell(in, c, n, kMaxNestedGrowth * refCount(in, c), margin, arenas.local(), scratch, nestedLeaves[k], box);
+      if (binned != Binned::kDone) {
+        // Past the growth cap at the first resolution, or likely to be (rare but for long
+        // primitives): the cap's estimate alone, then the binning at what it leaves.
+        if (binned == Binned::kOverCap) sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
+        scratch.boxes.clear();
+        for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) scratch.boxes.push_back(primitiveBox(in, in.refs[i]));
+        sub = capNestedGrowth(in, c, sub, scratch.boxes);
+        if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) continue;
+        const std::uint8_t m[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
+        box = Box{};
+        binNestedCell(in, c, m, std::size_t(-1), margin, arenas.local(), scratch, nestedLeaves[k], box);
+      }
+      GridTopCell& tc = out.top[c];
+      tc.n[0] = std::uint8_t(sub.nx);
+      tc.n[1] = std::uint8_t(sub.ny);
+      tc.n[2] = std::uint8_t(sub.nz);
+      quantizeCellBox(in, frame, c, box, tc);
+      const std::size_t sofar = taken += nestedLeaves[k].refs.size();
+      if (twoLevelMemoryBytes(cells, 0, sofar) > settings.memoryLimitBytes)
+        overLimit.store(true, std::memory_order_relaxed);
+    }
+  });
+  if (overLimit) return std::nullopt;
+
+  std::size_t leaves = 0, nestedGrids = 0;
   for (std::size_t c = 0; c < cells; ++c) {
     const std::size_t n = std::size_t(out.top[c].n[0]) * out.top[c].n[1] * out.top[c].n[2];
     out.top[c].firstLeaf = std::uint32_t(leaves);
     leaves += n;
-    if (n > 1) nestedCells.push_back(std::uint32_t(c));
+    nestedGrids += n > 1;
     if (leaves >= 0xffffffffu)
       throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 cells", in.res.str()));
   }
   if (twoLevelMemoryBytes(cells, leaves, in.refs.size()) > settings.memoryLimitBytes) return std::nullopt;
-  out.nestedGrids = nestedCells.size();
+  out.nestedGrids = nestedGrids;
 
   // Per leaf its size first (every leaf belongs to one occupied cell, which writes it), then its
   // start offset.
   BulkVector<std::uint32_t>& offsets = out.leafOffsets;
   offsets.resize(leaves + 1);
-  const CellBoxFrame frame = cellBoxFrame(in.cellSize, in.magnitude);
-  const Vec3 margin = cellBoxMargin(in.cellSize, in.magnitude);
-  std::vector<std::span<const std::uint32_t>> nestedRefs(nestedCells.size());
-  tbb::enumerable_thread_specific<LeafArena> arenas;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 4),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const std::size_t c = nestedCells[k];
-                        GridTopCell& tc = out.top[c];
-                        Box box;
-                        nestedRefs[k] = binNestedCell(in, c, tc, margin, arenas.local(), &offsets[tc.firstLeaf], box);
-                        quantizeCellBox(in, frame, c, box, tc);
+                        const std::span<const std::uint32_t> sizes = nestedLeaves[k].sizes;
+                        std::copy(sizes.begin(), sizes.end(), offsets.begin() + out.top[crowded[k]].firstLeaf);
                       }
                     });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
@@ -227,11 +297,12 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
         copyPairedLeaf(in.refs.data() + in.offsets[c], in.refs.data() + in.offsets[c + 1],
                        out.leafRefs.data() + offsets[out.top[c].firstLeaf]);
   });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nestedCells.size(), 64),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t k = range.begin(); k != range.end(); ++k)
-                        std::copy(nestedRefs[k].begin(), nestedRefs[k].end(),
-                                  out.leafRefs.begin() + offsets[out.top[nestedCells[k]].firstLeaf]);
+                      for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                        const std::span<const std::uint32_t> refs = nestedLeaves[k].refs;
+                        std::copy(refs.begin(), refs.end(), out.leafRefs.begin() + offsets[out.top[crowded[k]].firstLeaf]);
+                      }
                     });
   return out;
 }
