@@ -2,6 +2,8 @@
 // A false "overlaps" costs a wasted test; a false "misses" loses hits, so every test errs wide.
 #pragma once
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -147,23 +149,31 @@ class TriangleBoxSieve {
     return true;
   }
 
-  // classify() for a box of a row along A that rowSpan() kept, without the axes it tested.
+  // classify() for a box of a row along A that rowSpan() kept, without the axes it tested. Its
+  // six edge axes go two at a time in SSE2 lanes, with the same products, sum and comparisons as
+  // edgeAxesMeet() (so the same verdict) but no branch per axis: this is the binning's most
+  // frequent test, and its early exits were unpredictable.
   template <int A>
   Verdict classifyInRow(const Vec3& centre, bool rowSure) const {
     const double d = dot(m_normal, centre);
     if (outside(d, m_plane.lo[0], m_plane.hi[1])) return kSeparate;
-    bool sure = rowSure && inside(d, m_plane.lo[1], m_plane.hi[0]);
+    const bool sure = rowSure && inside(d, m_plane.lo[1], m_plane.hi[0]);
     constexpr int U = A == 0 ? 1 : 0, W = A == 2 ? 1 : 2;
-    if (!edgeAxesMeet<U>(centre, sure) || !edgeAxesMeet<W>(centre, sure)) return kSeparate;
-    return sure ? kOverlaps : kUnsure;
+    __m128d out = _mm_setzero_pd(), in = _mm_cmpeq_pd(out, out);
+    edgeLanesMeet<U>(centre, out, in);
+    edgeLanesMeet<W>(centre, out, in);
+    if (_mm_movemask_pd(out) != 0) return kSeparate;
+    return sure && _mm_movemask_pd(in) == 3 ? kOverlaps : kUnsure;
   }
 
  private:
-  // An edge axis's two nonzero components (on the two other box axes, ascending), and where the
-  // box centre's projection may lie for the projections to meet: surely outside below lo0 or
-  // above hi1, surely inside between lo1 and hi0.
-  struct EdgeAxis {
-    double cu, cw, lo0, lo1, hi0, hi1;
+  // The three edge axes unit(J) × edge e, lane by lane: each one's two nonzero components (on
+  // the two other box axes, ascending), and where the box centre's projection may lie for the
+  // projections to meet: surely outside below lo0 or above hi1, surely inside between lo1 and
+  // hi0. A fourth lane never separates and always surely meets (zero components, infinite
+  // bounds: its projection 0 lies inside), so that classifyInRow() takes them two at a time.
+  struct EdgeLanes {
+    alignas(16) double cu[4], cw[4], lo0[4], lo1[4], hi0[4], hi1[4];
   };
   struct Range {
     double lo[2], hi[2];
@@ -176,13 +186,16 @@ class TriangleBoxSieve {
   template <int J>
   void setEdgeAxes(const Vec3 v[3], const Vec3 f[3], const Vec3 vertex[3], const Vec3& half, double slack) {
     constexpr int U = J == 0 ? 1 : 0, W = J == 2 ? 1 : 2;
+    EdgeLanes& lanes = m_lanes[J];
     for (int e = 0; e < 3; ++e) {
       const Vec3& fe = f[e];
       const Vec3 &start = vertex[e], &end = vertex[(e + 1) % 3];
       if (componentOf<U>(start) == componentOf<U>(end) && componentOf<W>(start) == componentOf<W>(end)) {
         // The edge runs along axis J: the exact test's axis is exactly zero too, and a zero
         // axis separates nothing.
-        m_edge[J][e] = {0, 0, -kInfinity, -kInfinity, kInfinity, kInfinity};
+        lanes.cu[e] = lanes.cw[e] = 0;
+        lanes.lo0[e] = lanes.lo1[e] = -kInfinity;
+        lanes.hi0[e] = lanes.hi1[e] = kInfinity;
         continue;
       }
       const double cu = J == 0 ? -fe.z : (J == 1 ? fe.z : -fe.y);
@@ -193,7 +206,31 @@ class TriangleBoxSieve {
       const double p1 = cu * componentOf<U>(q) + cw * componentOf<W>(q);
       const double lo = std::min(p0, p1), hi = std::max(p0, p1);
       const double r = componentOf<U>(half) * std::abs(cu) + componentOf<W>(half) * std::abs(cw);
-      m_edge[J][e] = {cu, cw, lo - r - slack, lo - r + slack, hi + r - slack, hi + r + slack};
+      lanes.cu[e] = cu;
+      lanes.cw[e] = cw;
+      lanes.lo0[e] = lo - r - slack;
+      lanes.lo1[e] = lo - r + slack;
+      lanes.hi0[e] = hi + r - slack;
+      lanes.hi1[e] = hi + r + slack;
+    }
+    lanes.cu[3] = lanes.cw[3] = 0;
+    lanes.lo0[3] = lanes.lo1[3] = -kInfinity;
+    lanes.hi0[3] = lanes.hi1[3] = kInfinity;
+  }
+  // edgeAxesMeet<J>() in lanes: sets out's lanes where an axis surely separates, clears in's
+  // where one does not surely meet. NaN compares false either way, as in outside() and inside().
+  template <int J>
+  void edgeLanesMeet(const Vec3& centre, __m128d& out, __m128d& in) const {
+    constexpr int U = J == 0 ? 1 : 0, W = J == 2 ? 1 : 2;
+    const __m128d cu = _mm_set1_pd(componentOf<U>(centre)), cw = _mm_set1_pd(componentOf<W>(centre));
+    const EdgeLanes& lanes = m_lanes[J];
+    for (int k = 0; k < 4; k += 2) {
+      const __m128d t =
+          _mm_add_pd(_mm_mul_pd(_mm_load_pd(lanes.cu + k), cu), _mm_mul_pd(_mm_load_pd(lanes.cw + k), cw));
+      out = _mm_or_pd(out, _mm_or_pd(_mm_cmplt_pd(t, _mm_load_pd(lanes.lo0 + k)),
+                                     _mm_cmpgt_pd(t, _mm_load_pd(lanes.hi1 + k))));
+      in = _mm_and_pd(in, _mm_and_pd(_mm_cmpgt_pd(t, _mm_load_pd(lanes.lo1 + k)),
+                                     _mm_cmplt_pd(t, _mm_load_pd(lanes.hi0 + k))));
     }
   }
   // Whether no axis unit(J) × edge surely separates; clears `sure` unless each surely meets.
@@ -201,10 +238,11 @@ class TriangleBoxSieve {
   bool edgeAxesMeet(const Vec3& centre, bool& sure) const {
     constexpr int U = J == 0 ? 1 : 0, W = J == 2 ? 1 : 2;
     const double cu = componentOf<U>(centre), cw = componentOf<W>(centre);
-    for (const EdgeAxis& ax : m_edge[J]) {
-      const double t = ax.cu * cu + ax.cw * cw;
-      if (outside(t, ax.lo0, ax.hi1)) return false;
-      sure = sure && inside(t, ax.lo1, ax.hi0);
+    const EdgeLanes& lanes = m_lanes[J];
+    for (int e = 0; e < 3; ++e) {
+      const double t = lanes.cu[e] * cu + lanes.cw[e] * cw;
+      if (outside(t, lanes.lo0[e], lanes.hi1[e])) return false;
+      sure = sure && inside(t, lanes.lo1[e], lanes.hi0[e]);
     }
     return true;
   }
@@ -213,7 +251,7 @@ class TriangleBoxSieve {
 
   Vec3 m_normal;
   Range m_plane;
-  EdgeAxis m_edge[3][3];  // [box axis j][edge e]: unit(j) × edge e
+  EdgeLanes m_lanes[3];  // [box axis j], lane e: unit(j) × edge e
   int m_rowAxis = 0;
 };
 
