@@ -139,6 +139,7 @@ class Binner {
   // Up to this many cells the exact test costs less than setting up the sieve: callgrind on
   // tetra_size8 counted fewer build instructions at 2 than at 8.
   static constexpr std::size_t kExactTestsUpTo = 2;
+  static constexpr int kShortRow = 3;
 
   template <class Emit>
   void exactTests(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& half, const int lo[3], const int hi[3],
@@ -157,6 +158,11 @@ class Binner {
     const double rowLo = componentOf<A>(m_lo), rowCell = componentOf<A>(m_cell), rowInv = componentOf<A>(m_inv);
     const double rowOrigin = componentOf<A>(origin);
     const std::size_t stride = A == 0 ? 1 : (A == 1 ? std::size_t(m_n[0]) : std::size_t(m_n[0]) * m_n[1]);
+    // Rows of at most kShortRow cells are classified whole, without the plane's span: its two
+    // divisions and the cells' bounds cost more than the cell or so they would save (small
+    // triangles in the nested level, the usual case). classifyInRow() tests the plane itself, so
+    // the verdicts are the same.
+    const bool shortRow = hi[A] - lo[A] < kShortRow;
     int cell[3];
     for (cell[C] = lo[C]; cell[C] <= hi[C]; ++cell[C])
       for (cell[B] = lo[B]; cell[B] <= hi[B]; ++cell[B]) {
@@ -164,17 +170,21 @@ class Binner {
         // Only the A component changes along the row; each is computed as centre() - origin
         // computes it, so classification sees the same values.
         Vec3 rel = centre(cell[0], cell[1], cell[2]) - origin;
-        double spanLo, spanHi;
         bool rowSure;
-        if (!sieve.rowSpan<A>(rel, pad, spanLo, spanHi, rowSure)) continue;
-        // Cells whose centre lies in [spanLo, spanHi] (relative to origin) along the row: from
-        // the ceiling of the first's position in cells to the floor of the last's, clamped to
-        // the row (where both are at least 0, so that truncation gives them).
-        const double first = (spanLo + rowOrigin - rowLo) * rowInv - 0.5;
-        const double last = (spanHi + rowOrigin - rowLo) * rowInv - 0.5;
         int from = lo[A], to = hi[A];
-        if (first > lo[A]) from = first > hi[A] ? hi[A] + 1 : int(first) + (double(int(first)) < first);
-        if (last < hi[A]) to = last < lo[A] ? lo[A] - 1 : int(last);
+        if (shortRow) {
+          if (!sieve.rowMeets<A>(rel, rowSure)) continue;
+        } else {
+          double spanLo, spanHi;
+          if (!sieve.rowSpan<A>(rel, pad, spanLo, spanHi, rowSure)) continue;
+          // Cells whose centre lies in [spanLo, spanHi] (relative to origin) along the row: from
+          // the ceiling of the first's position in cells to the floor of the last's, clamped to
+          // the row (where both are at least 0, so that truncation gives them).
+          const double first = (spanLo + rowOrigin - rowLo) * rowInv - 0.5;
+          const double last = (spanHi + rowOrigin - rowLo) * rowInv - 0.5;
+          if (first > lo[A]) from = first > hi[A] ? hi[A] + 1 : int(first) + (double(int(first)) < first);
+          if (last < hi[A]) to = last < lo[A] ? lo[A] - 1 : int(last);
+        }
         cell[A] = from;
         std::size_t index = linear(cell[0], cell[1], cell[2]);
         for (int i = from; i <= to; ++i, index += stride) {

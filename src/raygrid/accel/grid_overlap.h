@@ -149,7 +149,16 @@ class TriangleBoxSieve {
     return true;
   }
 
-  // classify() for a box of a row along A that rowSpan() kept, without the axes it tested. Its
+  // rowSpan() without the plane's bounds: false when the row's edge axes separate every box of
+  // it, and rowSure as rowSpan() sets it.
+  template <int A>
+  bool rowMeets(const Vec3& rowCentre, bool& rowSure) const {
+    rowSure = true;
+    return edgeAxesMeet<A>(rowCentre, rowSure);
+  }
+
+  // classify() for a box of a row along A that rowSpan() (or rowMeets()) kept, without the axes
+  // it tested. Its
   // six edge axes go two at a time in SSE2 lanes, with the same products, sum and comparisons as
   // edgeAxesMeet() (so the same verdict) but no branch per axis: this is the binning's most
   // frequent test, and its early exits were unpredictable.
