@@ -346,19 +346,16 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
                              binner.magnitude(), offsets, refs};
     // Nested grids if asked for; a flat grid when they would not fit in the memory limit, and a
     // refusal when even that, padded to pairs, does not.
-    const bool nest = settings.nestedLambda > 0;
-    std::optional<LeafLevel> leafLevel = buildLeafLevel(binning, settings, nest);
-    if (!leafLevel && nest) leafLevel = buildLeafLevel(binning, settings, false);
+    const bool nest = settings.nestedLambda > 0, withBlocks = quadTestAvailable();
+    std::optional<LeafLevel> leafLevel = buildLeafLevel(binning, settings, nest, withBlocks);
+    if (!leafLevel && nest) leafLevel = buildLeafLevel(binning, settings, false, withBlocks);
     if (!leafLevel) refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
     boxFrame = cellBoxFrame(cellSize, binner.magnitude());
     top = std::move(leafLevel->top);
     leafOffsets = std::move(leafLevel->leafOffsets);
     leafRefs = std::move(leafLevel->leafRefs);
     nestedGrids = leafLevel->nestedGrids;
-    const std::size_t used = twoLevelMemoryBytes(cells, leafOffsets.size() - 1, leafRefs.size());
-    if (quadTestAvailable())
-      blocks = addLeafBlocks(triangles, leafOffsets, leafRefs,
-                             settings.memoryLimitBytes - std::min(settings.memoryLimitBytes, used));
+    blocks = std::move(leafLevel->blocks);
   } else {
     top.assign(1, GridTopCell{});
     distance.assign(8, 1);

@@ -30,6 +30,21 @@ struct LeafBlocks {
 LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::uint32_t>& leafOffsets,
                          BulkVector<std::uint32_t>& leafRefs, std::size_t byteLimit);
 
+// addLeafBlocks() in its three steps, for a builder that lays the leaves out only once (the
+// nested level: a second copy of every reference was most of the blocks' build time).
+// planLeafBlocks: for leaves of tris[l] leading triangles and `refs` references in all, the
+// threshold, and the blocks sized but unfilled (none when none fit).
+LeafBlocks planLeafBlocks(std::span<const std::uint32_t> tris, std::size_t refs, std::size_t byteLimit);
+// With blocks planned: shifts the leaf offsets (tris.size() + 1 of them, as laid out without
+// blocks) to make room for the blocked leaves' two words, sets their gridleaf::kBlocked bits and
+// writes the words into refs (blockedLeaves · 2 longer than the references). A blocked leaf's
+// references then go right after its two words.
+void layOutLeafBlocks(std::span<const std::uint32_t> tris, const LeafBlocks& blocks, std::span<std::uint32_t> offsets,
+                      std::span<std::uint32_t> refs);
+// Then, once the references are in place, fills the blocks from them.
+void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::uint32_t> offsets,
+                    std::span<const std::uint32_t> refs, LeafBlocks& blocks);
+
 // What the blocks may take: at most kMaxBlockBudget (the blocks copy the triangles they cover,
 // and measured on the SPD scenes, copies beyond the caches' reach cost more than the gathers
 // they save), never more than byteLimit (the grid's own memory limit, minus what the rest of it

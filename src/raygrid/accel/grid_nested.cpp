@@ -178,7 +178,7 @@ Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3
 
 }  // namespace
 
-std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest) {
+std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest, bool blocks) {
   const std::size_t cells = cellCount(in);
   LeafLevel out;
   // Every record is written by the loop below, empty cells' too: no serial pass to initialise them.
@@ -253,14 +253,22 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   out.nestedGrids = nestedGrids;
 
   // Per leaf its size first (every leaf belongs to one occupied cell, which writes it), then its
-  // start offset.
+  // start offset; with blocks, per leaf its triangles too (padded to pairs, as laid out).
   BulkVector<std::uint32_t>& offsets = out.leafOffsets;
   offsets.resize(leaves + 1);
+  BulkVector<std::uint32_t> tris(blocks ? leaves : 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const std::span<const std::uint32_t> sizes = nestedLeaves[k].sizes;
-                        std::copy(sizes.begin(), sizes.end(), offsets.begin() + out.top[crowded[k]].firstLeaf);
+                        const auto [sizes, refs] = nestedLeaves[k];
+                        const std::size_t first = out.top[crowded[k]].firstLeaf;
+                        std::copy(sizes.begin(), sizes.end(), offsets.begin() + first);
+                        if (!blocks) continue;
+                        for (std::size_t j = 0, at = 0; j < sizes.size(); at += sizes[j], ++j) {
+                          std::uint32_t t = 0;
+                          while (t < sizes[j] && !(refs[at + t] & gridref::kSphereBit)) ++t;
+                          tris[first + j] = t;
+                        }
                       }
                     });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
@@ -271,11 +279,14 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
       const std::uint32_t* end = in.refs.data() + in.offsets[c + 1];
       offsets[tc.firstLeaf] = pairedSize(begin, end);
       Box box;
+      std::uint32_t t = 0;
       for (const std::uint32_t* r = begin; r != end; ++r) {
         const Box b = primitiveBox(in, *r);
         box.extend(b.lo - margin);
         box.extend(b.hi + margin);
+        t += !(*r & gridref::kSphereBit);
       }
+      if (blocks) tris[tc.firstLeaf] = t + (t & 1);
       quantizeCellBox(in, frame, c, box, tc);
     }
   });
@@ -288,22 +299,42 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
       throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", in.res.str()));
   }
   offsets[leaves] = std::uint32_t(total);
-  if (twoLevelMemoryBytes(cells, leaves, total) > settings.memoryLimitBytes) return std::nullopt;
+  const std::size_t used = twoLevelMemoryBytes(cells, leaves, total);
+  if (used > settings.memoryLimitBytes) return std::nullopt;
 
-  out.leafRefs.resize(total);  // every reference written below
+  // The blocks are planned before the references are laid out, so that each reference is copied
+  // once, to its place after any blocked leaf's two words: addLeafBlocks() after the level had
+  // copied every reference a second time, into fresh memory (teapot_size125: 20 MB, some 0.05 s).
+  if (blocks) out.blocks = planLeafBlocks(tris, total, settings.memoryLimitBytes - used);
+  const bool blocked = !out.blocks.quads.empty();
+  out.leafRefs.resize(total + 2 * out.blocks.blockedLeaves);  // every reference written below
+  if (blocked) layOutLeafBlocks(tris, out.blocks, offsets, out.leafRefs);
+  // Where leaf l's references go: after its two words if it has blocks.
+  auto place = [&](std::size_t l) {
+    return out.leafRefs.data() + (offsets[l] & gridleaf::kOffsetMask) + (offsets[l] & gridleaf::kBlocked ? 2 : 0);
+  };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c)
       if (unsplit(out.top[c]))
-        copyPairedLeaf(in.refs.data() + in.offsets[c], in.refs.data() + in.offsets[c + 1],
-                       out.leafRefs.data() + offsets[out.top[c].firstLeaf]);
+        copyPairedLeaf(in.refs.data() + in.offsets[c], in.refs.data() + in.offsets[c + 1], place(out.top[c].firstLeaf));
   });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const std::span<const std::uint32_t> refs = nestedLeaves[k].refs;
-                        std::copy(refs.begin(), refs.end(), out.leafRefs.begin() + offsets[out.top[crowded[k]].firstLeaf]);
+                        const auto [sizes, refs] = nestedLeaves[k];
+                        const std::size_t first = out.top[crowded[k]].firstLeaf, n = sizes.size();
+                        if (n == 0) continue;  // unsplit after all
+                        // In one piece unless a leaf of the cell has words of its own.
+                        const std::size_t from = offsets[first] & gridleaf::kOffsetMask;
+                        if ((offsets[first + n] & gridleaf::kOffsetMask) - from == refs.size()) {
+                          std::copy(refs.begin(), refs.end(), out.leafRefs.begin() + from);
+                          continue;
+                        }
+                        for (std::size_t j = 0, at = 0; j < n; at += sizes[j], ++j)
+                          std::copy(refs.begin() + at, refs.begin() + at + sizes[j], place(first + j));
                       }
                     });
+  if (blocked) fillLeafBlocks(in.triangles, offsets, out.leafRefs, out.blocks);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid_leaf_blocks.h"
 
 namespace raygrid {
 
@@ -28,14 +29,18 @@ struct TopBinning {
 struct LeafLevel {
   BulkVector<GridTopCell> top;
   BulkVector<std::uint32_t> leafOffsets, leafRefs;
+  LeafBlocks blocks;
   std::size_t nestedGrids = 0;
 };
 
 // With `nest`, a top cell holding more than settings.nestThreshold references gets a grid of about
 // settings.nestedLambda cells per reference (coarsened for long primitives, see grid_nested.cpp);
 // without, every occupied top cell is one leaf (a flat grid). Each occupied cell's box
-// (grid_cell_bounds.h) is set on the way. std::nullopt when the leaves would pass
-// settings.memoryLimitBytes. Throws std::runtime_error past 2^32 leaves or references.
-std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest);
+// (grid_cell_bounds.h) is set on the way. With `blocks`, the crowded leaves get blocks of four
+// triangles, as addLeafBlocks() (grid_leaf_blocks.h) gives them, within what the memory limit
+// leaves. std::nullopt when the leaves would pass settings.memoryLimitBytes. Throws
+// std::runtime_error past 2^32 leaves or references.
+std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest,
+                                        bool blocks = false);
 
 }  // namespace raygrid
