@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <span>
 #include <stdexcept>
 #include <utility>
@@ -12,6 +13,7 @@
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/grid_binner.h"
 #include "raygrid/accel/grid_cell_bounds.h"
+#include "raygrid/accel/grid_leaf_blocks.h"
 #include "raygrid/accel/grid_leaf_pairs.h"
 #include "raygrid/accel/grid_nested.h"
 #include "raygrid/accel/world.h"
@@ -506,6 +508,77 @@ TEST(GridLeafLevel, LeavesAreTheExactCellsInKeyOrderPaddedToPairs) {
         EXPECT_GE(bounds.lo[a] - frame.growth[a] + tc.box[3 + a] * frame.step[a], b.hi[a]);
       }
     EXPECT_LT(tc.box[0] + tc.box[1] + tc.box[2], 3 * 8);  // and it is tight: near the frame's corner
+  }
+}
+
+// The nested level plans the leaf blocks before it lays its leaves out (grid_nested.cpp): the
+// result must be what addLeafBlocks() gives the level built without them, array for array, with
+// every crowded leaf blocked and with a memory limit that leaves room for only some of them.
+// Top cells crowded (nested) and sparse (one leaf each), leaves in one piece and broken up.
+TEST(GridLeafLevel, BlocksPlannedBeforeTheLayoutAreThoseAddedAfter) {
+  testing::GeneratedScene scene = testing::randomTriangles(700, 0.25, 11);
+  for (int i = 0; i < 40; ++i) scene.triangles.push_back(scene.triangles[std::size_t(i) * 3]);  // crowd some leaves
+  for (int i = 0; i < 6; ++i) scene.spheres.push_back(Sphere{Vec3(0.15 * i + 0.1, 0.3, 0.6), 0.05});
+  const Box bounds = cushionedBounds(scene.bounds());
+  const GridResolution res{4, 4, 3};
+  const Binner top(bounds, res);
+  std::vector<std::vector<std::uint32_t>> cells(48);
+  auto add = [&](std::uint32_t ref, auto bin) {
+    std::vector<std::size_t> in;
+    bin([&](std::size_t c) { in.push_back(c); });
+    for (std::size_t c : in) cells[c].push_back(ref | (in.size() > 1 ? gridref::kMultiCellBit : 0));
+  };
+  for (std::uint32_t i = 0; i < scene.triangles.size(); ++i)
+    add(i, [&](auto emit) { top.triangle(scene.triangles[i], emit); });
+  for (std::uint32_t i = 0; i < scene.spheres.size(); ++i)
+    add(gridref::kSphereBit | i, [&](auto emit) { top.sphere(scene.spheres[i], emit); });
+  std::vector<std::uint32_t> offsets{0}, refs;
+  for (const auto& c : cells) {
+    refs.insert(refs.end(), c.begin(), c.end());
+    offsets.push_back(std::uint32_t(refs.size()));
+  }
+  Vec3 cell, inv;
+  for (int a = 0; a < 3; ++a) {
+    const int n = a == 0 ? res.nx : (a == 1 ? res.ny : res.nz);
+    cell[a] = bounds.size()[a] / n;
+    inv[a] = n / bounds.size()[a];
+  }
+  const TopBinning in{scene.triangles, scene.spheres, res, bounds.lo, cell, inv, top.magnitude(), offsets, refs};
+  for (const bool nest : {true, false}) {
+    std::optional<LeafLevel> plain = buildLeafLevel(in, GridSettings{}, nest, false);
+    ASSERT_TRUE(plain);
+    if (nest) {
+      EXPECT_GT(plain->nestedGrids, 0u);
+      EXPECT_LT(plain->nestedGrids, plain->top.size() - 4);  // and unsplit cells
+    }
+    const std::size_t used = twoLevelMemoryBytes(plain->top.size(), plain->leafOffsets.size() - 1, plain->leafRefs.size());
+    // All the crowded leaves' blocks; then room for a third of their bytes.
+    std::size_t room = std::size_t(1) << 30, allBlocked = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      SCOPED_TRACE(::testing::Message() << (nest ? "nested" : "flat") << ", room " << room);
+      GridSettings settings;
+      settings.memoryLimitBytes = used + room;
+      std::optional<LeafLevel> after = buildLeafLevel(in, settings, nest, false);
+      ASSERT_TRUE(after);
+      const LeafBlocks added = addLeafBlocks(scene.triangles, after->leafOffsets, after->leafRefs, room);
+      const std::optional<LeafLevel> planned = buildLeafLevel(in, settings, nest, true);
+      ASSERT_TRUE(planned);
+      ASSERT_GT(added.blockedLeaves, 0u);
+      if (pass == 0) allBlocked = added.blockedLeaves;
+      if (pass == 1) {
+        EXPECT_LT(added.blockedLeaves, allBlocked);  // only the most crowded leaves
+      }
+      EXPECT_EQ(planned->blocks.blockedLeaves, added.blockedLeaves);
+      EXPECT_EQ(planned->blocks.minTriangles, added.minTriangles);
+      EXPECT_TRUE(std::equal(planned->leafOffsets.begin(), planned->leafOffsets.end(), after->leafOffsets.begin(),
+                             after->leafOffsets.end()));
+      EXPECT_TRUE(std::equal(planned->leafRefs.begin(), planned->leafRefs.end(), after->leafRefs.begin(),
+                             after->leafRefs.end()));
+      ASSERT_EQ(planned->blocks.quads.size(), added.quads.size());
+      EXPECT_EQ(std::memcmp(planned->blocks.quads.data(), added.quads.data(), added.quads.size() * sizeof(TriangleQuad)),
+                0);
+      room = (added.quads.size() * sizeof(TriangleQuad) + 2 * sizeof(std::uint32_t) * added.blockedLeaves) / 3;
+    }
   }
 }
 
