@@ -121,6 +121,36 @@ TEST(GridMemory, CountsReferencesTowardsTheLimit) {
   EXPECT_EQ(grid.memoryBytes(), twoLevelMemoryBytes(grid.cellCount(), s.leafCells, s.leafRefs));
 }
 
+TEST(GridMemory, FallsBackToTheFlatGridWhenTheNestedLeavesDoNotFit) {
+  // Big triangles in a 2x2x2 grid: every top cell is crowded, and its nested cells take several
+  // times its references, so a limit between the flat and the nested grid's needs gives the flat
+  // grid (the nested level stops binning once its references alone pass the limit), cell for
+  // cell the grid asked for flat; one at the nested grid's need gives the nested grid.
+  const testing::GeneratedScene scene = testing::randomTriangles(400, 0.4, 5);
+  GridSettings flatSettings{{2, 2, 2}};
+  flatSettings.nestedLambda = 0;
+  Grid flat, nested;
+  flat.build(scene.triangles, {}, flatSettings);
+  nested.build(scene.triangles, {}, GridSettings{{2, 2, 2}});
+  // What each level needs without the blocks, which take what the limit leaves (at most two
+  // words a leaf more: none of these leaves is blocked at the flat grid's need).
+  auto need = [](const Grid& g) {
+    const GridStats s = g.occupancy();
+    return twoLevelMemoryBytes(g.cellCount(), s.leafCells, s.leafRefs);
+  };
+  ASSERT_EQ(nested.occupancy().nestedGrids, 8u);
+  ASSERT_GT(need(nested), 2 * need(flat) + 2 * 4 * nested.occupancy().leafCells);
+  Grid limited;
+  limited.build(scene.triangles, {}, GridSettings{{2, 2, 2}, (need(flat) + need(nested)) / 2});
+  EXPECT_EQ(limited.occupancy().nestedGrids, 0u);
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 2; ++x) EXPECT_EQ(limited.cell(x, y, z), flat.cell(x, y, z));
+  // At the nested grid's need (and room for its blocks' words) it is the nested grid.
+  limited.build(scene.triangles, {}, GridSettings{{2, 2, 2}, need(nested) + 2 * 4 * nested.occupancy().leafCells});
+  EXPECT_EQ(limited.occupancy().nestedGrids, 8u);
+}
+
 TEST(GridMemory, FillsTheSameCellsWhenTheCountPassCannotLogThem) {
   // Four big diagonal triangles in a 32³ grid: their bounding boxes cover all 32768 cells each,
   // the separating axes leave a few thousand. The count pass logs each primitive's cells for the
