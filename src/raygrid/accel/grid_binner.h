@@ -53,20 +53,27 @@ class Binner {
   // Calls emit(linear cell index) once for every cell the triangle overlaps.
   template <class Emit>
   void triangle(const Triangle& t, Emit&& emit) const {
+    triangle(t, t.bounds(), emit, [](std::size_t) { return true; });
+  }
+  // The same for a triangle whose bounding box (t.bounds()) the caller already has, and only
+  // if admit(boxCells(box)) says so (a finite box); returns boxCells(box). The nested level's
+  // growth cap sums those counts as it bins, so that it need not take the boxes again.
+  template <class Emit, class Admit>
+  std::size_t triangle(const Triangle& t, const Box& box, Emit&& emit, Admit&& admit) const {
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return 0;  // NaN or infinite: never hit
     const Vec3 a = t.vertex(0), b = t.vertex(1), c = t.vertex(2);
-    Box box = t.bounds();
-    if (!isFinite(box.lo) || !isFinite(box.hi)) return;  // NaN or infinite: never hit
     const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
     int lo[3], hi[3];
     const std::size_t cells = range(box, margin, lo, hi);
+    if (!admit(cells)) return cells;
     if (cells == 1) {
       emit(linear(lo[0], lo[1], lo[2]));
-      return;
+      return cells;
     }
     const Vec3 half = m_cell * 0.5 + margin;
     if (cells <= kExactTestsUpTo) {
       exactTests(a, b, c, half, lo, hi, emit);
-      return;
+      return cells;
     }
     // Every coordinate below, relative to the first cell's centre, is within the triangle's
     // extent plus two cells.
@@ -83,6 +90,7 @@ class Binner {
       sieveRows<1>(sieve, a, b, c, origin, half, pad, lo, hi, emit);
     else
       sieveRows<2>(sieve, a, b, c, origin, half, pad, lo, hi, emit);
+    return cells;
   }
 
   // What triangle() computes, the slow way: the exact test on every cell of the bounding box.
@@ -101,13 +109,20 @@ class Binner {
 
   template <class Emit>
   void sphere(const Sphere& s, Emit&& emit) const {
-    const Box box = s.bounds();
-    if (!isFinite(box.lo) || !isFinite(box.hi) || !std::isfinite(s.radius)) return;
+    sphere(s, s.bounds(), emit, [](std::size_t) { return true; });
+  }
+  // The same for a sphere whose bounding box (s.bounds()) the caller already has, with admit as
+  // in triangle(); returns boxCells(box).
+  template <class Emit, class Admit>
+  std::size_t sphere(const Sphere& s, const Box& box, Emit&& emit, Admit&& admit) const {
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return 0;
     const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
     int lo[3], hi[3];
-    if (range(box, margin, lo, hi) == 1) {
+    const std::size_t cells = range(box, margin, lo, hi);
+    if (!admit(cells) || !std::isfinite(s.radius)) return cells;  // no radius: a box but in no cell
+    if (cells == 1) {
       emit(linear(lo[0], lo[1], lo[2]));
-      return;
+      return cells;
     }
     const double radius = boundingRadius(s);
     for (int z = lo[2]; z <= hi[2]; ++z)
@@ -117,12 +132,14 @@ class Binner {
           const Box cellBox{c - m_cell * 0.5 - margin, c + m_cell * 0.5 + margin};
           if (sphereOverlapsBox(s.center, radius, cellBox)) emit(linear(x, y, z));
         }
+    return cells;
   }
 
  private:
   // Up to this many cells the exact test costs less than setting up the sieve: callgrind on
   // tetra_size8 counted fewer build instructions at 2 than at 8.
   static constexpr std::size_t kExactTestsUpTo = 2;
+  static constexpr int kShortRow = 3;
 
   template <class Emit>
   void exactTests(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& half, const int lo[3], const int hi[3],
@@ -141,6 +158,11 @@ class Binner {
     const double rowLo = componentOf<A>(m_lo), rowCell = componentOf<A>(m_cell), rowInv = componentOf<A>(m_inv);
     const double rowOrigin = componentOf<A>(origin);
     const std::size_t stride = A == 0 ? 1 : (A == 1 ? std::size_t(m_n[0]) : std::size_t(m_n[0]) * m_n[1]);
+    // Rows of at most kShortRow cells are classified whole, without the plane's span: its two
+    // divisions and the cells' bounds cost more than the cell or so they would save (small
+    // triangles in the nested level, the usual case). classifyInRow() tests the plane itself, so
+    // the verdicts are the same.
+    const bool shortRow = hi[A] - lo[A] < kShortRow;
     int cell[3];
     for (cell[C] = lo[C]; cell[C] <= hi[C]; ++cell[C])
       for (cell[B] = lo[B]; cell[B] <= hi[B]; ++cell[B]) {
@@ -148,17 +170,21 @@ class Binner {
         // Only the A component changes along the row; each is computed as centre() - origin
         // computes it, so classification sees the same values.
         Vec3 rel = centre(cell[0], cell[1], cell[2]) - origin;
-        double spanLo, spanHi;
         bool rowSure;
-        if (!sieve.rowSpan<A>(rel, pad, spanLo, spanHi, rowSure)) continue;
-        // Cells whose centre lies in [spanLo, spanHi] (relative to origin) along the row: from
-        // the ceiling of the first's position in cells to the floor of the last's, clamped to
-        // the row (where both are at least 0, so that truncation gives them).
-        const double first = (spanLo + rowOrigin - rowLo) * rowInv - 0.5;
-        const double last = (spanHi + rowOrigin - rowLo) * rowInv - 0.5;
         int from = lo[A], to = hi[A];
-        if (first > lo[A]) from = first > hi[A] ? hi[A] + 1 : int(first) + (double(int(first)) < first);
-        if (last < hi[A]) to = last < lo[A] ? lo[A] - 1 : int(last);
+        if (shortRow) {
+          if (!sieve.rowMeets<A>(rel, rowSure)) continue;
+        } else {
+          double spanLo, spanHi;
+          if (!sieve.rowSpan<A>(rel, pad, spanLo, spanHi, rowSure)) continue;
+          // Cells whose centre lies in [spanLo, spanHi] (relative to origin) along the row: from
+          // the ceiling of the first's position in cells to the floor of the last's, clamped to
+          // the row (where both are at least 0, so that truncation gives them).
+          const double first = (spanLo + rowOrigin - rowLo) * rowInv - 0.5;
+          const double last = (spanHi + rowOrigin - rowLo) * rowInv - 0.5;
+          if (first > lo[A]) from = first > hi[A] ? hi[A] + 1 : int(first) + (double(int(first)) < first);
+          if (last < hi[A]) to = last < lo[A] ? lo[A] - 1 : int(last);
+        }
         cell[A] = from;
         std::size_t index = linear(cell[0], cell[1], cell[2]);
         for (int i = from; i <= to; ++i, index += stride) {
