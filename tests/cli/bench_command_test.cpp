@@ -64,6 +64,15 @@ TEST(BenchCommand, RunsWithoutThePeer) {
   EXPECT_NE(r.out.find("peer: none"), std::string::npos) << r.out;
 }
 
+TEST(BenchCommand, RefusesAJsonFileInAMissingFolderBeforeTracing) {
+  const fs::path json = fs::temp_directory_path() / ("raygrid_no_such_dir_" + std::to_string(getpid())) / "b.json";
+  const CommandResult r = run("bench " + kDefaultScene + " --res 8 --repeat 1 --json " + json.string());
+  EXPECT_NE(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("--json " + json.string() + ": the folder"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("primary  "), std::string::npos) << "traced before refusing:\n" << r.out;
+  EXPECT_FALSE(fs::exists(json.parent_path()));
+}
+
 TEST(BenchCommand, RejectsAnUnknownPeer) {
   const CommandResult r = run("bench " + kDefaultScene + " --res 8 --peer pbrt");
   EXPECT_NE(r.status, 0) << r.out;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <exception>
+#include <filesystem>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -176,6 +177,11 @@ void writeJson(const BenchReport& r, const std::string& path) {
 int runBench(const BenchOptions& opt) {
   if (opt.peer != "embree" && opt.peer != "none")
     throw std::invalid_argument(fmt::format("bench: --peer {}: expected embree or none", opt.peer));
+  // Refused before minutes of tracing, not after.
+  if (const std::filesystem::path folder = std::filesystem::path(opt.json).parent_path();
+      !opt.json.empty() && !folder.empty() && !std::filesystem::is_directory(folder))
+    throw std::invalid_argument(
+        fmt::format("bench: --json {}: the folder '{}' does not exist", opt.json, folder.string()));
   const Resolution res = parseResolution(opt.resolution);
   BenchReport report;
   report.machine = cpuModel();
