@@ -103,6 +103,27 @@ inline RTCRayHit toEmbreeRay(const Ray& r, double tmax, double tnear) {
   return rh;
 }
 
+// Puts a raygrid ray into lane k of an 8-ray packet for rtcIntersect8 / rtcOccluded8, as
+// toEmbreeRay fills a single one.
+inline void setEmbreeLane(RTCRayHit8& rh, int k, const Ray& r, double tmax, double tnear) {
+  const RTCRayHit one = toEmbreeRay(r, tmax, tnear);
+  rh.ray.org_x[k] = one.ray.org_x;
+  rh.ray.org_y[k] = one.ray.org_y;
+  rh.ray.org_z[k] = one.ray.org_z;
+  rh.ray.dir_x[k] = one.ray.dir_x;
+  rh.ray.dir_y[k] = one.ray.dir_y;
+  rh.ray.dir_z[k] = one.ray.dir_z;
+  rh.ray.tnear[k] = one.ray.tnear;
+  rh.ray.tfar[k] = one.ray.tfar;
+  rh.ray.time[k] = one.ray.time;
+  rh.ray.mask[k] = one.ray.mask;
+  rh.ray.id[k] = one.ray.id;
+  rh.ray.flags[k] = one.ray.flags;
+  rh.hit.geomID[k] = one.hit.geomID;
+  rh.hit.primID[k] = one.hit.primID;
+  rh.hit.instID[0][k] = one.hit.instID[0];
+}
+
 }  // namespace raygrid
 
 #endif  // RAYGRID_HAVE_EMBREE

@@ -120,6 +120,15 @@ class Grid {
   // Whether any triangle or sphere is hit with t in (0, tmax); stops at the first.
   [[nodiscard]] bool occluded(const Ray& r, double tmax, TraversalStats* stats) const;
 
+  // Packets of up to kPacketSize coherent rays (a camera's neighbouring pixels, their shadow rays),
+  // walked through the grid together (grid_packet.cpp): ray k, where bit k of `valid` is set, gets
+  // exactly the answer of intersect(rays[k], tmax[k]) or occluded(rays[k], tmax[k]). Returns the bit
+  // mask of the rays hit (occluded); intersect8 writes hits[k] for those. A packet whose rays do not
+  // share their direction signs is answered ray by ray.
+  static constexpr int kPacketSize = 8;
+  unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
+  unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
+
   GridResolution resolution() const { return m_res; }
   Box bounds() const { return m_bounds; }
   std::size_t cellCount() const { return std::size_t(m_res.nx) * m_res.ny * m_res.nz; }

@@ -5,6 +5,7 @@
 #include <emmintrin.h>
 
 #include "raygrid/accel/grid_triangle_lanes.h"
+#include "raygrid/accel/grid_triangle_rays.h"
 #include "raygrid/geometry/triangle.h"
 
 namespace raygrid {
@@ -28,6 +29,7 @@ struct Sse2Lanes {
   static __m128d mul(__m128d a, __m128d b) { return _mm_mul_pd(a, b); }
   static __m128d div(__m128d a, __m128d b) { return _mm_div_pd(a, b); }
   static __m128d set1(double x) { return _mm_set1_pd(x); }
+  static __m128d load(const double* p) { return _mm_loadu_pd(p); }
   static __m128d zero() { return _mm_setzero_pd(); }
   static __m128d abs(__m128d a) { return _mm_andnot_pd(_mm_set1_pd(-0.0), a); }
   static __m128d andMask(__m128d a, __m128d b) { return _mm_and_pd(a, b); }
@@ -47,7 +49,13 @@ inline int intersectTrianglePair(const Triangle& a, const Triangle& b, const Pai
   return intersectTriangleLanes<Sse2Lanes>(
       _mm_set_pd(b.e1.x, a.e1.x), _mm_set_pd(b.e1.y, a.e1.y), _mm_set_pd(b.e1.z, a.e1.z), _mm_set_pd(b.e2.x, a.e2.x),
       _mm_set_pd(b.e2.y, a.e2.y), _mm_set_pd(b.e2.z, a.e2.z), _mm_set_pd(b.p0.x, a.p0.x), _mm_set_pd(b.p0.y, a.p0.y),
-      _mm_set_pd(b.p0.z, a.p0.z), r.ox, r.oy, r.oz, r.dx, r.dy, r.dz, tmax, t, u, v);
+      _mm_set_pd(b.p0.z, a.p0.z), r.ox, r.oy, r.oz, r.dx, r.dy, r.dz, _mm_set1_pd(tmax), t, u, v);
+}
+
+// intersectTriangleRaysAvx's SSE2 form: groups of two rays (bit g: rays 2g and 2g + 1).
+inline int intersectTriangleRaysSse2(const Triangle& tri, const RayLanes8& rays, unsigned groups, const double tmax[8],
+                                     double t[8], double u[8], double v[8]) {
+  return intersectTriangleRayLanes<Sse2Lanes, 2, __m128d>(&tri.p0.x, rays.o, rays.d, groups, tmax, t, u, v);
 }
 
 }  // namespace raygrid

@@ -6,6 +6,7 @@
 
 #include "raygrid/accel/grid_triangle_lanes.h"
 #include "raygrid/accel/grid_triangle_quad.h"
+#include "raygrid/accel/grid_triangle_rays.h"
 
 namespace raygrid {
 
@@ -20,6 +21,7 @@ struct AvxLanes {
   static __m256d mul(__m256d a, __m256d b) { return _mm256_mul_pd(a, b); }
   static __m256d div(__m256d a, __m256d b) { return _mm256_div_pd(a, b); }
   static __m256d set1(double x) { return _mm256_set1_pd(x); }
+  static __m256d load(const double* p) { return _mm256_loadu_pd(p); }
   static __m256d zero() { return _mm256_setzero_pd(); }
   static __m256d abs(__m256d a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
   static __m256d andMask(__m256d a, __m256d b) { return _mm256_and_pd(a, b); }
@@ -41,7 +43,12 @@ int intersectTriangleQuadAvx(const TriangleQuad& q, const QuadRay& r, double tma
       _mm256_load_pd(q.e2[1]), _mm256_load_pd(q.e2[2]), _mm256_load_pd(q.p0[0]), _mm256_load_pd(q.p0[1]),
       _mm256_load_pd(q.p0[2]), _mm256_broadcast_sd(&r.origin[0]), _mm256_broadcast_sd(&r.origin[1]),
       _mm256_broadcast_sd(&r.origin[2]), _mm256_broadcast_sd(&r.dir[0]), _mm256_broadcast_sd(&r.dir[1]),
-      _mm256_broadcast_sd(&r.dir[2]), tmax, t, u, v);
+      _mm256_broadcast_sd(&r.dir[2]), _mm256_set1_pd(tmax), t, u, v);
+}
+
+int intersectTriangleRaysAvx(const double tri[9], const RayLanes8& rays, unsigned groups, const double tmax[8],
+                             double t[8], double u[8], double v[8]) {
+  return intersectTriangleRayLanes<AvxLanes, 4, __m256d>(tri, rays.o, rays.d, groups, tmax, t, u, v);
 }
 
 }  // namespace raygrid

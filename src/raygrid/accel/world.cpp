@@ -168,6 +168,42 @@ bool World::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
   return m_grid.occluded(r, tmax, stats);
 }
 
+unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
+                           TraversalStats* stats) const {
+  valid &= (1u << Grid::kPacketSize) - 1;
+  if (stats) stats->rays += unsigned(std::popcount(valid));
+  unsigned found = m_grid.intersect8(rays, tmax, valid, hits, stats);
+  if (m_planes.empty()) return found;
+  for (unsigned m = valid; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    double limit = found >> k & 1 ? hits[k].t : tmax[k], t;
+    for (std::uint32_t i = 0; i < m_planes.size(); ++i)
+      if (intersectPlane(m_planes[i], rays[k], 0, limit, t)) {
+        limit = t;
+        hits[k] = Hit{t, {PrimKind::Plane, i}, 0, 0};
+        found |= 1u << k;
+      }
+  }
+  if (stats) stats->primTests += m_planes.size() * unsigned(std::popcount(valid));
+  return found;
+}
+
+unsigned World::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
+  valid &= (1u << Grid::kPacketSize) - 1;
+  if (stats) stats->rays += unsigned(std::popcount(valid));
+  unsigned byPlane = 0;
+  double t;
+  for (unsigned m = m_planes.empty() ? 0 : valid; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (const auto& p : m_planes)
+      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
+        byPlane |= 1u << k;
+        break;
+      }
+  }
+  return byPlane | m_grid.occluded8(rays, tmax, valid & ~byPlane, stats);
+}
+
 std::optional<Hit> World::intersectBruteForce(const Ray& r, double tmax) const {
   std::optional<Hit> best;
   double t, u, v;

@@ -57,6 +57,11 @@ class World {
 
   [[nodiscard]] std::optional<Hit> intersect(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   [[nodiscard]] bool occluded(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  // Up to Grid::kPacketSize rays at once (bit k of `valid`: ray k is one), answered exactly as
+  // intersect and occluded answer each: the mask of the rays hit (occluded), hits[k] for those.
+  unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
+                      TraversalStats* stats = nullptr) const;
+  unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats = nullptr) const;
   // Independent oracle: every primitive tested, no acceleration.
   [[nodiscard]] std::optional<Hit> intersectBruteForce(const Ray& r, double tmax) const;
 

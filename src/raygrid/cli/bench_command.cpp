@@ -1,6 +1,7 @@
 // The 'bench' subcommand: raygrid's World against Embree 3 on identical primary, shadow and
 // secondary ray sets, one thread and all threads, interleaved, with the rays they disagree on.
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -24,6 +25,8 @@
 #include "raygrid/io/atomic_file.h"
 
 namespace raygrid {
+
+class EmbreeScene;  // defined only with RAYGRID_HAVE_EMBREE
 
 namespace {
 
@@ -50,6 +53,9 @@ struct BenchOptions {
 // One measured line: a ray kind at a thread count, best of the repetitions for each peer.
 struct BenchRow {
   BenchRayKind kind = BenchRayKind::Primary;
+  bool packets = false;     // 8 consecutive rays per query, for both peers
+  bool embreeCoherent = false;  // packets: the context flag of Embree's faster run
+  std::size_t packetMismatch = 0;  // packets: rays whose raygrid answer differs from its single-ray one
   std::size_t rays = 0;
   int threads = 1;
   bool cpuTime = false;
@@ -96,6 +102,20 @@ struct BenchReport {
   std::vector<BenchRow> rows;
 };
 
+// After a packet line: Embree's flag, and any ray on which raygrid's packet answer is not its
+// single-ray one (there must be none: that is a bug, and the exit status says so).
+std::string packetNote(const BenchRow& row) {
+  if (!row.packets) return "";
+  std::string note = row.embreeSeconds > 0 ? (row.embreeCoherent ? "  coherent" : "  incoherent") : "";
+  if (row.packetMismatch)
+    note += fmt::format("  PACKETS DIFFER FROM SINGLE RAYS ON {} RAYS", row.packetMismatch);
+  return note;
+}
+
+std::string rowName(const BenchRow& row) {
+  return std::string(benchRayKindName(row.kind)) + (row.packets ? "8" : "");
+}
+
 void printReport(const BenchReport& r) {
   fmt::print("machine: {}, nproc {}\n", r.machine, r.nproc);
   fmt::print("scene: {} ({} triangles, {} spheres, {} planes), image {}x{}\n", r.scene, r.triangles, r.spheres,
@@ -121,6 +141,11 @@ void printReport(const BenchReport& r) {
   if (r.havePeer) fmt::print("geometry and rays: rounded to float for both peers, so that both trace the same scene\n");
   fmt::print("timing: best of {}; 1 thread = thread CPU time, more = wall time; peers interleaved\n", r.repeat);
   fmt::print(
+      "packets (primary8, shadow8): 8 consecutive rays of the set per call, raygrid World::intersect8/occluded8{}\n",
+      r.havePeer ? ", Embree rtcIntersect8/rtcOccluded8 timed with both context flags, the faster counting (flag "
+                   "after the line)"
+                 : "");
+  fmt::print(
       "disagree: hit against miss, or t beyond 1e-4 relative; 'wrong rg/em': of the disagreeing rays (up to {}), "
       "those on which raygrid / Embree differ from the double brute force by the same rule\n",
       kMaxJudged);
@@ -130,15 +155,16 @@ void printReport(const BenchReport& r) {
     const double share = row.rays ? double(row.disagree) / double(row.rays) : 0.0;
     if (r.havePeer)
       fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14.3f} {:>16.3f} {:>10} {:>8.4f}% {:>13} {:>5.1f}/{:<5.1f}{}\n",
-                 benchRayKindName(row.kind), row.rays, row.threads, mrays(row.rays, row.raygridSeconds),
+                 rowName(row), row.rays, row.threads, mrays(row.rays, row.raygridSeconds),
                  mrays(row.rays, row.embreeSeconds),
                  row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, 100 * share,
                  fmt::format("{}/{}", row.judged.raygridWrong, row.judged.peerWrong), row.cellsPerRay, row.testsPerRay,
-                 share > kMaxDisagreement ? "  OVER 0.05 %: check before trusting these numbers" : "");
+                 share > kMaxDisagreement ? "  OVER 0.05 %: check before trusting these numbers" : "",
+                 packetNote(row));
     else
-      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9} {:>13} {:>5.1f}/{:<5.1f}\n",
-                 benchRayKindName(row.kind), row.rays, row.threads, mrays(row.rays, row.raygridSeconds), "-", "-", "-",
-                 "-", "-", row.cellsPerRay, row.testsPerRay);
+      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9} {:>13} {:>5.1f}/{:<5.1f}{}\n",
+                 rowName(row), row.rays, row.threads, mrays(row.rays, row.raygridSeconds), "-", "-", "-",
+                 "-", "-", row.cellsPerRay, row.testsPerRay, packetNote(row));
   }
 }
 
@@ -163,15 +189,59 @@ void writeJson(const BenchReport& r, const std::string& path) {
         "    {{\"kind\": \"{}\", \"rays\": {}, \"threads\": {}, \"raygrid_s\": {:.6f}, \"embree_s\": {:.6f}, "
         "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}, "
         "\"judged\": {}, \"raygrid_wrong\": {}, \"embree_wrong\": {}, \"cells_per_ray\": {:.3f}, "
-        "\"tests_per_ray\": {:.3f}}}{}\n",
-        benchRayKindName(row.kind), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
+        "\"tests_per_ray\": {:.3f}{}}}{}\n",
+        rowName(row), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
         mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
         row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, row.judged.judged,
         row.judged.raygridWrong, row.judged.peerWrong, row.cellsPerRay, row.testsPerRay,
+        row.packets ? fmt::format(", \"packet\": {}, \"packet_single_mismatch\": {}, \"embree_flag\": {}",
+                                  int(Grid::kPacketSize), row.packetMismatch,
+                                  row.embreeSeconds > 0 ? (row.embreeCoherent ? "\"coherent\"" : "\"incoherent\"")
+                                                        : "null")
+                    : std::string(),
         i + 1 < r.rows.size() ? "," : "");
   }
   fmt::format_to(f, "  ]\n}}\n");
   writeFileAtomically(path, out, "bench: JSON file '" + path + "'");
+}
+
+// The packet line of a set: raygrid's packets, and Embree's with each context flag, interleaved in
+// every repetition; `single` is raygrid's single-ray answers, which the packets must repeat.
+BenchRow packetRow(const World& world, const EmbreeScene* embree, const BenchRaySet& set, int threads, int repeat,
+                   const BenchResults& single) {
+  BenchRow row;
+  row.kind = set.kind;
+  row.packets = true;
+  row.rays = set.size();
+  row.threads = threads;
+  const TraversalStats counted = countRaygrid(world, set, true);
+  row.cellsPerRay = double(counted.cellsVisited) / double(set.size());
+  row.testsPerRay = double(counted.primTests) / double(set.size());
+  BenchResults ours, theirs, incoherent;
+  double coherentSeconds = 0, incoherentSeconds = 0;
+  for (int k = 0; k < repeat; ++k) {
+    const TraceTiming a = traceRaygridPackets(world, set, threads, ours);
+    row.cpuTime = a.cpuTime;
+    row.raygridSeconds = k == 0 ? a.seconds : std::min(row.raygridSeconds, a.seconds);
+#ifdef RAYGRID_HAVE_EMBREE
+    if (embree) {
+      const TraceTiming b = traceEmbreePackets(*embree, set, threads, true, theirs);
+      const TraceTiming c = traceEmbreePackets(*embree, set, threads, false, incoherent);
+      coherentSeconds = k == 0 ? b.seconds : std::min(coherentSeconds, b.seconds);
+      incoherentSeconds = k == 0 ? c.seconds : std::min(incoherentSeconds, c.seconds);
+    }
+#endif
+  }
+  for (std::size_t i = 0; i < ours.size(); ++i)
+    row.packetMismatch += std::bit_cast<std::uint64_t>(ours[i]) != std::bit_cast<std::uint64_t>(single[i]);
+  if (embree) {
+    row.embreeCoherent = coherentSeconds <= incoherentSeconds;
+    row.embreeSeconds = std::min(coherentSeconds, incoherentSeconds);
+    const BenchResults& peer = row.embreeCoherent ? theirs : incoherent;
+    row.disagree = countDisagreements(ours, peer);
+    row.judged = arbitrate(world, set, ours, peer, kMaxJudged);
+  }
+  return row;
 }
 
 int runBench(const BenchOptions& opt) {
@@ -233,6 +303,10 @@ int runBench(const BenchOptions& opt) {
   }
 #endif
 
+  const EmbreeScene* embreePtr = nullptr;
+#ifdef RAYGRID_HAVE_EMBREE
+  embreePtr = embree.get();
+#endif
   const BenchRays rays = makeBenchRays(world, sceneCamera(desc, world), res.width, res.height, opt.seed);
   report.lightNote = rays.lightNote;
   const BenchRaySet* sets[] = {&rays.primary, &rays.shadow, &rays.secondary};
@@ -283,10 +357,14 @@ int runBench(const BenchOptions& opt) {
               ray.dir.x, ray.dir.y, ray.dir.z, set->tmax[i]);
         }
       report.rows.push_back(row);
+      if (set->kind != BenchRayKind::Secondary) report.rows.push_back(packetRow(world, embreePtr, *set, threads,
+                                                                               report.repeat, ours));
     }
   }
   printReport(report);
   if (!opt.json.empty()) writeJson(report, opt.json);
+  for (const BenchRow& row : report.rows)
+    if (row.packetMismatch) return 4;
   for (const BenchRow& row : report.rows)
     if (report.havePeer && row.rays && double(row.disagree) / double(row.rays) > kMaxDisagreement) return 3;
   return 0;

@@ -2,6 +2,7 @@
 // a preallocated array, nothing else inside the clock.
 #include "raygrid/cli/bench_trace.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 
@@ -60,9 +61,42 @@ TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads
   });
 }
 
-TraversalStats countRaygrid(const World& world, const BenchRaySet& set) {
+TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, int threads, BenchResults& results) {
+  results.assign(set.size(), kInfinity);
+  const Ray* rays = set.rays.data();
+  const double* tmax = set.tmax.data();
+  double* out = results.data();
+  constexpr std::size_t kN = Grid::kPacketSize;
+  if (set.kind == BenchRayKind::Shadow)
+    return timed(set.size(), threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; i += kN) {
+        const std::size_t count = std::min(kN, e - i);
+        const unsigned hit = world.occluded8(rays + i, tmax + i, (1u << count) - 1);
+        for (std::size_t k = 0; k < count; ++k) out[i + k] = hit >> k & 1 ? 1.0 : kInfinity;
+      }
+    });
+  return timed(set.size(), threads, [&](std::size_t b, std::size_t e) {
+    Hit hits[kN];
+    for (std::size_t i = b; i < e; i += kN) {
+      const std::size_t count = std::min(kN, e - i);
+      const unsigned found = world.intersect8(rays + i, tmax + i, (1u << count) - 1, hits);
+      for (std::size_t k = 0; k < count; ++k) out[i + k] = found >> k & 1 ? hits[k].t : kInfinity;
+    }
+  });
+}
+
+TraversalStats countRaygrid(const World& world, const BenchRaySet& set, bool packets) {
   TraversalStats stats;
-  for (std::size_t i = 0; i < set.size(); ++i) {
+  constexpr std::size_t kN = Grid::kPacketSize;
+  Hit hits[kN];
+  for (std::size_t i = 0; packets && i < set.size(); i += kN) {
+    const unsigned valid = (1u << std::min(kN, set.size() - i)) - 1;
+    if (set.kind == BenchRayKind::Shadow)
+      (void)world.occluded8(&set.rays[i], &set.tmax[i], valid, &stats);
+    else
+      (void)world.intersect8(&set.rays[i], &set.tmax[i], valid, hits, &stats);
+  }
+  for (std::size_t i = 0; !packets && i < set.size(); ++i) {
     if (set.kind == BenchRayKind::Shadow)
       (void)world.occluded(set.rays[i], set.tmax[i], &stats);
     else
@@ -95,6 +129,39 @@ TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int th
       RTCRayHit rh = toEmbreeRay(rays[i], tmax[i], 0);
       rtcIntersect1(handle, &context, &rh);
       out[i] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? double(rh.ray.tfar) : kInfinity;
+    }
+  });
+}
+
+TraceTiming traceEmbreePackets(const EmbreeScene& scene, const BenchRaySet& set, int threads, bool coherent,
+                               BenchResults& results) {
+  results.assign(set.size(), kInfinity);
+  const Ray* rays = set.rays.data();
+  const double* tmax = set.tmax.data();
+  double* out = results.data();
+  const RTCScene handle = scene.handle();
+  constexpr std::size_t kN = 8;
+  const bool shadow = set.kind == BenchRayKind::Shadow;
+  return timed(set.size(), threads, [&](std::size_t b, std::size_t e) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    alignas(32) int valid[kN];
+    RTCRayHit8 rh;
+    for (std::size_t i = b; i < e; i += kN) {
+      const std::size_t count = std::min(kN, e - i);
+      for (std::size_t k = 0; k < kN; ++k) {
+        valid[k] = k < count ? -1 : 0;
+        if (k < count) setEmbreeLane(rh, int(k), rays[i + k], tmax[i + k], 0);
+      }
+      if (shadow) {
+        rtcOccluded8(valid, handle, &context, &rh.ray);
+        for (std::size_t k = 0; k < count; ++k) out[i + k] = rh.ray.tfar[k] < 0 ? 1.0 : kInfinity;
+      } else {
+        rtcIntersect8(valid, handle, &context, &rh);
+        for (std::size_t k = 0; k < count; ++k)
+          out[i + k] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ? double(rh.ray.tfar[k]) : kInfinity;
+      }
     }
   });
 }

@@ -18,13 +18,22 @@ struct TraceTiming {
 // threads: 1 traces on the calling thread; n > 1 uses a TBB arena of n threads.
 TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads, BenchResults& results);
 
-// Untimed: what the grid did for this set (cells visited and primitives tested), one thread.
-TraversalStats countRaygrid(const World& world, const BenchRaySet& set);
+// The same rays in packets of eight consecutive ones (the sets are in pixel order), through
+// World::intersect8 / occluded8; the last packet may be partial.
+TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, int threads, BenchResults& results);
+
+// Untimed: what the grid did for this set (cells visited and primitives tested), one thread, ray
+// by ray or in the packets of traceRaygridPackets.
+TraversalStats countRaygrid(const World& world, const BenchRaySet& set, bool packets = false);
 
 #ifdef RAYGRID_HAVE_EMBREE
 // rtcIntersect1 / rtcOccluded1 per ray, the ray converted to float in the loop (a few
 // nanoseconds against the traversal, and what an application would do).
 TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int threads, BenchResults& results);
+// rtcIntersect8 / rtcOccluded8 on the packets traceRaygridPackets makes, with the context flag
+// RTC_INTERSECT_CONTEXT_FLAG_COHERENT or _INCOHERENT (Embree's default).
+TraceTiming traceEmbreePackets(const EmbreeScene& scene, const BenchRaySet& set, int threads, bool coherent,
+                               BenchResults& results);
 #endif
 
 }  // namespace raygrid

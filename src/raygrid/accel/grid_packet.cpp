@@ -1,0 +1,486 @@
+// Packets of up to eight coherent rays walked through the grid together: the top level slice by
+// slice along the packet's dominant axis (Wald et al., "Ray Tracing Animated Scenes using Coherent
+// Grid Traversal", 2006), each cell's triangles tested against the packet's rays in SIMD lanes.
+#include <algorithm>
+#include <bit>
+#include <new>
+#include <type_traits>
+
+#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid_distance.h"
+#include "raygrid/accel/grid_triangle_rays.h"
+#include "raygrid/accel/grid_visitors.h"
+
+namespace raygrid {
+
+namespace {
+
+using gridvisit::AnyVisitor;
+using gridvisit::NearestVisitor;
+
+constexpr int kN = Grid::kPacketSize;
+static_assert(kN == 8, "the lane kernels take eight rays");
+static_assert(sizeof(Triangle) == 9 * sizeof(double) && std::is_standard_layout_v<Triangle>,
+              "the lane kernels read a Triangle as its nine doubles");
+
+// The AVX kernel where the processor has it. RAYGRID_SIMD is read at the first packet query of the
+// process (quadTestAvailable reads it at every call, which would cost a packet more than its
+// setup); both kernels give the same answers bit for bit.
+bool packetLanesAvx() {
+  static const bool avx = quadTestAvailable();
+  return avx;
+}
+
+// What the packet walk reads of the grid; Grid fills it (its members are private).
+struct PacketGrid {
+  WalkLevel top;
+  double hi[3];                  // the grid box's upper corner (top.lo is the lower)
+  const std::uint8_t* distance;  // the packet's octant's field
+  const GridTopCell* cells;
+  const Triangle* triangles;
+  Vec3 frameGrowth, boxStep;
+  bool avx;
+};
+
+// The two queries differ in what a ray keeps and when it is done; the walk is the same.
+double laneLimit(const NearestVisitor& v) { return v.limit; }
+double laneLimit(const AnyVisitor& v) { return v.tmax; }
+// A triangle hit of a lane (t < the lane's limit); true when the ray needs nothing more.
+bool acceptLane(NearestVisitor& v, std::uint32_t ref, double t, double u, double w) {
+  v.accept(t, gridref::key(ref), {PrimKind::Triangle, ref & gridref::kIndexMask}, u, w);
+  return false;
+}
+bool acceptLane(AnyVisitor& v, std::uint32_t, double, double, double) {
+  v.hit = true;
+  return true;
+}
+bool rayDone(const NearestVisitor&) { return false; }  // done only once its slice is
+bool rayDone(const AnyVisitor& v) { return v.hit; }
+
+// The packet's rays lane by lane, and each ray's state: its visitor (best hit, limit, mailbox:
+// exactly what the single-ray query keeps), its clipped [tLow, t1] on the grid (tLow moves forwards
+// past the empty space a leap skips) and, in the current slice, its part of the ray and the cells
+// it covers across the slice.
+template <class Visitor>
+struct Packet {
+  Visitor* vis;
+  unsigned alive = 0;  // rays still walking
+  RayLanes8 lanes;
+  double inv[3][kN];
+  double tLow[kN], t1[kN];
+  double sLo[kN], sHi[kN];  // the ray's part of the slice
+  int cb0[kN], cb1[kN], cc0[kN], cc1[kN];
+  std::uint64_t cells = 0;
+};
+
+// Cell of axis `axis` holding the point at t, clamped: Grid::walk's cellAt.
+inline int cellAt(const WalkLevel& g, double o, double d, double t, int axis) {
+  return int(std::clamp((o + d * t - g.lo[axis]) * g.ics[axis], 0.0, double(g.n[axis] - 1)));
+}
+
+// An unsplit occupied cell's leaf against the rays of `mask`: each triangle once against all of
+// them, in lanes (the leaf's pair padding repeats its last triangle; the repeat is skipped), then
+// the spheres ray by ray through each ray's mailbox, as the single-ray leaf loop does.
+template <class Visitor>
+void leafLanes(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p, std::uint32_t leaf,
+               unsigned mask) {
+  const std::uint32_t first = leaves.offsets[leaf];
+  std::uint32_t i = (first & gridleaf::kOffsetMask) + (first & gridleaf::kBlocked ? 2 : 0);
+  const std::uint32_t end = leaves.offsets[leaf + 1] & gridleaf::kOffsetMask;
+  alignas(32) double limit[kN];
+  for (int k = 0; k < kN; ++k) limit[k] = laneLimit(p.vis[k]);
+  auto groupsOf = [&](unsigned m) {
+    return g.avx ? unsigned((m & 0x0f) != 0) | unsigned((m & 0xf0) != 0) << 1
+                 : unsigned((m & 0x03) != 0) | unsigned((m & 0x0c) != 0) << 1 | unsigned((m & 0x30) != 0) << 2 |
+                       unsigned((m & 0xc0) != 0) << 3;
+  };
+  unsigned groups = groupsOf(mask);
+  const int lanes = std::popcount(mask);
+  std::uint32_t previous = gridref::kSphereBit;
+  for (; i < end; ++i) {
+    const std::uint32_t ref = leaves.refs[i];
+    if (ref & gridref::kSphereBit) break;
+    if (ref == previous) continue;
+    previous = ref;
+    const Triangle& tri = g.triangles[ref & gridref::kIndexMask];
+    alignas(32) double t[kN], u[kN], v[kN];
+    unsigned hits = unsigned(g.avx ? intersectTriangleRaysAvx(&tri.p0.x, p.lanes, groups, limit, t, u, v)
+                                   : intersectTriangleRaysSse2(tri, p.lanes, groups, limit, t, u, v)) &
+                    mask;
+    p.vis[std::countr_zero(mask)].tests += std::uint64_t(lanes);
+    if (!hits) continue;
+    bool finished = false;
+    for (; hits; hits &= hits - 1) {
+      const int k = std::countr_zero(hits);
+      if (acceptLane(p.vis[k], ref, t[k], u[k], v[k])) {
+        mask &= ~(1u << k);
+        finished = true;
+      }
+      limit[k] = laneLimit(p.vis[k]);
+    }
+    if (finished) {
+      if (!mask) return;
+      groups = groupsOf(mask);
+    }
+  }
+  for (; i < end; ++i) {
+    const std::uint32_t ref = leaves.refs[i];
+    for (unsigned m = mask; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      Visitor& vis = p.vis[k];
+      if ((ref & gridref::kMultiCellBit) && !vis.mailbox.firstVisit(ref)) continue;
+      if (vis.test(ref)) mask &= ~(1u << k);
+    }
+  }
+}
+
+// A split occupied cell: each ray of `mask` walks its nested grid alone over [c0[k], c1[k]], as
+// the single-ray walk does.
+template <class Visitor>
+void nestedWalks(const PacketGrid& g, const GridTopCell& tc, const double cellLo[3], Packet<Visitor>& p,
+                 unsigned mask, const double* c0, const double* c1) {
+  WalkLevel nested;
+  for (int a = 0; a < 3; ++a) {
+    nested.lo[a] = cellLo[a];
+    nested.cs[a] = g.top.cs[a] / tc.n[a];
+    nested.ics[a] = tc.n[a] * g.top.ics[a];
+    nested.n[a] = tc.n[a];
+  }
+  for (; mask; mask &= mask - 1) {
+    const int k = std::countr_zero(mask);
+    Visitor& vis = p.vis[k];
+    const double org[3] = {p.lanes.o[0][k], p.lanes.o[1][k], p.lanes.o[2][k]};
+    const double dir[3] = {p.lanes.d[0][k], p.lanes.d[1][k], p.lanes.d[2][k]};
+    const double inv[3] = {p.inv[0][k], p.inv[1][k], p.inv[2][k]};
+    auto leafCell = [&](std::ptrdiff_t l, int, int, int, double, double tLeafExit) {
+      ++vis.cells;
+      return vis.leaf(tc.firstLeaf + std::uint32_t(l), tLeafExit);
+    };
+    walkCells<false>(nested, nullptr, org, dir, inv, c0[k], c1[k], leafCell);
+  }
+}
+
+// The walk. Slice by slice along axis `a` (every ray's component there has the sign `sa`), each
+// ray's part of the slice is [max(tLow, entry), min(t1, exit)], entry and exit its slice faces
+// (base + j·delta, the single walk's boundary arithmetic; the first and last slices are open, as
+// the single walk clamps its cells), so consecutive slices split each ray exactly. The cells a ray
+// covers in a slice are those of its part's two ends on the other axes (monotonic along a ray),
+// clamped as the single walk's entry cell is; the slice's rectangle is their union. Each occupied
+// cell of the rectangle is tested against the rays that cover it and meet its box, so every ray
+// meets at least the primitives of the cells its own walk would, up to the rounding the cells'
+// overlap margin covers (grid.md, "Packets"). A ray is done after a slice once its nearest hit is
+// no further than its part's end (or it reached t1): every primitive it could hit before lies in a
+// slice already tested.
+template <class Visitor>
+void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p, int a, const int sign[3]) {
+  const int b = (a + 1) % 3, c = (a + 2) % 3;
+  const int n = g.top.n[a], sa = sign[a];
+  const int firstSlice = sa > 0 ? 0 : n - 1, lastSlice = sa > 0 ? n - 1 : 0;
+  double base[3][kN], delta[3][kN];
+  for (int ax = 0; ax < 3; ++ax)
+    for (int k = 0; k < kN; ++k) {
+      const bool moves = p.lanes.d[ax][k] != 0;
+      base[ax][k] = moves ? (g.top.lo[ax] - p.lanes.o[ax][k]) * p.inv[ax][k] : kInfinity;
+      delta[ax][k] = moves ? g.top.cs[ax] * p.inv[ax][k] : 0;
+    }
+  // One slice before the first ray's, in case rounding puts a ray's start there.
+  auto sliceOf = [&](int k, double t) { return cellAt(g.top, p.lanes.o[a][k], p.lanes.d[a][k], t, a); };
+  int start = lastSlice;
+  for (unsigned m = p.alive; m; m &= m - 1) {
+    const int k = std::countr_zero(m), s = sliceOf(k, p.tLow[k]);
+    start = sa > 0 ? std::min(start, s) : std::max(start, s);
+  }
+  start = std::clamp(start - sa, 0, n - 1);
+  const std::ptrdiff_t stride[3] = {1, g.top.n[0], std::ptrdiff_t(g.top.n[0]) * g.top.n[1]};
+  for (int s = start; p.alive && s >= 0 && s < n; s += sa) {
+    const int entryFace = sa > 0 ? s : s + 1, exitFace = sa > 0 ? s + 1 : s;
+    unsigned present = 0;
+    int rb0 = g.top.n[b], rb1 = -1, rc0 = g.top.n[c], rc1 = -1;
+    double extLo[3] = {kInfinity, kInfinity, kInfinity}, extHi[3] = {-kInfinity, -kInfinity, -kInfinity};
+    for (unsigned m = p.alive; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      const double tEntry = s == firstSlice ? -kInfinity : base[a][k] + entryFace * delta[a][k];
+      const double tExit = s == lastSlice ? kInfinity : base[a][k] + exitFace * delta[a][k];
+      const double lo = std::max(p.tLow[k], tEntry), hi = std::min(p.t1[k], tExit);
+      if (!(lo <= hi)) {
+        if (p.t1[k] < tEntry) p.alive &= ~(1u << k);  // it ended before this slice
+        continue;
+      }
+      present |= 1u << k;
+      p.sLo[k] = lo;
+      p.sHi[k] = hi;
+      const double ob = p.lanes.o[b][k], db = p.lanes.d[b][k], oc = p.lanes.o[c][k], dc = p.lanes.d[c][k];
+      const double b0 = ob + db * lo, b1 = ob + db * hi, c0 = oc + dc * lo, c1 = oc + dc * hi;
+      extLo[b] = std::min({extLo[b], b0, b1});
+      extHi[b] = std::max({extHi[b], b0, b1});
+      extLo[c] = std::min({extLo[c], c0, c1});
+      extHi[c] = std::max({extHi[c], c0, c1});
+      const int i0 = cellAt(g.top, ob, db, lo, b), i1 = cellAt(g.top, ob, db, hi, b);
+      const int j0 = cellAt(g.top, oc, dc, lo, c), j1 = cellAt(g.top, oc, dc, hi, c);
+      p.cb0[k] = std::min(i0, i1);
+      p.cb1[k] = std::max(i0, i1);
+      p.cc0[k] = std::min(j0, j1);
+      p.cc1[k] = std::max(j0, j1);
+      rb0 = std::min(rb0, p.cb0[k]);
+      rb1 = std::max(rb1, p.cb1[k]);
+      rc0 = std::min(rc0, p.cc0[k]);
+      rc1 = std::max(rc1, p.cc1[k]);
+    }
+    if (!present) continue;
+    int dmin = 255;
+    for (int jc = rc0; jc <= rc1; ++jc)
+      for (int jb = rb0; jb <= rb1; ++jb) {
+        const std::ptrdiff_t cell = s * stride[a] + jb * stride[b] + jc * stride[c];
+        ++p.cells;
+        const int d = g.distance[cell];
+        dmin = std::min(dmin, d);
+        if (d != 0) continue;
+        const GridTopCell tc = g.cells[cell];
+        int idx[3];
+        idx[a] = s;
+        idx[b] = jb;
+        idx[c] = jc;
+        double cellLo[3], boxLo[3], boxHi[3];
+        for (int ax = 0; ax < 3; ++ax) {
+          cellLo[ax] = g.top.lo[ax] + idx[ax] * g.top.cs[ax];
+          const double frameLo = cellLo[ax] - g.frameGrowth[ax];
+          boxLo[ax] = frameLo + tc.box[ax] * g.boxStep[ax];
+          boxHi[ax] = frameLo + tc.box[3 + ax] * g.boxStep[ax];
+        }
+        // The whole packet's part of the slice beside the box: no ray meets it.
+        if (boxHi[b] < extLo[b] || boxLo[b] > extHi[b] || boxHi[c] < extLo[c] || boxLo[c] > extHi[c]) continue;
+        unsigned mask = 0;
+        double c0[kN], c1[kN];
+        for (unsigned m = present & p.alive; m; m &= m - 1) {
+          const int k = std::countr_zero(m);
+          if (jb < p.cb0[k] || jb > p.cb1[k] || jc < p.cc0[k] || jc > p.cc1[k]) continue;
+          // The single walk's clip to the cell's box, over the ray's part of the slice.
+          double t0 = p.sLo[k], t1 = p.sHi[k];
+          for (int ax = 0; ax < 3; ++ax) {
+            const double inv = p.inv[ax][k], o = p.lanes.o[ax][k];
+            const double tLo = (boxLo[ax] - o) * inv, tHi = (boxHi[ax] - o) * inv;
+            const double tNear = inv >= 0 ? tLo : tHi, tFar = inv >= 0 ? tHi : tLo;
+            if (tNear > t0) t0 = tNear;
+            if (tFar < t1) t1 = tFar;
+          }
+          if (t0 > t1) continue;
+          mask |= 1u << k;
+          c0[k] = t0;
+          c1[k] = t1;
+        }
+        if (!mask) continue;
+        if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1)
+          leafLanes(g, leaves, p, tc.firstLeaf, mask);
+        else
+          nestedWalks(g, tc, cellLo, p, mask, c0, c1);
+        for (unsigned m = mask; m; m &= m - 1)
+          if (rayDone(p.vis[std::countr_zero(m)])) p.alive &= ~(1u << std::countr_zero(m));
+      }
+    for (unsigned m = present & p.alive; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      if (p.sHi[k] >= p.t1[k] || p.vis[k].mayStop(p.sHi[k])) p.alive &= ~(1u << k);
+    }
+    if (dmin < 2 || !p.alive) continue;
+    // Every cell of the rectangle is empty, and so is the box from it to dmin − 1 cells further
+    // along each axis in the rays' directions (the union of the cells' empty cubes). Each ray that
+    // is in the slice leaves that box through a far face: the part before is skipped, as the
+    // single walk's leap skips it.
+    const int far[3] = {
+        0, sign[b] > 0 ? rb1 + dmin : rb0 - dmin + 1, sign[c] > 0 ? rc1 + dmin : rc0 - dmin + 1};
+    const int farA = sa > 0 ? s + dmin : s - dmin + 1;
+    int next = sa > 0 ? n : -1;  // the first slice some ray must still visit
+    for (unsigned m = p.alive; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      if (present >> k & 1) {
+        const double leap = std::min({base[a][k] + farA * delta[a][k], base[b][k] + far[1] * delta[b][k],
+                                      base[c][k] + far[2] * delta[c][k]});
+        if (leap > p.tLow[k]) p.tLow[k] = leap;
+        if (p.tLow[k] > p.t1[k]) {
+          p.alive &= ~(1u << k);
+          continue;
+        }
+      }
+      // One slice early, in case rounding puts the ray's point in the next.
+      const int sk = sliceOf(k, p.tLow[k]) - sa;
+      next = sa > 0 ? std::min(next, sk) : std::max(next, sk);
+    }
+    if (sa > 0 ? next > s + 1 : next < s - 1) s = next - sa;
+  }
+}
+
+// Shared by both queries: the single-ray checks and outliers per ray, the packet's eligibility
+// (one octant, a dominant axis every ray moves along), the clip to the grid box, then the walk.
+// Returns false when the packet must go ray by ray.
+template <class Visitor>
+bool tracePacket(const PacketGrid& g, const Grid::Leaves& leaves, std::span<const std::uint32_t> outliers,
+                 bool gridEmpty, const Ray* rays, Packet<Visitor>& p, unsigned todo) {
+  const int octant = directionOctant(rays[std::countr_zero(todo)].dir.x, rays[std::countr_zero(todo)].dir.y,
+                                     rays[std::countr_zero(todo)].dir.z);
+  for (unsigned m = todo; m; m &= m - 1) {
+    const Vec3& d = rays[std::countr_zero(m)].dir;
+    if (directionOctant(d.x, d.y, d.z) != octant) return false;
+  }
+  // The axis along which the first ray crosses the most cells: the others' lateral drift per slice
+  // is then at most a cell or so.
+  const Vec3& d0 = rays[std::countr_zero(todo)].dir;
+  const double cross[3] = {std::abs(d0.x) * g.top.ics[0], std::abs(d0.y) * g.top.ics[1], std::abs(d0.z) * g.top.ics[2]};
+  const int a = cross[0] >= cross[1] ? (cross[0] >= cross[2] ? 0 : 2) : (cross[1] >= cross[2] ? 1 : 2);
+  for (unsigned m = todo; m; m &= m - 1)
+    if (rays[std::countr_zero(m)].dir[a] == 0) return false;
+  const int sign[3] = {octant & 1 ? -1 : 1, octant & 2 ? -1 : 1, octant & 4 ? -1 : 1};
+  for (unsigned m = todo; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    Visitor& vis = p.vis[k];
+    bool done = false;
+    for (std::uint32_t ref : outliers)
+      if (vis.test(ref)) {
+        done = true;
+        break;
+      }
+    if (done || gridEmpty) continue;
+    // Grid::walk's slab clip, the same arithmetic.
+    const Ray& r = rays[k];
+    const double org[3] = {r.origin.x, r.origin.y, r.origin.z}, dir[3] = {r.dir.x, r.dir.y, r.dir.z};
+    double t0 = 0, t1 = vis.tmax;
+    bool in = true;
+    for (int ax = 0; ax < 3; ++ax) {
+      const double inv = 1.0 / dir[ax];
+      double tn = (g.top.lo[ax] - org[ax]) * inv, tf = (g.hi[ax] - org[ax]) * inv;
+      if (tn > tf) std::swap(tn, tf);
+      if (tn > t0) t0 = tn;
+      if (tf < t1) t1 = tf;
+      if (t0 > t1) {
+        in = false;
+        break;
+      }
+    }
+    if (!in) continue;
+    p.alive |= 1u << k;
+    p.tLow[k] = t0;
+    p.t1[k] = t1;
+  }
+  if (p.alive) walkPacket(g, leaves, p, a, sign);
+  return true;
+}
+
+// The packet's rays lane by lane; lanes of rays not in `todo` repeat a ray that is, so that every
+// lane computes finite values (their results are masked off).
+template <class Visitor>
+void loadLanes(Packet<Visitor>& p, const Ray* rays, unsigned todo) {
+  const int any = std::countr_zero(todo);
+  for (int k = 0; k < kN; ++k) {
+    const Ray& r = rays[todo >> k & 1 ? k : any];
+    const double o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.dir.x, r.dir.y, r.dir.z};
+    for (int ax = 0; ax < 3; ++ax) {
+      p.lanes.o[ax][k] = o[ax];
+      p.lanes.d[ax][k] = d[ax];
+      p.inv[ax][k] = 1.0 / d[ax];
+    }
+  }
+}
+
+// Rays that the single-ray queries turn away at once give no hit; they are left out of `todo`.
+unsigned validRays(const Ray* rays, const double* tmax, unsigned valid) {
+  unsigned todo = 0;
+  for (int k = 0; k < kN; ++k)
+    if ((valid >> k & 1) && tmax[k] > 0 && isFinite(rays[k].origin) && isFinite(rays[k].dir)) todo |= 1u << k;
+  return todo;
+}
+
+// Eight visitors on the stack without eight constructions of their mailboxes' tables.
+template <class Visitor>
+struct Visitors {
+  static_assert(std::is_trivially_destructible_v<Visitor>);
+  alignas(Visitor) unsigned char storage[kN * sizeof(Visitor)];
+  Visitors(const Grid::Leaves& l, const Triangle* tr, const Sphere* sp, const Ray* rays, const double* tmax,
+           unsigned todo) {
+    const int any = std::countr_zero(todo);
+    for (int k = 0; k < kN; ++k) {
+      const int j = todo >> k & 1 ? k : any;
+      new (storage + k * sizeof(Visitor)) Visitor(l, tr, sp, rays[j], tmax[j]);
+    }
+  }
+  Visitor* data() { return std::launder(reinterpret_cast<Visitor*>(storage)); }
+};
+
+// The packet's view of the grid, its distance field that of the first valid ray's octant (the
+// packet is walked together only when every ray shares it).
+PacketGrid packetGrid(const Box& bounds, const Vec3& cellSize, const Vec3& invCellSize, GridResolution res,
+                      const std::uint8_t* distances, const GridTopCell* cells, const Triangle* triangles,
+                      const Vec3& frameGrowth, const Vec3& boxStep, const Vec3& d) {
+  const std::size_t count = std::size_t(res.nx) * res.ny * res.nz;
+  return {{{bounds.lo.x, bounds.lo.y, bounds.lo.z},
+           {cellSize.x, cellSize.y, cellSize.z},
+           {invCellSize.x, invCellSize.y, invCellSize.z},
+           {res.nx, res.ny, res.nz}},
+          {bounds.hi.x, bounds.hi.y, bounds.hi.z},
+          distances + std::size_t(directionOctant(d.x, d.y, d.z)) * count,
+          cells,
+          triangles,
+          frameGrowth,
+          boxStep,
+          packetLanesAvx()};
+}
+
+// One query over a packet: its visitors, the walk (or the single-ray query `single` ray by ray
+// when the packet cannot be walked together), then each ray's answer through `answer`.
+template <class Visitor, class Single, class Answer>
+unsigned packetQuery(const PacketGrid& g, const Grid::Leaves& leaves, const Sphere* spheres,
+                     std::span<const std::uint32_t> outliers, bool gridEmpty, const Ray* rays, const double* tmax,
+                     unsigned todo, TraversalStats* stats, Single&& single, Answer&& answer) {
+  Visitors<Visitor> visitors(leaves, g.triangles, spheres, rays, tmax, todo);
+  Packet<Visitor> p;
+  p.vis = visitors.data();
+  loadLanes(p, rays, todo);
+  unsigned result = 0;
+  if (!tracePacket(g, leaves, outliers, gridEmpty, rays, p, todo)) {
+    for (unsigned m = todo; m; m &= m - 1)
+      if (single(std::countr_zero(m))) result |= 1u << std::countr_zero(m);
+    return result;
+  }
+  std::uint64_t cells = p.cells, tests = 0;
+  for (unsigned m = todo; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    cells += p.vis[k].cells;
+    tests += p.vis[k].tests;
+    if (answer(k, p.vis[k])) result |= 1u << k;
+  }
+  if (stats) {
+    stats->cellsVisited += cells;
+    stats->primTests += tests;
+  }
+  return result;
+}
+
+}  // namespace
+
+unsigned Grid::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
+                          TraversalStats* stats) const {
+  const unsigned todo = validRays(rays, tmax, valid);
+  if (!todo) return 0;
+  const PacketGrid g = packetGrid(m_bounds, m_cellSize, m_invCellSize, m_res, m_distance.data(), m_top.data(),
+                                  m_triangles.data(), m_boxFrameGrowth, m_boxStep, rays[std::countr_zero(todo)].dir);
+  return packetQuery<NearestVisitor>(
+      g, leafView(), m_spheres.data(), m_outliers, m_topRefs == 0, rays, tmax, todo, stats,
+      [&](int k) {
+        const auto h = intersect(rays[k], tmax[k], stats);
+        if (h) hits[k] = *h;
+        return h.has_value();
+      },
+      [&](int k, const NearestVisitor& v) {
+        if (v.found) hits[k] = v.best;
+        return v.found;
+      });
+}
+
+unsigned Grid::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
+  const unsigned todo = validRays(rays, tmax, valid);
+  if (!todo) return 0;
+  const PacketGrid g = packetGrid(m_bounds, m_cellSize, m_invCellSize, m_res, m_distance.data(), m_top.data(),
+                                  m_triangles.data(), m_boxFrameGrowth, m_boxStep, rays[std::countr_zero(todo)].dir);
+  return packetQuery<AnyVisitor>(
+      g, leafView(), m_spheres.data(), m_outliers, m_topRefs == 0, rays, tmax, todo, stats,
+      [&](int k) { return occluded(rays[k], tmax[k], stats); }, [](int, const AnyVisitor& v) { return v.hit; });
+}
+
+}  // namespace raygrid
