@@ -3,6 +3,7 @@
 // Grid Traversal", 2006), each cell's triangles tested against the packet's rays in SIMD lanes.
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 #include <new>
 #include <type_traits>
 
@@ -29,6 +30,11 @@ static_assert(sizeof(Triangle) == 9 * sizeof(double) && std::is_standard_layout_
 bool packetLanesAvx() {
   static const bool avx = quadTestAvailable();
   return avx;
+}
+
+int packetMaxCells() {
+  static const int cells = std::getenv("RAYGRID_PACKET_CELLS") ? std::atoi(std::getenv("RAYGRID_PACKET_CELLS")) : 16;
+  return cells;
 }
 
 // What the packet walk reads of the grid; Grid fills it (its members are private).
@@ -59,8 +65,7 @@ bool rayDone(const AnyVisitor& v) { return v.hit; }
 
 // The packet's rays lane by lane, and each ray's state: its visitor (best hit, limit, mailbox:
 // exactly what the single-ray query keeps), its clipped [tLow, t1] on the grid (tLow moves forwards
-// past the empty space a leap skips) and, in the current slice, its part of the ray and the cells
-// it covers across the slice.
+// past the empty space a leap skips) and, in the current slice, its part of the ray.
 template <class Visitor>
 struct Packet {
   Visitor* vis;
@@ -69,7 +74,6 @@ struct Packet {
   double inv[3][kN];
   double tLow[kN], t1[kN];
   double sLo[kN], sHi[kN];  // the ray's part of the slice
-  int cb0[kN], cb1[kN], cc0[kN], cc1[kN];
   std::uint64_t cells = 0;
 };
 
@@ -160,73 +164,99 @@ void nestedWalks(const PacketGrid& g, const GridTopCell& tc, const double cellLo
   }
 }
 
-// The walk. Slice by slice along axis `a` (every ray's component there has the sign `sa`), each
-// ray's part of the slice is [max(tLow, entry), min(t1, exit)], entry and exit its slice faces
-// (base + j·delta, the single walk's boundary arithmetic; the first and last slices are open, as
-// the single walk clamps its cells), so consecutive slices split each ray exactly. The cells a ray
-// covers in a slice are those of its part's two ends on the other axes (monotonic along a ray),
-// clamped as the single walk's entry cell is; the slice's rectangle is their union. Each occupied
-// cell of the rectangle is tested against the rays that cover it and meet its box, so every ray
-// meets at least the primitives of the cells its own walk would, up to the rounding the cells'
-// overlap margin covers (grid.md, "Packets"). A ray is done after a slice once its nearest hit is
-// no further than its part's end (or it reached t1): every primitive it could hit before lies in a
-// slice already tested.
+// The walk. Slice by slice along axis `a` (every ray's component there has the sign `sa`), the
+// rays bounded by a frustum: on each other axis the coordinate of ray k at the j-th face from the
+// start is A_k + j·B_k, so min A + j·min B and max A + j·max B bound every ray (j ≥ 0), and the
+// cells between those bounds at a slice's two faces, clamped as the single walk clamps its cells,
+// hold every cell a ray crosses there (up to the rounding the cells' overlap margin covers: grid.md,
+// "Packets"). That costs the same whatever the number of rays. Each occupied cell of the rectangle
+// is then tested against the rays in the slice that meet its box, over each ray's part of the slice,
+// [max(tLow, entry), min(t1, exit)], entry and exit its slice faces (base + j·delta, the single
+// walk's boundary arithmetic; the first and last slices are open), so that consecutive slices split
+// each ray exactly. A ray is done after a slice once its nearest hit is no further than its part's
+// end (or the slice is its last): every primitive it could hit before lies in a slice already
+// tested. An empty rectangle at distance d ≥ 2 in the octant's field lets the walk leap the slices
+// whose rectangles stay inside the empty box from it to d − 1 cells further along each axis.
 template <class Visitor>
-void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p, int a, const int sign[3]) {
-  const int b = (a + 1) % 3, c = (a + 2) % 3;
+bool walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p, int a, const int sign[3]) {
+  const int lat[2] = {(a + 1) % 3, (a + 2) % 3};
   const int n = g.top.n[a], sa = sign[a];
   const int firstSlice = sa > 0 ? 0 : n - 1, lastSlice = sa > 0 ? n - 1 : 0;
-  double base[3][kN], delta[3][kN];
-  for (int ax = 0; ax < 3; ++ax)
-    for (int k = 0; k < kN; ++k) {
-      const bool moves = p.lanes.d[ax][k] != 0;
-      base[ax][k] = moves ? (g.top.lo[ax] - p.lanes.o[ax][k]) * p.inv[ax][k] : kInfinity;
-      delta[ax][k] = moves ? g.top.cs[ax] * p.inv[ax][k] : 0;
-    }
-  // One slice before the first ray's, in case rounding puts a ray's start there.
-  auto sliceOf = [&](int k, double t) { return cellAt(g.top, p.lanes.o[a][k], p.lanes.d[a][k], t, a); };
-  int start = lastSlice;
-  for (unsigned m = p.alive; m; m &= m - 1) {
-    const int k = std::countr_zero(m), s = sliceOf(k, p.tLow[k]);
-    start = sa > 0 ? std::min(start, s) : std::max(start, s);
+  double base[kN], delta[kN];
+  for (int k = 0; k < kN; ++k) {
+    base[k] = (g.top.lo[a] - p.lanes.o[a][k]) * p.inv[a][k];
+    delta[k] = g.top.cs[a] * p.inv[a][k];
   }
-  start = std::clamp(start - sa, 0, n - 1);
-  const std::ptrdiff_t stride[3] = {1, g.top.n[0], std::ptrdiff_t(g.top.n[0]) * g.top.n[1]};
-  for (int s = start; p.alive && s >= 0 && s < n; s += sa) {
-    const int entryFace = sa > 0 ? s : s + 1, exitFace = sa > 0 ? s + 1 : s;
-    unsigned present = 0;
-    int rb0 = g.top.n[b], rb1 = -1, rc0 = g.top.n[c], rc1 = -1;
-    double extLo[3] = {kInfinity, kInfinity, kInfinity}, extHi[3] = {-kInfinity, -kInfinity, -kInfinity};
+  auto entryOf = [&](int k, int s) {
+    return s == firstSlice ? -kInfinity : base[k] + (sa > 0 ? s : s + 1) * delta[k];
+  };
+  auto exitOf = [&](int k, int s) { return s == lastSlice ? kInfinity : base[k] + (sa > 0 ? s + 1 : s) * delta[k]; };
+  // The slice that holds t by those faces: the cell of the point, moved by one where rounding put
+  // the point across a face.
+  auto sliceOf = [&](int k, double t) {
+    int s = cellAt(g.top, p.lanes.o[a][k], p.lanes.d[a][k], t, a);
+    if (t < entryOf(k, s))
+      s -= sa;
+    else if (t > exitOf(k, s))
+      s += sa;
+    return std::clamp(s, 0, n - 1);
+  };
+  // Slices in walking order: rank r is slice firstSlice + sa·r.
+  auto rank = [&](int s) { return sa > 0 ? s : n - 1 - s; };
+  int first[kN], last[kN];  // each ray's first and last slice, by rank
+  int start = n, end = -1;
+  for (unsigned m = p.alive; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    first[k] = rank(sliceOf(k, p.tLow[k]));
+    last[k] = rank(sliceOf(k, p.t1[k]));
+    start = std::min(start, first[k]);
+    end = std::max(end, last[k]);
+  }
+  // The frustum, from the start slice's entry face.
+  const int startFace = sa > 0 ? start : n - start;
+  double minA[2], maxA[2], minB[2], maxB[2];
+  for (int l = 0; l < 2; ++l) {
+    const int ax = lat[l];
+    minA[l] = minB[l] = kInfinity;
+    maxA[l] = maxB[l] = -kInfinity;
     for (unsigned m = p.alive; m; m &= m - 1) {
       const int k = std::countr_zero(m);
-      const double tEntry = s == firstSlice ? -kInfinity : base[a][k] + entryFace * delta[a][k];
-      const double tExit = s == lastSlice ? kInfinity : base[a][k] + exitFace * delta[a][k];
-      const double lo = std::max(p.tLow[k], tEntry), hi = std::min(p.t1[k], tExit);
-      if (!(lo <= hi)) {
-        if (p.t1[k] < tEntry) p.alive &= ~(1u << k);  // it ended before this slice
-        continue;
-      }
-      present |= 1u << k;
-      p.sLo[k] = lo;
-      p.sHi[k] = hi;
-      const double ob = p.lanes.o[b][k], db = p.lanes.d[b][k], oc = p.lanes.o[c][k], dc = p.lanes.d[c][k];
-      const double b0 = ob + db * lo, b1 = ob + db * hi, c0 = oc + dc * lo, c1 = oc + dc * hi;
-      extLo[b] = std::min({extLo[b], b0, b1});
-      extHi[b] = std::max({extHi[b], b0, b1});
-      extLo[c] = std::min({extLo[c], c0, c1});
-      extHi[c] = std::max({extHi[c], c0, c1});
-      const int i0 = cellAt(g.top, ob, db, lo, b), i1 = cellAt(g.top, ob, db, hi, b);
-      const int j0 = cellAt(g.top, oc, dc, lo, c), j1 = cellAt(g.top, oc, dc, hi, c);
-      p.cb0[k] = std::min(i0, i1);
-      p.cb1[k] = std::max(i0, i1);
-      p.cc0[k] = std::min(j0, j1);
-      p.cc1[k] = std::max(j0, j1);
-      rb0 = std::min(rb0, p.cb0[k]);
-      rb1 = std::max(rb1, p.cb1[k]);
-      rc0 = std::min(rc0, p.cc0[k]);
-      rc1 = std::max(rc1, p.cc1[k]);
+      const double o = p.lanes.o[ax][k], d = p.lanes.d[ax][k];
+      const double A = o + d * (base[k] + startFace * delta[k]), B = d * (sa * delta[k]);
+      minA[l] = std::min(minA[l], A);
+      maxA[l] = std::max(maxA[l], A);
+      minB[l] = std::min(minB[l], B);
+      maxB[l] = std::max(maxB[l], B);
     }
-    if (!present) continue;
+  }
+  // The cells of lateral axis l the frustum covers between faces j and j + 1 from the start.
+  auto cellOf = [&](int l, double x) {
+    const int ax = lat[l];
+    return int(std::clamp((x - g.top.lo[ax]) * g.top.ics[ax], 0.0, double(g.top.n[ax] - 1)));
+  };
+  auto span = [&](int l, int j, double& lo, double& hi) {
+    lo = std::min(minA[l] + j * minB[l], minA[l] + (j + 1) * minB[l]);
+    hi = std::max(maxA[l] + j * maxB[l], maxA[l] + (j + 1) * maxB[l]);
+  };
+  // Rays too far apart for their frustum to stay narrow (shadow rays from distant surfaces) would
+  // each pay for the others' cells: the packet goes ray by ray instead.
+  for (const int j : {0, end - start}) {
+    double lo0, hi0, lo1, hi1;
+    span(0, j, lo0, hi0);
+    span(1, j, lo1, hi1);
+    if ((cellOf(0, hi0) - cellOf(0, lo0) + 1) * (cellOf(1, hi1) - cellOf(1, lo1) + 1) > packetMaxCells()) return false;
+  }
+  const std::ptrdiff_t stride[3] = {1, g.top.n[0], std::ptrdiff_t(g.top.n[0]) * g.top.n[1]};
+  const int b = lat[0], c = lat[1];
+  for (int r = start; r <= end && p.alive; ++r) {
+    const int s = sa > 0 ? r : n - 1 - r, j = r - start;
+    double extLo[2], extHi[2];
+    span(0, j, extLo[0], extHi[0]);
+    span(1, j, extLo[1], extHi[1]);
+    const int rb0 = cellOf(0, extLo[0]), rb1 = cellOf(0, extHi[0]);
+    const int rc0 = cellOf(1, extLo[1]), rc1 = cellOf(1, extHi[1]);
+    unsigned present = 0;  // the alive rays in this slice, their parts computed at its first occupied cell
+    bool parts = false;
     int dmin = 255;
     for (int jc = rc0; jc <= rc1; ++jc)
       for (int jb = rb0; jb <= rb1; ++jb) {
@@ -247,13 +277,22 @@ void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
           boxLo[ax] = frameLo + tc.box[ax] * g.boxStep[ax];
           boxHi[ax] = frameLo + tc.box[3 + ax] * g.boxStep[ax];
         }
-        // The whole packet's part of the slice beside the box: no ray meets it.
-        if (boxHi[b] < extLo[b] || boxLo[b] > extHi[b] || boxHi[c] < extLo[c] || boxLo[c] > extHi[c]) continue;
+        // The whole frustum's part of the slice beside the box: no ray meets it.
+        if (boxHi[b] < extLo[0] || boxLo[b] > extHi[0] || boxHi[c] < extLo[1] || boxLo[c] > extHi[1]) continue;
+        if (!parts) {
+          parts = true;
+          for (unsigned m = p.alive; m; m &= m - 1) {
+            const int k = std::countr_zero(m);
+            if (r < first[k] || r > last[k]) continue;
+            present |= 1u << k;
+            p.sLo[k] = std::max(p.tLow[k], entryOf(k, s));
+            p.sHi[k] = std::min(p.t1[k], exitOf(k, s));
+          }
+        }
         unsigned mask = 0;
         double c0[kN], c1[kN];
         for (unsigned m = present & p.alive; m; m &= m - 1) {
           const int k = std::countr_zero(m);
-          if (jb < p.cb0[k] || jb > p.cb1[k] || jc < p.cc0[k] || jc > p.cc1[k]) continue;
           // The single walk's clip to the cell's box, over the ray's part of the slice.
           double t0 = p.sLo[k], t1 = p.sHi[k];
           for (int ax = 0; ax < 3; ++ax) {
@@ -276,36 +315,27 @@ void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
         for (unsigned m = mask; m; m &= m - 1)
           if (rayDone(p.vis[std::countr_zero(m)])) p.alive &= ~(1u << std::countr_zero(m));
       }
-    for (unsigned m = present & p.alive; m; m &= m - 1) {
-      const int k = std::countr_zero(m);
-      if (p.sHi[k] >= p.t1[k] || p.vis[k].mayStop(p.sHi[k])) p.alive &= ~(1u << k);
-    }
-    if (dmin < 2 || !p.alive) continue;
-    // Every cell of the rectangle is empty, and so is the box from it to dmin − 1 cells further
-    // along each axis in the rays' directions (the union of the cells' empty cubes). Each ray that
-    // is in the slice leaves that box through a far face: the part before is skipped, as the
-    // single walk's leap skips it.
-    const int far[3] = {
-        0, sign[b] > 0 ? rb1 + dmin : rb0 - dmin + 1, sign[c] > 0 ? rc1 + dmin : rc0 - dmin + 1};
-    const int farA = sa > 0 ? s + dmin : s - dmin + 1;
-    int next = sa > 0 ? n : -1;  // the first slice some ray must still visit
     for (unsigned m = p.alive; m; m &= m - 1) {
       const int k = std::countr_zero(m);
-      if (present >> k & 1) {
-        const double leap = std::min({base[a][k] + farA * delta[a][k], base[b][k] + far[1] * delta[b][k],
-                                      base[c][k] + far[2] * delta[c][k]});
-        if (leap > p.tLow[k]) p.tLow[k] = leap;
-        if (p.tLow[k] > p.t1[k]) {
-          p.alive &= ~(1u << k);
-          continue;
-        }
-      }
-      // One slice early, in case rounding puts the ray's point in the next.
-      const int sk = sliceOf(k, p.tLow[k]) - sa;
-      next = sa > 0 ? std::min(next, sk) : std::max(next, sk);
+      if (r >= last[k] || ((present >> k & 1) && p.vis[k].mayStop(p.sHi[k]))) p.alive &= ~(1u << k);
     }
-    if (sa > 0 ? next > s + 1 : next < s - 1) s = next - sa;
+    if (dmin < 2) continue;
+    // Every cell of the rectangle is empty, and so is the box from it to dmin − 1 cells further
+    // along each axis in the rays' directions (the union of the cells' empty cubes): the slices
+    // whose rectangles stay inside that box are skipped.
+    const int hiB = sign[b] > 0 ? rb1 + dmin - 1 : rb1, loB = sign[b] > 0 ? rb0 : rb0 - dmin + 1;
+    const int hiC = sign[c] > 0 ? rc1 + dmin - 1 : rc1, loC = sign[c] > 0 ? rc0 : rc0 - dmin + 1;
+    int skip = 0;
+    while (skip + 1 < dmin && r + skip + 1 <= end) {
+      double lo0, hi0, lo1, hi1;
+      span(0, j + skip + 1, lo0, hi0);
+      span(1, j + skip + 1, lo1, hi1);
+      if (cellOf(0, lo0) < loB || cellOf(0, hi0) > hiB || cellOf(1, lo1) < loC || cellOf(1, hi1) > hiC) break;
+      ++skip;
+    }
+    r += skip;
   }
+  return true;
 }
 
 // Shared by both queries: the single-ray checks and outliers per ray, the packet's eligibility
@@ -340,11 +370,11 @@ bool tracePacket(const PacketGrid& g, const Grid::Leaves& leaves, std::span<cons
     if (done || gridEmpty) continue;
     // Grid::walk's slab clip, the same arithmetic.
     const Ray& r = rays[k];
-    const double org[3] = {r.origin.x, r.origin.y, r.origin.z}, dir[3] = {r.dir.x, r.dir.y, r.dir.z};
+    const double org[3] = {r.origin.x, r.origin.y, r.origin.z};
     double t0 = 0, t1 = vis.tmax;
     bool in = true;
     for (int ax = 0; ax < 3; ++ax) {
-      const double inv = 1.0 / dir[ax];
+      const double inv = p.inv[ax][k];
       double tn = (g.top.lo[ax] - org[ax]) * inv, tf = (g.hi[ax] - org[ax]) * inv;
       if (tn > tf) std::swap(tn, tf);
       if (tn > t0) t0 = tn;
@@ -359,8 +389,7 @@ bool tracePacket(const PacketGrid& g, const Grid::Leaves& leaves, std::span<cons
     p.tLow[k] = t0;
     p.t1[k] = t1;
   }
-  if (p.alive) walkPacket(g, leaves, p, a, sign);
-  return true;
+  return !p.alive || walkPacket(g, leaves, p, a, sign);
 }
 
 // The packet's rays lane by lane; lanes of rays not in `todo` repeat a ray that is, so that every
