@@ -80,14 +80,14 @@ def bench(results_dir, md, png, res, repeat):
         f"Machine: {machine}. Run: {date}. {res}x{res} primary rays (pixel centres), one shadow ray to the "
         f"first light and one cosine secondary ray per primary hit; best of {repeat} interleaved repetitions; "
         "1 thread = thread CPU time, more threads = wall time. Embree 3.13 (Debian), default build quality, "
-        "`rtcIntersect1`/`rtcOccluded1`. Ratio = raygrid time / Embree time (lower is better; < 1 means raygrid "
+        "`rtcIntersect1`/`rtcOccluded1` (packets: below each table). Ratio = raygrid time / Embree time (lower is better; < 1 means raygrid "
         "is faster). `disagree` = largest share of rays, over the three kinds, on which the two differ (hit vs miss "
         "or t beyond 1e-4 relative); after the slash, the largest share on which raygrid differs from the double "
         "brute force by the same rule (judged on up to 2000 disagreeing rays per kind). Geometry and rays are "
         "rounded to float for both peers, so both trace the same scene. " + simd_note(runs),
         "",
     ]
-    geo, default_geo = {}, {}
+    geo, default_geo, packet_geo = {}, {}, {}
     for threads in thread_counts:
         lines += [
             f"### {threads} thread{'s' if threads > 1 else ''}",
@@ -125,17 +125,70 @@ def bench(results_dir, md, png, res, repeat):
                   f"primary {g['primary']:.2f}, shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}; "
                   f"the {dn} default-size scenes: primary {dg['primary']:.2f}, shadow {dg['shadow']:.2f}, "
                   f"secondary {dg['secondary']:.2f}.", ""]
+        packet_lines, packet_geo[threads] = packet_table(runs, threads)
+        lines += packet_lines
     lines += ["![Mrays/s against primitive count, 1 thread](images/spd-mrays.png)", ""]
     replace_section(md, "spd-bench", "\n".join(lines))
     if png != "-":
         plot(runs, png, res, results_dir)
     g = geo.get(1) or geo[thread_counts[0]]
     dg, dn = default_geo.get(1) or default_geo[thread_counts[0]]
+    pg = packet_geo.get(1) or packet_geo[thread_counts[0]]
+    if pg:
+        (pa, pn), (pd, pdn) = pg
+        print(f"packets of 8 (1 thread): geomean time ratio raygrid/embree, all {pn} files: primary "
+              f"{pa['primary']:.2f}, shadow {pa['shadow']:.2f}" + (
+                  f"; default-size scenes ({pdn}): primary {pd['primary']:.2f}, shadow {pd['shadow']:.2f}"
+                  if pdn else ""))
     if dn:
         print(f"default-size scenes ({dn}): geomean time ratio raygrid/embree (1 thread): primary "
               f"{dg['primary']:.2f}, shadow {dg['shadow']:.2f}, secondary {dg['secondary']:.2f}")
     print(f"geomean time ratio raygrid/embree (1 thread): primary {g['primary']:.2f}, "
           f"shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}")
+
+
+def packet_table(runs, threads):
+    """The packet lines (primary8, shadow8) beside the single-ray ones, and their geometric means
+    ((all, count), (default sizes, count)); ([], None) when the runs have no packet lines."""
+    if not any(row_of(d, "primary8", threads) for d in runs):
+        return [], None
+    flags = sorted({r.get("embree_flag") for d in runs for r in d["results"] if r.get("packet") and r.get("embree_flag")})
+    lines = [
+        f"Packets, {threads} thread{'s' if threads > 1 else ''}: 8 consecutive rays of each set per call (the sets are "
+        "in pixel order), raygrid `World::intersect8`/`occluded8` against Embree `rtcIntersect8`/`rtcOccluded8`, "
+        "Embree timed with both context flags and the faster one counted (flags that won: "
+        + (", ".join(f"`{f}`" for f in flags) or "none") + "). Mrays/s: raygrid packets / raygrid single / Embree "
+        "packets / Embree single; ratio = raygrid packets / Embree packets, in time.",
+        "",
+        "| scene | primary Mrays/s rg8 / rg1 / em8 / em1 (ratio) | shadow Mrays/s rg8 / rg1 / em8 / em1 (ratio) "
+        "| Embree flag primary / shadow | packets = single rays |",
+        "|---|---|---|---|---|",
+    ]
+    ratios = {"primary": [], "shadow": []}
+    default_ratios = {"primary": [], "shadow": []}
+    for d in runs:
+        cells, flag, same = [], [], True
+        for kind in ("primary", "shadow"):
+            p, one = row_of(d, kind + "8", threads), row_of(d, kind, threads)
+            if p is None or one is None:
+                cells.append("-")
+                flag.append("-")
+                continue
+            ratios[kind].append(p["ratio"])
+            if d["name"] in DEFAULT_SIZES:
+                default_ratios[kind].append(p["ratio"])
+            same = same and p.get("packet_single_mismatch", 0) == 0
+            cells.append(f"{p['raygrid_mrays']:.2f} / {one['raygrid_mrays']:.2f} / {p['embree_mrays']:.2f} / "
+                         f"{one['embree_mrays']:.2f} ({p['ratio']:.2f})")
+            flag.append(p.get("embree_flag") or "-")
+        lines.append(f"| {d['name']} | " + " | ".join(cells) + f" | {' / '.join(flag)} | {'yes' if same else 'NO'} |")
+    all_geo = {k: geomean(v) for k, v in ratios.items()}
+    default_geo = {k: geomean(v) for k, v in default_ratios.items()}
+    lines += ["", f"Geometric mean of the packets' time ratio raygrid/Embree, {threads} thread(s), all "
+              f"{len(ratios['primary'])} files: primary {all_geo['primary']:.2f}, shadow {all_geo['shadow']:.2f}; "
+              f"the {len(default_ratios['primary'])} default-size scenes: primary {default_geo['primary']:.2f}, "
+              f"shadow {default_geo['shadow']:.2f}.", ""]
+    return lines, ((all_geo, len(ratios["primary"])), (default_geo, len(default_ratios["primary"])))
 
 
 def plot(runs, png, res, data_dir):

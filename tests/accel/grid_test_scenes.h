@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -135,6 +136,25 @@ inline GeneratedScene awkwardMix(std::uint64_t seed) {
   big.radius = 0.3;
   s.spheres.push_back(big);
   return s;
+}
+
+// Triangles that stress the comparisons: random ones, ones the ray meets on an edge or a vertex,
+// degenerate ones (a segment, a point), and ones with infinite or NaN coordinates.
+inline Triangle drawTriangle(Draw& d, const Ray& r, int kind) {
+  const Box unit{{-1, -1, -1}, {1, 1, 1}};
+  const Vec3 a = d.inBox(unit), b = d.inBox(unit), c = d.inBox(unit);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const Vec3 onRay = r.origin + r.dir * d.range(-0.5, 3);
+  switch (kind) {
+    case 0: return Triangle::fromVertices(a, b, c);
+    case 1: return Triangle::fromVertices(onRay, b, c);               // the ray through a vertex
+    case 2: return Triangle::fromVertices(onRay - (b - onRay), b, c);  // through the edge's midpoint
+    case 3: return Triangle::fromVertices(a, b, b);                   // a segment
+    case 4: return Triangle::fromVertices(a, a, a);                   // a point
+    case 5: return Triangle{a, b - a, {inf, 0, 1}};
+    case 6: return Triangle{a, {nan, 1, 0}, c - a};
+    default: return Triangle::fromVertices(a, a + r.dir, c);          // the ray's direction in its plane
+  }
 }
 
 struct TestRay {

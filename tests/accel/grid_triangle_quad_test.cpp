@@ -26,25 +26,6 @@ TriangleQuad quadOf(const Triangle (&t)[4]) {
   return q;
 }
 
-// Triangles that stress the comparisons: random ones, ones the ray meets on an edge or a vertex,
-// degenerate ones (a segment, a point), and ones with infinite or NaN coordinates.
-Triangle drawTriangle(Draw& d, const Ray& r, int kind) {
-  const Box unit{{-1, -1, -1}, {1, 1, 1}};
-  const Vec3 a = d.inBox(unit), b = d.inBox(unit), c = d.inBox(unit);
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const Vec3 onRay = r.origin + r.dir * d.range(-0.5, 3);
-  switch (kind) {
-    case 0: return Triangle::fromVertices(a, b, c);
-    case 1: return Triangle::fromVertices(onRay, b, c);               // the ray through a vertex
-    case 2: return Triangle::fromVertices(onRay - (b - onRay), b, c);  // through the edge's midpoint
-    case 3: return Triangle::fromVertices(a, b, b);                   // a segment
-    case 4: return Triangle::fromVertices(a, a, a);                   // a point
-    case 5: return Triangle{a, b - a, {inf, 0, 1}};
-    case 6: return Triangle{a, {nan, 1, 0}, c - a};
-    default: return Triangle::fromVertices(a, a + r.dir, c);          // the ray's direction in its plane
-  }
-}
-
 TEST(GridTriangleQuad, AvxAnswersBitForBitAsTheScalarTest) {
   if (!cpuHasAvx()) GTEST_SKIP() << "this processor has no AVX: grids use the SSE2 pairs only";
   Draw d(2026);
@@ -52,7 +33,7 @@ TEST(GridTriangleQuad, AvxAnswersBitForBitAsTheScalarTest) {
   for (int i = 0; i < 20000; ++i) {
     const Ray r{d.inBox(Box{{-2, -2, -2}, {2, 2, 2}}), d.direction() * d.range(0.1, 10)};
     Triangle t[4];
-    for (auto& tri : t) tri = drawTriangle(d, r, int(d.uniform() * 8));
+    for (auto& tri : t) tri = testing::drawTriangle(d, r, int(d.uniform() * 8));
     const double tmax = d.uniform() < 0.2 ? std::numeric_limits<double>::infinity() : d.range(0.05, 3);
     double qt[4], qu[4], qv[4];
     const int mask = intersectTriangleQuadAvx(quadOf(t), {{r.origin.x, r.origin.y, r.origin.z}, {r.dir.x, r.dir.y, r.dir.z}},

@@ -36,7 +36,7 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// The 1-thread ratio of each ray kind in a bench JSON file.
+// The 1-thread ratio of each ray kind in a bench JSON file (primary8 and shadow8: the packets).
 std::map<std::string, double> oneThreadRatios(const std::string& json) {
   std::map<std::string, double> ratios;
   const std::regex row("\"kind\": \"(\\w+)\", \"rays\": \\d+, \"threads\": (\\d+),[^}]*\"ratio\": ([0-9.]+)");
@@ -75,8 +75,8 @@ TEST(SpdReport, PutsTheBenchRowsInItsSectionAndPrintsTheirGeometricMeans) {
   const std::string tetra = slurp(dir / "results" / "tetra_size7.json");
   if (teapot.find("\"peer\": null") != std::string::npos) GTEST_SKIP() << "raygrid was built without Embree";
   const auto a = oneThreadRatios(teapot), b = oneThreadRatios(tetra);
-  ASSERT_EQ(a.size(), 3u) << teapot;
-  ASSERT_EQ(b.size(), 3u) << tetra;
+  ASSERT_EQ(a.size(), 5u) << teapot;
+  ASSERT_EQ(b.size(), 5u) << tetra;
 
   const fs::path md = dir / "performance.md";
   {
@@ -105,10 +105,19 @@ TEST(SpdReport, PutsTheBenchRowsInItsSectionAndPrintsTheirGeometricMeans) {
       line("", geomean({a.at("primary"), b.at("primary")}), geomean({a.at("shadow"), b.at("shadow")}),
            geomean({a.at("secondary"), b.at("secondary")}));
   const std::string defaults = line("default-size scenes (1): ", a.at("primary"), a.at("shadow"), a.at("secondary"));
-  EXPECT_NE(out.find(defaults + "\n" + all + "\n"), std::string::npos) << "expected\n"
-                                                                       << defaults << "\n"
-                                                                       << all << "\nat the end of:\n"
-                                                                       << out;
+  const std::string packets = fmt::format(
+      "packets of 8 (1 thread): geomean time ratio raygrid/embree, all 2 files: primary {:.2f}, shadow {:.2f}; "
+      "default-size scenes (1): primary {:.2f}, shadow {:.2f}",
+      geomean({a.at("primary8"), b.at("primary8")}), geomean({a.at("shadow8"), b.at("shadow8")}), a.at("primary8"),
+      a.at("shadow8"));
+  EXPECT_NE(out.find(packets + "\n" + defaults + "\n" + all + "\n"), std::string::npos) << "expected\n"
+                                                                                         << packets << "\n"
+                                                                                         << defaults << "\n"
+                                                                                         << all
+                                                                                         << "\nat the end of:\n"
+                                                                                         << out;
+  EXPECT_NE(doc.find("| teapot_size6 | "), std::string::npos);
+  EXPECT_NE(doc.find(fmt::format("({:.2f}) |", a.at("primary8"))), std::string::npos) << "no packet table:\n" << doc;
   EXPECT_EQ(out.substr(out.size() - all.size() - 1), all + "\n") << "the script's last line:\n" << out;
   if (plot) {
     const std::string image = slurp(png);

@@ -3,7 +3,6 @@
 // Grid Traversal", 2006), each cell's triangles tested against the packet's rays in SIMD lanes.
 #include <algorithm>
 #include <bit>
-#include <cstdlib>
 #include <new>
 #include <type_traits>
 
@@ -32,10 +31,10 @@ bool packetLanesAvx() {
   return avx;
 }
 
-int packetMaxCells() {
-  static const int cells = std::getenv("RAYGRID_PACKET_CELLS") ? std::atoi(std::getenv("RAYGRID_PACKET_CELLS")) : 16;
-  return cells;
-}
+// The widest frustum, in cells of a slice at either end, that a packet is walked together with.
+// Measured (callgrind, 512², tetra 6, teapot 6, mount 6): 4, 8 and 16 within 3 % on primary rays;
+// on shadow rays 16 cost tetra 6 11 % more than 8 and 4 cost teapot and mount 2–3 % more.
+constexpr int kPacketMaxCells = 8;
 
 // What the packet walk reads of the grid; Grid fills it (its members are private).
 struct PacketGrid {
@@ -64,16 +63,21 @@ bool rayDone(const NearestVisitor&) { return false; }  // done only once its sli
 bool rayDone(const AnyVisitor& v) { return v.hit; }
 
 // The packet's rays lane by lane, and each ray's state: its visitor (best hit, limit, mailbox:
-// exactly what the single-ray query keeps), its clipped [tLow, t1] on the grid (tLow moves forwards
-// past the empty space a leap skips) and, in the current slice, its part of the ray.
+// exactly what the single-ray query keeps), its clip [tLow, t1] to the grid, its first and last
+// slice and, in the current slice, its part of the ray; and the walk's plan (planPacket).
 template <class Visitor>
 struct Packet {
-  Visitor* vis;
+  Visitor* vis = nullptr;
   unsigned alive = 0;  // rays still walking
   RayLanes8 lanes;
   double inv[3][kN];
   double tLow[kN], t1[kN];
   double sLo[kN], sHi[kN];  // the ray's part of the slice
+  int first[kN], last[kN];  // by rank: slice firstSlice + sa·rank
+  int a = 0, sign[3] = {1, 1, 1};
+  double base[kN], delta[kN];  // the faces of axis a: face j at base + j·delta
+  int start = 0, end = -1;     // the ranks of the slices walked
+  double minA[2], maxA[2], minB[2], maxB[2];  // the frustum (walkPacket)
   std::uint64_t cells = 0;
 };
 
@@ -164,6 +168,19 @@ void nestedWalks(const PacketGrid& g, const GridTopCell& tc, const double cellLo
   }
 }
 
+// The cell of lateral axis `axis` holding coordinate x, clamped as Grid::walk's cells are.
+inline int lateralCell(const PacketGrid& g, int axis, double x) {
+  return int(std::clamp((x - g.top.lo[axis]) * g.top.ics[axis], 0.0, double(g.top.n[axis] - 1)));
+}
+
+// What the frustum covers of lateral axis l (0: axis a + 1, 1: a + 2) between the faces j and j + 1
+// from the start.
+template <class Visitor>
+void frustumSpan(const Packet<Visitor>& p, int l, int j, double& lo, double& hi) {
+  lo = std::min(p.minA[l] + j * p.minB[l], p.minA[l] + (j + 1) * p.minB[l]);
+  hi = std::max(p.maxA[l] + j * p.maxB[l], p.maxA[l] + (j + 1) * p.maxB[l]);
+}
+
 // The walk. Slice by slice along axis `a` (every ray's component there has the sign `sa`), the
 // rays bounded by a frustum: on each other axis the coordinate of ray k at the j-th face from the
 // start is A_k + j·B_k, so min A + j·min B and max A + j·max B bound every ray (j ≥ 0), and the
@@ -178,74 +195,20 @@ void nestedWalks(const PacketGrid& g, const GridTopCell& tc, const double cellLo
 // tested. An empty rectangle at distance d ≥ 2 in the octant's field lets the walk leap the slices
 // whose rectangles stay inside the empty box from it to d − 1 cells further along each axis.
 template <class Visitor>
-bool walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p, int a, const int sign[3]) {
+void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p) {
+  const int a = p.a, sa = p.sign[a], n = g.top.n[a];
   const int lat[2] = {(a + 1) % 3, (a + 2) % 3};
-  const int n = g.top.n[a], sa = sign[a];
   const int firstSlice = sa > 0 ? 0 : n - 1, lastSlice = sa > 0 ? n - 1 : 0;
-  double base[kN], delta[kN];
-  for (int k = 0; k < kN; ++k) {
-    base[k] = (g.top.lo[a] - p.lanes.o[a][k]) * p.inv[a][k];
-    delta[k] = g.top.cs[a] * p.inv[a][k];
-  }
+  const int* sign = p.sign;
+  const double *base = p.base, *delta = p.delta;
+  const int *first = p.first, *last = p.last;
+  const int start = p.start, end = p.end;
   auto entryOf = [&](int k, int s) {
     return s == firstSlice ? -kInfinity : base[k] + (sa > 0 ? s : s + 1) * delta[k];
   };
   auto exitOf = [&](int k, int s) { return s == lastSlice ? kInfinity : base[k] + (sa > 0 ? s + 1 : s) * delta[k]; };
-  // The slice that holds t by those faces: the cell of the point, moved by one where rounding put
-  // the point across a face.
-  auto sliceOf = [&](int k, double t) {
-    int s = cellAt(g.top, p.lanes.o[a][k], p.lanes.d[a][k], t, a);
-    if (t < entryOf(k, s))
-      s -= sa;
-    else if (t > exitOf(k, s))
-      s += sa;
-    return std::clamp(s, 0, n - 1);
-  };
-  // Slices in walking order: rank r is slice firstSlice + sa·r.
-  auto rank = [&](int s) { return sa > 0 ? s : n - 1 - s; };
-  int first[kN], last[kN];  // each ray's first and last slice, by rank
-  int start = n, end = -1;
-  for (unsigned m = p.alive; m; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    first[k] = rank(sliceOf(k, p.tLow[k]));
-    last[k] = rank(sliceOf(k, p.t1[k]));
-    start = std::min(start, first[k]);
-    end = std::max(end, last[k]);
-  }
-  // The frustum, from the start slice's entry face.
-  const int startFace = sa > 0 ? start : n - start;
-  double minA[2], maxA[2], minB[2], maxB[2];
-  for (int l = 0; l < 2; ++l) {
-    const int ax = lat[l];
-    minA[l] = minB[l] = kInfinity;
-    maxA[l] = maxB[l] = -kInfinity;
-    for (unsigned m = p.alive; m; m &= m - 1) {
-      const int k = std::countr_zero(m);
-      const double o = p.lanes.o[ax][k], d = p.lanes.d[ax][k];
-      const double A = o + d * (base[k] + startFace * delta[k]), B = d * (sa * delta[k]);
-      minA[l] = std::min(minA[l], A);
-      maxA[l] = std::max(maxA[l], A);
-      minB[l] = std::min(minB[l], B);
-      maxB[l] = std::max(maxB[l], B);
-    }
-  }
-  // The cells of lateral axis l the frustum covers between faces j and j + 1 from the start.
-  auto cellOf = [&](int l, double x) {
-    const int ax = lat[l];
-    return int(std::clamp((x - g.top.lo[ax]) * g.top.ics[ax], 0.0, double(g.top.n[ax] - 1)));
-  };
-  auto span = [&](int l, int j, double& lo, double& hi) {
-    lo = std::min(minA[l] + j * minB[l], minA[l] + (j + 1) * minB[l]);
-    hi = std::max(maxA[l] + j * maxB[l], maxA[l] + (j + 1) * maxB[l]);
-  };
-  // Rays too far apart for their frustum to stay narrow (shadow rays from distant surfaces) would
-  // each pay for the others' cells: the packet goes ray by ray instead.
-  for (const int j : {0, end - start}) {
-    double lo0, hi0, lo1, hi1;
-    span(0, j, lo0, hi0);
-    span(1, j, lo1, hi1);
-    if ((cellOf(0, hi0) - cellOf(0, lo0) + 1) * (cellOf(1, hi1) - cellOf(1, lo1) + 1) > packetMaxCells()) return false;
-  }
+  auto cellOf = [&](int l, double x) { return lateralCell(g, lat[l], x); };
+  auto span = [&](int l, int j, double& lo, double& hi) { frustumSpan(p, l, j, lo, hi); };
   const std::ptrdiff_t stride[3] = {1, g.top.n[0], std::ptrdiff_t(g.top.n[0]) * g.top.n[1]};
   const int b = lat[0], c = lat[1];
   for (int r = start; r <= end && p.alive; ++r) {
@@ -335,47 +298,35 @@ bool walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
     }
     r += skip;
   }
-  return true;
 }
 
-// Shared by both queries: the single-ray checks and outliers per ray, the packet's eligibility
-// (one octant, a dominant axis every ray moves along), the clip to the grid box, then the walk.
-// Returns false when the packet must go ray by ray.
+// The packet's plan, before any primitive is tested: its eligibility (one octant, and an axis
+// every ray moves along, the one the first ray crosses the most cells of, so that the others'
+// drift per slice is a cell or so), each ray's clip to the grid box (Grid::walk's slab test, the
+// same arithmetic), its first and last slices, and the frustum. False when the packet is to go
+// ray by ray: mixed octants, or rays too far apart for their frustum to stay narrow (shadow rays
+// from distant surfaces), which would each pay for the others' cells.
 template <class Visitor>
-bool tracePacket(const PacketGrid& g, const Grid::Leaves& leaves, std::span<const std::uint32_t> outliers,
-                 bool gridEmpty, const Ray* rays, Packet<Visitor>& p, unsigned todo) {
-  const int octant = directionOctant(rays[std::countr_zero(todo)].dir.x, rays[std::countr_zero(todo)].dir.y,
-                                     rays[std::countr_zero(todo)].dir.z);
+bool planPacket(const PacketGrid& g, const Ray* rays, const double* tmax, Packet<Visitor>& p, unsigned todo) {
+  const Vec3& d0 = rays[std::countr_zero(todo)].dir;
+  const int octant = directionOctant(d0.x, d0.y, d0.z);
   for (unsigned m = todo; m; m &= m - 1) {
     const Vec3& d = rays[std::countr_zero(m)].dir;
     if (directionOctant(d.x, d.y, d.z) != octant) return false;
   }
-  // The axis along which the first ray crosses the most cells: the others' lateral drift per slice
-  // is then at most a cell or so.
-  const Vec3& d0 = rays[std::countr_zero(todo)].dir;
   const double cross[3] = {std::abs(d0.x) * g.top.ics[0], std::abs(d0.y) * g.top.ics[1], std::abs(d0.z) * g.top.ics[2]};
   const int a = cross[0] >= cross[1] ? (cross[0] >= cross[2] ? 0 : 2) : (cross[1] >= cross[2] ? 1 : 2);
   for (unsigned m = todo; m; m &= m - 1)
     if (rays[std::countr_zero(m)].dir[a] == 0) return false;
-  const int sign[3] = {octant & 1 ? -1 : 1, octant & 2 ? -1 : 1, octant & 4 ? -1 : 1};
+  p.a = a;
+  for (int ax = 0; ax < 3; ++ax) p.sign[ax] = octant >> ax & 1 ? -1 : 1;
   for (unsigned m = todo; m; m &= m - 1) {
     const int k = std::countr_zero(m);
-    Visitor& vis = p.vis[k];
-    bool done = false;
-    for (std::uint32_t ref : outliers)
-      if (vis.test(ref)) {
-        done = true;
-        break;
-      }
-    if (done || gridEmpty) continue;
-    // Grid::walk's slab clip, the same arithmetic.
-    const Ray& r = rays[k];
-    const double org[3] = {r.origin.x, r.origin.y, r.origin.z};
-    double t0 = 0, t1 = vis.tmax;
+    double t0 = 0, t1 = tmax[k];
     bool in = true;
     for (int ax = 0; ax < 3; ++ax) {
-      const double inv = p.inv[ax][k];
-      double tn = (g.top.lo[ax] - org[ax]) * inv, tf = (g.hi[ax] - org[ax]) * inv;
+      const double inv = p.inv[ax][k], o = p.lanes.o[ax][k];
+      double tn = (g.top.lo[ax] - o) * inv, tf = (g.hi[ax] - o) * inv;
       if (tn > tf) std::swap(tn, tf);
       if (tn > t0) t0 = tn;
       if (tf < t1) t1 = tf;
@@ -389,7 +340,70 @@ bool tracePacket(const PacketGrid& g, const Grid::Leaves& leaves, std::span<cons
     p.tLow[k] = t0;
     p.t1[k] = t1;
   }
-  return !p.alive || walkPacket(g, leaves, p, a, sign);
+  if (!p.alive) return true;
+  const int n = g.top.n[a], sa = p.sign[a];
+  const int firstSlice = sa > 0 ? 0 : n - 1, lastSlice = sa > 0 ? n - 1 : 0;
+  const int lat[2] = {(a + 1) % 3, (a + 2) % 3};
+  double* base = p.base;
+  double* delta = p.delta;
+  for (int k = 0; k < kN; ++k) {
+    base[k] = (g.top.lo[a] - p.lanes.o[a][k]) * p.inv[a][k];
+    delta[k] = g.top.cs[a] * p.inv[a][k];
+  }
+  auto entryOf = [&](int k, int s) {
+    return s == firstSlice ? -kInfinity : base[k] + (sa > 0 ? s : s + 1) * delta[k];
+  };
+  auto exitOf = [&](int k, int s) { return s == lastSlice ? kInfinity : base[k] + (sa > 0 ? s + 1 : s) * delta[k]; };
+  // The slice that holds t by those faces: the cell of the point, moved by one where rounding put
+  // the point across a face.
+  auto sliceOf = [&](int k, double t) {
+    int s = cellAt(g.top, p.lanes.o[a][k], p.lanes.d[a][k], t, a);
+    if (t < entryOf(k, s))
+      s -= sa;
+    else if (t > exitOf(k, s))
+      s += sa;
+    return std::clamp(s, 0, n - 1);
+  };
+  // Slices in walking order: rank r is slice firstSlice + sa·r.
+  auto rank = [&](int s) { return sa > 0 ? s : n - 1 - s; };
+  int* first = p.first;
+  int* last = p.last;
+  int start = n, end = -1;
+  for (unsigned m = p.alive; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    first[k] = rank(sliceOf(k, p.tLow[k]));
+    last[k] = rank(sliceOf(k, p.t1[k]));
+    start = std::min(start, first[k]);
+    end = std::max(end, last[k]);
+  }
+  // The frustum, from the start slice's entry face.
+  const int startFace = sa > 0 ? start : n - start;
+  double *minA = p.minA, *maxA = p.maxA, *minB = p.minB, *maxB = p.maxB;
+  p.start = start;
+  p.end = end;
+  for (int l = 0; l < 2; ++l) {
+    const int ax = lat[l];
+    minA[l] = minB[l] = kInfinity;
+    maxA[l] = maxB[l] = -kInfinity;
+    for (unsigned m = p.alive; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      const double o = p.lanes.o[ax][k], d = p.lanes.d[ax][k];
+      const double A = o + d * (base[k] + startFace * delta[k]), B = d * (sa * delta[k]);
+      minA[l] = std::min(minA[l], A);
+      maxA[l] = std::max(maxA[l], A);
+      minB[l] = std::min(minB[l], B);
+      maxB[l] = std::max(maxB[l], B);
+    }
+  }
+  auto cellOf = [&](int l, double x) { return lateralCell(g, lat[l], x); };
+  auto span = [&](int l, int j, double& lo, double& hi) { frustumSpan(p, l, j, lo, hi); };
+  for (const int j : {0, end - start}) {
+    double lo0, hi0, lo1, hi1;
+    span(0, j, lo0, hi0);
+    span(1, j, lo1, hi1);
+    if ((cellOf(0, hi0) - cellOf(0, lo0) + 1) * (cellOf(1, hi1) - cellOf(1, lo1) + 1) > kPacketMaxCells) return false;
+  }
+  return true;
 }
 
 // The packet's rays lane by lane; lanes of rays not in `todo` repeat a ray that is, so that every
@@ -457,16 +471,26 @@ template <class Visitor, class Single, class Answer>
 unsigned packetQuery(const PacketGrid& g, const Grid::Leaves& leaves, const Sphere* spheres,
                      std::span<const std::uint32_t> outliers, bool gridEmpty, const Ray* rays, const double* tmax,
                      unsigned todo, TraversalStats* stats, Single&& single, Answer&& answer) {
-  Visitors<Visitor> visitors(leaves, g.triangles, spheres, rays, tmax, todo);
   Packet<Visitor> p;
-  p.vis = visitors.data();
   loadLanes(p, rays, todo);
   unsigned result = 0;
-  if (!tracePacket(g, leaves, outliers, gridEmpty, rays, p, todo)) {
+  if (!gridEmpty && !planPacket(g, rays, tmax, p, todo)) {
     for (unsigned m = todo; m; m &= m - 1)
       if (single(std::countr_zero(m))) result |= 1u << std::countr_zero(m);
     return result;
   }
+  Visitors<Visitor> visitors(leaves, g.triangles, spheres, rays, tmax, todo);
+  p.vis = visitors.data();
+  // The outliers first, as the single-ray queries test them.
+  for (unsigned m = todo; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (std::uint32_t ref : outliers)
+      if (p.vis[k].test(ref)) {
+        p.alive &= ~(1u << k);
+        break;
+      }
+  }
+  if (p.alive) walkPacket(g, leaves, p);
   std::uint64_t cells = p.cells, tests = 0;
   for (unsigned m = todo; m; m &= m - 1) {
     const int k = std::countr_zero(m);
