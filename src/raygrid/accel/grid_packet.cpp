@@ -35,6 +35,11 @@ bool packetLanesAvx() {
 // Measured (callgrind, 512², tetra 6, teapot 6, mount 6): 4, 8 and 16 within 3 % on primary rays;
 // on shadow rays 16 cost tetra 6 11 % more than 8 and 4 cost teapot and mount 2–3 % more.
 constexpr int kPacketMaxCells = 8;
+// The most slices apart that a packet's rays may start (shadow rays leave surfaces at different
+// depths, and the frustum covers each ray's line from the first start on). Measured as above: 1
+// took tetra 6's shadow rays from 2,065 to 1,821 instructions a ray (0: 1,783, but primary rays
+// 3–10 % more), the others within 1 %.
+constexpr int kPacketMaxStagger = 1;
 
 // What the packet walk reads of the grid; Grid fills it (its members are private).
 struct PacketGrid {
@@ -211,6 +216,7 @@ void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
   auto span = [&](int l, int j, double& lo, double& hi) { frustumSpan(p, l, j, lo, hi); };
   const std::ptrdiff_t stride[3] = {1, g.top.n[0], std::ptrdiff_t(g.top.n[0]) * g.top.n[1]};
   const int b = lat[0], c = lat[1];
+  int nextLast = start;  // no ray of those alive ends before this rank
   for (int r = start; r <= end && p.alive; ++r) {
     const int s = sa > 0 ? r : n - 1 - r, j = r - start;
     double extLo[2], extHi[2];
@@ -244,32 +250,30 @@ void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
         if (boxHi[b] < extLo[0] || boxLo[b] > extHi[0] || boxHi[c] < extLo[1] || boxLo[c] > extHi[1]) continue;
         if (!parts) {
           parts = true;
-          for (unsigned m = p.alive; m; m &= m - 1) {
-            const int k = std::countr_zero(m);
-            if (r < first[k] || r > last[k]) continue;
-            present |= 1u << k;
+          for (int k = 0; k < kN; ++k) {
+            present |= unsigned((p.alive >> k & 1) && r >= first[k] && r <= last[k]) << k;
             p.sLo[k] = std::max(p.tLow[k], entryOf(k, s));
             p.sHi[k] = std::min(p.t1[k], exitOf(k, s));
           }
         }
-        unsigned mask = 0;
+        // The single walk's clip to the cell's box, over each ray's part of the slice: every lane
+        // at once, without branches, so that the compiler puts lanes in vector registers.
         double c0[kN], c1[kN];
-        for (unsigned m = present & p.alive; m; m &= m - 1) {
-          const int k = std::countr_zero(m);
-          // The single walk's clip to the cell's box, over the ray's part of the slice.
+        unsigned mask = 0;
+        for (int k = 0; k < kN; ++k) {
           double t0 = p.sLo[k], t1 = p.sHi[k];
           for (int ax = 0; ax < 3; ++ax) {
             const double inv = p.inv[ax][k], o = p.lanes.o[ax][k];
             const double tLo = (boxLo[ax] - o) * inv, tHi = (boxHi[ax] - o) * inv;
             const double tNear = inv >= 0 ? tLo : tHi, tFar = inv >= 0 ? tHi : tLo;
-            if (tNear > t0) t0 = tNear;
-            if (tFar < t1) t1 = tFar;
+            t0 = tNear > t0 ? tNear : t0;
+            t1 = tFar < t1 ? tFar : t1;
           }
-          if (t0 > t1) continue;
-          mask |= 1u << k;
           c0[k] = t0;
           c1[k] = t1;
         }
+        for (int k = 0; k < kN; ++k) mask |= unsigned(c0[k] <= c1[k]) << k;
+        mask &= present & p.alive;
         if (!mask) continue;
         if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1)
           leafLanes(g, leaves, p, tc.firstLeaf, mask);
@@ -278,9 +282,19 @@ void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
         for (unsigned m = mask; m; m &= m - 1)
           if (rayDone(p.vis[std::countr_zero(m)])) p.alive &= ~(1u << std::countr_zero(m));
       }
-    for (unsigned m = p.alive; m; m &= m - 1) {
+    for (unsigned m = present & p.alive; m; m &= m - 1) {
       const int k = std::countr_zero(m);
-      if (r >= last[k] || ((present >> k & 1) && p.vis[k].mayStop(p.sHi[k]))) p.alive &= ~(1u << k);
+      if (p.vis[k].mayStop(p.sHi[k])) p.alive &= ~(1u << k);
+    }
+    if (r >= nextLast) {
+      nextLast = end;
+      for (unsigned m = p.alive; m; m &= m - 1) {
+        const int k = std::countr_zero(m);
+        if (r >= last[k])
+          p.alive &= ~(1u << k);
+        else
+          nextLast = std::min(nextLast, last[k]);
+      }
     }
     if (dmin < 2) continue;
     // Every cell of the rectangle is empty, and so is the box from it to dmin − 1 cells further
@@ -320,26 +334,22 @@ bool planPacket(const PacketGrid& g, const Ray* rays, const double* tmax, Packet
     if (rays[std::countr_zero(m)].dir[a] == 0) return false;
   p.a = a;
   for (int ax = 0; ax < 3; ++ax) p.sign[ax] = octant >> ax & 1 ? -1 : 1;
-  for (unsigned m = todo; m; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    double t0 = 0, t1 = tmax[k];
-    bool in = true;
+  // Without the single clip's early exit: past t0 > t1 its bounds only tighten, so the rays that
+  // pass get the same t0 and t1, and the lanes have no branches.
+  for (int k = 0; k < kN; ++k) {
+    double t0 = 0, t1 = tmax[todo >> k & 1 ? k : std::countr_zero(todo)];
     for (int ax = 0; ax < 3; ++ax) {
       const double inv = p.inv[ax][k], o = p.lanes.o[ax][k];
-      double tn = (g.top.lo[ax] - o) * inv, tf = (g.hi[ax] - o) * inv;
-      if (tn > tf) std::swap(tn, tf);
-      if (tn > t0) t0 = tn;
-      if (tf < t1) t1 = tf;
-      if (t0 > t1) {
-        in = false;
-        break;
-      }
+      const double a0 = (g.top.lo[ax] - o) * inv, a1 = (g.hi[ax] - o) * inv;
+      const double tn = a0 > a1 ? a1 : a0, tf = a0 > a1 ? a0 : a1;
+      t0 = tn > t0 ? tn : t0;
+      t1 = tf < t1 ? tf : t1;
     }
-    if (!in) continue;
-    p.alive |= 1u << k;
     p.tLow[k] = t0;
     p.t1[k] = t1;
   }
+  for (int k = 0; k < kN; ++k) p.alive |= unsigned(p.tLow[k] <= p.t1[k]) << k;
+  p.alive &= todo;
   if (!p.alive) return true;
   const int n = g.top.n[a], sa = p.sign[a];
   const int firstSlice = sa > 0 ? 0 : n - 1, lastSlice = sa > 0 ? n - 1 : 0;
@@ -368,14 +378,16 @@ bool planPacket(const PacketGrid& g, const Ray* rays, const double* tmax, Packet
   auto rank = [&](int s) { return sa > 0 ? s : n - 1 - s; };
   int* first = p.first;
   int* last = p.last;
-  int start = n, end = -1;
+  int start = n, end = -1, latest = -1;
   for (unsigned m = p.alive; m; m &= m - 1) {
     const int k = std::countr_zero(m);
     first[k] = rank(sliceOf(k, p.tLow[k]));
     last[k] = rank(sliceOf(k, p.t1[k]));
     start = std::min(start, first[k]);
     end = std::max(end, last[k]);
+    latest = std::max(latest, first[k]);
   }
+  if (latest - start > kPacketMaxStagger) return false;
   // The frustum, from the start slice's entry face.
   const int startFace = sa > 0 ? start : n - start;
   double *minA = p.minA, *maxA = p.maxA, *minB = p.minB, *maxB = p.maxB;
