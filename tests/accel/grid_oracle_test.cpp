@@ -169,16 +169,7 @@ TEST(GridOracle, ConcurrentQueriesAgreeWithSerialOnes) {
 }
 
 TEST(GridOracle, WorldWithPlanesMatchesItsBruteForce) {
-  SceneDesc desc;
-  const auto mesh = testing::denseMesh(16, 0);
-  for (const auto& t : mesh.triangles) {
-    TriangleDesc td;
-    for (int k = 0; k < 3; ++k) td.v[k].position = t.vertex(k);
-    desc.triangles.push_back(td);
-  }
-  for (int i = 0; i < 5; ++i) desc.spheres.push_back(SphereDesc{{i * 0.5 - 1, 1.2, 0}, 0.2, -1, false, {}});
-  desc.planes.push_back(PlaneDesc{{0, -1, 0}, {0, 1, 0}, -1});
-  desc.planes.push_back(PlaneDesc{{0, 0, -3}, normalize(Vec3{0.1, 0, 1}), -1});
+  const SceneDesc desc = testing::meshSpheresAndPlanes();
   for (const auto& res : kResolutions) {
     const World world = World::build(desc, GridSettings{res});
     const auto& g = world.grid();

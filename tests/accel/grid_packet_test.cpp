@@ -139,6 +139,13 @@ std::vector<TestRay> packetRays(const Box& bounds, int packets, std::uint64_t se
   return rays;
 }
 
+void packetAt(const std::vector<TestRay>& rays, std::size_t i, Ray (&r)[kN], double (&tmax)[kN]) {
+  for (int k = 0; k < kN; ++k) {
+    r[k] = rays[i + std::size_t(k)].ray;
+    tmax[k] = rays[i + std::size_t(k)].tmax;
+  }
+}
+
 // Every packet against its rays one by one, with the full mask and with a random part of it;
 // returns how many packets' counters differ from their rays' (walked together, not ray by ray).
 int expectPacketsAsSingleRays(const Grid& grid, const std::vector<TestRay>& rays, std::uint64_t seed,
@@ -148,10 +155,7 @@ int expectPacketsAsSingleRays(const Grid& grid, const std::vector<TestRay>& rays
   for (std::size_t i = 0; i + kN <= rays.size(); i += kN) {
     Ray r[kN];
     double tmax[kN];
-    for (int k = 0; k < kN; ++k) {
-      r[k] = rays[i + std::size_t(k)].ray;
-      tmax[k] = rays[i + std::size_t(k)].tmax;
-    }
+    packetAt(rays, i, r, tmax);
     for (const unsigned valid : {0xffu, unsigned(d.uniform() * 256)}) {
       Hit got[kN];
       TraversalStats packet, single;
@@ -252,26 +256,14 @@ TEST(GridPacket, EmptyGridAndInvalidRaysAnswerAsSingleRays) {
 }
 
 TEST(GridPacket, WorldWithPlanesAnswersAsSingleRays) {
-  SceneDesc desc;
-  const auto mesh = testing::denseMesh(16, 0);
-  for (const auto& t : mesh.triangles) {
-    TriangleDesc td;
-    for (int k = 0; k < 3; ++k) td.v[k].position = t.vertex(k);
-    desc.triangles.push_back(td);
-  }
-  for (int i = 0; i < 5; ++i) desc.spheres.push_back(SphereDesc{{i * 0.5 - 1, 1.2, 0}, 0.2, -1, false, {}});
-  desc.planes.push_back(PlaneDesc{{0, -1, 0}, {0, 1, 0}, -1});
-  desc.planes.push_back(PlaneDesc{{0, 0, -3}, normalize(Vec3{0.1, 0, 1}), -1});
+  const SceneDesc desc = testing::meshSpheresAndPlanes();
   const World world = World::build(desc);
   const std::vector<TestRay> rays = packetRays(world.grid().bounds(), 400, 21);
   int hits = 0;
   for (std::size_t i = 0; i + kN <= rays.size(); i += kN) {
     Ray r[kN];
     double tmax[kN];
-    for (int k = 0; k < kN; ++k) {
-      r[k] = rays[i + std::size_t(k)].ray;
-      tmax[k] = rays[i + std::size_t(k)].tmax;
-    }
+    packetAt(rays, i, r, tmax);
     const unsigned valid = i % 3 ? 0xffu : 0x5au;
     Hit got[kN];
     const unsigned found = world.intersect8(r, tmax, valid, got);

@@ -16,6 +16,7 @@
 #include "raygrid/math/box.h"
 #include "raygrid/math/random.h"
 #include "raygrid/math/sampling.h"
+#include "raygrid/scene/scene_desc.h"
 
 namespace raygrid::testing {
 
@@ -155,6 +156,22 @@ inline Triangle drawTriangle(Draw& d, const Ray& r, int kind) {
     case 6: return Triangle{a, {nan, 1, 0}, c - a};
     default: return Triangle::fromVertices(a, a + r.dir, c);          // the ray's direction in its plane
   }
+}
+
+// A dense mesh, five spheres above it and two planes, as a SceneDesc: for World's queries, planes
+// included.
+inline SceneDesc meshSpheresAndPlanes() {
+  SceneDesc desc;
+  const GeneratedScene mesh = denseMesh(16, 0);
+  for (const auto& t : mesh.triangles) {
+    TriangleDesc td;
+    for (int k = 0; k < 3; ++k) td.v[k].position = t.vertex(k);
+    desc.triangles.push_back(td);
+  }
+  for (int i = 0; i < 5; ++i) desc.spheres.push_back(SphereDesc{{i * 0.5 - 1, 1.2, 0}, 0.2, -1, false, {}});
+  desc.planes.push_back(PlaneDesc{{0, -1, 0}, {0, 1, 0}, -1});
+  desc.planes.push_back(PlaneDesc{{0, 0, -3}, normalize(Vec3{0.1, 0, 1}), -1});
+  return desc;
 }
 
 struct TestRay {

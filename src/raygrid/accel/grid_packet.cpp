@@ -78,7 +78,7 @@ struct Packet {
   double inv[3][kN];
   double tLow[kN], t1[kN];
   double sLo[kN], sHi[kN];  // the ray's part of the slice
-  int first[kN], last[kN];  // by rank: slice firstSlice + sa·rank
+  int first[kN], last[kN];  // by rank: rank r is slice r along +a, n − 1 − r along −a
   int a = 0, sign[3] = {1, 1, 1};
   double base[kN], delta[kN];  // the faces of axis a: face j at base + j·delta
   int start = 0, end = -1;     // the ranks of the slices walked
@@ -186,6 +186,19 @@ void frustumSpan(const Packet<Visitor>& p, int l, int j, double& lo, double& hi)
   hi = std::max(p.maxA[l] + j * p.maxB[l], p.maxA[l] + (j + 1) * p.maxB[l]);
 }
 
+// Where ray k enters and leaves slice s of the n along axis p.a: its faces, base + j·delta, the
+// grid's first and last slices open (as the single walk clamps its cells).
+template <class Visitor>
+double sliceEntry(const Packet<Visitor>& p, int n, int k, int s) {
+  const int sa = p.sign[p.a];
+  return s == (sa > 0 ? 0 : n - 1) ? -kInfinity : p.base[k] + (sa > 0 ? s : s + 1) * p.delta[k];
+}
+template <class Visitor>
+double sliceExit(const Packet<Visitor>& p, int n, int k, int s) {
+  const int sa = p.sign[p.a];
+  return s == (sa > 0 ? n - 1 : 0) ? kInfinity : p.base[k] + (sa > 0 ? s + 1 : s) * p.delta[k];
+}
+
 // The walk. Slice by slice along axis `a` (every ray's component there has the sign `sa`), the
 // rays bounded by a frustum: on each other axis the coordinate of ray k at the j-th face from the
 // start is A_k + j·B_k, so min A + j·min B and max A + j·max B bound every ray (j ≥ 0), and the
@@ -203,15 +216,11 @@ template <class Visitor>
 void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p) {
   const int a = p.a, sa = p.sign[a], n = g.top.n[a];
   const int lat[2] = {(a + 1) % 3, (a + 2) % 3};
-  const int firstSlice = sa > 0 ? 0 : n - 1, lastSlice = sa > 0 ? n - 1 : 0;
   const int* sign = p.sign;
-  const double *base = p.base, *delta = p.delta;
   const int *first = p.first, *last = p.last;
   const int start = p.start, end = p.end;
-  auto entryOf = [&](int k, int s) {
-    return s == firstSlice ? -kInfinity : base[k] + (sa > 0 ? s : s + 1) * delta[k];
-  };
-  auto exitOf = [&](int k, int s) { return s == lastSlice ? kInfinity : base[k] + (sa > 0 ? s + 1 : s) * delta[k]; };
+  auto entryOf = [&](int k, int s) { return sliceEntry(p, n, k, s); };
+  auto exitOf = [&](int k, int s) { return sliceExit(p, n, k, s); };
   auto cellOf = [&](int l, double x) { return lateralCell(g, lat[l], x); };
   auto span = [&](int l, int j, double& lo, double& hi) { frustumSpan(p, l, j, lo, hi); };
   const std::ptrdiff_t stride[3] = {1, g.top.n[0], std::ptrdiff_t(g.top.n[0]) * g.top.n[1]};
@@ -352,7 +361,6 @@ bool planPacket(const PacketGrid& g, const Ray* rays, const double* tmax, Packet
   p.alive &= todo;
   if (!p.alive) return true;
   const int n = g.top.n[a], sa = p.sign[a];
-  const int firstSlice = sa > 0 ? 0 : n - 1, lastSlice = sa > 0 ? n - 1 : 0;
   const int lat[2] = {(a + 1) % 3, (a + 2) % 3};
   double* base = p.base;
   double* delta = p.delta;
@@ -360,10 +368,8 @@ bool planPacket(const PacketGrid& g, const Ray* rays, const double* tmax, Packet
     base[k] = (g.top.lo[a] - p.lanes.o[a][k]) * p.inv[a][k];
     delta[k] = g.top.cs[a] * p.inv[a][k];
   }
-  auto entryOf = [&](int k, int s) {
-    return s == firstSlice ? -kInfinity : base[k] + (sa > 0 ? s : s + 1) * delta[k];
-  };
-  auto exitOf = [&](int k, int s) { return s == lastSlice ? kInfinity : base[k] + (sa > 0 ? s + 1 : s) * delta[k]; };
+  auto entryOf = [&](int k, int s) { return sliceEntry(p, n, k, s); };
+  auto exitOf = [&](int k, int s) { return sliceExit(p, n, k, s); };
   // The slice that holds t by those faces: the cell of the point, moved by one where rounding put
   // the point across a face.
   auto sliceOf = [&](int k, double t) {
@@ -374,7 +380,7 @@ bool planPacket(const PacketGrid& g, const Ray* rays, const double* tmax, Packet
       s += sa;
     return std::clamp(s, 0, n - 1);
   };
-  // Slices in walking order: rank r is slice firstSlice + sa·r.
+  // Slices in walking order: rank r is slice r along +a, n − 1 − r along −a.
   auto rank = [&](int s) { return sa > 0 ? s : n - 1 - s; };
   int* first = p.first;
   int* last = p.last;
