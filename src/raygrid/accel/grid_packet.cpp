@@ -311,13 +311,22 @@ void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
     // whose rectangles stay inside that box are skipped.
     const int hiB = sign[b] > 0 ? rb1 + dmin - 1 : rb1, loB = sign[b] > 0 ? rb0 : rb0 - dmin + 1;
     const int hiC = sign[c] > 0 ? rc1 + dmin - 1 : rc1, loC = sign[c] > 0 ? rc0 : rc0 - dmin + 1;
-    int skip = 0;
-    while (skip + 1 < dmin && r + skip + 1 <= end) {
+    // Whether the rectangle of the slice jj from the start lies in the box. Each frustum bound moves
+    // one way only (the rays' components share their signs, and rounding is monotonic), so once
+    // a slice leaves the box the later ones do too: a binary search finds the last inside.
+    auto inside = [&](int jj) {
       double lo0, hi0, lo1, hi1;
-      span(0, j + skip + 1, lo0, hi0);
-      span(1, j + skip + 1, lo1, hi1);
-      if (cellOf(0, lo0) < loB || cellOf(0, hi0) > hiB || cellOf(1, lo1) < loC || cellOf(1, hi1) > hiC) break;
-      ++skip;
+      span(0, jj, lo0, hi0);
+      span(1, jj, lo1, hi1);
+      return cellOf(0, lo0) >= loB && cellOf(0, hi0) <= hiB && cellOf(1, lo1) >= loC && cellOf(1, hi1) <= hiC;
+    };
+    int skip = 0, most = std::min(dmin - 1, end - r);
+    while (skip < most) {
+      const int mid = (skip + most + 1) / 2;
+      if (inside(j + mid))
+        skip = mid;
+      else
+        most = mid - 1;
     }
     r += skip;
   }
