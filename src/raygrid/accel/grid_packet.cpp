@@ -1,6 +1,8 @@
 // Packets of up to eight coherent rays walked through the grid together: the top level slice by
 // slice along the packet's dominant axis (Wald et al., "Ray Tracing Animated Scenes using Coherent
 // Grid Traversal", 2006), each cell's triangles tested against the packet's rays in SIMD lanes.
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <bit>
 #include <new>
@@ -40,6 +42,11 @@ constexpr int kPacketMaxCells = 8;
 // took tetra 6's shadow rays from 2,065 to 1,821 instructions a ray (0: 1,783, but primary rays
 // 3–10 % more), the others within 1 %.
 constexpr int kPacketMaxStagger = 1;
+// The widest spread of a packet's origins, in cells on any axis, before its plan: wider ones go
+// ray by ray at once. Measured as above on shadow rays (primary rays share their origin): 0.5 took
+// tetra 6 from 1,831 to 1,606 instructions a ray, gears 4 from 1,409 to 1,307, mount 6 and teapot 6
+// 1–2 % (1 cell: 1,654 and 1,313; 0.25: teapot 6 +6 %).
+constexpr double kMaxOriginSpread = 0.5;
 
 // What the packet walk reads of the grid; Grid fills it (its members are private).
 struct PacketGrid {
@@ -345,6 +352,19 @@ bool planPacket(const PacketGrid& g, const Ray* rays, const double* tmax, Packet
   for (unsigned m = todo; m; m &= m - 1) {
     const Vec3& d = rays[std::countr_zero(m)].dir;
     if (directionOctant(d.x, d.y, d.z) != octant) return false;
+  }
+  // Origins apart (shadow rays from different surfaces) mostly make a frustum too wide or too
+  // staggered for the rules below: said before the plan's work, not after it.
+  for (int ax = 0; ax < 3; ++ax) {
+    const double* o = p.lanes.o[ax];
+    __m128d lo = _mm_loadu_pd(o), hi = lo;
+    for (int k = 2; k < kN; k += 2) {
+      lo = _mm_min_pd(lo, _mm_loadu_pd(o + k));
+      hi = _mm_max_pd(hi, _mm_loadu_pd(o + k));
+    }
+    const __m128d spread = _mm_sub_pd(hi, lo);
+    const double cells = std::max(_mm_cvtsd_f64(spread), _mm_cvtsd_f64(_mm_unpackhi_pd(spread, spread)));
+    if (cells * g.top.ics[ax] > kMaxOriginSpread) return false;
   }
   const double cross[3] = {std::abs(d0.x) * g.top.ics[0], std::abs(d0.y) * g.top.ics[1], std::abs(d0.z) * g.top.ics[2]};
   const int a = cross[0] >= cross[1] ? (cross[0] >= cross[2] ? 0 : 2) : (cross[1] >= cross[2] ? 1 : 2);
