@@ -198,7 +198,9 @@ void expectSceneAsSingleRays(const testing::GeneratedScene& scene, int packets) 
     }
 }
 
-TEST(GridPacket, RandomTrianglesAnswerAsSingleRays) { expectSceneAsSingleRays(testing::randomTriangles(3000, 0.03, 3), 300); }
+TEST(GridPacket, RandomTrianglesAnswerAsSingleRays) {
+  expectSceneAsSingleRays(testing::randomTriangles(3000, 0.03, 3), 300);
+}
 TEST(GridPacket, DenseMeshAnswersAsSingleRays) { expectSceneAsSingleRays(testing::denseMesh(40, 0), 300); }
 TEST(GridPacket, TeapotInStadiumAnswersAsSingleRays) {
   const testing::GeneratedScene scene = testing::teapotInStadium(30, 100);
@@ -207,7 +209,9 @@ TEST(GridPacket, TeapotInStadiumAnswersAsSingleRays) {
   ASSERT_FALSE(grid.outliers().empty()) << "the floor should be an outlier";
   expectSceneAsSingleRays(scene, 300);
 }
-TEST(GridPacket, SpheresAndEllipsoidsAnswerAsSingleRays) { expectSceneAsSingleRays(testing::randomSpheres(800, 0.05, 4), 300); }
+TEST(GridPacket, SpheresAndEllipsoidsAnswerAsSingleRays) {
+  expectSceneAsSingleRays(testing::randomSpheres(800, 0.05, 4), 300);
+}
 TEST(GridPacket, AwkwardMixAnswersAsSingleRays) { expectSceneAsSingleRays(testing::awkwardMix(6), 300); }
 
 // The baseline kernel (two rays per SSE2 register), chosen at the first packet query of the

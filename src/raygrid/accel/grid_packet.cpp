@@ -87,8 +87,8 @@ struct Packet {
   double sLo[kN], sHi[kN];  // the ray's part of the slice
   int first[kN], last[kN];  // by rank: rank r is slice r along +a, n − 1 − r along −a
   int a = 0, sign[3] = {1, 1, 1};
-  double base[kN], delta[kN];  // the faces of axis a: face j at base + j·delta
-  int start = 0, end = -1;     // the ranks of the slices walked
+  double base[kN], delta[kN];                 // the faces of axis a: face j at base + j·delta
+  int start = 0, end = -1;                    // the ranks of the slices walked
   double minA[2], maxA[2], minB[2], maxB[2];  // the frustum (walkPacket)
   std::uint64_t cells = 0;
 };
@@ -102,8 +102,7 @@ inline int cellAt(const WalkLevel& g, double o, double d, double t, int axis) {
 // them, in lanes (the leaf's pair padding repeats its last triangle; the repeat is skipped), then
 // the spheres ray by ray through each ray's mailbox, as the single-ray leaf loop does.
 template <class Visitor>
-void leafLanes(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p, std::uint32_t leaf,
-               unsigned mask) {
+void leafLanes(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>& p, std::uint32_t leaf, unsigned mask) {
   const std::uint32_t first = leaves.offsets[leaf];
   std::uint32_t i = (first & gridleaf::kOffsetMask) + (first & gridleaf::kBlocked ? 2 : 0);
   const std::uint32_t end = leaves.offsets[leaf + 1] & gridleaf::kOffsetMask;
@@ -157,8 +156,8 @@ void leafLanes(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>&
 // A split occupied cell: each ray of `mask` walks its nested grid alone over [c0[k], c1[k]], as
 // the single-ray walk does.
 template <class Visitor>
-void nestedWalks(const PacketGrid& g, const GridTopCell& tc, const double cellLo[3], Packet<Visitor>& p,
-                 unsigned mask, const double* c0, const double* c1) {
+void nestedWalks(const PacketGrid& g, const GridTopCell& tc, const double cellLo[3], Packet<Visitor>& p, unsigned mask,
+                 const double* c0, const double* c1) {
   WalkLevel nested;
   for (int a = 0; a < 3; ++a) {
     nested.lo[a] = cellLo[a];
@@ -554,8 +553,7 @@ unsigned packetQuery(const PacketGrid& g, const Grid::Leaves& leaves, const Sphe
 
 }  // namespace
 
-unsigned Grid::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
-                          TraversalStats* stats) const {
+unsigned Grid::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const {
   const unsigned todo = validRays(rays, tmax, valid);
   if (!todo) return 0;
   const PacketGrid g = packetGrid(m_bounds, m_cellSize, m_invCellSize, m_res, m_distance.data(), m_top.data(),
