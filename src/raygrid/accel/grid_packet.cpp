@@ -42,6 +42,11 @@ constexpr int kPacketMaxCells = 8;
 // took tetra 6's shadow rays from 2,065 to 1,821 instructions a ray (0: 1,783, but primary rays
 // 3–10 % more), the others within 1 %.
 constexpr int kPacketMaxStagger = 1;
+// At most this many rays meeting an unsplit cell's box test its leaf ray by ray, as single rays
+// do (four triangles a test in its blocks, two in pairs), rather than one triangle against lanes
+// mostly empty. Measured as above: 2 took tetra 6's primary rays from 1,101 to 1,049 instructions,
+// mount 6 and gears 4 2 % fewer, teapot 6 1 %; 3 cost gears 4 1 % more than 2.
+constexpr int kFewRays = 2;
 // The widest spread of a packet's origins, in cells on any axis, before its plan: wider ones go
 // ray by ray at once. Measured as above on shadow rays (primary rays share their origin): 0.5 took
 // tetra 6 from 1,831 to 1,606 instructions a ray, gears 4 from 1,409 to 1,307, mount 6 and teapot 6
@@ -290,7 +295,10 @@ void walkPacket(const PacketGrid& g, const Grid::Leaves& leaves, Packet<Visitor>
         for (int k = 0; k < kN; ++k) mask |= unsigned(c0[k] <= c1[k]) << k;
         mask &= present & p.alive;
         if (!mask) continue;
-        if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1)
+        if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1 && std::popcount(mask) <= kFewRays)
+          // -∞: the leaf loop's own stopping rule has no say; the slice's end decides.
+          for (unsigned m = mask; m; m &= m - 1) (void)p.vis[std::countr_zero(m)].leaf(tc.firstLeaf, -kInfinity);
+        else if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1)
           leafLanes(g, leaves, p, tc.firstLeaf, mask);
         else
           nestedWalks(g, tc, cellLo, p, mask, c0, c1);
