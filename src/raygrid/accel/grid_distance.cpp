@@ -19,8 +19,11 @@ void fillOctant(GridResolution res, const std::uint8_t* occupied, int octant, st
   const int n[3] = {res.nx, res.ny, res.nz};
   const int s[3] = {octant & 1 ? -1 : 1, octant & 2 ? -1 : 1, octant & 4 ? -1 : 1};
   const std::size_t nx = std::size_t(n[0]), plane = nx * std::size_t(n[1]);
-  std::vector<std::uint8_t> ahead(nx), rowAheadY(nx + 1, 255), rowAheadZ(nx + 1, 255), rowAheadYZ(nx + 1, 255);
-  // Rows are stored with x ascending; along x the neighbour ahead is x + s[0].
+  // A row beyond the grid reads as 255 throughout; `least` is padded with 255 on the side beyond
+  // the grid along x, so x and x + s[0] are both read without a bounds check.
+  const std::vector<std::uint8_t> beyond(nx, 255);
+  std::vector<std::uint8_t> least(nx + 1, 255), own(nx);
+  const std::size_t pad = s[0] > 0 ? 0 : 1;
   for (int zi = 0; zi < n[2]; ++zi) {
     const int z = s[2] > 0 ? n[2] - 1 - zi : zi;
     const int zNext = z + s[2];
@@ -29,33 +32,27 @@ void fillOctant(GridResolution res, const std::uint8_t* occupied, int octant, st
       const int y = s[1] > 0 ? n[1] - 1 - yi : yi;
       const int yNext = y + s[1];
       const bool hasY = yNext >= 0 && yNext < n[1];
-      const std::uint8_t* rowY = hasY ? d + std::size_t(z) * plane + std::size_t(yNext) * nx : nullptr;
-      const std::uint8_t* rowZ = hasZ ? d + std::size_t(zNext) * plane + std::size_t(y) * nx : nullptr;
-      const std::uint8_t* rowYZ = hasY && hasZ ? d + std::size_t(zNext) * plane + std::size_t(yNext) * nx : nullptr;
-      // Each neighbour row padded with 255 on the side beyond the grid, so x and x + s[0] are
-      // both read without a bounds check.
-      const std::size_t pad = s[0] > 0 ? 0 : 1;
-      auto load = [&](std::vector<std::uint8_t>& dst, const std::uint8_t* src) {
-        std::fill(dst.begin(), dst.end(), std::uint8_t(255));
-        if (src) std::copy(src, src + nx, dst.begin() + std::ptrdiff_t(pad));
-      };
-      load(rowAheadY, rowY);
-      load(rowAheadZ, rowZ);
-      load(rowAheadYZ, rowYZ);
-      for (std::size_t x = 0; x < nx; ++x) {
-        const std::size_t here = x + pad, next = s[0] > 0 ? here + 1 : here - 1;
-        ahead[x] = std::min(
-            {rowAheadY[here], rowAheadY[next], rowAheadZ[here], rowAheadZ[next], rowAheadYZ[here], rowAheadYZ[next]});
-      }
-      std::uint8_t* row = d + std::size_t(z) * plane + std::size_t(y) * nx;
+      const std::uint8_t* rowY = hasY ? d + std::size_t(z) * plane + std::size_t(yNext) * nx : beyond.data();
+      const std::uint8_t* rowZ = hasZ ? d + std::size_t(zNext) * plane + std::size_t(y) * nx : beyond.data();
+      const std::uint8_t* rowYZ =
+          hasY && hasZ ? d + std::size_t(zNext) * plane + std::size_t(yNext) * nx : beyond.data();
+      // The three neighbour rows' least per x, then with x + s[0]'s: the six neighbours ahead
+      // outside the row. A cell's own candidate is 1 more (0 if occupied, at most 255).
+      std::uint8_t* leastAt = least.data() + pad;
+      for (std::size_t x = 0; x < nx; ++x) leastAt[x] = std::min({rowY[x], rowZ[x], rowYZ[x]});
       const std::uint8_t* occ = occupied + std::size_t(z) * plane + std::size_t(y) * nx;
-      std::uint8_t inRow = 255;  // D of the neighbour ahead along x, 255 beyond the grid
-      for (std::size_t xi = 0; xi < nx; ++xi) {
-        const std::size_t x = s[0] > 0 ? nx - 1 - xi : xi;
-        const int best = std::min(ahead[x], inRow);
-        row[x] = occ[x] ? 0 : std::uint8_t(std::min(best + 1, 255));
-        inRow = row[x];
+      const std::uint8_t* leastNext = s[0] > 0 ? leastAt + 1 : leastAt - 1;
+      for (std::size_t x = 0; x < nx; ++x) {
+        const std::uint8_t ahead = std::min(leastAt[x], leastNext[x]);
+        own[x] = occ[x] ? 0 : std::uint8_t(std::min<int>(ahead, 254) + 1);
       }
+      // Along the row: D(x) = min(own(x), D(x + s[0]) + 1), which stays within 255 since own does.
+      std::uint8_t* row = d + std::size_t(z) * plane + std::size_t(y) * nx;
+      int inRow = 255;
+      if (s[0] > 0)
+        for (std::size_t x = nx; x-- > 0;) row[x] = std::uint8_t(inRow = std::min<int>(own[x], inRow + 1));
+      else
+        for (std::size_t x = 0; x < nx; ++x) row[x] = std::uint8_t(inRow = std::min<int>(own[x], inRow + 1));
     }
   }
 }
