@@ -68,20 +68,34 @@ Box finiteBox(std::size_t count, const PrimBox& primBox, const Keep& keep) {
       });
 }
 
-// The k largest (extent, index) pairs, ascending: the same set whatever the split, since the pairs
-// are distinct. Replaces a sort of all of them, and its 16 bytes a primitive of fresh memory.
+// The k largest (extent, index) pairs, ascending, with their boxes, and the box of the finite
+// primitives seen but not kept: the same whatever the split, since the pairs are distinct and a
+// box union is exact. Replaces a sort of all of them (and its 16 bytes a primitive of fresh
+// memory), and a second pass over the primitives' boxes for the box without the candidates.
 struct Largest {
-  std::array<std::pair<double, std::uint32_t>, kMaxOutliers> v;
+  struct Entry {
+    std::pair<double, std::uint32_t> key;
+    Box box;
+  };
+  std::array<Entry, kMaxOutliers> v;
   std::size_t n = 0, k = 0;
-  void add(const std::pair<double, std::uint32_t>& p) {
+  Box rest;
+  void add(const std::pair<double, std::uint32_t>& p, const Box& box) {
     if (n < k) {
-      v[n++] = p;
-      std::sort(v.begin(), v.begin() + std::ptrdiff_t(n));
+      v[n++] = {p, box};
+      std::sort(v.begin(), v.begin() + std::ptrdiff_t(n), [](const Entry& x, const Entry& y) { return x.key < y.key; });
       return;
     }
-    if (!(v[0] < p)) return;  // no larger than the smallest kept: most primitives stop here
-    v[0] = p;
-    for (std::size_t j = 0; j + 1 < n && v[j + 1] < v[j]; ++j) std::swap(v[j], v[j + 1]);
+    if (!(v[0].key < p)) {  // no larger than the smallest kept: most primitives stop here
+      keepOut(box);
+      return;
+    }
+    keepOut(v[0].box);
+    v[0] = {p, box};
+    for (std::size_t j = 0; j + 1 < n && v[j + 1].key < v[j].key; ++j) std::swap(v[j], v[j + 1]);
+  }
+  void keepOut(const Box& box) {
+    if (isFinite(box.lo) && isFinite(box.hi)) rest.extend(box);
   }
 };
 
@@ -94,8 +108,7 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, const PrimBox& prim
     inGrid = finiteBox(count, primBox, [](std::size_t) { return true; });
     return {};
   }
-  auto extent = [&](std::size_t i) {
-    const Box b = primBox(i);
+  auto extent = [](const Box& b) {
     const double e = maxComponent(b.size());
     return std::isfinite(e) ? e : -1.0;
   };
@@ -106,20 +119,24 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, const PrimBox& prim
       [&](const tbb::blocked_range<std::size_t>& range, Largest top) {
         // Backwards: among equal extents the larger index ranks higher, so in a mesh of equal
         // triangles the first ones met are kept and the rest stop at the first comparison.
-        for (std::size_t i = range.end(); i-- > range.begin();) top.add({extent(i), std::uint32_t(i)});
+        for (std::size_t i = range.end(); i-- > range.begin();) {
+          const Box b = primBox(i);
+          top.add({extent(b), std::uint32_t(i)}, b);
+        }
         return top;
       },
       [](Largest x, const Largest& y) {
-        for (std::size_t j = 0; j < y.n; ++j) x.add(y.v[j]);
+        x.rest.extend(y.rest);
+        for (std::size_t j = 0; j < y.n; ++j) x.add(y.v[j].key, y.v[j].box);
         return x;
       });
-  const std::span<const std::pair<double, std::uint32_t>> order(largest.v.data(), largest.n);  // smallest first
-  for (const auto& [e, i] : order) role[i] = kOutlier;
-  Box core = finiteBox(count, primBox, [&](std::size_t i) { return role[i] != kOutlier; });
+  const std::span<const Largest::Entry> order(largest.v.data(), largest.n);  // smallest first
+  for (const Largest::Entry& candidate : order) role[candidate.key.second] = kOutlier;
+  Box core = largest.rest;
   Box all = core, unranked;
   std::vector<std::uint32_t> outliers;
-  for (const auto& [e, i] : order) {
-    const Box b = primBox(i);
+  for (const auto& [key, b] : order) {
+    const auto [e, i] = key;
     if (e < 0) {
       role[i] = kInGrid;  // non-finite: the binner skips it, and it can never be hit
       // Finite corners but an extent that overflows: no part in the choice, but in the grid's box.
