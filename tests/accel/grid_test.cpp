@@ -184,14 +184,14 @@ TEST(GridMemory, FallsBackToTheFlatGridWhenTheNestedLeavesDoNotFit) {
 TEST(GridMemory, FillsTheSameCellsWhenTheCountPassCannotLogThem) {
   // Four big diagonal triangles in a 32³ grid: their bounding boxes cover all 32768 cells each,
   // the separating axes leave a few thousand. The count pass logs each primitive's cells for the
-  // fill pass in room for its box's cells; at this limit the references fit (6272) but
-  // that room (131072) does not, so the fill pass bins again, and must fill the same cells.
+  // fill pass, beside the references; at this limit the references fit (6272) but the log
+  // beside them (12544) does not, so the fill pass bins again, and must fill the same cells.
   const std::vector<Triangle> tris{Triangle::fromVertices({0, 0, 0}, {1, 1, 0}, {0.5, 0.5, 1}),
                                    Triangle::fromVertices({1, 0, 0}, {0, 1, 0}, {0.5, 0.5, 1}),
                                    Triangle::fromVertices({0, 0, 1}, {1, 1, 1}, {0.5, 0.5, 0}),
                                    Triangle::fromVertices({1, 0, 1}, {0, 1, 1}, {0.5, 0.5, 0})};
   const GridResolution res{32, 32, 32};
-  const std::size_t limit = twoLevelMemoryBytes(32768, 32768, 0) + 4 * 50'000;  // room for 50000 references
+  const std::size_t limit = twoLevelMemoryBytes(32768, 32768, 0) + 4 * 10'000;  // room for 10000 references
   Grid logged, binnedTwice;
   logged.build(tris, {}, GridSettings{res});
   binnedTwice.build(tris, {}, GridSettings{res, limit});

@@ -275,36 +275,32 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
         0xffffffffu);
     // The count pass also logs each primitive's cells, and the fill pass replays the log instead
     // of binning again: the overlap tests are most of either pass. Each chunk of primitives logs
-    // into a stretch of its own, as long as the cells of its primitives' bounding boxes (which
-    // the tests only thin out). When that passes the references' share of the memory limit
-    // (huge boxes at a fine resolution), the fill pass bins again instead.
+    // into a vector of its own, as long as it is: sizing shared stretches in advance took a pass
+    // of its own over every primitive's box (3 % of teapot_size125's build instructions). When
+    // the log and the references together pass the references' share of the memory limit (huge
+    // boxes at a fine resolution), or the grid has more than 2^31 cells (bit 31 is the marker),
+    // the fill pass bins again instead.
     const std::size_t chunks = (role.size() + kPrimGrain - 1) / kPrimGrain;
     auto chunkRange = [&](std::size_t j) {
       return std::pair{j * kPrimGrain, std::min(role.size(), (j + 1) * kPrimGrain)};
     };
-    std::vector<std::size_t> logStart(chunks + 1, 0);
+    std::vector<std::vector<std::uint32_t>> log(chunks);
+    std::atomic<std::size_t> logged{0};
+    std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t n = 0;
-      for (auto [i, end] = chunkRange(j); i != end; ++i)
-        if (role[i] != kOutlier) n += binner.boxCells(primBox(i));
-      logStart[j + 1] = n;
-    });
-    for (std::size_t j = 0; j < chunks; ++j) logStart[j + 1] += logStart[j];
-    const bool replay = logStart[chunks] <= refLimit && cells <= kLastCell;
-    // Small pages: each chunk writes only the start of its stretch, and a huge page would be
-    // resident whole (rings_size7: 60 MB of stretches for 17 MB of cells).
-    BulkVector<std::uint32_t, false> log(replay ? logStart[chunks] : 0);
-    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t localTotal = 0, localMulti = 0, at = logStart[j];
+      std::size_t localTotal = 0, localMulti = 0;
+      const bool logThis = logging.load(std::memory_order_relaxed);
+      std::vector<std::uint32_t>& chunkLog = log[j];
+      if (logThis) chunkLog.reserve(2 * kPrimGrain);
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
         if (role[i] == kOutlier) continue;
         std::size_t n = 0;
         bin(i, [&](std::size_t c) {
           std::atomic_ref<std::uint32_t>(offsets[c]).fetch_add(1, std::memory_order_relaxed);
-          if (replay) log[at++] = std::uint32_t(c);
+          if (logThis) chunkLog.push_back(std::uint32_t(c));
           ++n;
         });
-        if (replay && n > 0) log[at - 1] |= kLastCell;
+        if (logThis && n > 0) chunkLog.back() |= kLastCell;
         if (n == 0) role[i] = kNoCell;
         if (n > 1) {
           role[i] = kMultiCell;
@@ -318,10 +314,17 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
           refuse(res, double(cells), double(sofar), true, settings.memoryLimitBytes);
         }
       }
-      total += localTotal;
+      const std::size_t sofar = total += localTotal;
       multi += localMulti;
+      // Both sums only grow, so a log given up here could not have fit at the end either.
+      if (!logThis || (logged += chunkLog.size()) + sofar > refLimit) {
+        logging.store(false, std::memory_order_relaxed);
+        std::vector<std::uint32_t>().swap(chunkLog);
+      }
     });
     multiCell = multi;
+    const bool replay = logging.load() && logged + total <= refLimit;
+    if (!replay) std::vector<std::vector<std::uint32_t>>(chunks).swap(log);
     // Offsets become the end of each cell; the fill pass decrements them, which leaves every
     // cell's start in place.
     std::uint32_t running = 0;
@@ -329,7 +332,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     offsets[cells] = running;
     refs.resize(total);
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t at = logStart[j];
+      std::size_t at = 0;
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
         if (role[i] == kOutlier || role[i] == kNoCell) continue;
         const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
@@ -341,13 +344,14 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
         if (replay) {
           std::uint32_t entry;
           do {
-            entry = log[at++];
+            entry = log[j][at++];
             put(entry & ~kLastCell);
           } while (!(entry & kLastCell));
         } else
           bin(i, put);
       }
     });
+    std::vector<std::vector<std::uint32_t>>().swap(log);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t c = range.begin(); c != range.end(); ++c)
