@@ -86,9 +86,11 @@ class LeafArena {
   std::size_t m_used = 0;
 };
 
-// A nested cell's leaves until they are laid out: per leaf its size, and the references.
+// A nested cell's leaves until they are laid out: per leaf its size, and the references; and
+// whether any is a sphere's (if not, a leaf's size is its triangles', as the blocks count them).
 struct NestedLeaves {
   std::span<const std::uint32_t> sizes, refs;
+  bool spheres = false;
 };
 
 // Scratch reused across the cells a thread bins: (leaf in this grid, reference), then per leaf
@@ -172,7 +174,7 @@ Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3
       ++start[l];
     }
   for (std::size_t k = firstSphere; k < binned.size(); ++k) out[start[binned[k].first]++] = binned[k].second;
-  leaves = {sizes, out};
+  leaves = {sizes, out, firstSphere < binned.size()};
   return Binned::kDone;
 }
 
@@ -260,10 +262,14 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const auto [sizes, refs] = nestedLeaves[k];
+                        const auto [sizes, refs, spheres] = nestedLeaves[k];
                         const std::size_t first = out.top[crowded[k]].firstLeaf;
                         std::copy(sizes.begin(), sizes.end(), offsets.begin() + first);
                         if (!blocks) continue;
+                        if (!spheres) {  // no need to read the references again
+                          std::copy(sizes.begin(), sizes.end(), tris.begin() + std::ptrdiff_t(first));
+                          continue;
+                        }
                         for (std::size_t j = 0, at = 0; j < sizes.size(); at += sizes[j], ++j) {
                           std::uint32_t t = 0;
                           while (t < sizes[j] && !(refs[at + t] & gridref::kSphereBit)) ++t;
@@ -321,7 +327,7 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const auto [sizes, refs] = nestedLeaves[k];
+                        const auto [sizes, refs, spheres] = nestedLeaves[k];
                         const std::size_t first = out.top[crowded[k]].firstLeaf, n = sizes.size();
                         if (n == 0) continue;  // unsplit after all
                         // In one piece unless a leaf of the cell has words of its own.
