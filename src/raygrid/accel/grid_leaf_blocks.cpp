@@ -58,22 +58,38 @@ LeafBlocks planLeafBlocks(std::span<const std::uint32_t> tris, std::size_t refs,
   return out;
 }
 
-void layOutLeafBlocks(std::span<const std::uint32_t> tris, const LeafBlocks& blocks, std::span<std::uint32_t> offsets,
-                      std::span<std::uint32_t> refs) {
+std::vector<std::uint32_t> shiftLeafOffsets(std::span<const std::uint32_t> tris, const LeafBlocks& blocks,
+                                            std::span<std::uint32_t> offsets) {
   const std::size_t leaves = tris.size();
-  std::uint32_t shift = 0, block = 0;
+  std::vector<std::uint32_t> blocked;
+  blocked.reserve(blocks.blockedLeaves);
+  std::uint32_t shift = 0;
   for (std::size_t l = 0; l < leaves; ++l) {
     offsets[l] += shift;
     if (tris[l] >= blocks.minTriangles) {
-      const std::uint32_t n = tris[l] / 4;
-      refs[offsets[l]] = block;
-      refs[offsets[l] + 1] = n;
       offsets[l] |= gridleaf::kBlocked;
+      blocked.push_back(std::uint32_t(l));
       shift += 2;
-      block += n;
     }
   }
   offsets[leaves] += shift;
+  return blocked;
+}
+
+void writeLeafBlockWords(std::span<const std::uint32_t> blocked, std::span<const std::uint32_t> tris,
+                         std::span<const std::uint32_t> offsets, std::span<std::uint32_t> refs) {
+  std::uint32_t block = 0;
+  for (const std::uint32_t l : blocked) {
+    const std::uint32_t at = offsets[l] & gridleaf::kOffsetMask, n = tris[l] / 4;
+    refs[at] = block;
+    refs[at + 1] = n;
+    block += n;
+  }
+}
+
+void layOutLeafBlocks(std::span<const std::uint32_t> tris, const LeafBlocks& blocks, std::span<std::uint32_t> offsets,
+                      std::span<std::uint32_t> refs) {
+  writeLeafBlockWords(shiftLeafOffsets(tris, blocks, offsets), tris, offsets, refs);
 }
 
 void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::uint32_t> offsets,

@@ -41,6 +41,14 @@ LeafBlocks planLeafBlocks(std::span<const std::uint32_t> tris, std::size_t refs,
 // references then go right after its two words.
 void layOutLeafBlocks(std::span<const std::uint32_t> tris, const LeafBlocks& blocks, std::span<std::uint32_t> offsets,
                       std::span<std::uint32_t> refs);
+// layOutLeafBlocks() in two steps, so that the words can be written after the references, once
+// parallel copies have brought the references' fresh pages in (a serial first touch of them cost
+// teapot_size125 some 5 % of its build): the offsets shifted and marked, returning the blocked
+// leaves in order; then their words.
+std::vector<std::uint32_t> shiftLeafOffsets(std::span<const std::uint32_t> tris, const LeafBlocks& blocks,
+                                            std::span<std::uint32_t> offsets);
+void writeLeafBlockWords(std::span<const std::uint32_t> blocked, std::span<const std::uint32_t> tris,
+                         std::span<const std::uint32_t> offsets, std::span<std::uint32_t> refs);
 // Then, once the references are in place, fills the blocks from them.
 void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::uint32_t> offsets,
                     std::span<const std::uint32_t> refs, LeafBlocks& blocks);

@@ -314,7 +314,8 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   if (blocks) out.blocks = planLeafBlocks(tris, total, settings.memoryLimitBytes - used);
   const bool blocked = !out.blocks.quads.empty();
   out.leafRefs.resize(total + 2 * out.blocks.blockedLeaves);  // every reference written below
-  if (blocked) layOutLeafBlocks(tris, out.blocks, offsets, out.leafRefs);
+  const std::vector<std::uint32_t> blockedLeaves =
+      blocked ? shiftLeafOffsets(tris, out.blocks, offsets) : std::vector<std::uint32_t>{};
   // Where leaf l's references go: after its two words if it has blocks.
   auto place = [&](std::size_t l) {
     return out.leafRefs.data() + (offsets[l] & gridleaf::kOffsetMask) + (offsets[l] & gridleaf::kBlocked ? 2 : 0);
@@ -340,7 +341,10 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
                           std::copy(refs.begin() + at, refs.begin() + at + sizes[j], place(first + j));
                       }
                     });
-  if (blocked) fillLeafBlocks(in.triangles, offsets, out.leafRefs, out.blocks);
+  if (blocked) {
+    writeLeafBlockWords(blockedLeaves, tris, offsets, out.leafRefs);
+    fillLeafBlocks(in.triangles, offsets, out.leafRefs, out.blocks);
+  }
   return out;
 }
 
