@@ -17,15 +17,16 @@ namespace raygrid {
 
 // Blocks from 2 MiB up are 2 MiB aligned and advised MADV_HUGEPAGE: on the VM this was measured
 // on, fresh 4 KiB pages cost ~10 µs each to fault in (2.7 ms per MiB, far more than all the
-// arithmetic of the World's build), huge pages 0.1–1 ms per MiB. Smaller blocks: operator new.
+// arithmetic of the World's build), huge pages 0.1–1 ms per MiB. Smaller blocks: operator new
+// (aligned as T asks: the leaf blocks are loaded 32 bytes at a time).
 //
 // resize() leaves elements of trivially copyable, trivially destructible types (implicit-lifetime
 // types: the allocation creates them) as the memory was: the caller must write every one, which
 // the World's build does from parallel loops. Without it, resize would zero the whole array on one
 // thread first, faulting in every page from there.
 //
-// kHugePages = false keeps the small pages, for an array written only in scattered stretches (the
-// grid's count-pass log): a huge page is resident as soon as one byte of it is written.
+// kHugePages = false keeps the small pages, for an array written only in scattered stretches: a
+// huge page is resident as soon as one byte of it is written.
 template <class T, bool kHugePages = true>
 struct BulkAllocator {
   using value_type = T;
@@ -41,7 +42,11 @@ struct BulkAllocator {
 
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
-    if (!kHugePages || bytes < kHugePage) return static_cast<T*>(::operator new(bytes));
+    if (!kHugePages || bytes < kHugePage) {
+      if constexpr (alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__)
+        return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
+      return static_cast<T*>(::operator new(bytes));
+    }
     const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     void* p = std::aligned_alloc(kHugePage, rounded);
     if (!p) throw std::bad_alloc();
@@ -51,9 +56,12 @@ struct BulkAllocator {
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (!kHugePages || n * sizeof(T) < kHugePage)
-      ::operator delete(p);
-    else
+    if (!kHugePages || n * sizeof(T) < kHugePage) {
+      if constexpr (alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__)
+        ::operator delete(p, std::align_val_t(alignof(T)));
+      else
+        ::operator delete(p);
+    } else
       std::free(p);
   }
 

@@ -179,7 +179,7 @@ class Grid {
   BulkVector<GridTopCell> m_top;            // per top cell
   BulkVector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
   BulkVector<std::uint32_t> m_leafRefs;
-  std::vector<TriangleQuad> m_quads;        // blocks of four triangles of the crowded leaves
+  BulkVector<TriangleQuad> m_quads;         // blocks of four triangles of the crowded leaves
   std::size_t m_blockedLeaves = 0;          // leaves with blocks: two words each in m_leafRefs
   std::uint32_t m_minBlockedLeafTriangles = 0;
 

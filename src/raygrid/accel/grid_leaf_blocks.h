@@ -14,7 +14,7 @@
 namespace raygrid {
 
 struct LeafBlocks {
-  std::vector<TriangleQuad> quads;
+  BulkVector<TriangleQuad> quads;  // every block written by fillLeafBlocks(): no zero-fill first
   std::size_t blockedLeaves = 0;   // leaves given blocks
   std::uint32_t minTriangles = 0;  // the threshold: leaves of fewer triangles have none
 };
