@@ -71,5 +71,31 @@ TEST(GridLeafBlocks, NothingChangesWhenEvenTheLargestLeafDoesNotFit) {
   EXPECT_EQ(a.refs, before.refs);
 }
 
+TEST(GridLeafBlocks, ThePlanFromSummedCountsIsThePlanFromEveryLeaf) {
+  // Counts past the last bucket (1024), below 4, odd ones; summed in two parts, as two threads
+  // would, and planned within budgets from all of them to none.
+  const std::vector<std::uint32_t> tris{2000, 3, 1500, 5, 4, 0, 1024, 1023, 7, 2000, 16, 4};
+  LeafTriangleCounts first, second;
+  for (std::size_t l = 0; l < tris.size(); ++l) (l % 2 ? first : second).add(tris[l]);
+  first.merge(second);
+  EXPECT_EQ(first.most, 2000u);
+  for (const std::size_t budget : {std::size_t(1) << 30, std::size_t(200'000), std::size_t(50'000), std::size_t(10)}) {
+    const LeafBlocks summed = planLeafBlocks(first, 10'000, budget), each = planLeafBlocks(tris, 10'000, budget);
+    EXPECT_EQ(summed.quads.size(), each.quads.size()) << budget;
+    EXPECT_EQ(summed.blockedLeaves, each.blockedLeaves) << budget;
+    EXPECT_EQ(summed.minTriangles, each.minTriangles) << budget;
+    // Every leaf of at least the threshold, and only those, is served, floor(n / 4) blocks each.
+    std::size_t quads = 0, blocked = 0;
+    for (const std::uint32_t n : tris)
+      if (n >= each.minTriangles && !each.quads.empty()) quads += n / 4, ++blocked;
+    EXPECT_EQ(each.quads.size(), quads) << budget;
+    EXPECT_EQ(each.blockedLeaves, blocked) << budget;
+    if (each.quads.empty()) continue;
+    const std::vector<BlockedLeaf> served = blockedLeaves(tris, each);
+    ASSERT_EQ(served.size(), blocked) << budget;
+    for (const BlockedLeaf& b : served) EXPECT_EQ(b.blocks, tris[b.leaf] / 4) << budget;
+  }
+}
+
 }  // namespace
 }  // namespace raygrid

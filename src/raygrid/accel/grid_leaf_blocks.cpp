@@ -31,25 +31,28 @@ std::size_t blockBudget(std::size_t byteLimit) {
 }
 
 LeafBlocks planLeafBlocks(std::span<const std::uint32_t> tris, std::size_t refs, std::size_t byteLimit) {
+  LeafTriangleCounts counts;
+  for (const std::uint32_t n : tris) counts.add(n);
+  return planLeafBlocks(counts, refs, byteLimit);
+}
+
+LeafBlocks planLeafBlocks(const LeafTriangleCounts& counts, std::size_t refs, std::size_t byteLimit) {
   LeafBlocks out;
-  // Bytes per triangle count (the last bucket gathers every larger count), then the threshold.
-  constexpr std::uint32_t kBuckets = 1024;
-  std::vector<std::size_t> bytesOf(kBuckets + 1, 0);
-  for (const std::uint32_t n : tris)
-    if (n >= 4) bytesOf[std::min(n, kBuckets)] += n / 4 * sizeof(TriangleQuad) + 2 * sizeof(std::uint32_t);
+  // The threshold: the smallest count whose leaves and all larger ones fit, bytes per bucket.
   const std::size_t budget = blockBudget(byteLimit);
   std::uint32_t threshold = 0xffffffffu;  // none, until a bucket fits
-  for (std::size_t n = kBuckets, total = 0; n >= 4; --n) {
-    total += bytesOf[n];
+  std::size_t total = 0;
+  for (std::uint32_t n = LeafTriangleCounts::kBuckets; n >= 4; --n) {
+    const std::size_t bytes = counts.quads[n] * sizeof(TriangleQuad) + counts.leaves[n] * 2 * sizeof(std::uint32_t);
+    total += bytes;
     if (total > budget) break;
-    if (bytesOf[n] > 0) threshold = std::uint32_t(n);  // the smallest leaf served, as reported
+    if (bytes > 0) threshold = n;  // the smallest leaf served, as reported
   }
   std::size_t quads = 0, blocked = 0;
-  for (const std::uint32_t n : tris)
-    if (n >= threshold) {
-      quads += n / 4;
-      ++blocked;
-    }
+  for (std::uint32_t n = std::max(threshold, 4u); n <= LeafTriangleCounts::kBuckets; ++n) {
+    quads += counts.quads[n];
+    blocked += counts.leaves[n];
+  }
   // The offsets' top bit marks the blocked leaves, so the references must stay below it.
   if (quads == 0 || refs + 2 * blocked > gridleaf::kOffsetMask) return out;
   out.quads.resize(quads);
@@ -58,38 +61,41 @@ LeafBlocks planLeafBlocks(std::span<const std::uint32_t> tris, std::size_t refs,
   return out;
 }
 
-std::vector<std::uint32_t> shiftLeafOffsets(std::span<const std::uint32_t> tris, const LeafBlocks& blocks,
-                                            std::span<std::uint32_t> offsets) {
-  const std::size_t leaves = tris.size();
-  std::vector<std::uint32_t> blocked;
-  blocked.reserve(blocks.blockedLeaves);
-  std::uint32_t shift = 0;
-  for (std::size_t l = 0; l < leaves; ++l) {
-    offsets[l] += shift;
-    if (tris[l] >= blocks.minTriangles) {
-      offsets[l] |= gridleaf::kBlocked;
-      blocked.push_back(std::uint32_t(l));
-      shift += 2;
-    }
-  }
-  offsets[leaves] += shift;
-  return blocked;
+std::vector<BlockedLeaf> blockedLeaves(std::span<const std::uint32_t> tris, const LeafBlocks& blocks) {
+  std::vector<BlockedLeaf> out;
+  out.reserve(blocks.blockedLeaves);
+  for (std::size_t l = 0; l < tris.size(); ++l)
+    if (tris[l] >= blocks.minTriangles) out.push_back({std::uint32_t(l), tris[l] / 4});
+  return out;
 }
 
-void writeLeafBlockWords(std::span<const std::uint32_t> blocked, std::span<const std::uint32_t> tris,
-                         std::span<const std::uint32_t> offsets, std::span<std::uint32_t> refs) {
+void shiftLeafOffsets(std::span<const BlockedLeaf> blocked, std::span<std::uint32_t> offsets) {
+  std::uint32_t shift = 0;
+  std::size_t from = 0;
+  for (const BlockedLeaf& b : blocked) {
+    for (; from < b.leaf; ++from) offsets[from] += shift;
+    offsets[from++] = (offsets[b.leaf] + shift) | gridleaf::kBlocked;
+    shift += 2;
+  }
+  for (; from < offsets.size(); ++from) offsets[from] += shift;
+}
+
+void writeLeafBlockWords(std::span<const BlockedLeaf> blocked, std::span<const std::uint32_t> offsets,
+                         std::span<std::uint32_t> refs) {
   std::uint32_t block = 0;
-  for (const std::uint32_t l : blocked) {
-    const std::uint32_t at = offsets[l] & gridleaf::kOffsetMask, n = tris[l] / 4;
+  for (const BlockedLeaf& b : blocked) {
+    const std::uint32_t at = offsets[b.leaf] & gridleaf::kOffsetMask;
     refs[at] = block;
-    refs[at + 1] = n;
-    block += n;
+    refs[at + 1] = b.blocks;
+    block += b.blocks;
   }
 }
 
 void layOutLeafBlocks(std::span<const std::uint32_t> tris, const LeafBlocks& blocks, std::span<std::uint32_t> offsets,
                       std::span<std::uint32_t> refs) {
-  writeLeafBlockWords(shiftLeafOffsets(tris, blocks, offsets), tris, offsets, refs);
+  const std::vector<BlockedLeaf> blocked = blockedLeaves(tris, blocks);
+  shiftLeafOffsets(blocked, offsets);
+  writeLeafBlockWords(blocked, offsets, refs);
 }
 
 void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::uint32_t> offsets,

@@ -35,20 +35,51 @@ LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::ui
 // planLeafBlocks: for leaves of tris[l] leading triangles and `refs` references in all, the
 // threshold, and the blocks sized but unfilled (none when none fit).
 LeafBlocks planLeafBlocks(std::span<const std::uint32_t> tris, std::size_t refs, std::size_t byteLimit);
+
+// What planLeafBlocks() reads of the leaves' triangle counts: per count from 4 up (the last
+// bucket gathering every larger one) the leaves and their blocks. Summed as the leaves are laid
+// out, it spares the builder a count per leaf (tetra_size10: 14 MB, for no block at all).
+struct LeafTriangleCounts {
+  static constexpr std::uint32_t kBuckets = 1024;
+  std::vector<std::size_t> leaves = std::vector<std::size_t>(kBuckets + 1, 0);
+  std::vector<std::size_t> quads = std::vector<std::size_t>(kBuckets + 1, 0);
+  std::uint32_t most = 0;  // the largest count added
+  void add(std::uint32_t triangles) {
+    most = triangles > most ? triangles : most;
+    if (triangles < 4) return;
+    const std::uint32_t b = triangles < kBuckets ? triangles : kBuckets;
+    ++leaves[b];
+    quads[b] += triangles / 4;
+  }
+  void merge(const LeafTriangleCounts& other) {
+    most = other.most > most ? other.most : most;
+    for (std::uint32_t b = 0; b <= kBuckets; ++b) {
+      leaves[b] += other.leaves[b];
+      quads[b] += other.quads[b];
+    }
+  }
+};
+LeafBlocks planLeafBlocks(const LeafTriangleCounts& counts, std::size_t refs, std::size_t byteLimit);
+
+// A leaf given blocks, and how many.
+struct BlockedLeaf {
+  std::uint32_t leaf, blocks;
+};
+// The leaves of tris[l] triangles that the plan gives blocks, in order.
+std::vector<BlockedLeaf> blockedLeaves(std::span<const std::uint32_t> tris, const LeafBlocks& blocks);
 // With blocks planned: shifts the leaf offsets (tris.size() + 1 of them, as laid out without
 // blocks) to make room for the blocked leaves' two words, sets their gridleaf::kBlocked bits and
 // writes the words into refs (blockedLeaves · 2 longer than the references). A blocked leaf's
 // references then go right after its two words.
 void layOutLeafBlocks(std::span<const std::uint32_t> tris, const LeafBlocks& blocks, std::span<std::uint32_t> offsets,
                       std::span<std::uint32_t> refs);
-// layOutLeafBlocks() in two steps, so that the words can be written after the references, once
-// parallel copies have brought the references' fresh pages in (a serial first touch of them cost
-// teapot_size125 some 5 % of its build): the offsets shifted and marked, returning the blocked
-// leaves in order; then their words.
-std::vector<std::uint32_t> shiftLeafOffsets(std::span<const std::uint32_t> tris, const LeafBlocks& blocks,
-                                            std::span<std::uint32_t> offsets);
-void writeLeafBlockWords(std::span<const std::uint32_t> blocked, std::span<const std::uint32_t> tris,
-                         std::span<const std::uint32_t> offsets, std::span<std::uint32_t> refs);
+// layOutLeafBlocks() in two steps for the blocked leaves (in order), so that the words can be
+// written after the references, once parallel copies have brought the references' fresh pages in
+// (a serial first touch of them cost teapot_size125 some 5 % of its build): the offsets shifted
+// and marked, then the words.
+void shiftLeafOffsets(std::span<const BlockedLeaf> blocked, std::span<std::uint32_t> offsets);
+void writeLeafBlockWords(std::span<const BlockedLeaf> blocked, std::span<const std::uint32_t> offsets,
+                         std::span<std::uint32_t> refs);
 // Then, once the references are in place, fills the blocks from them.
 void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::uint32_t> offsets,
                     std::span<const std::uint32_t> refs, LeafBlocks& blocks);

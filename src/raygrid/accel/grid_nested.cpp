@@ -255,29 +255,37 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   out.nestedGrids = nestedGrids;
 
   // Per leaf its size first (every leaf belongs to one occupied cell, which writes it), then its
-  // start offset; with blocks, per leaf its triangles too (padded to pairs, as laid out).
+  // start offset; with blocks, the leaves' triangle counts (padded to pairs, as laid out) summed.
   BulkVector<std::uint32_t>& offsets = out.leafOffsets;
   offsets.resize(leaves + 1);
-  BulkVector<std::uint32_t> tris(blocks ? leaves : 0);
+  tbb::enumerable_thread_specific<LeafTriangleCounts> nestedCounts, unsplitCounts;
+  // A nested leaf's triangles: its size, in a cell without spheres (no need to read it again).
+  auto nestedTriangles = [&](const NestedLeaves& nested, std::size_t j, std::size_t at) {
+    if (!nested.spheres) return nested.sizes[j];
+    std::uint32_t t = 0;
+    while (t < nested.sizes[j] && !(nested.refs[at + t] & gridref::kSphereBit)) ++t;
+    return t;
+  };
+  auto unsplitTriangles = [&](std::size_t c) {
+    std::uint32_t t = 0;
+    for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) t += !(in.refs[i] & gridref::kSphereBit);
+    return t + (t & 1);
+  };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
+                      LeafTriangleCounts* counts = blocks ? &nestedCounts.local() : nullptr;
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const auto [sizes, refs, spheres] = nestedLeaves[k];
+                        const NestedLeaves& nested = nestedLeaves[k];
                         const std::size_t first = out.top[crowded[k]].firstLeaf;
-                        std::copy(sizes.begin(), sizes.end(), offsets.begin() + first);
-                        if (!blocks) continue;
-                        if (!spheres) {  // no need to read the references again
-                          std::copy(sizes.begin(), sizes.end(), tris.begin() + std::ptrdiff_t(first));
-                          continue;
-                        }
-                        for (std::size_t j = 0, at = 0; j < sizes.size(); at += sizes[j], ++j) {
-                          std::uint32_t t = 0;
-                          while (t < sizes[j] && !(refs[at + t] & gridref::kSphereBit)) ++t;
-                          tris[first + j] = t;
-                        }
+                        std::copy(nested.sizes.begin(), nested.sizes.end(), offsets.begin() + first);
+                        if (!counts) continue;
+                        // Fewer than 4 references, fewer than 4 triangles: no blocks.
+                        for (std::size_t j = 0, at = 0; j < nested.sizes.size(); at += nested.sizes[j], ++j)
+                          if (nested.sizes[j] >= 4) counts->add(nestedTriangles(nested, j, at));
                       }
                     });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    LeafTriangleCounts* counts = blocks ? &unsplitCounts.local() : nullptr;
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
       GridTopCell& tc = out.top[c];
       if (!unsplit(tc)) continue;
@@ -292,7 +300,7 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
         box.extend(b.hi + margin);
         t += !(*r & gridref::kSphereBit);
       }
-      if (blocks) tris[tc.firstLeaf] = t + (t & 1);
+      if (counts) counts->add(t + (t & 1));
       quantizeCellBox(in, frame, c, box, tc);
     }
   });
@@ -311,11 +319,57 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   // The blocks are planned before the references are laid out, so that each reference is copied
   // once, to its place after any blocked leaf's two words: addLeafBlocks() after the level had
   // copied every reference a second time, into fresh memory (teapot_size125: 20 MB, some 0.05 s).
-  if (blocks) out.blocks = planLeafBlocks(tris, total, settings.memoryLimitBytes - used);
+  if (blocks) {
+    LeafTriangleCounts counts;
+    nestedCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
+    unsplitCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
+    out.blocks = planLeafBlocks(counts, total, settings.memoryLimitBytes - used);
+  }
   const bool blocked = !out.blocks.quads.empty();
   out.leafRefs.resize(total + 2 * out.blocks.blockedLeaves);  // every reference written below
-  const std::vector<std::uint32_t> blockedLeaves =
-      blocked ? shiftLeafOffsets(tris, out.blocks, offsets) : std::vector<std::uint32_t>{};
+  // The leaves the plan serves, found again where their triangles are counted (a leaf holds no
+  // more triangles than references; a kind of leaf whose largest count is below the threshold
+  // is not looked at), in order.
+  std::vector<BlockedLeaf> blockedLeaves;
+  if (blocked) {
+    const std::uint32_t least = out.blocks.minTriangles;
+    auto most = [](tbb::enumerable_thread_specific<LeafTriangleCounts>& parts) {
+      std::uint32_t m = 0;
+      parts.combine_each([&](const LeafTriangleCounts& part) { m = std::max(m, part.most); });
+      return m;
+    };
+    const std::size_t crowdedToSearch = most(nestedCounts) >= least ? crowded.size() : 0;
+    const std::size_t cellsToSearch = most(unsplitCounts) >= least ? cells : 0;
+    tbb::enumerable_thread_specific<std::vector<BlockedLeaf>> found;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowdedToSearch, 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          const NestedLeaves& nested = nestedLeaves[k];
+                          const std::size_t first = out.top[crowded[k]].firstLeaf;
+                          for (std::size_t j = 0, at = 0; j < nested.sizes.size(); at += nested.sizes[j], ++j) {
+                            if (nested.sizes[j] < least) continue;
+                            const std::uint32_t t = nestedTriangles(nested, j, at);
+                            if (t >= least) found.local().push_back({std::uint32_t(first + j), t / 4});
+                          }
+                        }
+                      });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cellsToSearch, 1024),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                          const std::uint32_t l = out.top[c].firstLeaf;
+                          if (!unsplit(out.top[c]) || offsets[l + 1] - offsets[l] < least) continue;
+                          const std::uint32_t t = unsplitTriangles(c);
+                          if (t >= least) found.local().push_back({l, t / 4});
+                        }
+                      });
+    blockedLeaves.reserve(out.blocks.blockedLeaves);
+    found.combine_each([&](const std::vector<BlockedLeaf>& part) {
+      blockedLeaves.insert(blockedLeaves.end(), part.begin(), part.end());
+    });
+    std::sort(blockedLeaves.begin(), blockedLeaves.end(),
+              [](const BlockedLeaf& x, const BlockedLeaf& y) { return x.leaf < y.leaf; });
+    shiftLeafOffsets(blockedLeaves, offsets);
+  }
   // Where leaf l's references go: after its two words if it has blocks.
   auto place = [&](std::size_t l) {
     return out.leafRefs.data() + (offsets[l] & gridleaf::kOffsetMask) + (offsets[l] & gridleaf::kBlocked ? 2 : 0);
@@ -342,7 +396,7 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
                       }
                     });
   if (blocked) {
-    writeLeafBlockWords(blockedLeaves, tris, offsets, out.leafRefs);
+    writeLeafBlockWords(blockedLeaves, offsets, out.leafRefs);
     fillLeafBlocks(in.triangles, offsets, out.leafRefs, out.blocks);
   }
   return out;
