@@ -111,9 +111,14 @@ struct BinScratch {
 // references' worth from the start): binning a cell that the cap then coarsens is wasted
 // (rings_size7's long facets: 26 % more build instructions when only the cap stopped it), and
 // the cap's own estimate costs far less than the binning.
+//
+// Everything it calls is inlined (flatten): the binner's per-reference helpers are the nested
+// level's inner loop, and left to itself the compiler kept some of them calls as this file grew
+// (callgrind: teapot_size50 -1.7 %, rings_size7 -1.9 % of the build's instructions with it).
 enum class Binned { kDone, kOverCap, kGaveUp };
-Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3], std::size_t cap, const Vec3& margin,
-                     LeafArena& arena, BinScratch& scratch, NestedLeaves& leaves, Box& box) {
+[[gnu::flatten]] Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3], std::size_t cap,
+                                      const Vec3& margin, LeafArena& arena, BinScratch& scratch, NestedLeaves& leaves,
+                                      Box& box) {
   const Binner sub = nestedBinner(in, c, n);
   auto& binned = scratch.binned;
   auto& start = scratch.start;
