@@ -289,7 +289,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
       std::size_t localTotal = 0, localMulti = 0;
-      const bool logThis = logging.load(std::memory_order_relaxed);
+      bool logThis = logging.load(std::memory_order_relaxed);
       std::vector<std::uint32_t>& chunkLog = log[j];
       if (logThis) chunkLog.reserve(2 * kPrimGrain);
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
@@ -312,6 +312,12 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
           if (sofar > 0xffffffffu && twoLevelMemoryBytes(cells, cells, sofar) <= settings.memoryLimitBytes)
             throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
           refuse(res, double(cells), double(sofar), true, settings.memoryLimitBytes);
+        }
+        // Within the chunk too, so that no log outgrows what the references leave of the limit.
+        if (logThis && chunkLog.size() + logged.load(std::memory_order_relaxed) + sofar > refLimit) {
+          logThis = false;
+          logging.store(false, std::memory_order_relaxed);
+          std::vector<std::uint32_t>().swap(chunkLog);
         }
       }
       const std::size_t sofar = total += localTotal;
