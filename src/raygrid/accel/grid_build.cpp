@@ -284,8 +284,10 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     auto chunkRange = [&](std::size_t j) {
       return std::pair{j * kPrimGrain, std::min(role.size(), (j + 1) * kPrimGrain)};
     };
+    // The log holds an entry per reference, so it fits beside them while twice the references
+    // counted so far do; that sum only grows, so a chunk that gives up knows the whole log
+    // would not have fit either.
     std::vector<std::vector<std::uint32_t>> log(chunks);
-    std::atomic<std::size_t> logged{0};
     std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
       std::size_t localTotal = 0, localMulti = 0;
@@ -313,23 +315,18 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
             throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
           refuse(res, double(cells), double(sofar), true, settings.memoryLimitBytes);
         }
-        // Within the chunk too, so that no log outgrows what the references leave of the limit.
-        if (logThis && chunkLog.size() + logged.load(std::memory_order_relaxed) + sofar > refLimit) {
+        if (logThis && 2 * sofar > refLimit) {
           logThis = false;
           logging.store(false, std::memory_order_relaxed);
           std::vector<std::uint32_t>().swap(chunkLog);
         }
       }
-      const std::size_t sofar = total += localTotal;
+      total += localTotal;
       multi += localMulti;
-      // Both sums only grow, so a log given up here could not have fit at the end either.
-      if (!logThis || (logged += chunkLog.size()) + sofar > refLimit) {
-        logging.store(false, std::memory_order_relaxed);
-        std::vector<std::uint32_t>().swap(chunkLog);
-      }
+      if (!logThis) logging.store(false, std::memory_order_relaxed);
     });
     multiCell = multi;
-    const bool replay = logging.load() && logged + total <= refLimit;
+    const bool replay = logging.load() && 2 * total <= refLimit;
     if (!replay) std::vector<std::vector<std::uint32_t>>(chunks).swap(log);
     // Offsets become the end of each cell; the fill pass decrements them, which leaves every
     // cell's start in place.
