@@ -68,20 +68,34 @@ Box finiteBox(std::size_t count, const PrimBox& primBox, const Keep& keep) {
       });
 }
 
-// The k largest (extent, index) pairs, ascending: the same set whatever the split, since the pairs
-// are distinct. Replaces a sort of all of them, and its 16 bytes a primitive of fresh memory.
+// The k largest (extent, index) pairs, ascending, with their boxes, and the box of the finite
+// primitives seen but not kept: the same whatever the split, since the pairs are distinct and a
+// box union is exact. Replaces a sort of all of them (and its 16 bytes a primitive of fresh
+// memory), and a second pass over the primitives' boxes for the box without the candidates.
 struct Largest {
-  std::array<std::pair<double, std::uint32_t>, kMaxOutliers> v;
+  struct Entry {
+    std::pair<double, std::uint32_t> key;
+    Box box;
+  };
+  std::array<Entry, kMaxOutliers> v;
   std::size_t n = 0, k = 0;
-  void add(const std::pair<double, std::uint32_t>& p) {
+  Box rest;
+  void add(const std::pair<double, std::uint32_t>& p, const Box& box) {
     if (n < k) {
-      v[n++] = p;
-      std::sort(v.begin(), v.begin() + std::ptrdiff_t(n));
+      v[n++] = {p, box};
+      std::sort(v.begin(), v.begin() + std::ptrdiff_t(n), [](const Entry& x, const Entry& y) { return x.key < y.key; });
       return;
     }
-    if (!(v[0] < p)) return;  // no larger than the smallest kept: most primitives stop here
-    v[0] = p;
-    for (std::size_t j = 0; j + 1 < n && v[j + 1] < v[j]; ++j) std::swap(v[j], v[j + 1]);
+    if (!(v[0].key < p)) {  // no larger than the smallest kept: most primitives stop here
+      keepOut(box);
+      return;
+    }
+    keepOut(v[0].box);
+    v[0] = {p, box};
+    for (std::size_t j = 0; j + 1 < n && v[j + 1].key < v[j].key; ++j) std::swap(v[j], v[j + 1]);
+  }
+  void keepOut(const Box& box) {
+    if (isFinite(box.lo) && isFinite(box.hi)) rest.extend(box);
   }
 };
 
@@ -94,8 +108,7 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, const PrimBox& prim
     inGrid = finiteBox(count, primBox, [](std::size_t) { return true; });
     return {};
   }
-  auto extent = [&](std::size_t i) {
-    const Box b = primBox(i);
+  auto extent = [](const Box& b) {
     const double e = maxComponent(b.size());
     return std::isfinite(e) ? e : -1.0;
   };
@@ -106,20 +119,24 @@ std::vector<std::uint32_t> chooseOutliers(std::size_t count, const PrimBox& prim
       [&](const tbb::blocked_range<std::size_t>& range, Largest top) {
         // Backwards: among equal extents the larger index ranks higher, so in a mesh of equal
         // triangles the first ones met are kept and the rest stop at the first comparison.
-        for (std::size_t i = range.end(); i-- > range.begin();) top.add({extent(i), std::uint32_t(i)});
+        for (std::size_t i = range.end(); i-- > range.begin();) {
+          const Box b = primBox(i);
+          top.add({extent(b), std::uint32_t(i)}, b);
+        }
         return top;
       },
       [](Largest x, const Largest& y) {
-        for (std::size_t j = 0; j < y.n; ++j) x.add(y.v[j]);
+        x.rest.extend(y.rest);
+        for (std::size_t j = 0; j < y.n; ++j) x.add(y.v[j].key, y.v[j].box);
         return x;
       });
-  const std::span<const std::pair<double, std::uint32_t>> order(largest.v.data(), largest.n);  // smallest first
-  for (const auto& [e, i] : order) role[i] = kOutlier;
-  Box core = finiteBox(count, primBox, [&](std::size_t i) { return role[i] != kOutlier; });
+  const std::span<const Largest::Entry> order(largest.v.data(), largest.n);  // smallest first
+  for (const Largest::Entry& candidate : order) role[candidate.key.second] = kOutlier;
+  Box core = largest.rest;
   Box all = core, unranked;
   std::vector<std::uint32_t> outliers;
-  for (const auto& [e, i] : order) {
-    const Box b = primBox(i);
+  for (const auto& [key, b] : order) {
+    const auto [e, i] = key;
     if (e < 0) {
       role[i] = kInGrid;  // non-finite: the binner skips it, and it can never be hit
       // Finite corners but an extent that overflows: no part in the choice, but in the grid's box.
@@ -258,36 +275,34 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
         0xffffffffu);
     // The count pass also logs each primitive's cells, and the fill pass replays the log instead
     // of binning again: the overlap tests are most of either pass. Each chunk of primitives logs
-    // into a stretch of its own, as long as the cells of its primitives' bounding boxes (which
-    // the tests only thin out). When that passes the references' share of the memory limit
-    // (huge boxes at a fine resolution), the fill pass bins again instead.
+    // into a vector of its own, as long as it is: sizing shared stretches in advance took a pass
+    // of its own over every primitive's box (3 % of teapot_size125's build instructions). When
+    // the log and the references together pass the references' share of the memory limit (huge
+    // boxes at a fine resolution), or the grid has more than 2^31 cells (bit 31 is the marker),
+    // the fill pass bins again instead.
     const std::size_t chunks = (role.size() + kPrimGrain - 1) / kPrimGrain;
     auto chunkRange = [&](std::size_t j) {
       return std::pair{j * kPrimGrain, std::min(role.size(), (j + 1) * kPrimGrain)};
     };
-    std::vector<std::size_t> logStart(chunks + 1, 0);
+    // The log holds an entry per reference, so it fits beside them while twice the references
+    // counted so far do; that sum only grows, so a chunk that gives up knows the whole log
+    // would not have fit either.
+    std::vector<std::vector<std::uint32_t>> log(chunks);
+    std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t n = 0;
-      for (auto [i, end] = chunkRange(j); i != end; ++i)
-        if (role[i] != kOutlier) n += binner.boxCells(primBox(i));
-      logStart[j + 1] = n;
-    });
-    for (std::size_t j = 0; j < chunks; ++j) logStart[j + 1] += logStart[j];
-    const bool replay = logStart[chunks] <= refLimit && cells <= kLastCell;
-    // Small pages: each chunk writes only the start of its stretch, and a huge page would be
-    // resident whole (rings_size7: 60 MB of stretches for 17 MB of cells).
-    BulkVector<std::uint32_t, false> log(replay ? logStart[chunks] : 0);
-    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t localTotal = 0, localMulti = 0, at = logStart[j];
+      std::size_t localTotal = 0, localMulti = 0;
+      bool logThis = logging.load(std::memory_order_relaxed);
+      std::vector<std::uint32_t>& chunkLog = log[j];
+      if (logThis) chunkLog.reserve(2 * kPrimGrain);
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
         if (role[i] == kOutlier) continue;
         std::size_t n = 0;
         bin(i, [&](std::size_t c) {
           std::atomic_ref<std::uint32_t>(offsets[c]).fetch_add(1, std::memory_order_relaxed);
-          if (replay) log[at++] = std::uint32_t(c);
+          if (logThis) chunkLog.push_back(std::uint32_t(c));
           ++n;
         });
-        if (replay && n > 0) log[at - 1] |= kLastCell;
+        if (logThis && n > 0) chunkLog.back() |= kLastCell;
         if (n == 0) role[i] = kNoCell;
         if (n > 1) {
           role[i] = kMultiCell;
@@ -300,11 +315,19 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
             throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
           refuse(res, double(cells), double(sofar), true, settings.memoryLimitBytes);
         }
+        if (logThis && 2 * sofar > refLimit) {
+          logThis = false;
+          logging.store(false, std::memory_order_relaxed);
+          std::vector<std::uint32_t>().swap(chunkLog);
+        }
       }
       total += localTotal;
       multi += localMulti;
+      if (!logThis) logging.store(false, std::memory_order_relaxed);
     });
     multiCell = multi;
+    const bool replay = logging.load() && 2 * total <= refLimit;
+    if (!replay) std::vector<std::vector<std::uint32_t>>(chunks).swap(log);
     // Offsets become the end of each cell; the fill pass decrements them, which leaves every
     // cell's start in place.
     std::uint32_t running = 0;
@@ -312,7 +335,7 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
     offsets[cells] = running;
     refs.resize(total);
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t at = logStart[j];
+      std::size_t at = 0;
       for (auto [i, end] = chunkRange(j); i != end; ++i) {
         if (role[i] == kOutlier || role[i] == kNoCell) continue;
         const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
@@ -324,13 +347,14 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
         if (replay) {
           std::uint32_t entry;
           do {
-            entry = log[at++];
+            entry = log[j][at++];
             put(entry & ~kLastCell);
           } while (!(entry & kLastCell));
         } else
           bin(i, put);
       }
     });
+    std::vector<std::vector<std::uint32_t>>().swap(log);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t c = range.begin(); c != range.end(); ++c)

@@ -86,9 +86,11 @@ class LeafArena {
   std::size_t m_used = 0;
 };
 
-// A nested cell's leaves until they are laid out: per leaf its size, and the references.
+// A nested cell's leaves until they are laid out: per leaf its size, and the references; and
+// whether any is a sphere's (if not, a leaf's size is its triangles', as the blocks count them).
 struct NestedLeaves {
   std::span<const std::uint32_t> sizes, refs;
+  bool spheres = false;
 };
 
 // Scratch reused across the cells a thread bins: (leaf in this grid, reference), then per leaf
@@ -109,9 +111,14 @@ struct BinScratch {
 // references' worth from the start): binning a cell that the cap then coarsens is wasted
 // (rings_size7's long facets: 26 % more build instructions when only the cap stopped it), and
 // the cap's own estimate costs far less than the binning.
+//
+// Everything it calls is inlined (flatten): the binner's per-reference helpers are the nested
+// level's inner loop, and left to itself the compiler kept some of them calls as this file grew
+// (callgrind: teapot_size50 -1.7 %, rings_size7 -1.9 % of the build's instructions with it).
 enum class Binned { kDone, kOverCap, kGaveUp };
-Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3], std::size_t cap, const Vec3& margin,
-                     LeafArena& arena, BinScratch& scratch, NestedLeaves& leaves, Box& box) {
+[[gnu::flatten]] Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3], std::size_t cap,
+                                      const Vec3& margin, LeafArena& arena, BinScratch& scratch, NestedLeaves& leaves,
+                                      Box& box) {
   const Binner sub = nestedBinner(in, c, n);
   auto& binned = scratch.binned;
   auto& start = scratch.start;
@@ -172,7 +179,7 @@ Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3
       ++start[l];
     }
   for (std::size_t k = firstSphere; k < binned.size(); ++k) out[start[binned[k].first]++] = binned[k].second;
-  leaves = {sizes, out};
+  leaves = {sizes, out, firstSphere < binned.size()};
   return Binned::kDone;
 }
 
@@ -253,25 +260,37 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   out.nestedGrids = nestedGrids;
 
   // Per leaf its size first (every leaf belongs to one occupied cell, which writes it), then its
-  // start offset; with blocks, per leaf its triangles too (padded to pairs, as laid out).
+  // start offset; with blocks, the leaves' triangle counts (padded to pairs, as laid out) summed.
   BulkVector<std::uint32_t>& offsets = out.leafOffsets;
   offsets.resize(leaves + 1);
-  BulkVector<std::uint32_t> tris(blocks ? leaves : 0);
+  tbb::enumerable_thread_specific<LeafTriangleCounts> nestedCounts, unsplitCounts;
+  // A nested leaf's triangles: its size, in a cell without spheres (no need to read it again).
+  auto nestedTriangles = [&](const NestedLeaves& nested, std::size_t j, std::size_t at) {
+    if (!nested.spheres) return nested.sizes[j];
+    std::uint32_t t = 0;
+    while (t < nested.sizes[j] && !(nested.refs[at + t] & gridref::kSphereBit)) ++t;
+    return t;
+  };
+  auto unsplitTriangles = [&](std::size_t c) {
+    std::uint32_t t = 0;
+    for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) t += !(in.refs[i] & gridref::kSphereBit);
+    return t + (t & 1);
+  };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
+                      LeafTriangleCounts* counts = blocks ? &nestedCounts.local() : nullptr;
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const auto [sizes, refs] = nestedLeaves[k];
+                        const NestedLeaves& nested = nestedLeaves[k];
                         const std::size_t first = out.top[crowded[k]].firstLeaf;
-                        std::copy(sizes.begin(), sizes.end(), offsets.begin() + first);
-                        if (!blocks) continue;
-                        for (std::size_t j = 0, at = 0; j < sizes.size(); at += sizes[j], ++j) {
-                          std::uint32_t t = 0;
-                          while (t < sizes[j] && !(refs[at + t] & gridref::kSphereBit)) ++t;
-                          tris[first + j] = t;
-                        }
+                        std::copy(nested.sizes.begin(), nested.sizes.end(), offsets.begin() + first);
+                        if (!counts) continue;
+                        // Fewer than 4 references, fewer than 4 triangles: no blocks.
+                        for (std::size_t j = 0, at = 0; j < nested.sizes.size(); at += nested.sizes[j], ++j)
+                          if (nested.sizes[j] >= 4) counts->add(nestedTriangles(nested, j, at));
                       }
                     });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    LeafTriangleCounts* counts = blocks ? &unsplitCounts.local() : nullptr;
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
       GridTopCell& tc = out.top[c];
       if (!unsplit(tc)) continue;
@@ -286,7 +305,7 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
         box.extend(b.hi + margin);
         t += !(*r & gridref::kSphereBit);
       }
-      if (blocks) tris[tc.firstLeaf] = t + (t & 1);
+      if (counts) counts->add(t + (t & 1));
       quantizeCellBox(in, frame, c, box, tc);
     }
   });
@@ -305,10 +324,57 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   // The blocks are planned before the references are laid out, so that each reference is copied
   // once, to its place after any blocked leaf's two words: addLeafBlocks() after the level had
   // copied every reference a second time, into fresh memory (teapot_size125: 20 MB, some 0.05 s).
-  if (blocks) out.blocks = planLeafBlocks(tris, total, settings.memoryLimitBytes - used);
+  if (blocks) {
+    LeafTriangleCounts counts;
+    nestedCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
+    unsplitCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
+    out.blocks = planLeafBlocks(counts, total, settings.memoryLimitBytes - used);
+  }
   const bool blocked = !out.blocks.quads.empty();
   out.leafRefs.resize(total + 2 * out.blocks.blockedLeaves);  // every reference written below
-  if (blocked) layOutLeafBlocks(tris, out.blocks, offsets, out.leafRefs);
+  // The leaves the plan serves, found again where their triangles are counted (a leaf holds no
+  // more triangles than references; a kind of leaf whose largest count is below the threshold
+  // is not looked at), in order.
+  std::vector<BlockedLeaf> blockedLeaves;
+  if (blocked) {
+    const std::uint32_t least = out.blocks.minTriangles;
+    auto most = [](tbb::enumerable_thread_specific<LeafTriangleCounts>& parts) {
+      std::uint32_t m = 0;
+      parts.combine_each([&](const LeafTriangleCounts& part) { m = std::max(m, part.most); });
+      return m;
+    };
+    const std::size_t crowdedToSearch = most(nestedCounts) >= least ? crowded.size() : 0;
+    const std::size_t cellsToSearch = most(unsplitCounts) >= least ? cells : 0;
+    tbb::enumerable_thread_specific<std::vector<BlockedLeaf>> found;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowdedToSearch, 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          const NestedLeaves& nested = nestedLeaves[k];
+                          const std::size_t first = out.top[crowded[k]].firstLeaf;
+                          for (std::size_t j = 0, at = 0; j < nested.sizes.size(); at += nested.sizes[j], ++j) {
+                            if (nested.sizes[j] < least) continue;
+                            const std::uint32_t t = nestedTriangles(nested, j, at);
+                            if (t >= least) found.local().push_back({std::uint32_t(first + j), t / 4});
+                          }
+                        }
+                      });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cellsToSearch, 1024),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                          const std::uint32_t l = out.top[c].firstLeaf;
+                          if (!unsplit(out.top[c]) || offsets[l + 1] - offsets[l] < least) continue;
+                          const std::uint32_t t = unsplitTriangles(c);
+                          if (t >= least) found.local().push_back({l, t / 4});
+                        }
+                      });
+    blockedLeaves.reserve(out.blocks.blockedLeaves);
+    found.combine_each([&](const std::vector<BlockedLeaf>& part) {
+      blockedLeaves.insert(blockedLeaves.end(), part.begin(), part.end());
+    });
+    std::sort(blockedLeaves.begin(), blockedLeaves.end(),
+              [](const BlockedLeaf& x, const BlockedLeaf& y) { return x.leaf < y.leaf; });
+    shiftLeafOffsets(blockedLeaves, offsets);
+  }
   // Where leaf l's references go: after its two words if it has blocks.
   auto place = [&](std::size_t l) {
     return out.leafRefs.data() + (offsets[l] & gridleaf::kOffsetMask) + (offsets[l] & gridleaf::kBlocked ? 2 : 0);
@@ -321,7 +387,7 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const auto [sizes, refs] = nestedLeaves[k];
+                        const auto [sizes, refs, spheres] = nestedLeaves[k];
                         const std::size_t first = out.top[crowded[k]].firstLeaf, n = sizes.size();
                         if (n == 0) continue;  // unsplit after all
                         // In one piece unless a leaf of the cell has words of its own.
@@ -334,7 +400,10 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
                           std::copy(refs.begin() + at, refs.begin() + at + sizes[j], place(first + j));
                       }
                     });
-  if (blocked) fillLeafBlocks(in.triangles, offsets, out.leafRefs, out.blocks);
+  if (blocked) {
+    writeLeafBlockWords(blockedLeaves, offsets, out.leafRefs);
+    fillLeafBlocks(in.triangles, offsets, out.leafRefs, out.blocks);
+  }
   return out;
 }
 
