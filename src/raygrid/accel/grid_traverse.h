@@ -192,9 +192,11 @@ bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double or
 // The walk over the top level: the slab clip of Box::clip with the same arithmetic (the same
 // reciprocal, the same NaN rule), then the cells from the ray's entry to its exit or tmax.
 // intersect and occluded, its only callers, have already turned away a tmax that is not
-// positive and a ray that is not finite.
+// positive and a ray that is not finite. Forced inline: once the packets' visitors moved to a
+// header of their own GCC stopped inlining it into both callers, which cost the single rays 3 %
+// of their traversal instructions (callgrind, tetra 6); inlined, they are back to what they were.
 template <class Visitor>
-void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
+[[gnu::always_inline]] inline void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
   if (m_topRefs == 0) return;
   const double inv[3] = {1.0 / r.dir.x, 1.0 / r.dir.y, 1.0 / r.dir.z};
   const double org[3] = {r.origin.x, r.origin.y, r.origin.z};
