@@ -5,3 +5,6 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE raygrid_cli_lib)
   target_compile_definitions(${name} PRIVATE RAYGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The floor bench checks its own flat grid against its read pass (a mismatch exits 1).
+add_test(NAME bench.build_floor_smoke COMMAND build_floor_bench --repeat 1 ${PROJECT_SOURCE_DIR}/scenes/default.ray)
