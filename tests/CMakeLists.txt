@@ -12,3 +12,6 @@ foreach(src ${test_sources})
     RAYGRID_BINARY="$<TARGET_FILE:raygrid_cli>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The EXR tests write their inputs with OpenEXR's own writers and read its headers.
+target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)

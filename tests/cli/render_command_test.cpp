@@ -101,6 +101,17 @@ TEST(RenderCommand, SameSeedGivesTheSameBytesForAnyThreadCount) {
   EXPECT_EQ(a, readBytes(dir / "t0.pfm"));
 }
 
+TEST(RenderCommand, ExrOutputHoldsTheValuesOfThePfm) {
+  const fs::path dir = tempDir();
+  const std::string base = kBinary + " render " + kDefaultScene + " --res 40x30 --spp 2 --seed 5 -q -o ";
+  ASSERT_EQ(run(base + (dir / "v.pfm").string()), 0) << lastStderr();
+  ASSERT_EQ(run(base + (dir / "v.exr").string()), 0) << lastStderr();
+  const Image pfm = loadPfm((dir / "v.pfm").string()), exr = loadImage((dir / "v.exr").string());
+  ASSERT_EQ(exr.width, 40);
+  ASSERT_EQ(exr.height, 30);
+  EXPECT_EQ(exr.pixels, pfm.pixels);  // both linear float: the same values bit for bit
+}
+
 TEST(RenderCommand, DepthAovMatchesBruteForceOnEveryPixel) {
   const fs::path out = tempDir() / "depth.pfm";
   ASSERT_EQ(run(kBinary + " render " + kDefaultScene + " --res 80x60 --aov depth -q -o " + out.string()), 0)

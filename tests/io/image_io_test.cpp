@@ -1,9 +1,17 @@
 // Image reading and writing: round trips per format, the atomic-write guarantee, and loading
-// every texture format from small files made here.
+// every texture format from small files made here (EXR ones by OpenEXR's own writers).
 #include "raygrid/io/image_io.h"
+#include "raygrid/math/ray.h"
 
 #include <gtest/gtest.h>
 #include <stb/stb_image_write.h>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfRgbaFile.h>
 
 #include <cmath>
 #include <cstdio>
@@ -118,9 +126,9 @@ TEST_F(ImageIoTest, PpmRoundTripAndHeader) {
 }
 
 TEST_F(ImageIoTest, UnknownExtensionLeavesExistingFileAlone) {
-  writeBytes(file("keep.exr"), "precious");
-  EXPECT_THROW(saveImage(testPattern(2, 2), file("keep.exr")), std::runtime_error);
-  std::ifstream in(file("keep.exr"));
+  writeBytes(file("keep.tiff"), "precious");
+  EXPECT_THROW(saveImage(testPattern(2, 2), file("keep.tiff")), std::runtime_error);
+  std::ifstream in(file("keep.tiff"));
   std::string text;
   in >> text;
   EXPECT_EQ(text, "precious");
@@ -258,6 +266,104 @@ TEST_F(ImageIoTest, LoadImageReadsPfmToo) {
   saveImage(image, file("l.pfm"));
   const Image back = loadImage(file("l.pfm"));
   EXPECT_NEAR(back.at(2, 1).y, image.at(2, 1).y, 1e-7);
+}
+
+TEST_F(ImageIoTest, ExrRoundTripIsExactForFloatValues) {
+  Image image = testPattern(7, 5);
+  image.at(0, 0) = Color(-2.5, 1e6, 0.125);  // EXR keeps values outside [0, 1]
+  image.at(6, 4) = Color(kInfinity, 0.1, 1.0 / 3.0);
+  saveImage(image, file("a.exr"));
+  const Image back = loadImage(file("a.exr"));
+  ASSERT_EQ(back.width, 7);
+  ASSERT_EQ(back.height, 5);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(back.pixels[i][c], double(float(image.pixels[i][c]))) << i;
+  EXPECT_EQ(entryCount(), 1u);
+}
+
+TEST_F(ImageIoTest, ExrIsZipCompressedFloatRgbAsOpenExrReadsIt) {
+  const Image image = testPattern(16, 9);
+  saveImage(image, file("h.exr"));
+  Imf::InputFile in(file("h.exr").c_str());
+  EXPECT_EQ(in.header().compression(), Imf::ZIP_COMPRESSION);
+  const Imath::Box2i window = in.header().dataWindow();
+  EXPECT_EQ(window.min, Imath::V2i(0, 0));
+  EXPECT_EQ(window.max, Imath::V2i(15, 8));
+  int channels = 0;
+  for (auto it = in.header().channels().begin(); it != in.header().channels().end(); ++it, ++channels)
+    EXPECT_EQ(it.channel().type, Imf::FLOAT) << it.name();
+  EXPECT_EQ(channels, 3);
+  // OpenEXR's own reading of the green channel, pixel (3, 7): row 7 from the top.
+  std::vector<float> green(16 * 9);
+  Imf::FrameBuffer frame;
+  frame.insert("G", Imf::Slice::Make(Imf::FLOAT, green.data(), window));
+  in.setFrameBuffer(frame);
+  in.readPixels(0, 8);
+  EXPECT_EQ(green[7 * 16 + 3], float(image.at(3, 7).y));
+}
+
+TEST_F(ImageIoTest, LoadsHalfRgbaExrWithAnOffsetDataWindow) {
+  // The quad's texels in half floats (0 and 1 are exact), alpha 0.5, its data window at (5, -3).
+  const Imath::Box2i window(Imath::V2i(5, -3), Imath::V2i(6, -2));
+  Imf::Rgba texels[4];
+  for (int i = 0; i < 4; ++i)
+    texels[i] = Imf::Rgba(kQuad[3 * i] / 255.0f, kQuad[3 * i + 1] / 255.0f, kQuad[3 * i + 2] / 255.0f, 0.5f);
+  {
+    Imf::RgbaOutputFile out(file("q.exr").c_str(), window, window, Imf::WRITE_RGBA);
+    out.setFrameBuffer(texels - window.min.x - window.min.y * 2, 1, 2);
+    out.writePixels(2);
+  }
+  expectQuad(loadImage(file("q.exr")), 0.0);
+}
+
+TEST_F(ImageIoTest, LoadsLuminanceExrAsGrey) {
+  Imf::Header header(2, 1);
+  header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
+  const float y[2] = {0.25f, 4.0f};
+  Imf::FrameBuffer frame;
+  frame.insert("Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(y)), sizeof(float), 0));
+  {
+    Imf::OutputFile out(file("y.exr").c_str(), header);
+    out.setFrameBuffer(frame);
+    out.writePixels(1);
+  }
+  const Image back = loadImage(file("y.exr"));
+  ASSERT_EQ(back.width, 2);
+  EXPECT_EQ(back.at(0, 0), Color(0.25));
+  EXPECT_EQ(back.at(1, 0), Color(4.0));
+}
+
+TEST_F(ImageIoTest, TruncatedOrChannelLessExrIsAnErrorNamingThePath) {
+  saveImage(testPattern(64, 64), file("full.exr"));
+  std::ifstream in(file("full.exr"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (std::size_t keep : {std::size_t(4), std::size_t(40), bytes.size() / 2, bytes.size() - 1}) {
+    writeBytes(file("cut.exr"), bytes.substr(0, keep));
+    try {
+      loadImage(file("cut.exr"));
+      ADD_FAILURE() << "expected an exception for " << keep << " of " << bytes.size() << " bytes";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file("cut.exr")), std::string::npos) << e.what();
+    }
+  }
+
+  Imf::Header header(1, 1);
+  header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+  float z = 1;
+  Imf::FrameBuffer frame;
+  frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(&z), sizeof(float), sizeof(float)));
+  {
+    Imf::OutputFile out(file("z.exr").c_str(), header);
+    out.setFrameBuffer(frame);
+    out.writePixels(1);
+  }
+  try {
+    loadImage(file("z.exr"));
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(file("z.exr")), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("R, G, B or Y"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

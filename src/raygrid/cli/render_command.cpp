@@ -92,7 +92,7 @@ int runRender(const RenderOptions& opt) {
 }  // namespace
 
 void registerRenderCommand(CLI::App& app, int& exitCode) {
-  auto* cmd = app.add_subcommand("render", "render a scene file to an image (.png, .ppm, .pfm)");
+  auto* cmd = app.add_subcommand("render", "render a scene file to an image (.png, .ppm, .pfm, .exr)");
   auto opt = std::make_shared<RenderOptions>();
   addRenderOptions(*cmd, *opt);
   cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->default_val("out.png");

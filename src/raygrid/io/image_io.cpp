@@ -1,6 +1,7 @@
 #include "raygrid/io/image_io.h"
 
 #include "raygrid/io/atomic_file.h"
+#include "raygrid/io/exr_io.h"
 
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -195,6 +196,7 @@ Image loadImage(const std::string& path) {
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '2' && bytes[1] <= '6' && bytes[1] != '4')
     return loadPnm(bytes, path);
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) return loadPfm(path);
+  if (looksLikeExr(bytes)) return decodeExr(bytes, path);
   if (bytes.size() > size_t(INT32_MAX)) fail(path, "file too large");
 
   const auto* data = bytes.data();
@@ -217,8 +219,8 @@ Image loadImage(const std::string& path) {
 
 void checkOutputPath(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".png" && ext != ".ppm" && ext != ".pfm")
-    fail(path, "unknown output extension '" + ext + "' (supported: .png, .ppm, .pfm)");
+  if (ext != ".png" && ext != ".ppm" && ext != ".pfm" && ext != ".exr")
+    fail(path, "unknown output extension '" + ext + "' (supported: .png, .ppm, .pfm, .exr)");
   const auto folder = std::filesystem::path(path).parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))
     fail(path, "the folder '" + folder.string() + "' does not exist");
@@ -235,8 +237,10 @@ void saveImage(const Image& image, const std::string& path, const ImageWriteOpti
     bytes = encodePng(image, options.srgb, path);
   else if (ext == ".ppm")
     bytes = encodePpm(image, options.srgb);
-  else
+  else if (ext == ".pfm")
     bytes = encodePfm(image);
+  else
+    bytes = encodeExr(image, path);
   writeAtomically(path, bytes);
 }
 

@@ -1,5 +1,6 @@
-// Reading textures (BMP, PNG, JPEG, TGA through stb_image; Netpbm by our own reader) and writing
-// renders (PNG, PPM, PFM by extension), always through a temporary file renamed into place.
+// Reading textures (BMP, PNG, JPEG, TGA through stb_image; EXR through OpenEXR; Netpbm and PFM by
+// our own readers) and writing renders (PNG, PPM, PFM, EXR by extension), always through a
+// temporary file renamed into place.
 #pragma once
 
 #include <string>
@@ -8,7 +9,8 @@
 
 namespace raygrid {
 
-// Loads an image as linear values in [0, 1] (8-bit values / 255, as written; no gamma).
+// Loads an image as linear values: 8- and 16-bit formats in [0, 1] (values / 255 or / 65535, as
+// written; no gamma), PFM and EXR as stored (unclamped floats).
 // Throws std::runtime_error naming the path and the reason.
 Image loadImage(const std::string& path);
 
@@ -16,8 +18,8 @@ struct ImageWriteOptions {
   bool srgb = false;  // encode 8-bit output with the sRGB curve instead of writing values as is
 };
 
-// Writes by the extension of path: .png (8-bit, clamped), .ppm (binary P6, 8-bit), .pfm (linear
-// float, exact). Writes to a temporary file beside path and renames it, so an existing file is
+// Writes by the extension of path: .png (8-bit, clamped), .ppm (binary P6, 8-bit), .pfm and .exr
+// (linear 32-bit float, exact to float; EXR with lossless ZIP compression). Writes to a temporary file beside path and renames it, so an existing file is
 // never clobbered by a failure. Throws std::runtime_error on an unknown extension or I/O error.
 void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options = {});
 

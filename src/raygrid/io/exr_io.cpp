@@ -1,0 +1,142 @@
+#include "raygrid/io/exr_io.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <stdexcept>
+
+namespace raygrid {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& why) {
+  throw std::runtime_error("image '" + path + "': " + why);
+}
+
+// OpenEXR writes through a stream; this one grows a byte vector, so that the file reaches the
+// disk only through image_io's temporary-then-rename write.
+class MemoryOStream : public Imf::OStream {
+ public:
+  MemoryOStream() : Imf::OStream("memory") {}
+  void write(const char c[], int n) override {
+    const std::size_t end = m_pos + std::size_t(n);
+    if (end > bytes.size()) bytes.resize(end);
+    std::memcpy(bytes.data() + m_pos, c, std::size_t(n));
+    m_pos = end;
+  }
+  std::uint64_t tellp() override { return m_pos; }
+  void seekp(std::uint64_t pos) override { m_pos = std::size_t(pos); }
+
+  std::vector<unsigned char> bytes;
+
+ private:
+  std::size_t m_pos = 0;
+};
+
+// Reads from the bytes image_io has already read (and sniffed). A read past the end throws, as
+// OpenEXR's own file stream does, so a truncated file becomes an error, not a crash.
+class MemoryIStream : public Imf::IStream {
+ public:
+  explicit MemoryIStream(const std::vector<unsigned char>& bytes) : Imf::IStream("memory"), m_bytes(bytes) {}
+  bool read(char c[], int n) override {
+    if (n < 0 || m_pos > m_bytes.size() || std::size_t(n) > m_bytes.size() - m_pos)
+      throw std::runtime_error("unexpected end of file");
+    std::memcpy(c, m_bytes.data() + m_pos, std::size_t(n));
+    m_pos += std::size_t(n);
+    return m_pos < m_bytes.size();
+  }
+  std::uint64_t tellg() override { return m_pos; }
+  void seekg(std::uint64_t pos) override { m_pos = std::size_t(std::min<std::uint64_t>(pos, m_bytes.size() + 1)); }
+
+ private:
+  const std::vector<unsigned char>& m_bytes;
+  std::size_t m_pos = 0;
+};
+
+// Larger than any texture or render raygrid makes, small enough that a corrupt header's size
+// cannot make the reader ask for more memory than the machine has.
+constexpr std::int64_t kMaxExrPixels = std::int64_t(1) << 28;
+
+}  // namespace
+
+bool looksLikeExr(const std::vector<unsigned char>& bytes) {
+  return bytes.size() >= 4 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 && bytes[3] == 0x01;
+}
+
+std::vector<unsigned char> encodeExr(const Image& image, const std::string& path) {
+  const std::size_t count = image.pixels.size();
+  std::vector<float> channel[3];
+  for (int c = 0; c < 3; ++c) {
+    channel[c].resize(count);
+    for (std::size_t i = 0; i < count; ++i) channel[c][i] = static_cast<float>(image.pixels[i][c]);
+  }
+  try {
+    Imf::Header header(image.width, image.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    Imf::FrameBuffer frame;
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+      header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+      frame.insert(names[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(channel[c].data()), sizeof(float),
+                                        sizeof(float) * std::size_t(image.width)));
+    }
+    MemoryOStream out;
+    {
+      Imf::OutputFile file(out, header);
+      file.setFrameBuffer(frame);
+      file.writePixels(image.height);
+    }  // the destructor finishes the file (its line offset table)
+    return std::move(out.bytes);
+  } catch (const std::exception& e) {
+    fail(path, std::string("cannot encode EXR: ") + e.what());
+  }
+}
+
+Image decodeExr(const std::vector<unsigned char>& bytes, const std::string& path) {
+  MemoryIStream in(bytes);
+  std::unique_ptr<Imf::InputFile> file;
+  try {
+    file = std::make_unique<Imf::InputFile>(in);
+  } catch (const std::exception& e) {
+    fail(path, std::string("cannot decode EXR: ") + e.what());
+  }
+  const Imath::Box2i window = file->header().dataWindow();
+  const std::int64_t w = std::int64_t(window.max.x) - window.min.x + 1;
+  const std::int64_t h = std::int64_t(window.max.y) - window.min.y + 1;
+  if (w <= 0 || h <= 0 || w > kMaxExrPixels / h) fail(path, "EXR data window is empty or too large");
+  const Imf::ChannelList& channels = file->header().channels();
+  const bool rgb = channels.findChannel("R") || channels.findChannel("G") || channels.findChannel("B");
+  const bool grey = !rgb && channels.findChannel("Y");
+  if (!rgb && !grey) fail(path, "EXR has none of the channels R, G, B or Y");
+
+  std::vector<float> channel[3];
+  try {
+    Imf::FrameBuffer frame;
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < (grey ? 1 : 3); ++c) {
+      channel[c].assign(std::size_t(w * h), 0.0f);
+      // Slice::Make puts the data window's corner at the start of the vector, whatever its
+      // origin. A channel the file lacks keeps the fill value, 0.
+      frame.insert(grey ? "Y" : names[c], Imf::Slice::Make(Imf::FLOAT, channel[c].data(), window));
+    }
+    file->setFrameBuffer(frame);
+    file->readPixels(window.min.y, window.max.y);
+  } catch (const std::exception& e) {
+    fail(path, std::string("cannot decode EXR: ") + e.what());
+  }
+  Image image{int(w), int(h)};
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    image.pixels[i] = grey ? Color(double(channel[0][i]))
+                           : Color(double(channel[0][i]), double(channel[1][i]), double(channel[2][i]));
+  return image;
+}
+
+}  // namespace raygrid
