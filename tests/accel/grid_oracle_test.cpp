@@ -102,6 +102,11 @@ TEST(GridOracle, SpheresAndEllipsoidsMatchBruteForce) {
   for (const auto& res : kResolutions) EXPECT_GT(expectMatchesBruteForce(scene, res, 4000, 4), 100);
 }
 
+TEST(GridOracle, OpenConesMatchBruteForce) {
+  const auto scene = testing::randomCones(400, 5);
+  for (const auto& res : kResolutions) EXPECT_GT(expectMatchesBruteForce(scene, res, 4000, 5), 100);
+}
+
 TEST(GridOracle, HugeAndDegenerateTrianglesMatchBruteForce) {
   const auto scene = testing::awkwardMix(5);
   for (const auto& res : kResolutions) EXPECT_GT(expectMatchesBruteForce(scene, res, 4000, 5), 100);

@@ -1,5 +1,5 @@
-// The grid against brute force on SPD scenes as the NFF reader loads them: the scene's own
-// camera, rays towards its lights and random bounces, through World (planes and outliers too).
+// The grid against brute force on SPD scenes as the NFF reader loads them (cones tessellated, and
+// exact): the scene's own camera, rays towards its lights and random bounces, through World.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,10 +12,13 @@
 namespace raygrid {
 namespace {
 
-void expectSceneMatchesBruteForce(const char* file, int size) {
+void expectSceneMatchesBruteForce(const char* file, int size, const LoadOptions& options = {}) {
   const std::filesystem::path path = std::filesystem::path(RAYGRID_SHARED_SCENES) / "spd" / file;
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
-  const SceneDesc desc = loadScene(path.string());
+  const SceneDesc desc = loadScene(path.string(), options);
+  if (options.nffConeSegments == 0) {
+    EXPECT_GT(desc.cones.size(), 1000u) << file;
+  }
   for (const GridResolution res : {GridResolution{}, GridResolution{13, 5, 9}}) {
     const World world = World::build(desc, GridSettings{res});
     const Camera cam(desc.hasCamera ? desc.camera : frameBox(world.bounds()), size, size);
@@ -52,6 +55,13 @@ TEST(GridSpd, BallsMatchBruteForce) { expectSceneMatchesBruteForce("balls_size3.
 TEST(GridSpd, TeapotMatchesBruteForce) { expectSceneMatchesBruteForce("teapot_size6.nff", 48); }
 TEST(GridSpd, MountainMatchesBruteForce) { expectSceneMatchesBruteForce("mount_size6.nff", 40); }
 TEST(GridSpd, GearsMatchBruteForce) { expectSceneMatchesBruteForce("gears_size4.nff.xz", 24); }
+// Exact open cones (--nff-cones 0) ride in the spheres' slot of the grid.
+TEST(GridSpd, RingsWithExactConesMatchBruteForce) {
+  expectSceneMatchesBruteForce("rings_size7.nff", 32, LoadOptions{Dialect::Auto, 0});
+}
+TEST(GridSpd, TreeWithExactConesMatchBruteForce) {
+  expectSceneMatchesBruteForce("tree_size11.nff", 32, LoadOptions{Dialect::Auto, 0});
+}
 
 }  // namespace
 }  // namespace raygrid

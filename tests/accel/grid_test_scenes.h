@@ -118,6 +118,31 @@ inline GeneratedScene randomSpheres(int n, double radius, std::uint64_t seed) {
   return s;
 }
 
+// Open cones and cylinders in the spheres' slot (sphere.h): short and long, thin and wide, pointed
+// at either end, in every direction, among a few spheres and triangles.
+inline GeneratedScene randomCones(int n, std::uint64_t seed) {
+  GeneratedScene s = randomTriangles(n / 4, 0.05, seed);
+  s.name = "random-cones";
+  for (const Sphere& sp : randomSpheres(n / 4, 0.05, seed + 1).spheres) s.spheres.push_back(sp);
+  Draw d(seed + 2);
+  const Box unit{{0, 0, 0}, {1, 1, 1}};
+  for (int i = 0; i < n; ++i) {
+    const Vec3 base = d.inBox(unit);
+    const double length = i % 5 == 0 ? d.range(0.3, 0.9) : d.range(0.02, 0.2);
+    const Vec3 apex = base + d.direction() * length;
+    double r0 = d.range(0.002, 0.05), r1 = i % 3 == 0 ? r0 : d.range(0.0, 0.05);
+    if (i % 7 == 0) std::swap(r0, r1);
+    if (i % 11 == 0) r1 = 0;
+    Sphere sp;
+    sp.cone = true;
+    sp.coneSide = Cone::fromEnds(base, r0, apex, r1);
+    sp.center = sp.coneSide.bounds().center();
+    sp.radius = sp.coneSide.maxRadius();
+    s.spheres.push_back(sp);
+  }
+  return s;
+}
+
 // Everything awkward at once: huge triangles across the scene, zero-area ones (collinear and
 // single-point), a flat quad, a far-away sphere, spheres and small triangles.
 inline GeneratedScene awkwardMix(std::uint64_t seed) {

@@ -131,6 +131,25 @@ TEST(NffReader, CommentsAndLineBreaksCarryNoMeaning) {
   EXPECT_EQ(s.triangles.size(), std::size_t(2 * NffReadOptions{}.coneSegments));
 }
 
+TEST(NffReader, ZeroSegmentsGivesExactOpenConesWithTheirMaterial) {
+  NffReadOptions options;
+  options.coneSegments = 0;
+  const SceneDesc s = readNffText("f 1 0 0 1 0 0 0 0\nc 1 2 3 0.5 4 5 6 0.25\nf 0 1 0 1 0 0 0 0\nc 0 0 0 1 0 0 1 0\n"
+                                  "c 0 0 0 1 0 0 0 1\n",  // zero height: skipped as the facets are
+                                  "cones.nff", options);
+  EXPECT_TRUE(s.triangles.empty());
+  ASSERT_EQ(s.cones.size(), 2u);
+  EXPECT_EQ(s.cones[0].base, Vec3(1, 2, 3));
+  EXPECT_EQ(s.cones[0].baseRadius, 0.5);
+  EXPECT_EQ(s.cones[0].apex, Vec3(4, 5, 6));
+  EXPECT_EQ(s.cones[0].apexRadius, 0.25);
+  EXPECT_EQ(s.cones[1].apexRadius, 0);
+  EXPECT_NE(s.cones[0].material, s.cones[1].material);
+  EXPECT_EQ(s.materials[std::size_t(s.cones[1].material)].diffuse, Color(0, 1, 0));
+  // Through loadScene, the option is LoadOptions::nffConeSegments.
+  EXPECT_EQ(readNffText("c 1 2 3 0.5 4 5 6 0.25\n", "one.nff").cones.size(), 0u);
+}
+
 TEST(NffReader, CylinderIsRoundWithOutwardSmoothNormals) {
   NffReadOptions options;
   options.coneSegments = 32;

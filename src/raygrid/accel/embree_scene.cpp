@@ -1,4 +1,4 @@
-// Embree 3 scene built from a World: triangles and spheres natively, ellipsoids and planes as
+// Embree 3 scene built from a World: triangles and spheres natively, ellipsoids, open cones and planes as
 // user geometry that calls raygrid's own double-precision tests.
 #include "raygrid/accel/embree_scene.h"
 
@@ -163,7 +163,7 @@ EmbreeScene::EmbreeScene(const World& world) : m_world(&world) {
   const bool nativePoints = rtcGetDeviceProperty(m_device, RTC_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED) != 0;
   std::vector<std::uint32_t> round, user;
   for (std::uint32_t i = 0; i < spheres.size(); ++i)
-    (spheres[i].ellipsoid || !nativePoints ? user : round).push_back(i);
+    (spheres[i].ellipsoid || spheres[i].cone || !nativePoints ? user : round).push_back(i);
   if (!round.empty()) {
     RTCGeometry g = rtcNewGeometry(m_device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     auto* v = static_cast<float*>(
@@ -210,7 +210,7 @@ EmbreeScene::EmbreeScene(const World& world) : m_world(&world) {
   throwIfError(m_device, "rtcCommitScene");
   m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_layout.note = fmt::format(
-      "embree: {} triangles (float), {} spheres as {}, {} ellipsoids as user geometry (raygrid's double test), "
+      "embree: {} triangles (float), {} spheres as {}, {} ellipsoids and open cones as user geometry (raygrid's double test), "
       "{} planes as user geometry (raygrid's test, bounds +-1e15)",
       m_layout.triangles, nativePoints ? m_layout.spheres : m_layout.ellipsoids,
       nativePoints ? "RTC_GEOMETRY_TYPE_SPHERE_POINT (float)" : "user geometry", nativePoints ? m_layout.ellipsoids : 0,

@@ -28,7 +28,7 @@ struct EmbreeUserStore;
 struct EmbreeLayout {
   std::size_t triangles = 0;   // RTC_GEOMETRY_TYPE_TRIANGLE, float vertices
   std::size_t spheres = 0;     // RTC_GEOMETRY_TYPE_SPHERE_POINT (or user geometry, see note)
-  std::size_t ellipsoids = 0;  // user geometry calling raygrid's intersectSphere in double
+  std::size_t ellipsoids = 0;  // ellipsoids and open cones: user geometry calling raygrid's intersectSphere in double
   std::size_t planes = 0;      // user geometry calling raygrid's intersectPlane, huge finite bounds
   std::string note;            // one line for the bench report
 };

@@ -124,13 +124,14 @@ class Binner {
       emit(linear(lo[0], lo[1], lo[2]));
       return cells;
     }
-    const double radius = boundingRadius(s);
+    const double radius = s.cone ? 0.0 : boundingRadius(s);
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
         for (int x = lo[0]; x <= hi[0]; ++x) {
           const Vec3 c = centre(x, y, z);
           const Box cellBox{c - m_cell * 0.5 - margin, c + m_cell * 0.5 + margin};
-          if (sphereOverlapsBox(s.center, radius, cellBox)) emit(linear(x, y, z));
+          if (s.cone ? coneMayOverlapBox(s.coneSide, cellBox) : sphereOverlapsBox(s.center, radius, cellBox))
+            emit(linear(x, y, z));
         }
     return cells;
   }

@@ -40,7 +40,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
 
   // Every element is computed from its own description alone, so the parallel loops give the
   // same arrays as one thread; the box is a min/max reduction, exact in any order.
-  const std::size_t nt = desc.triangles.size(), ns = desc.spheres.size();
+  const std::size_t nt = desc.triangles.size(), nsph = desc.spheres.size(), ns = nsph + desc.cones.size();
   w.m_triangles.resize(nt);
   w.m_triangleShading.resize(nt);
   w.m_triangleNormals.resize(nt);  // written only where a triangle has normals: untouched pages cost nothing
@@ -94,6 +94,19 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
       tbb::blocked_range<std::size_t>(0, ns, kBuildGrain), Box{},
       [&](const tbb::blocked_range<std::size_t>& range, Box box) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          if (i >= nsph) {
+            // Cones follow the spheres in the same array (sphere.h): the grid bins them alike.
+            const ConeDesc& cd = desc.cones[i - nsph];
+            Sphere s;
+            s.cone = true;
+            s.coneSide = Cone::fromEnds(cd.base, cd.baseRadius, cd.apex, cd.apexRadius);
+            s.center = s.coneSide.bounds().center();
+            s.radius = s.coneSide.maxRadius();
+            w.m_spheres[i] = s;
+            w.m_sphereMaterial[i] = resolveMaterial(cd.material, defaultIndex);
+            box.extend(s.bounds());
+            continue;
+          }
           const SphereDesc& sd = desc.spheres[i];
           Sphere s;
           s.center = sd.center;
@@ -253,14 +266,24 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.p = s.project(r.at(h.t));
       sp.ng = s.normalAt(sp.p);
       sp.ns = sp.ng;
+      sp.hasUv = true;
+      sp.material = m_sphereMaterial[h.prim.index];
+      sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
+      if (s.cone) {
+        // (angle around the axis, height along it), both in [0, 1].
+        const Cone& c = s.coneSide;
+        const Vec3 q = sp.p - c.base;
+        const double z = dot(q, c.axis);
+        const Vec3 u = normalize(cross(c.axis, std::abs(c.axis.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
+        const Vec3 v = cross(c.axis, u);
+        sp.uv = {0.5 + std::atan2(dot(q, v), dot(q, u)) / (2 * 3.14159265358979323846), z / c.height};
+        break;
+      }
       // Spherical (longitude, latitude) coordinates around the local y axis.
       const Vec3 local = s.ellipsoid ? Sphere::apply(s.inv, sp.p - s.center) : sp.p - s.center;
       const Vec3 d = normalize(local);
       sp.uv = {0.5 + std::atan2(d.x, d.z) / (2 * 3.14159265358979323846),
                0.5 + std::asin(std::clamp(d.y, -1.0, 1.0)) / 3.14159265358979323846};
-      sp.hasUv = true;
-      sp.material = m_sphereMaterial[h.prim.index];
-      sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
       break;
     }
     case PrimKind::Plane: {

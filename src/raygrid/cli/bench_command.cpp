@@ -45,6 +45,7 @@ struct BenchOptions {
   std::string grid = "auto";
   double gridLambda = 0, gridNested = kNestedLambda;
   std::string dialect = "auto";
+  int nffCones = 64;
   int repeat = 3;
   std::uint64_t seed = 1;
   int dump = 0;  // disagreeing rays to print per set
@@ -95,7 +96,7 @@ std::string jsonString(const std::string& s) {
 struct BenchReport {
   std::string machine, scene, when, layout, lightNote, gridRes, simd;
   int width = 0, height = 0, nproc = 1, repeat = 1;
-  std::size_t triangles = 0, spheres = 0, planes = 0;
+  std::size_t triangles = 0, spheres = 0, cones = 0, planes = 0;
   double worldSeconds = 0, gridSeconds = 0, embreeSeconds = 0;
   std::size_t raygridBytes = 0, gridBytes = 0, embreeBytes = 0;
   bool havePeer = false;
@@ -118,7 +119,7 @@ std::string rowName(const BenchRow& row) {
 
 void printReport(const BenchReport& r) {
   fmt::print("machine: {}, nproc {}\n", r.machine, r.nproc);
-  fmt::print("scene: {} ({} triangles, {} spheres, {} planes), image {}x{}\n", r.scene, r.triangles, r.spheres,
+  fmt::print("scene: {} ({} triangles, {} spheres, {} cones, {} planes), image {}x{}\n", r.scene, r.triangles, r.spheres, r.cones,
              r.planes, r.width, r.height);
   fmt::print("{}\n", r.lightNote);
   fmt::print(
@@ -174,8 +175,8 @@ void writeJson(const BenchReport& r, const std::string& path) {
   fmt::format_to(f, "{{\n  \"machine\": {}, \"nproc\": {}, \"date\": {},\n", jsonString(r.machine), r.nproc,
                  jsonString(r.when));
   fmt::format_to(
-      f, "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"planes\": {}, \"width\": {}, \"height\": {},\n",
-      jsonString(r.scene), r.triangles, r.spheres, r.planes, r.width, r.height);
+      f, "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"cones\": {}, \"planes\": {}, \"width\": {}, \"height\": {},\n",
+      jsonString(r.scene), r.triangles, r.spheres, r.cones, r.planes, r.width, r.height);
   fmt::format_to(f, "  \"grid\": {}, \"raygrid_build_s\": {:.6f}, \"grid_build_s\": {:.6f}, \"raygrid_bytes\": {},\n",
                  jsonString(r.gridRes), r.worldSeconds, r.gridSeconds, r.raygridBytes);
   fmt::format_to(f, "  \"raygrid_simd\": {},\n", jsonString(r.simd));
@@ -261,7 +262,7 @@ int runBench(const BenchOptions& opt) {
   report.height = res.height;
   report.repeat = std::max(1, opt.repeat);
 
-  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
+  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
 #ifdef RAYGRID_HAVE_EMBREE
   if (opt.peer == "embree") {  // both peers then hold the same float scene
     roundGeometryToFloat(desc);
@@ -289,7 +290,8 @@ int runBench(const BenchOptions& opt) {
                                                       : "SSE2 pairs (no AVX, or RAYGRID_SIMD=sse2)");
   report.scene = desc.sourcePath.empty() ? opt.scene : desc.sourcePath;
   report.triangles = world.triangles().size();
-  report.spheres = world.spheres().size();
+  report.cones = desc.cones.size();
+  report.spheres = world.spheres().size() - report.cones;
   report.planes = world.planes().size();
 
 #ifdef RAYGRID_HAVE_EMBREE
@@ -384,7 +386,7 @@ void registerBenchCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--peer", opt->peer, "embree, or none for raygrid alone")->default_val("embree");
   cmd->add_option("--json", opt->json, "also write the results as JSON to this file");
   addGridOptions(*cmd, opt->grid, opt->gridLambda, opt->gridNested);
-  addDialectOption(*cmd, opt->dialect);
+  addDialectOption(*cmd, opt->dialect, opt->nffCones);
   cmd->add_option("--repeat", opt->repeat, "repetitions; the best time of each peer counts")
       ->default_val(3)
       ->check(CLI::Range(1, 100));

@@ -163,6 +163,12 @@ void roundGeometryToFloat(SceneDesc& desc) {
     s.center = toFloat(s.center);
     s.radius = roundToFloat(s.radius);
   }
+  for (ConeDesc& c : desc.cones) {
+    c.base = toFloat(c.base);
+    c.apex = toFloat(c.apex);
+    c.baseRadius = roundToFloat(c.baseRadius);
+    c.apexRadius = roundToFloat(c.apexRadius);
+  }
   for (PlaneDesc& p : desc.planes) p.point = toFloat(p.point);
 }
 

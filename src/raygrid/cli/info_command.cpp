@@ -18,12 +18,13 @@ struct InfoOptions {
   std::string grid = "auto";
   double gridLambda = 0, gridNested = kNestedLambda;
   std::string dialect = "auto";
+  int nffCones = 64;
 };
 
 std::string vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }
 
 int runInfo(const InfoOptions& opt) {
-  const SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
+  const SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
   GridSettings gs;
   gs.resolution = GridResolution::parse(opt.grid);
   gs.lambda = opt.gridLambda;
@@ -34,8 +35,8 @@ int runInfo(const InfoOptions& opt) {
   if (!desc.dialectNote.empty()) fmt::print("{}\n", desc.dialectNote);
   std::size_t ellipsoids = 0;
   for (const auto& s : desc.spheres) ellipsoids += s.ellipsoid;
-  fmt::print("counts: {} triangles, {} spheres ({} ellipsoids), {} planes, {} lights, {} materials, {} textures\n",
-             desc.triangles.size(), desc.spheres.size(), ellipsoids, desc.planes.size(), desc.lights.size(),
+  fmt::print("counts: {} triangles, {} spheres ({} ellipsoids), {} cones, {} planes, {} lights, {} materials, {} textures\n",
+             desc.triangles.size(), desc.spheres.size(), ellipsoids, desc.cones.size(), desc.planes.size(), desc.lights.size(),
              desc.materials.size(), desc.textures.size());
   const Box b = world.bounds();
   if (b.empty())
@@ -76,7 +77,7 @@ void registerInfoCommand(CLI::App& app, int& exitCode) {
   auto opt = std::make_shared<InfoOptions>();
   cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
   addGridOptions(*cmd, opt->grid, opt->gridLambda, opt->gridNested);
-  addDialectOption(*cmd, opt->dialect);
+  addDialectOption(*cmd, opt->dialect, opt->nffCones);
   cmd->callback([opt, &exitCode] {
     try {
       exitCode = runInfo(*opt);

@@ -32,7 +32,7 @@ int runRender(const RenderOptions& opt) {
   using Clock = std::chrono::steady_clock;
   checkOutputPath(opt.output);
   const auto t0 = Clock::now();
-  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect)});
+  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
   const auto t1 = Clock::now();
   if (!opt.quiet) {
     for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);

@@ -53,10 +53,14 @@ void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& ne
       ->check(CLI::Range(0.0, 64.0));
 }
 
-void addDialectOption(CLI::App& cmd, std::string& dialect) {
+void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones) {
   cmd.add_option("--dialect", dialect, ".ray conventions: auto, princeton, jhu or uva")
       ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
       ->default_val("auto");
+  cmd.add_option("--nff-cones", nffCones,
+                 "NFF cones and cylinders: facets around each (at least 3), or 0 for exact open cones")
+      ->default_val(64)
+      ->check(CLI::Range(0, 1 << 16));
 }
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
@@ -76,7 +80,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("--grid-memory", opt.gridMemoryMiB, "refuse grids estimated above this many MiB")
       ->default_val(4096)
       ->check(CLI::PositiveNumber);
-  addDialectOption(cmd, opt.dialect);
+  addDialectOption(cmd, opt.dialect, opt.nffCones);
   cmd.add_option("--light-radius", opt.lightRadius, "radius of every point and spot light (soft shadows)")
       ->check(CLI::NonNegativeNumber);
   cmd.add_option("--gloss", opt.gloss,

@@ -1,4 +1,4 @@
-// Options shared by 'render', 'view' and 'bench': resolution, sampling, grid, dialect.
+// Options shared by 'render', 'view' and 'bench': resolution, sampling, grid, dialect, NFF cones.
 // One definition, so that every subcommand spells and defaults them alike.
 #pragma once
 
@@ -24,6 +24,7 @@ struct RenderOptions {
   double gridLambda = 0;              // top-level cells per primitive for an automatic resolution; 0: the default
   double gridNested = kNestedLambda;  // cells per reference in nested grids; 0: a flat grid
   std::string dialect = "auto";
+  int nffCones = 64;  // facets per NFF cone; 0: exact open cones
   std::string aov = "color";
   int spp = 16;
   std::uint64_t seed = 0;
@@ -46,7 +47,7 @@ struct RenderOptions {
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt);
 // --grid, --grid-lambda and --grid-nested, for every subcommand that builds a grid.
 void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& nested);
-// --dialect, for every subcommand that reads a scene.
-void addDialectOption(CLI::App& cmd, std::string& dialect);
+// --dialect and --nff-cones, for every subcommand that reads a scene.
+void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones);
 
 }  // namespace raygrid

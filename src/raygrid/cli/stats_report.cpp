@@ -13,8 +13,8 @@ void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const
   const RenderStats s = renderer.stats();
   const RenderSettings& rs = renderer.settings();
   const char* names[] = {"eye", "shadow", "reflection", "refraction", "glossy"};
-  fmt::print(out, "stats: scene {} ({} triangles, {} spheres, {} planes, {} lights)\n", desc.sourcePath,
-             desc.triangles.size(), desc.spheres.size(), desc.planes.size(), desc.lights.size());
+  fmt::print(out, "stats: scene {} ({} triangles, {} spheres, {} cones, {} planes, {} lights)\n", desc.sourcePath,
+             desc.triangles.size(), desc.spheres.size(), desc.cones.size(), desc.planes.size(), desc.lights.size());
   fmt::print(out, "stats: image {}x{}, {} spp, {} threads (0 = all), seed {}\n", rs.width, rs.height, rs.spp,
              rs.threads, rs.seed);
   fmt::print(out, "stats: time parse {:.3f} s, build {:.3f} s (grid {:.3f} s), render {:.3f} s\n", times.parseSeconds,

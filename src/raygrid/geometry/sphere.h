@@ -1,9 +1,10 @@
-// Sphere (or ellipsoid: a sphere under a linear map) intersected from its implicit equation.
-// The quadratic is solved in the numerically careful form of Haines et al. (Ray Tracing Gems, ch. 7).
+// Sphere (or ellipsoid: a sphere under a linear map, or an open cone) intersected from its implicit
+// equation. The quadratic is solved in the numerically careful form of Haines et al. (Ray Tracing Gems, ch. 7).
 #pragma once
 
 #include <cmath>
 
+#include "raygrid/geometry/cone.h"
 #include "raygrid/math/box.h"
 #include "raygrid/math/ray.h"
 
@@ -16,6 +17,11 @@ struct Sphere {
   // Ellipsoids: world = center + L · (unit point · radius); inv = L⁻¹ and L are both kept.
   double linear[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   double inv[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  // An open cone or cylinder (an NFF `c` read exactly) rides in the same slot: the grid, the World
+  // and the Embree peer handle their second kind of primitive alike, and each of the functions
+  // below dispatches on it. center is then the cone's box centre and radius its largest radius.
+  bool cone = false;
+  Cone coneSide{};
 
   static Vec3 apply(const double m[3][3], const Vec3& v) {
     return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
@@ -27,6 +33,7 @@ struct Sphere {
   }
 
   Box bounds() const {
+    if (cone) return coneSide.bounds();
     Box b;
     if (!ellipsoid) {
       b.extend(center - Vec3(radius));
@@ -45,6 +52,7 @@ struct Sphere {
 
   // Outward unit normal at a world point on the surface.
   Vec3 normalAt(const Vec3& p) const {
+    if (cone) return coneSide.normalAt(p);
     if (!ellipsoid) return normalize(p - center);
     const Vec3 local = apply(inv, p - center);
     return normalize(applyTransposed(inv, local));
@@ -52,6 +60,7 @@ struct Sphere {
 
   // The point pulled back onto the surface: removes the error of origin + t·dir.
   Vec3 project(const Vec3& p) const {
+    if (cone) return coneSide.project(p);
     if (!ellipsoid) return center + normalize(p - center) * radius;
     const Vec3 local = apply(inv, p - center);
     return center + apply(linear, normalize(local) * radius);
@@ -60,6 +69,7 @@ struct Sphere {
 
 // Nearest root in (tmin, tmax). Works for non-unit directions; t is in the ray's own parameter.
 [[nodiscard]] inline bool intersectSphere(const Sphere& s, const Ray& r, double tmin, double tmax, double& t) {
+  if (s.cone) return intersectCone(s.coneSide, r, tmin, tmax, t);
   Vec3 o = r.origin - s.center;
   Vec3 d = r.dir;
   if (s.ellipsoid) {

@@ -143,7 +143,7 @@ using Token = NffLexer::Token;
 // Builds the scene command by command; see docs/formats.md for the mapping onto raygrid.
 class NffParser {
  public:
-  NffParser(NffLexer& lexer, const NffReadOptions& options) : m_lex(lexer) {
+  NffParser(NffLexer& lexer, const NffReadOptions& options) : m_lex(lexer), m_exactCones(options.coneSegments == 0) {
     m_scene.sourcePath = lexer.fileName();
     const int segments = std::max(3, options.coneSegments);
     for (int i = 0; i < segments; ++i) {
@@ -356,6 +356,10 @@ class NffParser {
       ++m_degenerate;
       return;
     }
+    if (m_exactCones) {
+      m_scene.cones.push_back(ConeDesc{base, r0, apex, r1, m_material});
+      return;
+    }
     // Right-handed frame (u, v, w) with w along the axis, so that the facets wind outward.
     const Vec3 w = axis / h;
     const Vec3 helper = std::abs(w.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
@@ -400,6 +404,7 @@ class NffParser {
   std::vector<std::size_t> m_uncolouredLights;
   std::vector<Vec3> m_points, m_normals;
   std::vector<std::array<double, 2>> m_ring, m_midRing;  // (cos, sin) at facet edges and middles
+  bool m_exactCones = false;                             // coneSegments 0: ConeDescs, no facets
 };
 
 std::string shellQuote(const std::string& s) {

@@ -12,7 +12,8 @@ namespace raygrid {
 struct NffReadOptions {
   // Facets around each cone or cylinder. With smooth normals the shading is round at any
   // count; the silhouette deviates from a circle by r·(1 − cos(π/n)): 0.12 % of the radius at
-  // 64, under a pixel for any cylinder narrower than about 800 pixels on screen.
+  // 64, under a pixel for any cylinder narrower than about 800 pixels on screen. 0: none, each
+  // `c` becomes one exact open cone (SceneDesc::cones).
   int coneSegments = 64;
 };
 

@@ -36,7 +36,7 @@ SceneDesc loadScene(const std::string& path, const LoadOptions& options) {
     throw std::runtime_error("cannot open scene '" + path + "': it is a directory");
 
   const std::string name = lower(std::filesystem::path(path).filename().string());
-  if (endsWith(name, ".nff") || endsWith(name, ".nff.xz")) return readNffFile(path);
+  if (endsWith(name, ".nff") || endsWith(name, ".nff.xz")) return readNffFile(path, NffReadOptions{options.nffConeSegments});
   if (endsWith(name, ".obj")) return readObjFile(path);
   if (endsWith(name, ".ray")) {
     RayReadOptions rayOptions;

@@ -83,6 +83,16 @@ struct SphereDesc {
   double linear[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // object-to-world linear part
 };
 
+// An open cone or cylinder (no caps) from the base rim to the apex rim: NFF's `c` when it is read
+// exactly rather than tessellated (LoadOptions::nffConeSegments 0).
+struct ConeDesc {
+  Vec3 base;
+  double baseRadius = 1;
+  Vec3 apex;
+  double apexRadius = 1;
+  int material = -1;
+};
+
 struct PlaneDesc {
   Vec3 point;
   Vec3 normal{0, 1, 0};  // unit
@@ -106,6 +116,7 @@ struct SceneDesc {
   std::vector<TextureDesc> textures;
   std::vector<TriangleDesc> triangles;
   std::vector<SphereDesc> spheres;
+  std::vector<ConeDesc> cones;
   std::vector<PlaneDesc> planes;
   std::vector<std::string> warnings;    // located messages, already formatted "file:line:col: warning: …"
   int imageWidth = 0, imageHeight = 0;  // a resolution the file asks for (NFF), 0 if none

@@ -75,6 +75,7 @@ int runViewer(const ViewerOptions& options) {
   try {
     LoadOptions load;
     load.dialect = options.dialect;
+    load.nffConeSegments = options.nffConeSegments;
     scene = loadScene(options.scenePath, load);
   } catch (const std::exception& e) {
     fmt::print(stderr, "{}\n", e.what());
