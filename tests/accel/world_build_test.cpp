@@ -122,3 +122,43 @@ TEST(WorldBuild, FlatUntexturedScenesStoreNoNormalsOrCoordinates) {
 
 }  // namespace
 }  // namespace raygrid
+
+namespace raygrid {
+namespace {
+
+// An exact cone from the SceneDesc (after the spheres, in their slot): the World hits it where the
+// cone's own test does, and its surface point lies on the side with the cone's normal and
+// (angle, height) coordinates.
+TEST(WorldBuild, ExactConesFollowTheSpheresAndShadeAsCones) {
+  SceneDesc desc;
+  desc.spheres.push_back(SphereDesc{{5, 0, 0}, 0.5, -1, false, {}});
+  desc.cones.push_back(ConeDesc{{0, 0, 0}, 1.0, {0, 2, 0}, 0.5, -1});
+  const World world = World::build(desc);
+  ASSERT_EQ(world.spheres().size(), 2u);
+  EXPECT_FALSE(world.spheres()[0].cone);
+  ASSERT_TRUE(world.spheres()[1].cone);
+  // At height 1 the radius is 0.75: a ray along −x from x = 3 meets it at t = 2.25.
+  const Ray r{{3, 1, 0}, {-1, 0, 0}};
+  const auto h = world.intersect(r, kInfinity);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->prim.kind, PrimKind::Sphere);
+  EXPECT_EQ(h->prim.index, 1u);
+  EXPECT_NEAR(h->t, 2.25, 1e-12);
+  const auto brute = world.intersectBruteForce(r, kInfinity);
+  ASSERT_TRUE(brute);
+  EXPECT_EQ(brute->t, h->t);
+  const SurfacePoint sp = world.surface(r, *h);
+  EXPECT_NEAR(sp.p.x, 0.75, 1e-12);
+  EXPECT_NEAR(sp.p.y, 1, 1e-12);
+  // The side narrows by 0.5 over a height of 2: the outward normal tilts up by atan(1/4).
+  EXPECT_NEAR(sp.ng.x, 4 / std::sqrt(17.0), 1e-12);
+  EXPECT_NEAR(sp.ng.y, 1 / std::sqrt(17.0), 1e-12);
+  EXPECT_TRUE(sp.hasUv);
+  EXPECT_NEAR(sp.uv.y, 0.5, 1e-12);  // half way up
+  EXPECT_GE(sp.uv.x, 0.0);
+  EXPECT_LE(sp.uv.x, 1.0);
+  EXPECT_GT(sp.offsetScale, 2.0);  // the apex rim's centre is at height 2
+}
+
+}  // namespace
+}  // namespace raygrid

@@ -270,8 +270,10 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.material = m_sphereMaterial[h.prim.index];
       sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
       if (s.cone) {
-        // (angle around the axis, height along it), both in [0, 1].
         const Cone& c = s.coneSide;
+        // The magnitude of its defining data (ray_offset.h): rim centres plus the larger radius.
+        sp.offsetScale = std::max(maxAbs(c.base), maxAbs(c.base + c.axis * c.height)) + c.maxRadius();
+        // (angle around the axis, height along it), both in [0, 1].
         const Vec3 q = sp.p - c.base;
         const double z = dot(q, c.axis);
         const Vec3 u = normalize(cross(c.axis, std::abs(c.axis.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
