@@ -134,10 +134,7 @@ inline GeneratedScene randomCones(int n, std::uint64_t seed) {
     if (i % 7 == 0) std::swap(r0, r1);
     if (i % 11 == 0) r1 = 0;
     Sphere sp;
-    sp.cone = true;
-    sp.coneSide = Cone::fromEnds(base, r0, apex, r1);
-    sp.center = sp.coneSide.bounds().center();
-    sp.radius = sp.coneSide.maxRadius();
+    sp.setCone(Cone::fromEnds(base, r0, apex, r1));
     s.spheres.push_back(sp);
   }
   return s;

@@ -130,7 +130,7 @@ class Binner {
         for (int x = lo[0]; x <= hi[0]; ++x) {
           const Vec3 c = centre(x, y, z);
           const Box cellBox{c - m_cell * 0.5 - margin, c + m_cell * 0.5 + margin};
-          if (s.cone ? coneMayOverlapBox(s.coneSide, cellBox) : sphereOverlapsBox(s.center, radius, cellBox))
+          if (s.cone ? coneMayOverlapBox(s.coneSide(), cellBox) : sphereOverlapsBox(s.center, radius, cellBox))
             emit(linear(x, y, z));
         }
     return cells;

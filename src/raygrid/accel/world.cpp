@@ -98,10 +98,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
             // Cones follow the spheres in the same array (sphere.h): the grid bins them alike.
             const ConeDesc& cd = desc.cones[i - nsph];
             Sphere s;
-            s.cone = true;
-            s.coneSide = Cone::fromEnds(cd.base, cd.baseRadius, cd.apex, cd.apexRadius);
-            s.center = s.coneSide.bounds().center();
-            s.radius = s.coneSide.maxRadius();
+            s.setCone(Cone::fromEnds(cd.base, cd.baseRadius, cd.apex, cd.apexRadius));
             w.m_spheres[i] = s;
             w.m_sphereMaterial[i] = resolveMaterial(cd.material, defaultIndex);
             box.extend(s.bounds());
@@ -270,7 +267,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.material = m_sphereMaterial[h.prim.index];
       sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
       if (s.cone) {
-        const Cone& c = s.coneSide;
+        const Cone c = s.coneSide();
         // The magnitude of its defining data (ray_offset.h): rim centres plus the larger radius.
         sp.offsetScale = std::max(maxAbs(c.base), maxAbs(c.base + c.axis * c.height)) + c.maxRadius();
         // (angle around the axis, height along it), both in [0, 1].

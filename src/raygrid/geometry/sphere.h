@@ -14,14 +14,28 @@ struct Sphere {
   Vec3 center;
   double radius = 1;
   bool ellipsoid = false;
+  bool cone = false;  // an open cone: see setCone()
   // Ellipsoids: world = center + L · (unit point · radius); inv = L⁻¹ and L are both kept.
   double linear[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   double inv[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
   // An open cone or cylinder (an NFF `c` read exactly) rides in the same slot: the grid, the World
-  // and the Embree peer handle their second kind of primitive alike, and each of the functions
-  // below dispatches on it. center is then the cone's box centre and radius its largest radius.
-  bool cone = false;
-  Cone coneSide{};
+  // and the Embree peer handle their second kind of primitive alike, and each function here
+  // dispatches on `cone`. Its nine numbers are kept in inv's nine slots (an ellipsoid's, unused by a
+  // cone): a Cone member beside them made every Sphere 264 bytes instead of 184, and balls 6's rays
+  // 2-14 % slower. center is then the cone's box centre and radius its larger radius.
+  void setCone(const Cone& c) {
+    cone = true;
+    ellipsoid = false;
+    const double packed[9] = {c.base.x, c.base.y, c.base.z, c.axis.x, c.axis.y, c.axis.z,
+                              c.height, c.baseRadius, c.apexRadius};
+    for (int i = 0; i < 9; ++i) inv[i / 3][i % 3] = packed[i];
+    center = c.bounds().center();
+    radius = c.maxRadius();
+  }
+  Cone coneSide() const {
+    return {{inv[0][0], inv[0][1], inv[0][2]}, {inv[1][0], inv[1][1], inv[1][2]}, inv[2][0], inv[2][1], inv[2][2]};
+  }
 
   static Vec3 apply(const double m[3][3], const Vec3& v) {
     return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
@@ -33,7 +47,7 @@ struct Sphere {
   }
 
   Box bounds() const {
-    if (cone) return coneSide.bounds();
+    if (cone) return coneSide().bounds();
     Box b;
     if (!ellipsoid) {
       b.extend(center - Vec3(radius));
@@ -52,7 +66,7 @@ struct Sphere {
 
   // Outward unit normal at a world point on the surface.
   Vec3 normalAt(const Vec3& p) const {
-    if (cone) return coneSide.normalAt(p);
+    if (cone) return coneSide().normalAt(p);
     if (!ellipsoid) return normalize(p - center);
     const Vec3 local = apply(inv, p - center);
     return normalize(applyTransposed(inv, local));
@@ -60,16 +74,24 @@ struct Sphere {
 
   // The point pulled back onto the surface: removes the error of origin + t·dir.
   Vec3 project(const Vec3& p) const {
-    if (cone) return coneSide.project(p);
+    if (cone) return coneSide().project(p);
     if (!ellipsoid) return center + normalize(p - center) * radius;
     const Vec3 local = apply(inv, p - center);
     return center + apply(linear, normalize(local) * radius);
   }
 };
 
+// A cone's test out of line: inlined into every sphere test, it cost sphere scenes 4-6 % more
+// instructions in the grid's loops though no sphere takes it; out of line, the check costs 1-2 %
+// (callgrind, balls 4, the bench's timed loops).
+[[gnu::noinline]] inline bool intersectConeOf(const Sphere& s, const Ray& r, double tmin, double tmax, double& t) {
+  return intersectCone(s.coneSide(), r, tmin, tmax, t);
+}
+
 // Nearest root in (tmin, tmax). Works for non-unit directions; t is in the ray's own parameter.
 [[nodiscard]] inline bool intersectSphere(const Sphere& s, const Ray& r, double tmin, double tmax, double& t) {
-  if (s.cone) return intersectCone(s.coneSide, r, tmin, tmax, t);
+  if (s.cone) [[unlikely]]
+    return intersectConeOf(s, r, tmin, tmax, t);
   Vec3 o = r.origin - s.center;
   Vec3 d = r.dir;
   if (s.ellipsoid) {
