@@ -209,13 +209,33 @@ TEST(InfoCommand, PrintsDialectCountsBoundsAndGrid) {
   EXPECT_NE(baseline.find("RAYGRID_SIMD=sse2"), std::string::npos) << baseline;
 }
 
+TEST(InfoCommand, NffConesFlagReadsConesExactlyOrAsFacets) {
+  const fs::path scene = tempDir() / "one_cone.nff";
+  {
+    std::ofstream out(scene);
+    out << "l 0 1 20\nf 1 0 0 1 0 0 0 0\nc 0 0 0 1 0 2 0 0.5\n";
+  }
+  const fs::path exact = tempDir() / "cones0.txt", facets = tempDir() / "cones8.txt";
+  ASSERT_EQ(run(kBinary + " info --nff-cones 0 " + scene.string() + " > " + exact.string()), 0) << lastStderr();
+  ASSERT_EQ(run(kBinary + " info --nff-cones 8 " + scene.string() + " > " + facets.string()), 0) << lastStderr();
+  EXPECT_NE(readBytes(exact).find("0 triangles, 0 spheres (0 ellipsoids), 1 cones"), std::string::npos)
+      << readBytes(exact);
+  EXPECT_NE(readBytes(facets).find("16 triangles, 0 spheres (0 ellipsoids), 0 cones"), std::string::npos)
+      << readBytes(facets);
+  // And the exact cone renders: the framing camera (the file gives none) sees it lit in the middle.
+  const fs::path png = tempDir() / "cone.pfm";
+  ASSERT_EQ(run(kBinary + " render --nff-cones 0 " + scene.string() + " --res 16 --spp 1 -q -o " + png.string()), 0)
+      << lastStderr();
+  EXPECT_GT(loadPfm(png.string()).at(8, 8).x, 0.0);
+}
+
 TEST(Subcommands, EverySceneReaderTakesTheSameGridAndDialectOptions) {
   // One definition (render_options.h) serves render, info, bench and view.
   for (const char* sub : {"render", "info", "bench", "view"}) {
     const fs::path out = tempDir() / (std::string(sub) + "_help.txt");
     ASSERT_EQ(run(kBinary + " " + sub + " --help > " + out.string()), 0) << sub;
     const std::string help = readBytes(out);
-    for (const char* option : {"--grid ", "--grid-lambda", "--grid-nested", "--dialect"})
+    for (const char* option : {"--grid ", "--grid-lambda", "--grid-nested", "--dialect", "--nff-cones"})
       EXPECT_NE(help.find(option), std::string::npos) << sub << " lacks " << option;
   }
 }
