@@ -202,6 +202,31 @@ TEST_F(ObjReaderTest, BadFaceIndexIsLocated) {
   }
 }
 
+// tinyobjloader checks no index range: each kind of index past what the file defines, and a
+// relative one before the first, is an error at its face's line (the faces with fewer than three
+// corners that tinyobjloader drops, and a group switch, must not throw the count off).
+TEST_F(ObjReaderTest, IndexOutOfRangeIsLocatedAtItsFace) {
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1 2\ng part\nf 1/1/1 2/1/1 3/1/1\n";
+  const struct {
+    const char* face;
+    const char* expected;
+  } cases[] = {{"f 1 2 4", "vertex 4"},
+               {"f 1/2 2/1 3/1", "texture coordinate 2"},
+               {"f 1//1 2//1 3//2", "normal 2"},
+               {"f -1 -2 -4", "a vertex before the first"}};
+  for (const auto& c : cases) {
+    const std::string path = write("range.obj", head + "# a comment\n" + c.face + "\n");
+    try {
+      readObjFile(path);
+      ADD_FAILURE() << c.face << ": expected an error";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.where().file, path);
+      EXPECT_EQ(e.where().line, 10) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(ObjReaderTest, MissingFileNamesIt) {
   try {
     readObjFile((m_dir / "absent.obj").string());

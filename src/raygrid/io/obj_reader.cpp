@@ -130,16 +130,39 @@ void convertMaterials(const std::vector<tinyobj::material_t>& materials, const s
   }
 }
 
+// The line of the k-th face (0-based) as tinyobjloader counts them: its 'f' lines of three or
+// more corners, in file order, which is the order of its shapes' faces. 0 when the count does
+// not come out as tinyobjloader's (the error is then located by the file alone). With its text.
+std::pair<int, std::string> faceLine(const std::string& path, std::size_t face, std::size_t faces) {
+  std::ifstream in(path);
+  std::size_t seen = 0;
+  int line = 0;
+  std::pair<int, std::string> found{0, ""};
+  for (std::string text; std::getline(in, text);) {
+    ++line;
+    std::istringstream words(text);
+    std::string word;
+    if (!(words >> word) || word != "f") continue;
+    int corners = 0;
+    while (words >> word) ++corners;
+    if (corners < 3) continue;
+    if (seen++ == face) found = {line, text};
+  }
+  return seen == faces ? found : std::pair<int, std::string>{0, ""};
+}
+
 class MeshConverter {
  public:
-  MeshConverter(const tinyobj::attrib_t& attrib, SceneDesc& scene) : m_attrib(attrib), m_scene(scene) {}
+  MeshConverter(const tinyobj::attrib_t& attrib, const std::string& path, std::size_t faces, SceneDesc& scene)
+      : m_attrib(attrib), m_path(path), m_faces(faces), m_scene(scene) {}
 
   void convert(const tinyobj::shape_t& shape) {
     const tinyobj::mesh_t& mesh = shape.mesh;
     std::size_t offset = 0;
-    for (std::size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+    for (std::size_t f = 0; f < mesh.num_face_vertices.size(); ++f, ++m_faceNumber) {
       const int n = mesh.num_face_vertices[f];
       const int material = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      checkIndices(&mesh.indices[offset], n);
       addFace(&mesh.indices[offset], n, material < int(m_scene.materials.size()) ? material : -1);
       offset += std::size_t(n);
     }
@@ -188,7 +211,35 @@ class MeshConverter {
     for (const auto& t : triangles) add(t[0], t[1], t[2]);
   }
 
+  // tinyobjloader resolves relative indices but checks no range: an index past the file's
+  // vertices, normals or texture coordinates is an error here, before anything reads it.
+  void checkIndices(const tinyobj::index_t* corners, int n) const {
+    const auto& a = m_attrib;
+    for (int k = 0; k < n; ++k) {
+      const tinyobj::index_t& i = corners[k];
+      check(k, "vertex", "vertices", i.vertex_index, a.vertices.size() / 3, false);
+      check(k, "normal", "normals", i.normal_index, a.normals.size() / 3, true);
+      check(k, "texture coordinate", "texture coordinates", i.texcoord_index, a.texcoords.size() / 2, true);
+    }
+  }
+
+  void check(int corner, const char* what, const char* whats, int index, std::size_t count, bool optional) const {
+    if (optional && index == -1) return;
+    if (index >= 0 && std::size_t(index) < count) return;
+    const std::string refers = index >= 0 ? std::string(what) + " " + std::to_string(index + 1)
+                                          : std::string("a ") + what + " before the first";
+    const auto [line, text] = faceLine(m_path, m_faceNumber, m_faces);
+    throw SceneError(SourceLocation{m_path, line, 0},
+                     "face corner " + std::to_string(corner + 1) + " refers to " + refers + ", but the file has " +
+                         std::to_string(count) + " " + whats + "; expected an index from 1 to " + std::to_string(count) +
+                         " (or from -1 back to -" + std::to_string(count) + ")",
+                     text);
+  }
+
   const tinyobj::attrib_t& m_attrib;
+  std::string m_path;
+  std::size_t m_faces;  // in all shapes
+  std::size_t m_faceNumber = 0;
   SceneDesc& m_scene;
   std::vector<VertexDesc> m_face;
   std::vector<Vec3> m_positions;
@@ -222,7 +273,9 @@ SceneDesc readObjFile(const std::string& path) {
     scene.warnings.push_back(formatLocated(SourceLocation{path, lineNumberIn(w), 0}, "warning", w));
 
   convertMaterials(reader.GetMaterials(), path, scene);
-  MeshConverter converter(reader.GetAttrib(), scene);
+  std::size_t faces = 0;
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) faces += shape.mesh.num_face_vertices.size();
+  MeshConverter converter(reader.GetAttrib(), path, faces, scene);
   for (const tinyobj::shape_t& shape : reader.GetShapes()) converter.convert(shape);
   if (converter.degenerateFaces() > 0)
     scene.warnings.push_back(formatLocated(SourceLocation{path, 0, 0}, "warning",
