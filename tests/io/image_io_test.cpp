@@ -17,7 +17,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 namespace raygrid {
 namespace {
@@ -182,6 +184,35 @@ void expectQuad(const Image& image, double tolerance) {
 TEST_F(ImageIoTest, LoadsBmp) {
   ASSERT_TRUE(stbi_write_bmp(file("q.bmp").c_str(), 2, 2, 3, kQuad));
   expectQuad(loadImage(file("q.bmp")), 0);
+}
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// What a render must not do with a corrupt texture: load a BMP cut short (stb_image would pad it
+// with black), or allocate what a damaged header claims (here 6,815,808 x 64 texels, 10 GB once
+// loaded, from a 12 KB file: a case the fuzzing found).
+TEST_F(ImageIoTest, TruncatedOrOversizedBmpIsAnErrorNamingThePath) {
+  std::vector<unsigned char> pixels(64 * 64 * 3, 128);
+  ASSERT_TRUE(stbi_write_bmp(file("whole.bmp").c_str(), 64, 64, 3, pixels.data()));
+  const std::string whole = readBytes(file("whole.bmp"));
+  EXPECT_EQ(loadImage(file("whole.bmp")).width, 64);  // the check passes an intact file
+  auto expectError = [&](const std::string& name, const std::string& bytes, const std::string& what) {
+    writeBytes(file(name), bytes);
+    try {
+      loadImage(file(name));
+      ADD_FAILURE() << name << ": expected an error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file(name)), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expectError("short.bmp", whole.substr(0, whole.size() - 100), "truncated BMP");
+  std::string wide = whole;
+  wide[20] = char(0x68);  // width 64 -> 0x680040
+  expectError("wide.bmp", wide, "6815808x64");
 }
 
 TEST_F(ImageIoTest, LoadsTga) {

@@ -1,5 +1,7 @@
 #include "raygrid/io/exr_io.h"
 
+#include "raygrid/io/image_io.h"
+
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
@@ -61,10 +63,6 @@ class MemoryIStream : public Imf::IStream {
   std::size_t m_pos = 0;
 };
 
-// Larger than any texture or render raygrid makes, small enough that a corrupt header's size
-// cannot make the reader ask for more memory than the machine has.
-constexpr std::int64_t kMaxExrPixels = std::int64_t(1) << 28;
-
 }  // namespace
 
 bool looksLikeExr(const std::vector<unsigned char>& bytes) {
@@ -111,7 +109,7 @@ Image decodeExr(const std::vector<unsigned char>& bytes, const std::string& path
   const Imath::Box2i window = file->header().dataWindow();
   const std::int64_t w = std::int64_t(window.max.x) - window.min.x + 1;
   const std::int64_t h = std::int64_t(window.max.y) - window.min.y + 1;
-  if (w <= 0 || h <= 0 || w > kMaxExrPixels / h) fail(path, "EXR data window is empty or too large");
+  if (!imageSizeAllowed(w, h)) fail(path, "EXR data window is empty or too large");
   const Imf::ChannelList& channels = file->header().channels();
   const bool rgb = channels.findChannel("R") || channels.findChannel("G") || channels.findChannel("B");
   const bool grey = !rgb && channels.findChannel("Y");

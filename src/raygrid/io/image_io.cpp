@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -89,7 +90,7 @@ Image loadPnm(const std::vector<unsigned char>& bytes, const std::string& path) 
   const bool ascii = kind == '2' || kind == '3';
   PnmScanner scan(bytes, path);
   const long w = scan.next("width"), h = scan.next("height"), maxval = scan.next("maxval");
-  if (w <= 0 || h <= 0 || w * h > (1L << 28)) fail(path, "malformed PNM: bad size");
+  if (!imageSizeAllowed(w, h)) fail(path, "malformed PNM: bad size");
   if (maxval <= 0 || maxval > 65535) fail(path, "malformed PNM: maxval must be in 1..65535");
   Image image(static_cast<int>(w), static_cast<int>(h));
   const double inv = 1.0 / double(maxval);
@@ -189,6 +190,40 @@ void writeAtomically(const std::string& path, const std::vector<unsigned char>& 
                       "image '" + path + "'");
 }
 
+std::uint32_t littleEndian(const std::vector<unsigned char>& b, std::size_t at, int bytes) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < bytes; ++i) v |= std::uint32_t(b[at + i]) << (8 * i);
+  return v;
+}
+
+// stb_image reads an uncompressed BMP cut short as if zeros followed: a truncated file would load
+// as a texture with a black band. Its pixel array's length is known from the header, so check it.
+void checkBmpLength(const std::vector<unsigned char>& b, const std::string& path) {
+  if (b.size() < 26 || b[0] != 'B' || b[1] != 'M') return;
+  const std::uint32_t offset = littleEndian(b, 10, 4), header = littleEndian(b, 14, 4);
+  std::int64_t w = 0, h = 0, bpp = 0, compression = 0;
+  if (header == 12) {  // OS/2 core header: 16-bit sizes, never compressed
+    w = littleEndian(b, 18, 2);
+    h = littleEndian(b, 20, 2);
+    bpp = littleEndian(b, 24, 2);
+  } else if (header >= 40 && b.size() >= 34) {
+    w = std::int32_t(littleEndian(b, 18, 4));
+    h = std::int32_t(littleEndian(b, 22, 4));
+    bpp = littleEndian(b, 28, 2);
+    compression = littleEndian(b, 30, 4);
+  } else {
+    return;  // stb_image judges the rest
+  }
+  // Only uncompressed layouts (BI_RGB, BI_BITFIELDS, BI_ALPHABITFIELDS) have a length to check.
+  if (compression != 0 && compression != 3 && compression != 6) return;
+  if (!imageSizeAllowed(std::abs(w), std::abs(h)) || bpp <= 0 || bpp > 32) return;
+  const std::int64_t stride = (bpp * std::abs(w) + 31) / 32 * 4;
+  const std::int64_t needed = std::int64_t(offset) + stride * std::abs(h);
+  if (std::int64_t(b.size()) < needed)
+    fail(path, "truncated BMP: its " + std::to_string(std::abs(w)) + "x" + std::to_string(std::abs(h)) +
+                   " pixels need " + std::to_string(needed) + " bytes, the file has " + std::to_string(b.size()));
+}
+
 }  // namespace
 
 Image loadImage(const std::string& path) {
@@ -202,6 +237,11 @@ Image loadImage(const std::string& path) {
   const auto* data = bytes.data();
   const int size = static_cast<int>(bytes.size());
   int w = 0, h = 0, channels = 0;
+  // The size first: stb_image allocates what a header says before it reads the pixels.
+  if (stbi_info_from_memory(data, size, &w, &h, &channels) && !imageSizeAllowed(w, h))
+    fail(path, "the header says " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than " +
+                   std::to_string(kMaxImagePixels) + " (a corrupt header?)");
+  checkBmpLength(bytes, path);
   // 16-bit PNG and PNM keep their precision; everything else arrives as 8 bits.
   if (stbi_is_16_bit_from_memory(data, size)) {
     stbi_us* pixels = stbi_load_16_from_memory(data, size, &w, &h, &channels, 3);
@@ -269,7 +309,7 @@ Image loadPfm(const std::string& path) {
     fail(path, "malformed PFM header: a field is not a number");
   }
   ++pos;  // the single whitespace byte that ends the header
-  if (w <= 0 || h <= 0 || scale == 0) fail(path, "malformed PFM header: bad size or zero scale");
+  if (!imageSizeAllowed(w, h) || scale == 0) fail(path, "malformed PFM header: bad size or zero scale");
   const std::size_t count = std::size_t(w) * std::size_t(h) * std::size_t(channels);
   if (bytes.size() < pos + count * 4) fail(path, "truncated PFM data");
 

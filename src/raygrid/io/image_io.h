@@ -3,11 +3,20 @@
 // temporary file renamed into place.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "raygrid/scene/image.h"
 
 namespace raygrid {
+
+// The most pixels an image read may have, in every format: more than any texture or render
+// raygrid makes, few enough that a corrupt header cannot make a reader ask for more memory than
+// the machine has (an image is 24 bytes a pixel once loaded).
+constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
+constexpr bool imageSizeAllowed(std::int64_t w, std::int64_t h) {
+  return w > 0 && h > 0 && w <= kMaxImagePixels / h;
+}
 
 // Loads an image as linear values: 8- and 16-bit formats in [0, 1] (values / 255 or / 65535, as
 // written; no gamma), PFM and EXR as stored (unclamped floats).
