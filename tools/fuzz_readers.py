@@ -170,6 +170,8 @@ def main():
                    os.path.join(work, "out.png")]
         else:
             cmd = [args.binary, "info", case]
+        if ext == ".nff" and rng.random() < 0.5:
+            cmd += ["--nff-cones", rng.choice(["0", "3"])]  # exact cones, or the coarsest facets
         try:
             r = subprocess.run(cmd, capture_output=True, timeout=120, env=env)
             err = r.stderr.decode("latin1")
