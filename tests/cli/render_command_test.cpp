@@ -175,6 +175,32 @@ TEST(RenderCommand, EveryPublicSceneRenders) {
 
 namespace {
 
+// An OBJ has no lights. Rendered as it is, it would be black but for the ambient term; render
+// lights it by default and says so, and --no-default-light leaves it as written.
+TEST(RenderCommand, SceneWithoutLightsGetsADefaultLightUnlessAskedNot) {
+  const fs::path dir = tempDir();
+  const fs::path scene = dir / "quad.obj";
+  std::ofstream(scene) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n";
+  auto meanOf = [&](const std::string& flags, const std::string& name) {
+    const fs::path out = dir / name;
+    EXPECT_EQ(run(kBinary + " render " + scene.string() + " --res 16 --spp 1 " + flags + " -o " + out.string()), 0)
+        << lastStderr();
+    const Image image = loadPfm(out.string());
+    double sum = 0;
+    for (const Color& c : image.pixels) sum += c.x + c.y + c.z;
+    return sum / (3.0 * double(image.pixels.size()));
+  };
+  const double lit = meanOf("", "lit.pfm");
+  EXPECT_NE(lastStderr().find("no lights: lit by a default directional light"), std::string::npos) << lastStderr();
+  const double unlit = meanOf("--no-default-light", "unlit.pfm");
+  EXPECT_NE(lastStderr().find("the image shows only emission, ambient and background"), std::string::npos)
+      << lastStderr();
+  // No #ambient either: unlit, the image is black; lit, the quad (the framed view's middle,
+  // facing the camera) shows the default diffuse 0.8 at the light's cosine, 0.84.
+  EXPECT_EQ(unlit, 0.0);
+  EXPECT_GT(lit, 0.15) << "lit " << lit;
+}
+
 TEST(RenderCommand, GridOverTheMemoryLimitIsRefusedClearly) {
   const fs::path out = tempDir() / "grid.png";
   EXPECT_NE(run(kBinary + " render " + kDefaultScene + " --grid 400 --grid-memory 16 -q -o " + out.string()), 0);

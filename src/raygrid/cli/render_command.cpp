@@ -20,6 +20,7 @@
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/render/renderer.h"
+#include "raygrid/scene/default_light.h"
 
 namespace raygrid {
 
@@ -37,11 +38,12 @@ int runRender(const RenderOptions& opt) {
   if (!opt.quiet) {
     for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);
     if (!desc.dialectNote.empty()) fmt::print(stderr, "{}\n", desc.dialectNote);
-    if (desc.lights.empty())
-      fmt::print(stderr,
-                 "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
-                 desc.sourcePath);
   }
+  const bool lit = opt.defaultLight && addDefaultLight(desc);
+  if (!opt.quiet && lit) fmt::print(stderr, "{}\n", defaultLightNote(desc.sourcePath));
+  if (!opt.quiet && desc.lights.empty())
+    fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
+               desc.sourcePath);
   World world = World::build(desc, opt.gridSettings());
   const auto t2 = Clock::now();
 

@@ -63,6 +63,11 @@ void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones) {
       ->check(CLI::Range(0, 1 << 16));
 }
 
+void addDefaultLightOption(CLI::App& cmd, bool& defaultLight) {
+  cmd.add_flag("!--no-default-light", defaultLight,
+               "leave a scene without lights unlit (by default it gets a light from over the camera's shoulder)");
+}
+
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("scene", opt.scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
   cmd.add_option("--res", opt.resolution, "image size WxH or N (default: the scene's, else 512x512)");
@@ -83,6 +88,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   addDialectOption(cmd, opt.dialect, opt.nffCones);
   cmd.add_option("--light-radius", opt.lightRadius, "radius of every point and spot light (soft shadows)")
       ->check(CLI::NonNegativeNumber);
+  addDefaultLightOption(cmd, opt.defaultLight);
   cmd.add_option("--gloss", opt.gloss,
                  "gloss of every reflective material: tangent of the reflection cone's half-angle")
       ->check(CLI::NonNegativeNumber);

@@ -34,6 +34,7 @@ struct RenderOptions {
   double gloss = -1;
   int shadowRays = 1;
   int glossyRays = 1;
+  bool defaultLight = true;  // light a scene that has no lights (scene/default_light.h)
   bool srgb = false;
   bool stats = false;
   bool quiet = false;
@@ -47,6 +48,8 @@ struct RenderOptions {
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt);
 // --grid, --grid-lambda and --grid-nested, for every subcommand that builds a grid.
 void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& nested);
+// --no-default-light, for the subcommands that shade (render, view).
+void addDefaultLightOption(CLI::App& cmd, bool& defaultLight);
 // --dialect and --nff-cones, for every subcommand that reads a scene.
 void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones);
 

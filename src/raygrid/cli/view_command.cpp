@@ -35,6 +35,7 @@ struct ViewArgs {
   std::string dumpDir;
   std::string dialect = "auto";
   int nffCones = 64;
+  bool defaultLight = true;
 };
 
 int runView(const ViewArgs& a) {
@@ -63,6 +64,7 @@ int runView(const ViewArgs& a) {
   o.grid = grid;
   o.dialect = dialect;
   o.nffConeSegments = a.nffCones;
+  o.defaultLight = a.defaultLight;
   o.scale = a.scale;
   o.refreshMs = a.refreshMs;
   o.spp = a.spp;
@@ -97,6 +99,7 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--threads", args->threads, "render threads (0: every core)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--script", args->script, "replay timed input events from FILE (see docs/viewer.md)");
   cmd->add_option("--dump-frames", args->dumpDir, "write every displayed frame as PNG into DIR, with index.tsv");
+  addDefaultLightOption(*cmd, args->defaultLight);
   addDialectOption(*cmd, args->dialect, args->nffCones);
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }

@@ -11,6 +11,7 @@
 
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
+#include "raygrid/scene/default_light.h"
 #include "raygrid/viewer/viewer_app.h"
 
 namespace raygrid {
@@ -82,6 +83,7 @@ int runViewer(const ViewerOptions& options) {
     return 1;
   }
   for (const auto& w : scene.warnings) fmt::print(stderr, "{}\n", w);
+  if (options.defaultLight && addDefaultLight(scene)) fmt::print(stderr, "{}\n", defaultLightNote(scene.sourcePath));
 
   try {
     World world = World::build(scene, options.grid);

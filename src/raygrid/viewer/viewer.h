@@ -14,6 +14,7 @@ struct ViewerOptions {
   std::string scenePath;
   Dialect dialect = Dialect::Auto;
   int nffConeSegments = 64;  // LoadOptions::nffConeSegments
+  bool defaultLight = true;  // light a scene without lights (scene/default_light.h)
   int width = 128, height = 128;  // film resolution; the window is scale times larger
   int scale = 4;                  // window pixels per film pixel (nearest neighbour)
   int refreshMs = 100;            // screen refresh period, whatever the renderer is doing
