@@ -45,7 +45,7 @@ struct BenchOptions {
   std::string grid = "auto";
   double gridLambda = 0, gridNested = kNestedLambda;
   std::string dialect = "auto";
-  int nffCones = 64;
+  int nffCones = kDefaultConeSegments;
   int repeat = 3;
   std::uint64_t seed = 1;
   int dump = 0;  // disagreeing rays to print per set

@@ -18,7 +18,7 @@ struct InfoOptions {
   std::string grid = "auto";
   double gridLambda = 0, gridNested = kNestedLambda;
   std::string dialect = "auto";
-  int nffCones = 64;
+  int nffCones = kDefaultConeSegments;
 };
 
 std::string vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }

@@ -59,7 +59,7 @@ void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones) {
       ->default_val("auto");
   cmd.add_option("--nff-cones", nffCones,
                  "NFF cones and cylinders: facets around each (at least 3), or 0 for exact open cones")
-      ->default_val(64)
+      ->default_val(kDefaultConeSegments)
       ->check(CLI::Range(0, 1 << 16));
 }
 

@@ -24,7 +24,7 @@ struct RenderOptions {
   double gridLambda = 0;              // top-level cells per primitive for an automatic resolution; 0: the default
   double gridNested = kNestedLambda;  // cells per reference in nested grids; 0: a flat grid
   std::string dialect = "auto";
-  int nffCones = 64;  // facets per NFF cone; 0: exact open cones
+  int nffCones = kDefaultConeSegments;  // facets per NFF cone; 0: exact open cones
   std::string aov = "color";
   int spp = 16;
   std::uint64_t seed = 0;

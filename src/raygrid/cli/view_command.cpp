@@ -34,7 +34,7 @@ struct ViewArgs {
   std::string script;
   std::string dumpDir;
   std::string dialect = "auto";
-  int nffCones = 64;
+  int nffCones = kDefaultConeSegments;
   bool defaultLight = true;
 };
 

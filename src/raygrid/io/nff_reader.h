@@ -14,7 +14,7 @@ struct NffReadOptions {
   // count; the silhouette deviates from a circle by r·(1 − cos(π/n)): 0.12 % of the radius at
   // 64, under a pixel for any cylinder narrower than about 800 pixels on screen. 0: none, each
   // `c` becomes one exact open cone (SceneDesc::cones).
-  int coneSegments = 64;
+  int coneSegments = kDefaultConeSegments;
 };
 
 // Reads path; a name ending in .xz is decompressed through `xz -dc` on the fly.

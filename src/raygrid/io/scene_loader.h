@@ -10,7 +10,7 @@ namespace raygrid {
 
 struct LoadOptions {
   Dialect dialect = Dialect::Auto;  // .ray only: force the Princeton or JHU/UVA conventions
-  int nffConeSegments = 64;         // NFF only: facets per cone or cylinder; 0: exact open cones
+  int nffConeSegments = kDefaultConeSegments;         // NFF only: facets per cone or cylinder; 0: exact open cones
 };
 
 SceneDesc loadScene(const std::string& path, const LoadOptions& options = {});

@@ -83,6 +83,10 @@ struct SphereDesc {
   double linear[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // object-to-world linear part
 };
 
+// Facets around each NFF cone or cylinder unless a reader is asked otherwise: the one default of
+// every option that sets it (io/nff_reader.h says why 64).
+constexpr int kDefaultConeSegments = 64;
+
 // An open cone or cylinder (no caps) from the base rim to the apex rim: NFF's `c` when it is read
 // exactly rather than tessellated (LoadOptions::nffConeSegments 0).
 struct ConeDesc {

@@ -13,7 +13,7 @@ namespace raygrid {
 struct ViewerOptions {
   std::string scenePath;
   Dialect dialect = Dialect::Auto;
-  int nffConeSegments = 64;  // LoadOptions::nffConeSegments
+  int nffConeSegments = kDefaultConeSegments;  // LoadOptions::nffConeSegments
   bool defaultLight = true;  // light a scene without lights (scene/default_light.h)
   int width = 128, height = 128;  // film resolution; the window is scale times larger
   int scale = 4;                  // window pixels per film pixel (nearest neighbour)
