@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 
 #include "raygrid/io/polygon_triangulation.h"
@@ -468,6 +469,13 @@ SceneDesc readNffFile(const std::string& path, const NffReadOptions& options) {
   const std::string command = "xz -dc -- " + shellQuote(path);
   std::FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) throw std::runtime_error("cannot run '" + command + "': " + std::strerror(errno));
+  // A pipe holds 64 KiB by default: xz, that far ahead, waits while a 1 MiB chunk is parsed, and
+  // the two take turns instead of overlapping (teapot_size125: 1.8 s, the sum of xz's 0.8 s and
+  // the parse's 1.05). A chunk's worth lets xz fill the next one meanwhile. Only a hint: where
+  // the system refuses, the pipe stays as it is.
+#ifdef F_SETPIPE_SZ
+  ::fcntl(::fileno(pipe), F_SETPIPE_SZ, int(kChunkBytes));
+#endif
   NffLexer lexer(pipe, path);
   lexer.setTotalBytes(xzUncompressedSize(path));
   std::optional<SceneDesc> scene;
