@@ -199,6 +199,11 @@ TEST(RenderCommand, SceneWithoutLightsGetsADefaultLightUnlessAskedNot) {
   // facing the camera) shows the default diffuse 0.8 at the light's cosine, 0.84.
   EXPECT_EQ(unlit, 0.0);
   EXPECT_GT(lit, 0.15) << "lit " << lit;
+  // info says what render and view will do.
+  const fs::path info = dir / "quad_info.txt";
+  ASSERT_EQ(run(kBinary + " info " + scene.string() + " > " + info.string()), 0) << lastStderr();
+  EXPECT_NE(readBytes(info).find("lights: none; render and view add a directional light"), std::string::npos)
+      << readBytes(info);
 }
 
 TEST(RenderCommand, GridOverTheMemoryLimitIsRefusedClearly) {

@@ -8,6 +8,7 @@
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/scene/default_light.h"
 
 namespace raygrid {
 
@@ -46,6 +47,9 @@ int runInfo(const InfoOptions& opt) {
   const CameraDesc cam = sceneCamera(desc, world);
   fmt::print("camera: {} eye {} dir {} up {} vertical half-angle {:.6g} rad\n", desc.hasCamera ? "scene" : "framed",
              vec(cam.eye), vec(cam.dir), vec(cam.up), cam.halfAngle);
+  if (desc.lights.empty())
+    fmt::print("lights: none; render and view add a directional light travelling {} (--no-default-light: unlit)\n",
+               vec(defaultLight(desc).direction));
   const Grid& g = world.grid();
   const GridStats o = g.occupancy();
   // Per primitive in the grid (outliers excluded): what --grid-lambda sets, and autoLambda chose.

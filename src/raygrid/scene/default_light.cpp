@@ -19,9 +19,11 @@ LightDesc defaultLight(const CameraDesc& view) {
   return light;
 }
 
+LightDesc defaultLight(const SceneDesc& scene) { return defaultLight(scene.hasCamera ? scene.camera : CameraDesc{}); }
+
 bool addDefaultLight(SceneDesc& scene) {
   if (!scene.lights.empty()) return false;
-  scene.lights.push_back(defaultLight(scene.hasCamera ? scene.camera : CameraDesc{}));
+  scene.lights.push_back(defaultLight(scene));
   return true;
 }
 

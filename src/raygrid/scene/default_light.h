@@ -13,8 +13,10 @@ namespace raygrid {
 // camera sees from the front and casts shadows down and to the right, as photographers place one.
 LightDesc defaultLight(const CameraDesc& view);
 
-// Adds defaultLight() of the scene's camera (or of the framing camera's orientation, the
-// CameraDesc defaults, when it has none) to a scene without lights; returns whether it did.
+// defaultLight() of the scene's camera, or of the framing camera's orientation (the CameraDesc
+// defaults) when it has none.
+LightDesc defaultLight(const SceneDesc& scene);
+// Adds defaultLight(scene) to a scene without lights; returns whether it did.
 bool addDefaultLight(SceneDesc& scene);
 
 // What render and view print when they have added it (scenePath: the scene's file).
