@@ -19,27 +19,26 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "scenes")
 
-OBJ = """mtllib cube.mtl
-v 0 0 0
-v 1 0 0
-v 1 1 0
-v 0 1 0
-v 0 0 1
+OBJ = """# a pyramid on a square base: every kind of index, a quad, relative indices, two groups
+mtllib cube.mtl
+v -1 0 -1
+v 1 0 -1
 v 1 0 1
-v 1 1 1
-v 0 1 1
+v -1 0 1
+v 0 1.5 0
 vt 0 0
 vt 1 0
-vt 1 1
-vt 0 1
-vn 0 0 -1
-vn 0 0 1
+vt 0.5 1
+vn 0 -1 0
+vn 0 0.55 0.83
 usemtl red
-f 1/1/1 2/2/1 3/3/1 4/4/1
-f 5/1/2 6/2/2 7/3/2 8/4/2
-g side
-f 1 2 6 5
-f -1 -2 -3
+g base
+f 1//1 2//1 3//1 4//1
+g sides
+f 4/1/2 3/2/2 5/3/2
+f 3/1 2/2 5/3
+f -4 -5 -1
+f 1 4 5
 """
 MTL = "newmtl red\nKd 0.8 0.1 0.1\nKs 0.5 0.5 0.5\nNs 20\nd 1\n"
 
