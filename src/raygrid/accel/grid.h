@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "raygrid/accel/bulk_allocator.h"
+#include "raygrid/scene/bulk_allocator.h"
 #include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/sphere.h"

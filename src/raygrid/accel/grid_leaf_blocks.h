@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "raygrid/accel/bulk_allocator.h"
+#include "raygrid/scene/bulk_allocator.h"
 #include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/geometry/triangle.h"
 

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "raygrid/accel/bulk_allocator.h"
+#include "raygrid/scene/bulk_allocator.h"
 #include "raygrid/accel/grid.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/plane.h"

@@ -186,7 +186,7 @@ class NffParser {
   // page faults), so the first primitive of each kind reserves for the rest of the input at
   // the densest spelling the SPD uses; an overestimate only reserves untouched address space.
   template <typename T>
-  void reserveOnce(bool& done, std::vector<T>& items, double itemsPerByte) {
+  void reserveOnce(bool& done, SceneVector<T>& items, double itemsPerByte) {
     if (done) return;
     done = true;
     const std::uint64_t total = m_lex.totalBytes(), read = m_lex.bytesRead();

@@ -22,8 +22,8 @@ namespace raygrid {
 // Geometry of one file in that file's own space (its groups applied), material indices already
 // in the scene's numbering; an instance places a copy under the instancing group.
 struct RayGeometry {
-  std::vector<TriangleDesc> triangles;
-  std::vector<SphereDesc> spheres;
+  SceneVector<TriangleDesc> triangles;
+  SceneVector<SphereDesc> spheres;
   std::vector<PlaneDesc> planes;
 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "raygrid/math/vec3.h"
+#include "raygrid/scene/bulk_allocator.h"
 #include "raygrid/scene/image.h"
 
 namespace raygrid {
@@ -118,8 +119,8 @@ struct SceneDesc {
   std::vector<LightDesc> lights;
   std::vector<MaterialDesc> materials;
   std::vector<TextureDesc> textures;
-  std::vector<TriangleDesc> triangles;
-  std::vector<SphereDesc> spheres;
+  SceneVector<TriangleDesc> triangles;
+  SceneVector<SphereDesc> spheres;
   std::vector<ConeDesc> cones;
   std::vector<PlaneDesc> planes;
   std::vector<std::string> warnings;    // located messages, already formatted "file:line:col: warning: …"

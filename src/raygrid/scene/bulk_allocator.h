@@ -1,5 +1,6 @@
-// Allocator for large arrays (the World's primitives, the grid's cells and references): transparent
-// huge pages for big blocks, and elements left unconstructed by resize() for parallel loops to write.
+// Allocator for large arrays (the scene's primitives, the World's, the grid's cells and references):
+// transparent huge pages for big blocks, and elements left unconstructed by resize() for parallel
+// loops to write, where asked.
 #pragma once
 
 #include <cstddef>
@@ -26,19 +27,21 @@ namespace raygrid {
 // thread first, faulting in every page from there.
 //
 // kHugePages = false keeps the small pages, for an array written only in scattered stretches: a
-// huge page is resident as soon as one byte of it is written.
-template <class T, bool kHugePages = true>
+// huge page is resident as soon as one byte of it is written. kUnconstructed = false constructs
+// elements as std::allocator does (value-initialised, default member initialisers applied), for
+// vectors grown by push_back and resized by code that expects std::vector's behaviour.
+template <class T, bool kHugePages = true, bool kUnconstructed = true>
 struct BulkAllocator {
   using value_type = T;
   static constexpr std::size_t kHugePage = std::size_t(2) << 20;
   template <class U>
   struct rebind {
-    using other = BulkAllocator<U, kHugePages>;
+    using other = BulkAllocator<U, kHugePages, kUnconstructed>;
   };
 
   BulkAllocator() = default;
   template <class U>
-  BulkAllocator(const BulkAllocator<U, kHugePages>&) noexcept {}
+  BulkAllocator(const BulkAllocator<U, kHugePages, kUnconstructed>&) noexcept {}
 
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
@@ -66,10 +69,14 @@ struct BulkAllocator {
   }
 
   template <class U>
-  void construct(U* p) noexcept {
-    static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>,
-                  "BulkAllocator leaves elements unconstructed: only for plain data");
-    (void)p;
+  void construct(U* p) {
+    if constexpr (kUnconstructed) {
+      static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>,
+                    "BulkAllocator leaves elements unconstructed: only for plain data");
+      (void)p;
+    } else {
+      ::new (static_cast<void*>(p)) U();
+    }
   }
   template <class U, class... Args>
   void construct(U* p, Args&&... args) {
@@ -77,12 +84,17 @@ struct BulkAllocator {
   }
 
   template <class U>
-  bool operator==(const BulkAllocator<U, kHugePages>&) const noexcept {
+  bool operator==(const BulkAllocator<U, kHugePages, kUnconstructed>&) const noexcept {
     return true;
   }
 };
 
 template <class T, bool kHugePages = true>
 using BulkVector = std::vector<T, BulkAllocator<T, kHugePages>>;
+
+// The scene's long lists (a million triangles is 200 MB of TriangleDesc): huge pages, elements
+// constructed as usual. Faulting in fresh small pages was half of teapot_size125's parse.
+template <class T>
+using SceneVector = std::vector<T, BulkAllocator<T, true, false>>;
 
 }  // namespace raygrid
