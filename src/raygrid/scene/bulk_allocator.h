@@ -3,7 +3,9 @@
 // loops to write, where asked.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <type_traits>
@@ -18,8 +20,8 @@ namespace raygrid {
 
 // Blocks from 2 MiB up are 2 MiB aligned and advised MADV_HUGEPAGE: on the VM this was measured
 // on, fresh 4 KiB pages cost ~10 µs each to fault in (2.7 ms per MiB, far more than all the
-// arithmetic of the World's build), huge pages 0.1–1 ms per MiB. Smaller blocks: operator new
-// (aligned as T asks: the leaf blocks are loaded 32 bytes at a time).
+// arithmetic of the World's build), huge pages 0.1–1 ms per MiB. Smaller blocks: small
+// pages, aligned as T asks (the leaf blocks are loaded 32 bytes at a time).
 //
 // resize() leaves elements of trivially copyable, trivially destructible types (implicit-lifetime
 // types: the allocation creates them) as the memory was: the caller must write every one, which
@@ -43,30 +45,26 @@ struct BulkAllocator {
   template <class U>
   BulkAllocator(const BulkAllocator<U, kHugePages, kUnconstructed>&) noexcept {}
 
+  // Every block from aligned_alloc and back through free, small or huge: one pair of functions,
+  // so that no path can mismatch them (GCC 12 warned, through vector's reallocation, when small
+  // blocks came from operator new and only the size told the two apart).
   T* allocate(std::size_t n) {
+    // Past this the rounding below could overflow; no machine has that much memory anyway.
+    if (n > (std::size_t(PTRDIFF_MAX) - kHugePage) / sizeof(T)) throw std::bad_alloc();
     const std::size_t bytes = n * sizeof(T);
-    if (!kHugePages || bytes < kHugePage) {
-      if constexpr (alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__)
-        return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
-      return static_cast<T*>(::operator new(bytes));
-    }
-    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void* p = std::aligned_alloc(kHugePage, rounded);
+    const bool huge = kHugePages && bytes >= kHugePage;
+    constexpr std::size_t kSmallAlign = alignof(T) > alignof(std::max_align_t) ? alignof(T) : alignof(std::max_align_t);
+    const std::size_t align = huge ? kHugePage : kSmallAlign;
+    // aligned_alloc wants a multiple of the alignment, and at least one.
+    const std::size_t rounded = (std::max<std::size_t>(bytes, 1) + align - 1) / align * align;
+    void* p = std::aligned_alloc(align, rounded);
     if (!p) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    (void)madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without it the pages are just small
+    if (huge) (void)madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without it the pages are just small
 #endif
     return static_cast<T*>(p);
   }
-  void deallocate(T* p, std::size_t n) noexcept {
-    if (!kHugePages || n * sizeof(T) < kHugePage) {
-      if constexpr (alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__)
-        ::operator delete(p, std::align_val_t(alignof(T)));
-      else
-        ::operator delete(p);
-    } else
-      std::free(p);
-  }
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
 
   template <class U>
   void construct(U* p) {
