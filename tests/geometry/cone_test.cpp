@@ -10,14 +10,10 @@
 
 #include "raygrid/geometry/cone.h"
 
+#include "shoot.h"
+
 namespace raygrid {
 namespace {
-
-std::optional<double> shoot(const Cone& c, const Ray& r, double tmin = 0, double tmax = kInfinity) {
-  double t;
-  if (intersectCone(c, r, tmin, tmax, t)) return t;
-  return std::nullopt;
-}
 
 // The implicit function in its unsquared form, meaningful for 0 <= z <= height.
 double implicit(const Cone& c, const Vec3& p) {

@@ -3,14 +3,10 @@
 
 #include "raygrid/geometry/plane.h"
 
+#include "shoot.h"
+
 namespace raygrid {
 namespace {
-
-std::optional<double> shoot(const Plane& p, const Ray& r, double tmin = 0, double tmax = kInfinity) {
-  double t;
-  if (intersectPlane(p, r, tmin, tmax, t)) return t;
-  return std::nullopt;
-}
 
 TEST(PlaneIntersect, HitsFromEitherSide) {
   const Plane p{{0, 1, 0}, {0, 1, 0}};

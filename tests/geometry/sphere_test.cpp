@@ -4,6 +4,8 @@
 
 #include "raygrid/geometry/sphere.h"
 
+#include "shoot.h"
+
 namespace raygrid {
 namespace {
 
@@ -12,12 +14,6 @@ Sphere sphereAt(const Vec3& c, double r) {
   s.center = c;
   s.radius = r;
   return s;
-}
-
-std::optional<double> shoot(const Sphere& s, const Ray& r, double tmin = 0, double tmax = kInfinity) {
-  double t;
-  if (intersectSphere(s, r, tmin, tmax, t)) return t;
-  return std::nullopt;
 }
 
 TEST(SphereIntersect, FromOutsideGivesTheNearRoot) {
