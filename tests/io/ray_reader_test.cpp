@@ -257,7 +257,7 @@ TEST(RayReader, NoCameraLeavesHasCameraFalse) {
   EXPECT_EQ(s.spheres.size(), 1u);
 }
 
-TEST(RayReader, UnknownCommandsAndWrongCountsAreLocatedWarnings) {
+TEST(RayReader, LenientUnknownCommandsAndWrongCountsAreLocatedWarnings) {
   ScratchDir dir;
   const std::string path = dir.write("warn.ray",
                                      "#light_num 2\n"
@@ -267,7 +267,9 @@ TEST(RayReader, UnknownCommandsAndWrongCountsAreLocatedWarnings) {
                                      "#frobnicate 4\n"
                                      "#vertex 0 0 0 0 0 0 0 0\n"
                                      "#shape_sphere -1 0 0 0 1\n");
-  const SceneDesc s = readRayFile(path);
+  RayReadOptions lenient;
+  lenient.lenient = true;  // tests/io/ray_unknown_command_test.cpp: strict reading fails instead
+  const SceneDesc s = readRayFile(path, lenient);
   EXPECT_EQ(s.spheres.size(), 1u);
   EXPECT_EQ(s.lights.size(), 1u);
   EXPECT_TRUE(hasWarning(s, path + ":3:1: warning: #frobnicate: unknown command"))

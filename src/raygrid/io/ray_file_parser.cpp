@@ -65,6 +65,7 @@ void RayFileParser::parse() {
     (this->*handlerFor(keywordOf(cmd).text))(cmd);
   }
   m_current = nullptr;
+  settleGuessedDialect();
   finish();
 }
 
@@ -120,6 +121,10 @@ void RayFileParser::chooseDialect() {
     m_dialect = n == 16 ? Dialect::Princeton : Dialect::Jhu;
     m_dialectNote = fmt::format("dialect: {} (detected from {}-number #material at {}:{})", dialectName(m_dialect), n,
                                 m_path, keywordOf(cmd).line);
+    if (!m_state.shown) {
+      m_state.shown = m_dialect;
+      m_state.shownNote = fmt::format("{}-number #material at {}:{}", n, m_path, keywordOf(cmd).line);
+    }
     return;
   }
   if (m_inherited != Dialect::Auto) {
@@ -127,8 +132,27 @@ void RayFileParser::chooseDialect() {
     m_dialectNote = fmt::format("dialect: {} (inherited from the including file)", dialectName(m_dialect));
   } else {
     m_dialect = Dialect::Jhu;
+    m_dialectGuessed = m_topLevel;
     m_dialectNote = "dialect: jhu (default: no #material to detect it from)";
   }
+}
+
+void RayFileParser::settleGuessedDialect() {
+  if (!m_dialectGuessed) return;
+  m_dialectGuessed = false;
+  if (m_state.shown) {
+    m_dialect = *m_state.shown;
+    m_dialectNote = fmt::format("dialect: {} (detected from the {}, the first file that shows it)",
+                                dialectName(m_dialect), m_state.shownNote);
+  }
+  if (!m_cameraCommand) return;
+  m_current = m_cameraCommand;
+  setCameraAngle(*m_cameraCommand);
+  if (!m_state.shown)
+    warn(keywordOf(*m_cameraCommand),
+         "the angle ha was read as the full vertical angle (jhu) by guess: no file of the scene has a #material to "
+         "show its dialect (--dialect princeton reads it as the half angle)");
+  m_current = nullptr;
 }
 
 void RayFileParser::finish() {
@@ -150,7 +174,20 @@ void RayFileParser::finish() {
 }
 
 RayFileParser::Handler RayFileParser::handlerFor(std::string_view keyword) {
-  static const std::unordered_map<std::string_view, Handler> kHandlers = {
+  const auto& table = commandTable();
+  const auto it = table.find(keyword);
+  return it == table.end() ? &RayFileParser::onUnknown : it->second;
+}
+
+std::vector<std::string> RayFileParser::knownCommands() {
+  std::vector<std::string> names;
+  for (const auto& entry : commandTable()) names.emplace_back(entry.first);
+  std::sort(names.begin(), names.end());  // ties in the suggestion go the same way every time
+  return names;
+}
+
+const RayFileParser::CommandTable& RayFileParser::commandTable() {
+  static const CommandTable kHandlers = {
       {"#camera", &RayFileParser::onCamera},
       {"#background", &RayFileParser::onBackground},
       {"#ambient", &RayFileParser::onAmbient},
@@ -180,8 +217,7 @@ RayFileParser::Handler RayFileParser::handlerFor(std::string_view keyword) {
       {"#key_file", &RayFileParser::onAnimationIgnored},
       {"#key_file_num", &RayFileParser::onAnimationIgnored},
   };
-  const auto it = kHandlers.find(keyword);
-  return it == kHandlers.end() ? &RayFileParser::onUnknown : it->second;
+  return kHandlers;
 }
 
 SourceLocation RayFileParser::locate(const RayToken& at) const { return {m_path, at.line, at.column}; }

@@ -30,6 +30,10 @@ struct RayGeometry {
 // What all files of one include tree share.
 struct RayReadState {
   Dialect forced = Dialect::Auto;
+  bool lenient = false;                                // unknown commands: warnings, not errors
+  // The first file of the tree whose #material showed its dialect, for a top file without one.
+  std::optional<Dialect> shown;
+  std::string shownNote;
   SceneDesc* scene = nullptr;                          // materials, textures, lights, warnings go here
   std::vector<std::string> openFiles;                  // canonical paths, outermost first: cycle check
   std::vector<std::string> openNames;                  // the same files as named to the user
@@ -44,7 +48,8 @@ bool looksNumeric(std::string_view token);
 
 class RayFileParser {
  public:
-  // inherited: the including file's dialect (Auto for the top file, which defaults to JHU).
+  // inherited: the including file's dialect (Auto for the top file, which takes the first
+  // dialect its tree shows, else JHU).
   RayFileParser(RayReadState& state, std::string path, Dialect inherited, bool topLevel);
 
   // Reads the whole file; throws SceneError.
@@ -57,6 +62,7 @@ class RayFileParser {
 
  private:
   using Handler = void (RayFileParser::*)(const RayCommand&);
+  using CommandTable = std::unordered_map<std::string_view, Handler>;
   struct Frame {
     ShapeTransform transform;
     int line = 0;  // where the group began, for the unclosed-group warning
@@ -70,8 +76,12 @@ class RayFileParser {
   void loadSource();
   void rejectOtherFormats();
   void chooseDialect();
+  void settleGuessedDialect();
   void finish();
+  static const CommandTable& commandTable();
   static Handler handlerFor(std::string_view keyword);
+  // Every command the reader knows (read or deliberately ignored), for suggestions.
+  static std::vector<std::string> knownCommands();
 
   // Located diagnostics; the message is prefixed with the current command's keyword.
   [[noreturn]] void fail(const RayToken& at, const std::string& message) const;
@@ -93,6 +103,7 @@ class RayFileParser {
 
   // Header commands (ray_header_commands.cpp).
   void onCamera(const RayCommand& cmd);
+  void setCameraAngle(const RayCommand& cmd);
   void onBackground(const RayCommand& cmd);
   void onAmbient(const RayCommand& cmd);
   void onCount(const RayCommand& cmd);
@@ -130,6 +141,7 @@ class RayFileParser {
   bool m_topLevel;
   Dialect m_inherited;
   Dialect m_dialect = Dialect::Jhu;
+  bool m_dialectGuessed = false;  // no file so far showed the dialect: the camera's angle waits
   std::string m_dialectNote;
 
   std::unique_ptr<RayLexer> m_lexer;
@@ -151,6 +163,7 @@ class RayFileParser {
 
   // The first camera, background and ambient win; these say where they came from.
   std::optional<SourceLocation> m_cameraAt, m_backgroundAt, m_ambientAt;
+  const RayCommand* m_cameraCommand = nullptr;  // the camera that counts, read again once the dialect is known
 };
 
 }  // namespace raygrid

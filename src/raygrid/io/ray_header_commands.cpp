@@ -60,11 +60,23 @@ void RayFileParser::onCamera(const RayCommand& cmd) {
     return;
   }
   const Vec3 dir = vec(v, 3), up = vec(v, 6);
-  const double ha = v[9];
   if (lengthSquared(dir) == 0) fail(kw, "the view direction is zero");
   if (lengthSquared(up) == 0) fail(kw, "the up vector is zero");
   if (length(cross(normalize(dir), normalize(up))) < 1e-9) fail(kw, "the up vector is parallel to the view direction");
-  if (ha <= 0) fail(kw, fmt::format("the angle ha must be positive (radians), got {}", ha));
+  if (v[9] <= 0) fail(kw, fmt::format("the angle ha must be positive (radians), got {}", v[9]));
+  m_scene.hasCamera = true;
+  m_scene.camera.eye = vec(v, 0);
+  m_scene.camera.dir = normalize(dir);
+  m_scene.camera.up = normalize(up);
+  m_cameraAt = locate(kw);
+  m_cameraCommand = &cmd;
+  // A guessed dialect may still be settled by an included file: the angle is read then.
+  if (!m_dialectGuessed) setCameraAngle(cmd);
+}
+
+void RayFileParser::setCameraAngle(const RayCommand& cmd) {
+  const RayToken& kw = keywordOf(cmd);
+  const double ha = number(arg(cmd, 9));
   // Princeton files give the half angle, JHU/UVA files the full one.
   const double half = m_dialect == Dialect::Princeton ? ha : 0.5 * ha;
   if (half >= 0.5 * std::numbers::pi)
@@ -72,12 +84,7 @@ void RayFileParser::onCamera(const RayCommand& cmd) {
                          "angles are in radians",
                          ha, m_dialect == Dialect::Princeton ? "princeton" : "jhu",
                          m_dialect == Dialect::Princeton ? "half" : "full"));
-  m_scene.hasCamera = true;
-  m_scene.camera.eye = vec(v, 0);
-  m_scene.camera.dir = normalize(dir);
-  m_scene.camera.up = normalize(up);
   m_scene.camera.halfAngle = half;
-  m_cameraAt = locate(kw);
 }
 
 void RayFileParser::onBackground(const RayCommand& cmd) {
@@ -302,7 +309,7 @@ void RayFileParser::onRayFile(const RayCommand& cmd) {
   m_state.openFiles.push_back(canonical);
   m_state.openNames.push_back(path);
   m_state.includedFrom.push_back(locate(kw));
-  RayFileParser child(m_state, path, m_dialect, false);
+  RayFileParser child(m_state, path, m_dialectGuessed ? Dialect::Auto : m_dialect, false);
   child.parse();
   m_state.includedFrom.pop_back();
   m_state.openNames.pop_back();

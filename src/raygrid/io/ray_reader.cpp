@@ -13,6 +13,7 @@ SceneDesc readRayFile(const std::string& path, const RayReadOptions& options) {
   scene.sourcePath = path;
   RayReadState state;
   state.forced = options.dialect;
+  state.lenient = options.lenient;
   state.scene = &scene;
   std::error_code ec;
   state.openFiles.push_back(std::filesystem::weakly_canonical(path, ec).string());

@@ -10,8 +10,12 @@ namespace raygrid {
 
 struct RayReadOptions {
   // Auto: each file's dialect comes from its first #material (16 numbers: Princeton, 18: JHU),
-  // else from the including file, else JHU. Princeton or Jhu force it for every file.
+  // else from the including file; a top file without one takes the dialect of the first file
+  // of its tree that shows one, else JHU. Princeton or Jhu force it for every file.
   Dialect dialect = Dialect::Auto;
+  // An unknown command is an error (a typo would drop its object); lenient reads skip it with a
+  // warning instead, for files written for other course variants.
+  bool lenient = false;
 };
 
 // Reads path and the sub-scenes it includes. The result's dialect is the top file's,

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "raygrid/io/nearest_word.h"
 #include "raygrid/io/ray_file_parser.h"
 #include "raygrid/io/tessellate.h"
 
@@ -180,9 +181,13 @@ void RayFileParser::onUnknown(const RayCommand& cmd) {
            fmt::format("this is a Rayshade scene ('{}' is a Rayshade keyword), not a .ray scene-graph file",
                        arg(cmd, i).text));
     }
+  const std::string nearest = nearestWord(kw.text, knownCommands());
+  const std::string suggestion = nearest.empty() ? std::string() : fmt::format("; did you mean {}?", nearest);
+  if (!m_state.lenient)
+    fail(kw, fmt::format("unknown command{} (--lenient skips unknown commands with a warning)", suggestion));
   if (m_state.warnedOnce.insert("unknown:" + std::string(kw.text)).second)
-    warn(kw,
-         fmt::format("unknown command, skipped with its {} argument{}", cmd.argCount, cmd.argCount == 1 ? "" : "s"));
+    warn(kw, fmt::format("unknown command, skipped with its {} argument{}{}", cmd.argCount,
+                         cmd.argCount == 1 ? "" : "s", suggestion));
 }
 
 }  // namespace raygrid

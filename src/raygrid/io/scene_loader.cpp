@@ -41,6 +41,7 @@ SceneDesc loadScene(const std::string& path, const LoadOptions& options) {
   if (endsWith(name, ".ray")) {
     RayReadOptions rayOptions;
     rayOptions.dialect = options.dialect;
+    rayOptions.lenient = options.lenient;
     return readRayFile(path, rayOptions);
   }
   const std::string ext = std::filesystem::path(name).extension().string();

@@ -11,6 +11,7 @@ namespace raygrid {
 struct LoadOptions {
   Dialect dialect = Dialect::Auto;  // .ray only: force the Princeton or JHU/UVA conventions
   int nffConeSegments = kDefaultConeSegments;         // NFF only: facets per cone or cylinder; 0: exact open cones
+  bool lenient = false;  // .ray only: unknown commands are warnings, not errors (RayReadOptions::lenient)
 };
 
 SceneDesc loadScene(const std::string& path, const LoadOptions& options = {});
