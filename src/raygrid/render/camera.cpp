@@ -27,17 +27,19 @@ Ray Camera::ray(double fx, double fy) const {
   return Ray{m_desc.eye, normalize(m_d + m_r * sx + m_u * sy)};
 }
 
-CameraDesc frameBox(const Box& box, double halfAngle) {
-  CameraDesc c;
-  c.halfAngle = halfAngle;
+CameraDesc frameBox(const Box& box, const CameraDesc& view, double aspect) {
+  CameraDesc c = view;
   if (box.empty()) return c;
   const Vec3 centre = box.center();
   const double radius = std::max(length(box.size()) * 0.5, 1e-6);
-  const double distance = radius / std::sin(halfAngle);
-  c.eye = centre + Vec3(0, 0, distance);
-  c.dir = Vec3(0, 0, -1);
-  c.up = Vec3(0, 1, 0);
+  // A portrait image is narrower across than up and down: the sphere must fit both ways.
+  const double fit = aspect < 1 ? std::atan(std::tan(view.halfAngle) * aspect) : view.halfAngle;
+  c.eye = centre - normalize(view.dir) * (radius / std::sin(fit));
   return c;
+}
+
+CameraDesc sceneCamera(const SceneDesc& scene, const Box& bounds, double aspect) {
+  return scene.hasCamera ? scene.camera : frameBox(bounds, framingView(scene), aspect);
 }
 
 }  // namespace raygrid

@@ -5,6 +5,7 @@
 #include "raygrid/math/box.h"
 #include "raygrid/math/ray.h"
 #include "raygrid/math/sampling.h"
+#include "raygrid/scene/framing_view.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -33,8 +34,12 @@ class Camera {
   double m_tanX = 1, m_tanY = 1;
 };
 
-// A camera that frames a box: looks along -z from in front of it, with the box filling the
-// vertical field of view (used when a scene has no #camera).
-CameraDesc frameBox(const Box& box, double halfAngle = 0.5);
+// view (its direction, up and angle) moved back from box's centre until the box's bounding
+// sphere fits the narrower of the two fields of view of an image width/height = aspect.
+CameraDesc frameBox(const Box& box, const CameraDesc& view = threeQuarterView(), double aspect = 1.0);
+
+// The scene's own camera, or the framing camera of a scene without one: framingView(scene)
+// fitted to bounds (the world's, planes left out).
+CameraDesc sceneCamera(const SceneDesc& scene, const Box& bounds, double aspect = 1.0);
 
 }  // namespace raygrid

@@ -8,6 +8,9 @@ namespace raygrid {
 
 enum class Aov : std::uint8_t { Color, Depth };
 
+// The most samples per pixel a render or the viewer's ] key may ask for.
+constexpr int kMaxSpp = 1 << 20;
+
 struct RenderSettings {
   int width = 512, height = 512;
   int spp = 16;  // samples per pixel

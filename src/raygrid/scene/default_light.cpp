@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "raygrid/scene/framing_view.h"
+
 namespace raygrid {
 
 LightDesc defaultLight(const CameraDesc& view) {
@@ -19,7 +21,9 @@ LightDesc defaultLight(const CameraDesc& view) {
   return light;
 }
 
-LightDesc defaultLight(const SceneDesc& scene) { return defaultLight(scene.hasCamera ? scene.camera : CameraDesc{}); }
+LightDesc defaultLight(const SceneDesc& scene) {
+  return defaultLight(scene.hasCamera ? scene.camera : framingView(scene));
+}
 
 bool addDefaultLight(SceneDesc& scene) {
   if (!scene.lights.empty()) return false;

@@ -13,8 +13,8 @@ namespace raygrid {
 // camera sees from the front and casts shadows down and to the right, as photographers place one.
 LightDesc defaultLight(const CameraDesc& view);
 
-// defaultLight() of the scene's camera, or of the framing camera's orientation (the CameraDesc
-// defaults) when it has none.
+// defaultLight() of the scene's camera, or of the framing camera's orientation
+// (scene/framing_view.h) when it has none.
 LightDesc defaultLight(const SceneDesc& scene);
 // Adds defaultLight(scene) to a scene without lights; returns whether it did.
 bool addDefaultLight(SceneDesc& scene);
