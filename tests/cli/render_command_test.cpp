@@ -195,10 +195,11 @@ TEST(RenderCommand, SceneWithoutLightsGetsADefaultLightUnlessAskedNot) {
   const double unlit = meanOf("--no-default-light", "unlit.pfm");
   EXPECT_NE(lastStderr().find("the image shows only emission, ambient and background"), std::string::npos)
       << lastStderr();
-  // No #ambient either: unlit, the image is black; lit, the quad (the framed view's middle,
-  // facing the camera) shows the default diffuse 0.8 at the light's cosine, 0.84.
+  // No #ambient either: unlit, the image is black; lit, the quad (the framed view's middle, seen
+  // at a three-quarter angle and filling about a fifth of the picture) shows the default diffuse
+  // 0.8 at the light's cosine.
   EXPECT_EQ(unlit, 0.0);
-  EXPECT_GT(lit, 0.15) << "lit " << lit;
+  EXPECT_GT(lit, 0.1) << "lit " << lit;
   // info says what render and view will do.
   const fs::path info = dir / "quad_info.txt";
   ASSERT_EQ(run(kBinary + " info " + scene.string() + " > " + info.string()), 0) << lastStderr();

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <ctime>
 #include <exception>
-#include <filesystem>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -20,9 +19,9 @@
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"
 #include "raygrid/cli/commands.h"
-#include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/io/atomic_file.h"
+#include "raygrid/render/camera.h"
 
 namespace raygrid {
 
@@ -37,15 +36,11 @@ constexpr double kMaxDisagreement = 0.0005;
 constexpr std::size_t kMaxJudged = 2000;
 
 struct BenchOptions {
-  std::string scene;
+  SceneOptions scene;
   std::string resolution = "1024x1024";
   std::vector<int> threads{1, 0};
   std::string peer = "embree";
   std::string json;
-  std::string grid = "auto";
-  double gridLambda = 0, gridNested = kNestedLambda;
-  std::string dialect = "auto";
-  int nffCones = kDefaultConeSegments;
   int repeat = 3;
   std::uint64_t seed = 1;
   int dump = 0;  // disagreeing rays to print per set
@@ -248,12 +243,11 @@ BenchRow packetRow(const World& world, const EmbreeScene* embree, const BenchRay
 int runBench(const BenchOptions& opt) {
   if (opt.peer != "embree" && opt.peer != "none")
     throw std::invalid_argument(fmt::format("bench: --peer {}: expected embree or none", opt.peer));
-  // Refused before minutes of tracing, not after.
-  if (const std::filesystem::path folder = std::filesystem::path(opt.json).parent_path();
-      !opt.json.empty() && !folder.empty() && !std::filesystem::is_directory(folder))
-    throw std::invalid_argument(
-        fmt::format("bench: --json {}: the folder '{}' does not exist", opt.json, folder.string()));
+  // Refused before minutes of loading and tracing, not after.
+  if (!opt.json.empty()) checkCanCreate(opt.json, "bench: --json");
+  checkSceneOptions(opt.scene);
   const Resolution res = parseResolution(opt.resolution);
+  checkFilmFits(res.width, res.height);  // the rays of one image take more than its film
   BenchReport report;
   report.machine = cpuModel();
   report.nproc = hardwareThreads();
@@ -262,20 +256,19 @@ int runBench(const BenchOptions& opt) {
   report.height = res.height;
   report.repeat = std::max(1, opt.repeat);
 
-  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
+  LoadedWorld loaded = loadWorld(opt.scene, stderr, [&opt](SceneDesc& desc) {
 #ifdef RAYGRID_HAVE_EMBREE
-  if (opt.peer == "embree") {  // both peers then hold the same float scene
-    roundGeometryToFloat(desc);
-    putWidestCornerFirst(desc);
-  }
+    if (opt.peer == "embree") {  // both peers then hold the same float scene
+      roundGeometryToFloat(desc);
+      putWidestCornerFirst(desc);
+    }
+#else
+    (void)opt, (void)desc;
 #endif
-  GridSettings gs;
-  gs.resolution = GridResolution::parse(opt.grid);
-  gs.lambda = opt.gridLambda;
-  gs.nestedLambda = opt.gridNested;
-  const auto w0 = std::chrono::steady_clock::now();
-  const World world = World::build(desc, gs);
-  report.worldSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  });
+  const SceneDesc& desc = loaded.desc;
+  const World& world = loaded.world;
+  report.worldSeconds = loaded.buildSeconds;
   report.gridSeconds = world.grid().buildSeconds();
   report.gridRes = world.grid().resolution().str();
   report.raygridBytes = world.geometryBytes() + world.grid().memoryBytes();
@@ -288,7 +281,7 @@ int runBench(const BenchOptions& opt) {
                           occupancy.leafBlocks, mib(occupancy.leafBlockBytes), occupancy.minTrianglesPerBlockedLeaf)
                     : std::string(quadTestAvailable() ? "SSE2 pairs (no leaf crowded enough for blocks)"
                                                       : "SSE2 pairs (no AVX, or RAYGRID_SIMD=sse2)");
-  report.scene = desc.sourcePath.empty() ? opt.scene : desc.sourcePath;
+  report.scene = desc.sourcePath.empty() ? opt.scene.path : desc.sourcePath;
   report.triangles = world.triangles().size();
   report.cones = desc.cones.size();
   report.spheres = world.spheres().size() - report.cones;
@@ -309,7 +302,8 @@ int runBench(const BenchOptions& opt) {
 #ifdef RAYGRID_HAVE_EMBREE
   embreePtr = embree.get();
 #endif
-  const BenchRays rays = makeBenchRays(world, sceneCamera(desc, world), res.width, res.height, opt.seed);
+  const CameraDesc camera = sceneCamera(desc, world.bounds(), double(res.width) / res.height);
+  const BenchRays rays = makeBenchRays(world, camera, res.width, res.height, opt.seed);
   report.lightNote = rays.lightNote;
   const BenchRaySet* sets[] = {&rays.primary, &rays.shadow, &rays.secondary};
   for (int t : opt.threads) {
@@ -377,16 +371,13 @@ int runBench(const BenchOptions& opt) {
 void registerBenchCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("bench", "time raygrid against Embree on primary, shadow and secondary rays");
   auto opt = std::make_shared<BenchOptions>();
-  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--res", opt->resolution, "image size WxH or N: one primary ray per pixel centre")
-      ->default_val("1024x1024");
+  addSceneOptions(*cmd, opt->scene);
+  addResolutionOption(*cmd, opt->resolution, "one primary ray per pixel centre (default 1024x1024)");
   cmd->add_option("--threads", opt->threads, "thread counts to measure, comma-separated (0 = every core)")
       ->delimiter(',')
       ->default_str("1,0");
   cmd->add_option("--peer", opt->peer, "embree, or none for raygrid alone")->default_val("embree");
   cmd->add_option("--json", opt->json, "also write the results as JSON to this file");
-  addGridOptions(*cmd, opt->grid, opt->gridLambda, opt->gridNested);
-  addDialectOption(*cmd, opt->dialect, opt->nffCones);
   cmd->add_option("--repeat", opt->repeat, "repetitions; the best time of each peer counts")
       ->default_val(3)
       ->check(CLI::Range(1, 100));

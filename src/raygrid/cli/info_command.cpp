@@ -6,34 +6,23 @@
 
 #include "raygrid/accel/grid_triangle_quad.h"
 #include "raygrid/cli/commands.h"
-#include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/scene/default_light.h"
 
 namespace raygrid {
 
 namespace {
 
-struct InfoOptions {
-  std::string scene;
-  std::string grid = "auto";
-  double gridLambda = 0, gridNested = kNestedLambda;
-  std::string dialect = "auto";
-  int nffCones = kDefaultConeSegments;
-};
-
 std::string vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }
 
-int runInfo(const InfoOptions& opt) {
-  const SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
-  GridSettings gs;
-  gs.resolution = GridResolution::parse(opt.grid);
-  gs.lambda = opt.gridLambda;
-  gs.nestedLambda = opt.gridNested;
-  const World world = World::build(desc, gs);
-  for (const auto& w : desc.warnings) fmt::print("{}\n", w);
+int runInfo(const SceneOptions& opt) {
+  checkSceneOptions(opt);
+  // Warnings and the dialect are part of what info reports: on stdout, ahead of the rest.
+  const LoadedWorld loaded = loadWorld(opt, stdout);
+  const SceneDesc& desc = loaded.desc;
+  const World& world = loaded.world;
   fmt::print("scene: {}\n", desc.sourcePath);
-  if (!desc.dialectNote.empty()) fmt::print("{}\n", desc.dialectNote);
   std::size_t ellipsoids = 0;
   for (const auto& s : desc.spheres) ellipsoids += s.ellipsoid;
   fmt::print("counts: {} triangles, {} spheres ({} ellipsoids), {} cones, {} planes, {} lights, {} materials, {} textures\n",
@@ -44,7 +33,7 @@ int runInfo(const InfoOptions& opt) {
     fmt::print("bounds: empty (no triangles or spheres)\n");
   else
     fmt::print("bounds: {} to {} (size {})\n", vec(b.lo), vec(b.hi), vec(b.size()));
-  const CameraDesc cam = sceneCamera(desc, world);
+  const CameraDesc cam = sceneCamera(desc, world.bounds());
   fmt::print("camera: {} eye {} dir {} up {} vertical half-angle {:.6g} rad\n", desc.hasCamera ? "scene" : "framed",
              vec(cam.eye), vec(cam.dir), vec(cam.up), cam.halfAngle);
   if (desc.lights.empty())
@@ -78,10 +67,8 @@ int runInfo(const InfoOptions& opt) {
 void registerInfoCommand(CLI::App& app, int& exitCode) {
   auto* cmd =
       app.add_subcommand("info", "print a scene's dialect, counts, bounds, camera, grid resolution and occupancy");
-  auto opt = std::make_shared<InfoOptions>();
-  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
-  addGridOptions(*cmd, opt->grid, opt->gridLambda, opt->gridNested);
-  addDialectOption(*cmd, opt->dialect, opt->nffCones);
+  auto opt = std::make_shared<SceneOptions>();
+  addSceneOptions(*cmd, *opt);
   cmd->callback([opt, &exitCode] {
     try {
       exitCode = runInfo(*opt);

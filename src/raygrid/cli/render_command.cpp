@@ -14,13 +14,13 @@
 #include <CLI/CLI.hpp>
 
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/depth_preview.h"
 #include "raygrid/cli/progress_reporter.h"
-#include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/io/image_io.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/render/renderer.h"
-#include "raygrid/scene/default_light.h"
 
 namespace raygrid {
 
@@ -29,28 +29,46 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSigint(int) { g_interrupted = true; }
 
-int runRender(const RenderOptions& opt) {
-  using Clock = std::chrono::steady_clock;
-  checkOutputPath(opt.output);
-  const auto t0 = Clock::now();
-  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
-  const auto t1 = Clock::now();
-  if (!opt.quiet) {
-    for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);
-    if (!desc.dialectNote.empty()) fmt::print(stderr, "{}\n", desc.dialectNote);
-  }
-  const bool lit = opt.defaultLight && addDefaultLight(desc);
-  if (!opt.quiet && lit) fmt::print(stderr, "{}\n", defaultLightNote(desc.sourcePath));
-  if (!opt.quiet && desc.lights.empty())
-    fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
-               desc.sourcePath);
-  World world = World::build(desc, opt.gridSettings());
-  const auto t2 = Clock::now();
+struct RenderOptions {
+  SceneOptions scene;
+  RenderSettings settings;  // width and height from --res or the scene
+  std::string resolution;   // empty: the scene's own, else 512x512
+  std::string output = "out.png";
+  std::string aov = "color";
+  bool srgb = false;
+  bool stats = false;
+  bool quiet = false;
+};
 
-  RenderSettings settings = opt.settings(desc);
+// Everything that can be refused without reading the scene is refused before reading it.
+void checkBeforeLoading(const RenderOptions& opt) {
+  checkCanCreate(opt.output, "output image");
+  checkOutputPath(opt.output);
+  checkSceneOptions(opt.scene);
+  if (!opt.resolution.empty()) {
+    const Resolution r = parseResolution(opt.resolution);
+    checkFilmFits(r.width, r.height);
+  }
+}
+
+int runRender(RenderOptions opt) {
+  checkBeforeLoading(opt);
+  LoadedWorld loaded = loadWorld(opt.scene, opt.quiet ? nullptr : stderr);
+  const SceneDesc& desc = loaded.desc;
+  const World& world = loaded.world;
+
+  RenderSettings& settings = opt.settings;
+  const Resolution res = opt.resolution.empty() ? Resolution{desc.imageWidth, desc.imageHeight}
+                                                : parseResolution(opt.resolution);
+  if (res.width > 0 && res.height > 0) {
+    settings.width = res.width;
+    settings.height = res.height;
+  }
+  settings.aov = opt.aov == "depth" ? Aov::Depth : Aov::Color;
   checkFilmFits(settings.width, settings.height);
   Renderer renderer(world, settings);
-  const Camera camera(sceneCamera(desc, world), settings.width, settings.height);
+  const Camera camera(sceneCamera(desc, world.bounds(), double(settings.width) / settings.height), settings.width,
+                      settings.height);
 
   g_interrupted = false;
   auto previous = std::signal(SIGINT, onSigint);
@@ -74,12 +92,17 @@ int runRender(const RenderOptions& opt) {
   progress.finish(done);
 
   Image image = renderer.snapshot();
-  saveImage(image, opt.output, ImageWriteOptions{opt.srgb});
+  ImageWriteOptions write{opt.srgb};
+  if (settings.aov == Aov::Depth && isEightBitImagePath(opt.output)) {
+    const DepthRange range = mapDepthForDisplay(image);
+    write.srgb = false;  // the mapping is the display curve
+    if (!opt.quiet) fmt::print(stderr, "{}\n", depthMappingNote(opt.output, range));
+  }
+  saveImage(image, opt.output, write);
   if (opt.stats) {
     // The render time is the renderer's own (from the first pass to the last), not the polling
     // loop's, whose 50 ms steps would blur short renders.
-    StatsTimes times{std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-                     renderer.stats().seconds};
+    StatsTimes times{loaded.loadSeconds, loaded.buildSeconds, renderer.stats().seconds};
     printStats(stderr, desc, world, renderer, times);
   }
   if (!done.finished) {
@@ -96,13 +119,17 @@ int runRender(const RenderOptions& opt) {
 void registerRenderCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("render", "render a scene file to an image (.png, .ppm, .pfm, .exr)");
   auto opt = std::make_shared<RenderOptions>();
-  addRenderOptions(*cmd, *opt);
-  cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->default_val("out.png");
+  opt->scene.shading = true;
+  addSceneOptions(*cmd, opt->scene);
+  addResolutionOption(*cmd, opt->resolution, "default the scene's own, else 512x512");
+  addShadingOptions(*cmd, opt->settings);
+  cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->capture_default_str();
   cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve (default: values as written)");
   cmd->add_option("--aov", opt->aov,
-                  "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss)")
+                  "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss; in .png "
+                  "and .ppm mapped from white at the nearest hit to grey at the farthest)")
       ->check(CLI::IsMember({"color", "depth"}))
-      ->default_val("color");
+      ->capture_default_str();
   cmd->add_flag("--stats", opt->stats, "print times, rays by kind, grid and memory statistics");
   cmd->add_flag("-q,--quiet", opt->quiet, "no progress or warnings on stderr");
   cmd->callback([opt, &exitCode] {

@@ -8,29 +8,24 @@
 
 namespace raygrid {
 
-RenderSettings RenderOptions::settings(const SceneDesc& desc) const {
-  RenderSettings s;
-  if (!resolution.empty()) {
-    const Resolution r = parseResolution(resolution);
-    s.width = r.width;
-    s.height = r.height;
-  } else if (desc.imageWidth > 0 && desc.imageHeight > 0) {
-    s.width = desc.imageWidth;
-    s.height = desc.imageHeight;
-  }
-  s.spp = spp;
-  s.seed = seed;
-  s.threads = threads;
-  s.maxDepth = maxDepth;
-  s.lightRadius = lightRadius;
-  s.gloss = gloss;
-  s.shadowRaysPerLight = shadowRays;
-  s.glossyRaysPerHit = glossyRays;
-  s.aov = aov == "depth" ? Aov::Depth : Aov::Color;
-  return s;
+namespace {
+
+// The limits of the shading options, for render and view alike.
+constexpr int kMaxThreads = 1024;
+constexpr int kMaxDepth = 255;
+constexpr int kMaxRaysPerHit = 1024;
+
+}  // namespace
+
+LoadOptions SceneOptions::loadOptions() const {
+  LoadOptions o;
+  o.dialect = parseDialect(dialect);
+  o.nffConeSegments = nffCones;
+  o.lenient = lenient;
+  return o;
 }
 
-GridSettings RenderOptions::gridSettings() const {
+GridSettings SceneOptions::gridSettings() const {
   GridSettings g;
   g.resolution = GridResolution::parse(grid);
   g.memoryLimitBytes = std::size_t(gridMemoryMiB * 1024.0 * 1024.0);
@@ -39,65 +34,66 @@ GridSettings RenderOptions::gridSettings() const {
   return g;
 }
 
-void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& nested) {
-  cmd.add_option("--grid", grid, "top-level grid resolution: auto, N, or NXxNYxNZ")->default_val("auto");
+void addSceneOptions(CLI::App& cmd, SceneOptions& opt) {
+  cmd.add_option("scene", opt.path, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
+  cmd.add_option("--dialect", opt.dialect, ".ray conventions: auto, princeton, or jhu (uva is the same as jhu)")
+      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
+      ->capture_default_str();
+  cmd.add_flag("--lenient", opt.lenient,
+               ".ray: skip unknown commands with a warning (files of other course variants) instead of failing");
+  cmd.add_option("--nff-cones", opt.nffCones,
+                 "NFF cones and cylinders: facets around each (at least 3), or 0 for exact open cones")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 16));
+  cmd.add_option("--grid", opt.grid, "top-level grid resolution: auto, N, or NXxNYxNZ")->capture_default_str();
   cmd.add_option(
-         "--grid-lambda", lambda,
+         "--grid-lambda", opt.gridLambda,
          fmt::format(
              "top-level grid cells per primitive when --grid is auto (default {} for up to {:.0f} primitives, then "
              "{:.0f} cells in all, at least {} per primitive)",
              kMaxAutoLambda, kAutoTopCells / kMaxAutoLambda, kAutoTopCells, kMinAutoLambda))
       ->check(CLI::NonNegativeNumber);
-  cmd.add_option("--grid-nested", nested, "cells per reference in the nested grids of crowded cells; 0: a flat grid")
-      ->default_val(kNestedLambda)
+  cmd.add_option("--grid-nested", opt.gridNested,
+                 "cells per reference in the nested grids of crowded cells; 0: a flat grid")
+      ->capture_default_str()
       ->check(CLI::Range(0.0, 64.0));
-}
-
-void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones) {
-  cmd.add_option("--dialect", dialect, ".ray conventions: auto, princeton, jhu or uva")
-      ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
-      ->default_val("auto");
-  cmd.add_option("--nff-cones", nffCones,
-                 "NFF cones and cylinders: facets around each (at least 3), or 0 for exact open cones")
-      ->default_val(kDefaultConeSegments)
-      ->check(CLI::Range(0, 1 << 16));
-}
-
-void addDefaultLightOption(CLI::App& cmd, bool& defaultLight) {
-  cmd.add_flag("!--no-default-light", defaultLight,
-               "leave a scene without lights unlit (by default it gets a light from over the camera's shoulder)");
-}
-
-void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
-  cmd.add_option("scene", opt.scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
-  cmd.add_option("--res", opt.resolution, "image size WxH or N (default: the scene's, else 512x512)");
-  cmd.add_option("--spp", opt.spp, "jittered samples per pixel, Gaussian-weighted")
-      ->default_val(16)
-      ->check(CLI::Range(1, 1 << 20));
-  cmd.add_option("--seed", opt.seed, "random seed: same seed, scene and options give the same image")->default_val(0);
-  cmd.add_option("--threads", opt.threads, "worker threads (0 = every core)")
-      ->default_val(0)
-      ->check(CLI::Range(0, 1024));
-  cmd.add_option("--max-depth", opt.maxDepth, "reflection/refraction depth limit")
-      ->default_val(5)
-      ->check(CLI::Range(0, 255));
-  addGridOptions(cmd, opt.grid, opt.gridLambda, opt.gridNested);
   cmd.add_option("--grid-memory", opt.gridMemoryMiB, "refuse grids estimated above this many MiB")
-      ->default_val(4096)
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  addDialectOption(cmd, opt.dialect, opt.nffCones);
-  cmd.add_option("--light-radius", opt.lightRadius, "radius of every point and spot light (soft shadows)")
+  if (opt.shading)
+    cmd.add_flag("!--no-default-light", opt.defaultLight,
+                 "leave a scene without lights unlit (by default it gets a light from over the camera's shoulder)");
+}
+
+void addShadingOptions(CLI::App& cmd, RenderSettings& s) {
+  cmd.add_option("--spp", s.spp, "jittered samples per pixel, Gaussian-weighted")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxSpp));
+  cmd.add_option("--seed", s.seed, "random seed: same seed, scene and options give the same image")
+      ->capture_default_str();
+  cmd.add_option("--threads", s.threads, "worker threads (0 = every core)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kMaxThreads));
+  cmd.add_option("--max-depth", s.maxDepth, "reflection/refraction depth limit")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kMaxDepth));
+  cmd.add_option("--light-radius", s.lightRadius,
+                 "radius of every point and spot light (soft shadows); default: each light's own")
       ->check(CLI::NonNegativeNumber);
-  addDefaultLightOption(cmd, opt.defaultLight);
-  cmd.add_option("--gloss", opt.gloss,
-                 "gloss of every reflective material: tangent of the reflection cone's half-angle")
+  cmd.add_option("--gloss", s.gloss,
+                 "gloss of every reflective material: tangent of the reflection cone's half-angle; default: each "
+                 "material's own")
       ->check(CLI::NonNegativeNumber);
-  cmd.add_option("--shadow-rays", opt.shadowRays, "shadow rays per light per sample")
-      ->default_val(1)
-      ->check(CLI::Range(1, 1024));
-  cmd.add_option("--glossy-rays", opt.glossyRays, "glossy reflection rays per sample and hit")
-      ->default_val(1)
-      ->check(CLI::Range(1, 1024));
+  cmd.add_option("--shadow-rays", s.shadowRaysPerLight, "shadow rays per light per sample")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxRaysPerHit));
+  cmd.add_option("--glossy-rays", s.glossyRaysPerHit, "glossy reflection rays per sample and hit")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxRaysPerHit));
+}
+
+void addResolutionOption(CLI::App& cmd, std::string& resolution, const std::string& meaning) {
+  cmd.add_option("--res", resolution, "image size WxH or N (N by N): " + meaning);
 }
 
 }  // namespace raygrid

@@ -1,11 +1,12 @@
-// Options shared by 'render', 'view' and 'bench': resolution, sampling, grid, dialect, NFF cones.
-// One definition, so that every subcommand spells and defaults them alike.
+// The options every subcommand shares, each defined once: the scene and how it is read and
+// held (render, view, info, bench) and how it is shaded (render, view).
+// Defaults come from the structs they fill, so a default is written in one place.
 #pragma once
 
-#include <cstdint>
 #include <string>
 
 #include "raygrid/accel/grid.h"
+#include "raygrid/io/scene_loader.h"
 #include "raygrid/render/render_settings.h"
 #include "raygrid/scene/scene_desc.h"
 
@@ -15,42 +16,33 @@ class App;
 
 namespace raygrid {
 
-struct RenderOptions {
-  std::string scene;
-  std::string output = "out.png";
-  std::string resolution;  // empty: the scene's own, else 512x512
-  std::string grid = "auto";
-  double gridMemoryMiB = 4096;        // grids estimated above this are refused
-  double gridLambda = 0;              // top-level cells per primitive for an automatic resolution; 0: the default
-  double gridNested = kNestedLambda;  // cells per reference in nested grids; 0: a flat grid
+// The scene file and how it becomes a World.
+struct SceneOptions {
+  std::string path;
   std::string dialect = "auto";
   int nffCones = kDefaultConeSegments;  // facets per NFF cone; 0: exact open cones
-  std::string aov = "color";
-  int spp = 16;
-  std::uint64_t seed = 0;
-  int threads = 0;
-  int maxDepth = 5;
-  double lightRadius = -1;
-  double gloss = -1;
-  int shadowRays = 1;
-  int glossyRays = 1;
-  bool defaultLight = true;  // light a scene that has no lights (scene/default_light.h)
-  bool srgb = false;
-  bool stats = false;
-  bool quiet = false;
+  bool lenient = false;                 // unknown .ray commands are warnings, not errors
+  std::string grid = "auto";
+  double gridLambda = 0;              // top-level cells per primitive for an automatic resolution; 0: the default
+  double gridNested = kNestedLambda;  // cells per reference in nested grids; 0: a flat grid
+  double gridMemoryMiB = 4096;        // grids estimated above this are refused
+  bool shading = false;               // the subcommand shades (render, view): the default light applies
+  bool defaultLight = true;           // light a scene that has no lights (scene/default_light.h)
 
-  // The settings for this scene (its own resolution applies when none was given).
-  RenderSettings settings(const SceneDesc& desc) const;
-  // The grid resolution, densities and memory limit the options ask for.
+  // Both throw std::invalid_argument on a value the option parser let through.
+  LoadOptions loadOptions() const;
   GridSettings gridSettings() const;
 };
 
-void addRenderOptions(CLI::App& cmd, RenderOptions& opt);
-// --grid, --grid-lambda and --grid-nested, for every subcommand that builds a grid.
-void addGridOptions(CLI::App& cmd, std::string& grid, double& lambda, double& nested);
-// --no-default-light, for the subcommands that shade (render, view).
-void addDefaultLightOption(CLI::App& cmd, bool& defaultLight);
-// --dialect and --nff-cones, for every subcommand that reads a scene.
-void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones);
+// The scene argument, --dialect, --nff-cones, --lenient, the grid options, and for a subcommand
+// that shades (opt.shading) --no-default-light.
+void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
+
+// --spp, --seed, --threads, --max-depth, --light-radius, --gloss, --shadow-rays, --glossy-rays,
+// bound to the settings' own fields and defaulting to their initial values.
+void addShadingOptions(CLI::App& cmd, RenderSettings& settings);
+
+// --res, bound to text parsed later by parseResolution (scene_setup.h).
+void addResolutionOption(CLI::App& cmd, std::string& resolution, const std::string& meaning);
 
 }  // namespace raygrid

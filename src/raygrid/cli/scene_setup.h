@@ -1,12 +1,14 @@
-// Shared by the subcommands: load a scene, build its world, choose its camera and resolution.
+// Shared by the subcommands: check what can be checked before reading the scene, then load it,
+// report what loading found, add the default light and build the world, all in one place.
 // Errors are reported by the caller; these functions throw SceneError or std::runtime_error.
 #pragma once
 
+#include <cstdio>
+#include <functional>
 #include <string>
 
 #include "raygrid/accel/world.h"
-#include "raygrid/io/scene_loader.h"
-#include "raygrid/render/camera.h"
+#include "raygrid/cli/render_options.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -23,7 +25,23 @@ Dialect parseDialect(const std::string& text);
 // clear message instead of a failure inside an allocation.
 void checkFilmFits(int width, int height);
 
-// The scene's camera, or one that frames the world when the scene has none.
-CameraDesc sceneCamera(const SceneDesc& desc, const World& world);
+// Refuses (std::runtime_error, naming what the file is for) a path at which no file could be
+// created: a folder, a folder that does not exist, or one that is not writable. The folder is
+// probed with a file of a unique name that is removed at once; the path itself is not touched.
+void checkCanCreate(const std::string& path, const std::string& what);
+
+// Every scene option checked without reading the scene (dialect, grid resolution).
+void checkSceneOptions(const SceneOptions& opt);
+
+struct LoadedWorld {
+  SceneDesc desc;
+  World world;
+  double loadSeconds = 0, buildSeconds = 0;
+};
+
+// Loads opt.path, writes its warnings and dialect to messages (none when null), gives a scene
+// without lights the default light when opt.shading and opt.defaultLight (saying so), runs
+// adjust on the scene if given (the bench rounds it to float), and builds the world.
+LoadedWorld loadWorld(const SceneOptions& opt, std::FILE* messages, const std::function<void(SceneDesc&)>& adjust = {});
 
 }  // namespace raygrid

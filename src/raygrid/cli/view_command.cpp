@@ -1,17 +1,15 @@
-// The 'view' subcommand: parses the viewer's options and hands them to runViewer; a build
-// without SDL2 says so and exits 1.
-#include <charconv>
-#include <stdexcept>
+// The 'view' subcommand: checks the viewer's options, the display, then loads the scene and
+// hands it to runViewer; a build without SDL2 says so and exits 1.
+#include <exception>
+#include <memory>
 #include <string>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "raygrid/accel/grid.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
-#include "raygrid/scene/scene_desc.h"
 
 #ifdef RAYGRID_HAVE_VIEWER
 #include "raygrid/viewer/viewer.h"
@@ -22,59 +20,57 @@ namespace raygrid {
 namespace {
 
 struct ViewArgs {
-  std::string scene;
+  SceneOptions scene;
+  RenderSettings settings;  // width and height from --res
   std::string res = "128x128";
   int scale = 4;
   int refreshMs = 100;
-  std::string grid = "auto";
-  double gridLambda = 0, gridNested = kNestedLambda;
-  int spp = 16;
-  std::uint64_t seed = 0;
-  int threads = 0;
   std::string script;
   std::string dumpDir;
-  std::string dialect = "auto";
-  int nffCones = kDefaultConeSegments;
-  bool defaultLight = true;
 };
 
-int runView(const ViewArgs& a) {
-  // Options are checked the same way with or without a viewer, so a typo is reported first.
-  int width = 0, height = 0;
-  GridSettings grid;
-  Dialect dialect = Dialect::Auto;
+int runView(ViewArgs a) {
+  // Options are checked the same way with or without a viewer, and before the display and the
+  // scene, so that a typo is reported first and at once.
   try {
     const Resolution res = parseResolution(a.res);
-    width = res.width;
-    height = res.height;
-    checkFilmFits(width, height);
-    grid.resolution = GridResolution::parse(a.grid);
-    grid.lambda = a.gridLambda;
-    grid.nestedLambda = a.gridNested;
-    dialect = parseDialect(a.dialect);
+    a.settings.width = res.width;
+    a.settings.height = res.height;
+    checkFilmFits(res.width, res.height);
+    checkSceneOptions(a.scene);
   } catch (const std::exception& e) {
     fmt::print(stderr, "raygrid view: {}\n", e.what());
     return 1;
   }
 #ifdef RAYGRID_HAVE_VIEWER
+  try {
+    if (!a.script.empty()) checkInputScript(a.script);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "raygrid view: {}\n", e.what());
+    return 1;
+  }
+  std::string why;
+  const auto display = ViewerDisplay::open(!a.script.empty(), why);
+  if (!display) {
+    fmt::print(stderr, "raygrid view: {}\n", why);
+    return 1;
+  }
   ViewerOptions o;
-  o.scenePath = a.scene;
-  o.width = width;
-  o.height = height;
-  o.grid = grid;
-  o.dialect = dialect;
-  o.nffConeSegments = a.nffCones;
-  o.defaultLight = a.defaultLight;
+  o.scenePath = a.scene.path;
+  o.render = a.settings;
   o.scale = a.scale;
   o.refreshMs = a.refreshMs;
-  o.spp = a.spp;
-  o.seed = a.seed;
-  o.threads = a.threads;
   o.scriptPath = a.script;
   o.dumpDir = a.dumpDir;
-  return runViewer(o);
+  try {
+    o.grid = a.scene.gridSettings();
+    LoadedWorld loaded = loadWorld(a.scene, stderr);
+    return runViewer(*display, o, std::move(loaded.desc), std::move(loaded.world));
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return 1;
+  }
 #else
-  (void)width, (void)height, (void)dialect;
   fmt::print(stderr, "raygrid view: this build has no viewer (SDL2 was not found when it was configured)\n");
   return 1;
 #endif
@@ -85,22 +81,18 @@ int runView(const ViewArgs& a) {
 void registerViewCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("view", "open an interactive window whose picture refines progressively");
   auto args = std::make_shared<ViewArgs>();
-  cmd->add_option("scene", args->scene, "scene file (.ray, .nff, .obj)")->required();
-  cmd->add_option("--res", args->res, "film resolution WIDTHxHEIGHT")->capture_default_str();
+  args->scene.shading = true;
+  addSceneOptions(*cmd, args->scene);
+  addResolutionOption(*cmd, args->res, "the film (default 128x128); the window is --scale times larger");
   cmd->add_option("--scale", args->scale, "window pixels per film pixel")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--refresh-ms", args->refreshMs, "screen refresh period in ms")
       ->check(CLI::Range(1, 60000))
       ->capture_default_str();
-  addGridOptions(*cmd, args->grid, args->gridLambda, args->gridNested);
-  cmd->add_option("--spp", args->spp, "samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();
-  cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "render threads (0: every core)")->check(CLI::NonNegativeNumber);
+  addShadingOptions(*cmd, args->settings);
   cmd->add_option("--script", args->script, "replay timed input events from FILE (see docs/viewer.md)");
   cmd->add_option("--dump-frames", args->dumpDir, "write every displayed frame as PNG into DIR, with index.tsv");
-  addDefaultLightOption(*cmd, args->defaultLight);
-  addDialectOption(*cmd, args->dialect, args->nffCones);
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 

@@ -1,7 +1,8 @@
-// runViewer: checks for a display, loads the scene, builds the world and runs the window until
-// the user (or the script) quits. Every failure is one line on stderr and a non-zero status.
+// The viewer's display check, which runs before the scene is loaded, and runViewer, which runs
+// the window until the user (or the script) quits. Every failure is one line and status 1.
 #include "raygrid/viewer/viewer.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -9,9 +10,6 @@
 #include <SDL.h>
 #include <fmt/format.h>
 
-#include "raygrid/accel/world.h"
-#include "raygrid/io/scene_loader.h"
-#include "raygrid/scene/default_light.h"
 #include "raygrid/viewer/viewer_app.h"
 
 namespace raygrid {
@@ -23,15 +21,75 @@ bool nonEmptyEnv(const char* name) {
   return v && *v;
 }
 
-// SDL_Quit runs however runViewer leaves, so the display connection is always closed.
-struct SdlVideo {
-  SdlVideo() = default;
-  SdlVideo(const SdlVideo&) = delete;
-  SdlVideo& operator=(const SdlVideo&) = delete;
-  ~SdlVideo() { SDL_Quit(); }
-};
+// Whether SDL_VIDEODRIVER (a name, or a comma-separated list of them) names driver.
+bool driverRequested(const std::string& driver) {
+  const char* requested = std::getenv("SDL_VIDEODRIVER");
+  if (!requested) return false;
+  std::string list = requested;
+  for (std::size_t start = 0; start <= list.size();) {
+    const std::size_t end = std::min(list.find(',', start), list.size());
+    if (SDL_strcasecmp(list.substr(start, end - start).c_str(), driver.c_str()) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// The display the environment names, for messages.
+std::string displayName() {
+  if (nonEmptyEnv("DISPLAY")) return fmt::format("DISPLAY={}", std::getenv("DISPLAY"));
+  if (nonEmptyEnv("WAYLAND_DISPLAY")) return fmt::format("WAYLAND_DISPLAY={}", std::getenv("WAYLAND_DISPLAY"));
+  return fmt::format("SDL_VIDEODRIVER={}", std::getenv("SDL_VIDEODRIVER") ? std::getenv("SDL_VIDEODRIVER") : "");
+}
 
 }  // namespace
+
+std::unique_ptr<ViewerDisplay> ViewerDisplay::open(bool scripted, std::string& why) {
+  // Without any display SDL may pick a driver that blocks or fails obscurely: say it plainly.
+  if (!nonEmptyEnv("DISPLAY") && !nonEmptyEnv("WAYLAND_DISPLAY") && !nonEmptyEnv("SDL_VIDEODRIVER")) {
+    why = "no display (DISPLAY is not set); run it on a desktop or under xvfb-run";
+    return nullptr;
+  }
+  // The window is drawn through its own surface; without this SDL probes OpenGL first to
+  // decide whether to back that surface with a texture (a few hundred ms, and useless under Xvfb).
+  SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
+  // Only the window systems the environment names are tried: SDL would otherwise probe Wayland
+  // (which complains on stderr) and then fall back to a driver that shows no window.
+  if (!nonEmptyEnv("SDL_VIDEODRIVER"))
+    SDL_SetHint(SDL_HINT_VIDEODRIVER, !nonEmptyEnv("DISPLAY")         ? "wayland"
+                                      : nonEmptyEnv("WAYLAND_DISPLAY") ? "x11,wayland"
+                                                                       : "x11");
+  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
+    why = fmt::format("no display (cannot open {}: {}); run it on a desktop or under xvfb-run", displayName(),
+                      SDL_GetError());
+    SDL_Quit();
+    return nullptr;
+  }
+  std::unique_ptr<ViewerDisplay> display(new ViewerDisplay);  // from here SDL_Quit runs however we leave
+  const char* current = SDL_GetCurrentVideoDriver();
+  const std::string driver = current ? current : "";
+  if (driver != "offscreen" && driver != "dummy") return display;
+  if (!driverRequested(driver)) {
+    // SDL falls back to these when the display named cannot be reached (no X server there, or
+    // SSH without X forwarding): the window would exist nowhere.
+    why = fmt::format(
+        "no display (cannot open {}; SDL fell back to its '{}' driver, which shows no window); run it on a desktop "
+        "or under xvfb-run",
+        displayName(), driver);
+    return nullptr;
+  }
+  if (!scripted) {
+    why = fmt::format(
+        "SDL_VIDEODRIVER={} shows no window, so nothing but a script could end the run: give --script FILE "
+        "(docs/viewer.md), or unset SDL_VIDEODRIVER to use the display",
+        driver);
+    return nullptr;
+  }
+  return display;
+}
+
+ViewerDisplay::~ViewerDisplay() { SDL_Quit(); }
+
+void checkInputScript(const std::string& path) { (void)loadViewerScript(path); }
 
 const char* viewerHelpText() {
   return "raygrid view keys:\n"
@@ -56,37 +114,9 @@ const char* viewerHelpText() {
          "  Esc                quit\n";
 }
 
-int runViewer(const ViewerOptions& options) {
-  // Without any display SDL may pick a driver that blocks or fails obscurely: say it plainly.
-  if (!nonEmptyEnv("DISPLAY") && !nonEmptyEnv("WAYLAND_DISPLAY") && !nonEmptyEnv("SDL_VIDEODRIVER")) {
-    fmt::print(stderr, "raygrid view: no display (DISPLAY is not set); run it on a desktop or under xvfb-run\n");
-    return 1;
-  }
-  // The window is drawn through its own surface; without this SDL probes OpenGL first to
-  // decide whether to back that surface with a texture (a few hundred ms, and useless under Xvfb).
-  SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
-  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-    fmt::print(stderr, "raygrid view: no display: {}\n", SDL_GetError());
-    SDL_Quit();
-    return 1;
-  }
-  SdlVideo video;
-
-  SceneDesc scene;
+int runViewer(const ViewerDisplay& display, const ViewerOptions& options, SceneDesc scene, World world) {
+  (void)display;  // proof that SDL video is up on a display that shows windows
   try {
-    LoadOptions load;
-    load.dialect = options.dialect;
-    load.nffConeSegments = options.nffConeSegments;
-    scene = loadScene(options.scenePath, load);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return 1;
-  }
-  for (const auto& w : scene.warnings) fmt::print(stderr, "{}\n", w);
-  if (options.defaultLight && addDefaultLight(scene)) fmt::print(stderr, "{}\n", defaultLightNote(scene.sourcePath));
-
-  try {
-    World world = World::build(scene, options.grid);
     ViewerApp app(options, std::move(scene), std::move(world));
     return app.run();
   } catch (const std::exception& e) {

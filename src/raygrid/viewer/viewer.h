@@ -2,34 +2,50 @@
 // renderer works, restarted on every move, resize or setting change.
 #pragma once
 
-#include <cstdint>
+#include <memory>
 #include <string>
 
 #include "raygrid/accel/grid.h"
+#include "raygrid/accel/world.h"
+#include "raygrid/render/render_settings.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
 
 struct ViewerOptions {
-  std::string scenePath;
-  Dialect dialect = Dialect::Auto;
-  int nffConeSegments = kDefaultConeSegments;  // LoadOptions::nffConeSegments
-  bool defaultLight = true;  // light a scene without lights (scene/default_light.h)
-  int width = 128, height = 128;  // film resolution; the window is scale times larger
+  std::string scenePath;          // names the saved films
+  RenderSettings render;          // the film's size and every shading option; the window is scale times larger
   int scale = 4;                  // window pixels per film pixel (nearest neighbour)
   int refreshMs = 100;            // screen refresh period, whatever the renderer is doing
-  GridSettings grid;              // resolution auto by default; its densities serve the G key's rebuilds too
-  int spp = 16;
-  std::uint64_t seed = 0;
-  int threads = 0;                // 0 = every core
+  GridSettings grid;              // the densities and memory limit the G key's rebuilds keep
   std::string scriptPath;         // timed input events to replay (see input_script.h)
   std::string dumpDir;            // write every displayed frame here (see frame_dump.h)
 };
 
-// Runs until the window is closed, Esc is pressed or the script quits. Returns the process
-// exit status: 0 on a normal quit, 1 when there is no display or the scene cannot be loaded.
+// The SDL video subsystem on a display that shows windows. open() refuses SDL's headless
+// drivers (offscreen, dummy), which it falls back to when the display cannot be reached and in
+// which the viewer would run invisibly for ever, unless SDL_VIDEODRIVER names one on purpose;
+// such a driver needs a script to end the run (scripted is false: refused as well).
+class ViewerDisplay {
+ public:
+  // Null with the reason in `why` (one line, without the "raygrid view: " prefix) on failure.
+  static std::unique_ptr<ViewerDisplay> open(bool scripted, std::string& why);
+  ~ViewerDisplay();
+  ViewerDisplay(const ViewerDisplay&) = delete;
+  ViewerDisplay& operator=(const ViewerDisplay&) = delete;
+
+ private:
+  ViewerDisplay() = default;
+};
+
+// Refuses (std::runtime_error naming the file and line) a script the viewer could not replay,
+// so that it is found before the scene is loaded.
+void checkInputScript(const std::string& path);
+
+// Runs until the window is closed, Esc is pressed or the script quits, on an open display.
+// Returns the process exit status: 0 on a normal quit, 1 when the window cannot be had.
 // Never throws; errors are printed on stderr as one line each.
-int runViewer(const ViewerOptions& options);
+int runViewer(const ViewerDisplay& display, const ViewerOptions& options, SceneDesc scene, World world);
 
 // The key and mouse bindings, one per line, as H prints them.
 const char* viewerHelpText();

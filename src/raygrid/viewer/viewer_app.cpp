@@ -16,7 +16,6 @@ namespace raygrid {
 
 namespace {
 
-constexpr int kMaxSpp = 1 << 16;
 // Longest sleep between two looks at the event queue and the renderer: the latency of a key or
 // a drag, and how soon the refresh promised when a render completes follows it.
 constexpr int kPollMs = 4;
@@ -51,6 +50,15 @@ GridResolution stepResolution(GridResolution r, bool finer) {
 
 }  // namespace
 
+std::vector<ScriptEvent> loadViewerScript(const std::string& path) {
+  auto events = loadInputScript(path);
+  // Unknown key names are refused before the window opens, not half way through a replay.
+  for (const auto& e : events)
+    if ((e.type == ScriptEventType::KeyDown || e.type == ScriptEventType::KeyUp) && keycodeOf(e) == SDLK_UNKNOWN)
+      throw std::runtime_error(fmt::format("{}:{}: unknown key '{}'", path, e.line, e.key));
+  return events;
+}
+
 std::string humanCountText(double v) {
   if (v >= 1e9) return fmt::format("{:.2f}G", v / 1e9);
   if (v >= 1e6) return fmt::format("{:.2f}M", v / 1e6);
@@ -63,25 +71,18 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   m_options.scale = std::max(m_options.scale, 1);
   m_options.refreshMs = std::max(m_options.refreshMs, 1);
   const Box bounds = m_world.bounds();
-  const CameraDesc home = m_scene.hasCamera ? m_scene.camera : (bounds.empty() ? CameraDesc{} : frameBox(bounds));
+  m_settings = options.render;
+  m_settings.width = std::max(m_settings.width, 1);
+  m_settings.height = std::max(m_settings.height, 1);
+  m_settings.spp = std::clamp(m_settings.spp, 1, kMaxSpp);
+  const CameraDesc home = sceneCamera(m_scene, bounds, double(m_settings.width) / m_settings.height);
   m_controller = CameraController(home, bounds);
-
-  m_settings.width = std::max(options.width, 1);
-  m_settings.height = std::max(options.height, 1);
-  m_settings.spp = std::clamp(options.spp, 1, kMaxSpp);
-  m_settings.seed = options.seed;
-  m_settings.threads = options.threads;
   m_gridRes = m_world.grid().resolution();
   m_gridCells = m_world.grid().cellCount();
   m_gridSeconds = m_world.grid().buildSeconds();
 
   if (!options.scriptPath.empty()) {
-    auto events = loadInputScript(options.scriptPath);
-    // Unknown key names are refused before the window opens, not half way through a replay.
-    for (const auto& e : events)
-      if ((e.type == ScriptEventType::KeyDown || e.type == ScriptEventType::KeyUp) && keycodeOf(e) == SDLK_UNKNOWN)
-        throw std::runtime_error(fmt::format("{}:{}: unknown key '{}'", options.scriptPath, e.line, e.key));
-    m_script = ScriptPlayer(std::move(events));
+    m_script = ScriptPlayer(loadViewerScript(options.scriptPath));
     m_scripted = true;
   }
   if (!options.dumpDir.empty()) m_dumper = std::make_unique<FrameDumper>(options.dumpDir);

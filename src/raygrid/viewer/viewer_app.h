@@ -25,6 +25,9 @@ struct SDL_KeyboardEvent;
 
 namespace raygrid {
 
+// loadInputScript, with every key name checked against SDL's (std::runtime_error "file:line").
+std::vector<ScriptEvent> loadViewerScript(const std::string& path);
+
 // 950, 12.3k, 4.56M, 1.20G: compact counts for the status line.
 std::string humanCountText(double v);
 
