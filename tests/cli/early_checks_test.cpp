@@ -38,6 +38,29 @@ TEST(EarlyChecks, OutputThatCannotBeCreatedIsRefusedBeforeLoading) {
   EXPECT_TRUE(fs::is_empty(dir / "folder.png"));
 }
 
+TEST(EarlyChecks, ReadOnlyFolderIsRefusedBeforeLoading) {
+  Scratch dir("early_read_only");
+  writeText(dir / "broken.ray", kBrokenScene);
+  fs::create_directories(dir / "ro");
+  fs::permissions(dir / "ro", fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                                  fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  // Root writes anywhere: the folder is read-only to the user nobody, as whom the command runs.
+  std::string prefix;
+  if (::geteuid() == 0) {
+    if (std::system("command -v setpriv >/dev/null 2>&1") != 0) GTEST_SKIP() << "running as root without setpriv";
+    prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups";
+  }
+  RunResult r = runRaygrid(dir, "render broken.ray -o ro/out.png", prefix);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("cannot create a file in 'ro'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("oops"), std::string::npos) << "the scene was read first: " << r.err;
+  // The viewer's frame folder, created with its parents, is checked the same way.
+  r = runRaygrid(dir, "view broken.ray --dump-frames ro/frames/run1", prefix + " env -u DISPLAY");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--dump-frames ro/frames/run1: cannot create a file in"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir / "ro"));
+}
+
 TEST(EarlyChecks, BadOptionValuesAreRefusedBeforeLoading) {
   Scratch dir("early_options");
   writeText(dir / "broken.ray", kBrokenScene);

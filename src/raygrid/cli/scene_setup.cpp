@@ -49,14 +49,10 @@ void checkFilmFits(int width, int height) {
                     bytes / (1 << 30), physical / (1 << 30)));
 }
 
-void checkCanCreate(const std::string& path, const std::string& what) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw std::runtime_error(fmt::format("{} {}: is a folder", what, path));
-  const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
-  if (!fs::is_directory(folder, ec))
-    throw std::runtime_error(fmt::format("{} {}: the folder '{}' does not exist", what, path, folder.string()));
-  // access() would say yes to root on a read-only mount or in /proc: only creating a file tells.
+namespace {
+
+// access() would say yes to root on a read-only mount or in /proc: only creating a file tells.
+void probeFolder(const std::filesystem::path& folder, const std::string& what, const std::string& path) {
   std::string probe = (folder / ".raygrid-probe-XXXXXX").string();
   const int fd = mkstemp(probe.data());
   if (fd < 0)
@@ -64,6 +60,29 @@ void checkCanCreate(const std::string& path, const std::string& what) {
         fmt::format("{} {}: cannot create a file in '{}': {}", what, path, folder.string(), std::strerror(errno)));
   ::close(fd);
   ::unlink(probe.c_str());
+}
+
+}  // namespace
+
+void checkCanCreate(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::runtime_error(fmt::format("{} {}: is a folder", what, path));
+  const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  if (!fs::is_directory(folder, ec))
+    throw std::runtime_error(fmt::format("{} {}: the folder '{}' does not exist", what, path, folder.string()));
+  probeFolder(folder, what, path);
+}
+
+void checkCanCreateFolder(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path existing = fs::absolute(path, ec);
+  while (!fs::exists(existing, ec) && existing.has_parent_path() && existing != existing.parent_path())
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw std::runtime_error(fmt::format("{} {}: '{}' is not a folder", what, path, existing.string()));
+  probeFolder(existing, what, path);
 }
 
 void checkSceneOptions(const SceneOptions& opt) {

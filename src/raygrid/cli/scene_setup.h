@@ -29,6 +29,9 @@ void checkFilmFits(int width, int height);
 // created: a folder, a folder that does not exist, or one that is not writable. The folder is
 // probed with a file of a unique name that is removed at once; the path itself is not touched.
 void checkCanCreate(const std::string& path, const std::string& what);
+// The same for a folder that is created with its missing parents: the nearest existing one must
+// be a folder that takes a new file.
+void checkCanCreateFolder(const std::string& path, const std::string& what);
 
 // Every scene option checked without reading the scene (dialect, grid resolution).
 void checkSceneOptions(const SceneOptions& opt);

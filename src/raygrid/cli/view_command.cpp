@@ -38,6 +38,7 @@ int runView(ViewArgs a) {
     a.settings.height = res.height;
     checkFilmFits(res.width, res.height);
     checkSceneOptions(a.scene);
+    if (!a.dumpDir.empty()) checkCanCreateFolder(a.dumpDir, "--dump-frames");
   } catch (const std::exception& e) {
     fmt::print(stderr, "raygrid view: {}\n", e.what());
     return 1;
