@@ -31,13 +31,14 @@ Timed timedView(const Scratch& dir, const std::string& env, const std::string& a
 TEST(ViewerDisplay, UnreachableDisplayFailsAtOnce) {
   Scratch dir("unreachable_display");
   writeText(dir / "quit.txt", "200 quit\n");
-  for (const char* display : {"DISPLAY=:55", "DISPLAY=nosuchhost:0"})
+  for (const char* display : {"DISPLAY=:55", "DISPLAY=nosuchhost:0", "DISPLAY=:55 WAYLAND_DISPLAY=wayland-55"})
     for (const char* script : {"", "--script quit.txt"}) {
       SCOPED_TRACE(std::string(display) + " " + script);
       const Timed t = timedView(dir, display, script);
       EXPECT_EQ(t.result.status, 1) << t.result.err;
       EXPECT_NE(t.result.err.find("raygrid view: no display"), std::string::npos) << t.result.err;
-      EXPECT_NE(t.result.err.find(display), std::string::npos) << t.result.err;
+      EXPECT_NE(t.result.err.find(std::string(display).substr(0, std::string(display).find(' '))), std::string::npos)
+          << t.result.err;
       EXPECT_LT(t.seconds, 1.0);
       EXPECT_EQ(t.result.out, "");  // no window, so no status lines of a run
     }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <vector>
 
 #include <SDL.h>
 #include <fmt/format.h>
@@ -21,17 +22,10 @@ bool nonEmptyEnv(const char* name) {
   return v && *v;
 }
 
-// Whether SDL_VIDEODRIVER (a name, or a comma-separated list of them) names driver.
+// Whether SDL_VIDEODRIVER names driver (SDL 2.26 takes one name, not a list).
 bool driverRequested(const std::string& driver) {
   const char* requested = std::getenv("SDL_VIDEODRIVER");
-  if (!requested) return false;
-  std::string list = requested;
-  for (std::size_t start = 0; start <= list.size();) {
-    const std::size_t end = std::min(list.find(',', start), list.size());
-    if (SDL_strcasecmp(list.substr(start, end - start).c_str(), driver.c_str()) == 0) return true;
-    start = end + 1;
-  }
-  return false;
+  return requested && SDL_strcasecmp(requested, driver.c_str()) == 0;
 }
 
 // The display the environment names, for messages.
@@ -52,16 +46,28 @@ std::unique_ptr<ViewerDisplay> ViewerDisplay::open(bool scripted, std::string& w
   // The window is drawn through its own surface; without this SDL probes OpenGL first to
   // decide whether to back that surface with a texture (a few hundred ms, and useless under Xvfb).
   SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
-  // Only the window systems the environment names are tried: SDL would otherwise probe Wayland
-  // (which complains on stderr) and then fall back to a driver that shows no window.
-  if (!nonEmptyEnv("SDL_VIDEODRIVER"))
-    SDL_SetHint(SDL_HINT_VIDEODRIVER, !nonEmptyEnv("DISPLAY")         ? "wayland"
-                                      : nonEmptyEnv("WAYLAND_DISPLAY") ? "x11,wayland"
-                                                                       : "x11");
-  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-    why = fmt::format("no display (cannot open {}: {}); run it on a desktop or under xvfb-run", displayName(),
-                      SDL_GetError());
+  // Only the window systems the environment names are tried, one at a time: left to itself SDL
+  // would probe Wayland too (which complains on stderr) and then fall back to a driver that shows
+  // no window. SDL_VIDEODRIVER, when set, is SDL's to follow.
+  std::vector<const char*> systems;
+  if (!nonEmptyEnv("SDL_VIDEODRIVER")) {
+    if (nonEmptyEnv("DISPLAY")) systems.push_back("x11");
+    if (nonEmptyEnv("WAYLAND_DISPLAY")) systems.push_back("wayland");
+  }
+  if (systems.empty()) systems.push_back(nullptr);
+  std::string errors;
+  bool up = false;
+  for (const char* system : systems) {
+    if (system) SDL_SetHint(SDL_HINT_VIDEODRIVER, system);
+    if (SDL_Init(SDL_INIT_VIDEO) == 0) {
+      up = true;
+      break;
+    }
+    errors += (errors.empty() ? "" : "; ") + std::string(SDL_GetError());
     SDL_Quit();
+  }
+  if (!up) {
+    why = fmt::format("no display (cannot open {}: {}); run it on a desktop or under xvfb-run", displayName(), errors);
     return nullptr;
   }
   std::unique_ptr<ViewerDisplay> display(new ViewerDisplay);  // from here SDL_Quit runs however we leave
