@@ -58,8 +58,8 @@ int runRender(RenderOptions opt) {
   const World& world = loaded.world;
 
   RenderSettings& settings = opt.settings;
-  const Resolution res = opt.resolution.empty() ? Resolution{desc.imageWidth, desc.imageHeight}
-                                                : parseResolution(opt.resolution);
+  const Resolution res =
+      opt.resolution.empty() ? Resolution{desc.imageWidth, desc.imageHeight} : parseResolution(opt.resolution);
   if (res.width > 0 && res.height > 0) {
     settings.width = res.width;
     settings.height = res.height;

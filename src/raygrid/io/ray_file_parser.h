@@ -30,7 +30,7 @@ struct RayGeometry {
 // What all files of one include tree share.
 struct RayReadState {
   Dialect forced = Dialect::Auto;
-  bool lenient = false;                                // unknown commands: warnings, not errors
+  bool lenient = false;  // unknown commands: warnings, not errors
   // The first file of the tree whose #material showed its dialect, for a top file without one.
   std::optional<Dialect> shown;
   std::string shownNote;
