@@ -15,8 +15,8 @@
 
 #include <fmt/format.h>
 
-#include "../tests/accel/grid_test_scenes.h"
-#include "raygrid/accel/grid.h"
+#include "../tests/accel/grid/test_scenes.h"
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/geometry/ray_offset.h"
 #include "raygrid/io/scene_loader.h"

@@ -1,6 +1,6 @@
 # One library for all rendering; each layer folder adds its own sources by glob so that a new
 # file needs no edit here.
-set(RAYGRID_LAYERS math scene geometry accel render io)
+set(RAYGRID_LAYERS math scene geometry accel accel/grid render io)
 set(RAYGRID_SOURCES)
 foreach(layer ${RAYGRID_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
@@ -11,7 +11,7 @@ add_library(raygrid STATIC ${RAYGRID_SOURCES})
 # The AVX quad test: this file alone is compiled for AVX, and called only where the processor has
 # it, so the binary still runs on any x86-64. No FMA contraction: it must round as the SSE2 test.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accel/grid_triangle_quad_avx.cpp
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geometry/triangle_avx.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
 endif()
 target_include_directories(raygrid PUBLIC ${PROJECT_SOURCE_DIR}/src)

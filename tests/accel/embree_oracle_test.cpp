@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "grid_test_scenes.h"
+#include "grid/test_scenes.h"
 #include "raygrid/accel/embree_scene.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/cli/bench_rays.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "raygrid/scene/bulk_allocator.h"
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/plane.h"
 #include "raygrid/geometry/sphere.h"

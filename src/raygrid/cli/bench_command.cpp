@@ -16,7 +16,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "raygrid/accel/grid_triangle_quad.h"
+#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"
 #include "raygrid/cli/commands.h"

@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "raygrid/accel/grid_triangle_quad.h"
+#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {

@@ -4,9 +4,9 @@
 // baseline copy elsewhere.
 #include <immintrin.h>
 
-#include "raygrid/accel/grid_triangle_lanes.h"
-#include "raygrid/accel/grid_triangle_quad.h"
-#include "raygrid/accel/grid_triangle_rays.h"
+#include "raygrid/geometry/triangle_lanes.h"
+#include "raygrid/geometry/triangle_quad.h"
+#include "raygrid/geometry/triangle_rays.h"
 
 namespace raygrid {
 

@@ -4,8 +4,8 @@
 
 #include <cstddef>
 
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_nested.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/build_nested.h"
 
 namespace raygrid {
 

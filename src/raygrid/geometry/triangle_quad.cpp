@@ -1,5 +1,5 @@
 // The run-time choice of the quad test: AVX on processors that have it, the pairs otherwise.
-#include "raygrid/accel/grid_triangle_quad.h"
+#include "raygrid/geometry/triangle_quad.h"
 
 #include <cstdlib>
 #include <cstring>

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "grid_test_scenes.h"
-#include "raygrid/accel/grid_binner.h"
+#include "test_scenes.h"
+#include "raygrid/accel/grid/build_binner.h"
 
 namespace raygrid {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <emmintrin.h>
 
-#include "raygrid/accel/grid_triangle_lanes.h"
-#include "raygrid/accel/grid_triangle_rays.h"
+#include "raygrid/geometry/triangle_lanes.h"
+#include "raygrid/geometry/triangle_rays.h"
 #include "raygrid/geometry/triangle.h"
 
 namespace raygrid {

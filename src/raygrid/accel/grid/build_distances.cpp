@@ -1,5 +1,5 @@
 // The octant distance fields: one backwards raster pass per octant over the 7 neighbours ahead.
-#include "raygrid/accel/grid_distance.h"
+#include "raygrid/accel/grid/build_distances.h"
 
 #include <algorithm>
 #include <cstddef>

@@ -1,7 +1,7 @@
 // The nested level: per top cell a resolution, then in parallel over the top cells their leaves
 // (a crowded cell's references binned into its own grid), padded to pairs, and their boxes; the
 // leaves are laid out after one prefix sum.
-#include "raygrid/accel/grid_nested.h"
+#include "raygrid/accel/grid/build_nested.h"
 
 #include <algorithm>
 #include <atomic>
@@ -14,9 +14,9 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
-#include "raygrid/accel/grid_binner.h"
-#include "raygrid/accel/grid_cell_bounds.h"
-#include "raygrid/accel/grid_leaf_pairs.h"
+#include "raygrid/accel/grid/build_binner.h"
+#include "raygrid/accel/grid/build_cell_bounds.h"
+#include "raygrid/accel/grid/leaf_pairs.h"
 
 namespace raygrid {
 

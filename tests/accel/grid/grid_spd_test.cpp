@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "grid_test_scenes.h"
+#include "test_scenes.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/camera.h"

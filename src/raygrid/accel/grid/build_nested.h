@@ -8,8 +8,8 @@
 #include <span>
 #include <vector>
 
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_leaf_blocks.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/leaf_blocks.h"
 
 namespace raygrid {
 

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 
 namespace raygrid {
 

@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "grid_test_scenes.h"
-#include "raygrid/accel/grid.h"
+#include "test_scenes.h"
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/world.h"
 
 namespace raygrid {

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "grid_test_scenes.h"
-#include "raygrid/accel/grid_overlap.h"
+#include "test_scenes.h"
+#include "raygrid/accel/grid/build_overlap.h"
 
 namespace raygrid {
 namespace {

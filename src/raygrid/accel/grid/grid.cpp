@@ -1,11 +1,11 @@
 // Grid queries: nearest hit and occlusion over the DDA walk, plus occupancy and memory figures.
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 
-#include "raygrid/accel/grid_visitors.h"
+#include "raygrid/accel/grid/walk_visitors.h"
 
 namespace raygrid {
 

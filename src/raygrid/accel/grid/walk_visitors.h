@@ -5,9 +5,9 @@
 #include <bit>
 #include <cstdint>
 
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_traverse.h"
-#include "raygrid/accel/grid_triangle_pair.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/walk.h"
+#include "raygrid/geometry/triangle_pair.h"
 
 namespace raygrid::gridvisit {
 

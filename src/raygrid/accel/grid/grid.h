@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "raygrid/scene/bulk_allocator.h"
-#include "raygrid/accel/grid_triangle_quad.h"
+#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"

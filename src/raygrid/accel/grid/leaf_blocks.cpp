@@ -1,6 +1,6 @@
 // Blocks of four triangles for the crowded leaves: a count per leaf, a threshold, the leaves laid
 // out again with their two words, then the blocks filled in parallel.
-#include "raygrid/accel/grid_leaf_blocks.h"
+#include "raygrid/accel/grid/leaf_blocks.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -8,7 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 
 namespace raygrid {
 

@@ -1,6 +1,6 @@
 // Top cells' boxes: the frame, and a cell's box quantized in it (the nested level accumulates the
 // boxes while it bins the cell's primitives).
-#include "raygrid/accel/grid_cell_bounds.h"
+#include "raygrid/accel/grid/build_cell_bounds.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,13 +9,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include "grid_test_scenes.h"
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_binner.h"
-#include "raygrid/accel/grid_cell_bounds.h"
-#include "raygrid/accel/grid_leaf_blocks.h"
-#include "raygrid/accel/grid_leaf_pairs.h"
-#include "raygrid/accel/grid_nested.h"
+#include "test_scenes.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/build_binner.h"
+#include "raygrid/accel/grid/build_cell_bounds.h"
+#include "raygrid/accel/grid/leaf_blocks.h"
+#include "raygrid/accel/grid/leaf_pairs.h"
+#include "raygrid/accel/grid/build_nested.h"
 #include "raygrid/accel/world.h"
 
 namespace raygrid {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 
 namespace raygrid {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "raygrid/scene/bulk_allocator.h"
-#include "raygrid/accel/grid_triangle_quad.h"
+#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/geometry/triangle.h"
 
 namespace raygrid {

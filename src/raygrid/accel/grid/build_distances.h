@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 
 namespace raygrid {
 

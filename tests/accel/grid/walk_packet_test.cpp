@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "grid_test_scenes.h"
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_triangle_pair.h"
-#include "raygrid/accel/grid_triangle_quad.h"
-#include "raygrid/accel/grid_triangle_rays.h"
+#include "test_scenes.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/geometry/triangle_pair.h"
+#include "raygrid/geometry/triangle_quad.h"
+#include "raygrid/geometry/triangle_rays.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/camera.h"

@@ -6,9 +6,9 @@
 #include <limits>
 #include <vector>
 
-#include "grid_test_scenes.h"
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_triangle_quad.h"
+#include "../accel/grid/test_scenes.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/geometry/triangle_quad.h"
 
 namespace raygrid {
 namespace {

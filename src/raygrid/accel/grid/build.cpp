@@ -17,12 +17,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_binner.h"
-#include "raygrid/accel/grid_cell_bounds.h"
-#include "raygrid/accel/grid_distance.h"
-#include "raygrid/accel/grid_leaf_blocks.h"
-#include "raygrid/accel/grid_nested.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/build_binner.h"
+#include "raygrid/accel/grid/build_cell_bounds.h"
+#include "raygrid/accel/grid/build_distances.h"
+#include "raygrid/accel/grid/leaf_blocks.h"
+#include "raygrid/accel/grid/build_nested.h"
 
 namespace raygrid {
 
