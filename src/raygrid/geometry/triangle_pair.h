@@ -22,7 +22,7 @@ struct PairRay {
         dz(_mm_set1_pd(r.dir.z)) {}
 };
 
-// SSE2's two lanes for intersectTriangleLanes (grid_triangle_lanes.h).
+// SSE2's two lanes for intersectTriangleLanes (triangle_lanes.h).
 struct Sse2Lanes {
   static __m128d add(__m128d a, __m128d b) { return _mm_add_pd(a, b); }
   static __m128d sub(__m128d a, __m128d b) { return _mm_sub_pd(a, b); }
@@ -43,7 +43,7 @@ struct Sse2Lanes {
 };
 
 // Tests a and b against the ray with t in (0, tmax): a bit mask (1: a, 2: b) of the hits and
-// their t, u, v, bit for bit intersectTriangle's (grid_triangle_lanes.h).
+// their t, u, v, bit for bit intersectTriangle's (triangle_lanes.h).
 inline int intersectTrianglePair(const Triangle& a, const Triangle& b, const PairRay& r, double tmax, double t[2],
                                  double u[2], double v[2]) {
   return intersectTriangleLanes<Sse2Lanes>(

@@ -67,7 +67,7 @@ TEST(GridBinner, SievedRowsGiveTheCellsOfTheExactTest) {
     for (const GridResolution& res : resolutions) {
       const Box bounds{offset + Vec3(-1, -0.5, -2), offset + Vec3(1.5, 1, 1)};
       const Binner top(bounds, res);
-      // A nested grid of one cell of a 4³ grid, as grid_nested.cpp sets it up.
+      // A nested grid of one cell of a 4³ grid, as build_nested.cpp sets it up.
       const Vec3 cell = bounds.size() * 0.25, inv{4 / bounds.size().x, 4 / bounds.size().y, 4 / bounds.size().z};
       const std::uint8_t n[3] = {std::uint8_t(res.nx), std::uint8_t(res.ny), std::uint8_t(res.nz)};
       const Binner nested(bounds.lo + cell, cell, inv, n, top.magnitude());

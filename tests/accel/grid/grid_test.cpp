@@ -571,7 +571,7 @@ TEST(GridLeafLevel, LeavesAreTheExactCellsInKeyOrderPaddedToPairs) {
   }
 }
 
-// The nested level plans the leaf blocks before it lays its leaves out (grid_nested.cpp): the
+// The nested level plans the leaf blocks before it lays its leaves out (build_nested.cpp): the
 // result must be what addLeafBlocks() gives the level built without them, array for array, with
 // every crowded leaf blocked and with a memory limit that leaves room for only some of them.
 // Top cells crowded (nested) and sparse (one leaf each), leaves in one piece and broken up.

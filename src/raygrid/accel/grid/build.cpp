@@ -1,6 +1,6 @@
 // Grid construction: outliers, bounds with a cushion, the resolution, a counting pass and a fill
 // pass over the primitives (linear in the number of references), the distance fields, then the
-// nested level (grid_nested.cpp).
+// nested level (build_nested.cpp).
 #include <algorithm>
 #include <array>
 #include <atomic>

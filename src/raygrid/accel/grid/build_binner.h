@@ -29,7 +29,7 @@ class Binner {
     }
     m_magnitude = std::max(maxAbs(bounds.lo), maxAbs(bounds.hi));
   }
-  // A nested grid: cells computed as the walk computes them (grid_traverse.h), the margin's
+  // A nested grid: cells computed as the walk computes them (walk.h), the margin's
   // magnitude that of the whole grid.
   Binner(const Vec3& lo, const Vec3& topCell, const Vec3& topInv, const std::uint8_t n[3], double magnitude)
       : m_lo(lo), m_n{n[0], n[1], n[2]}, m_magnitude(magnitude) {

@@ -17,7 +17,7 @@ struct CellBoxFrame {
 };
 CellBoxFrame cellBoxFrame(const Vec3& cellSize, double magnitude);
 
-// The binner's margin (grid_binner.h) for any primitive inside the grid: a millionth of a cell
+// The binner's margin (build_binner.h) for any primitive inside the grid: a millionth of a cell
 // plus 1e-11 of the coordinates' magnitude, which bounds every in-grid primitive's own. A cell's
 // box is the union of its primitives' bounding boxes grown by it.
 inline Vec3 cellBoxMargin(const Vec3& cellSize, double magnitude) {

@@ -102,7 +102,7 @@ struct BinScratch {
 };
 
 // One nested cell's leaves at resolution n, each in key order and padded to pairs
-// (grid_leaf_pairs.h), one after the other, in room taken from `arena`, with the per-leaf sizes
+// (leaf_pairs.h), one after the other, in room taken from `arena`, with the per-leaf sizes
 // in room of their own; and the union of the references' boxes grown by `margin` (the cell's box,
 // while its primitives are at hand). The references' bounding-box cells are summed on the way,
 // so that the growth cap's estimate costs no pass of its own at the resolution most cells keep:

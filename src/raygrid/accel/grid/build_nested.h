@@ -1,5 +1,5 @@
 // The grid's nested level: crowded top cells split into uniform grids of their own, and the
-// leaf cells traversal reads. Private to the accel layer: built by Grid::build (grid_build.cpp).
+// leaf cells traversal reads. Private to the accel layer: built by Grid::build (build.cpp).
 #pragma once
 
 #include <cstddef>
@@ -25,7 +25,7 @@ struct TopBinning {
 };
 
 // The leaves: per top cell its record (first leaf, nested resolution, box), and the leaf offsets
-// and references, each leaf padded to pairs (grid_leaf_pairs.h).
+// and references, each leaf padded to pairs (leaf_pairs.h).
 struct LeafLevel {
   BulkVector<GridTopCell> top;
   BulkVector<std::uint32_t> leafOffsets, leafRefs;
@@ -34,10 +34,10 @@ struct LeafLevel {
 };
 
 // With `nest`, a top cell holding more than settings.nestThreshold references gets a grid of about
-// settings.nestedLambda cells per reference (coarsened for long primitives, see grid_nested.cpp);
+// settings.nestedLambda cells per reference (coarsened for long primitives, see build_nested.cpp);
 // without, every occupied top cell is one leaf (a flat grid). Each occupied cell's box
-// (grid_cell_bounds.h) is set on the way. With `blocks`, the crowded leaves get blocks of four
-// triangles, as addLeafBlocks() (grid_leaf_blocks.h) gives them, within what the memory limit
+// (build_cell_bounds.h) is set on the way. With `blocks`, the crowded leaves get blocks of four
+// triangles, as addLeafBlocks() (leaf_blocks.h) gives them, within what the memory limit
 // leaves. std::nullopt when the leaves would pass settings.memoryLimitBytes. Throws
 // std::runtime_error past 2^32 leaves or references.
 std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest,

@@ -98,7 +98,7 @@ Box cushionedBounds(const Box& primitives);
 // What a top cell holds: its first leaf cell, the nested resolution (1×1×1 when unsplit, 0×0×0
 // when empty), and the box its primitives occupy within it: per axis (x, y, z lower, then x, y, z
 // upper) in 255ths of the cell's frame, the cell grown by kCellBoxFrame of a cell on each side
-// (grid_cell_bounds.h). A ray that misses the box skips the cell's tests; one that meets it walks
+// (build_cell_bounds.h). A ray that misses the box skips the cell's tests; one that meets it walks
 // only the part of a nested grid inside it.
 struct GridTopCell {
   std::uint32_t firstLeaf = 0;
@@ -121,7 +121,7 @@ class Grid {
   [[nodiscard]] bool occluded(const Ray& r, double tmax, TraversalStats* stats) const;
 
   // Packets of up to kPacketSize coherent rays (a camera's neighbouring pixels, their shadow rays),
-  // walked through the grid together (grid_packet.cpp): ray k, where bit k of `valid` is set, gets
+  // walked through the grid together (walk_packet.cpp): ray k, where bit k of `valid` is set, gets
   // exactly the answer of intersect(rays[k], tmax[k]) or occluded(rays[k], tmax[k]). Returns the bit
   // mask of the rays hit (occluded); intersect8 writes hits[k] for those. A packet whose rays do not
   // share their direction signs is answered ray by ray.
@@ -151,7 +151,7 @@ class Grid {
 
   // What the leaf visitors of grid.cpp read: leaf l is refs[offsets[l], offsets[l + 1]) with the
   // offsets' gridleaf::kBlocked bit masked off; where that bit is set, the leaf's first two words
-  // are the first block and the number of blocks holding its first triangles (grid_leaf_blocks.h).
+  // are the first block and the number of blocks holding its first triangles (leaf_blocks.h).
   struct Leaves {
     const std::uint32_t* offsets;
     const std::uint32_t* refs;
@@ -205,7 +205,7 @@ constexpr std::size_t twoLevelMemoryBytes(std::size_t topCells, std::size_t leav
   return topCells * (8 + sizeof(GridTopCell)) + (leaves + 1) * sizeof(std::uint32_t) + leafRefs * sizeof(std::uint32_t);
 }
 
-// A leaf offset's top bit: the leaf starts with two words naming its blocks (grid_leaf_blocks.h).
+// A leaf offset's top bit: the leaf starts with two words naming its blocks (leaf_blocks.h).
 namespace gridleaf {
 constexpr std::uint32_t kBlocked = 0x80000000u;
 constexpr std::uint32_t kOffsetMask = 0x7fffffffu;

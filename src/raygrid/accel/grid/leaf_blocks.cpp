@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::size_t kLeafGrain = 4096;
 
-// How many of the references [begin, end) are triangles: they come first (grid_leaf_pairs.h).
+// How many of the references [begin, end) are triangles: they come first (leaf_pairs.h).
 std::uint32_t leadingTriangles(const BulkVector<std::uint32_t>& refs, std::uint32_t begin, std::uint32_t end) {
   std::uint32_t i = begin;
   while (i < end && !(refs[i] & gridref::kSphereBit)) ++i;

@@ -89,7 +89,7 @@ struct WalkLevel {
 // nearest hit lies before tExit).
 //
 // With kSkipEmpty, `distance` holds per cell the Chebyshev distance in cells to the nearest
-// occupied cell ahead of it in the ray's octant (0 for an occupied one; grid_distance.h): from a
+// occupied cell ahead of it in the ray's octant (0 for an occupied one; build_distances.h): from a
 // cell at distance d the ray may leap to where it leaves the empty cube of cells from this one to
 // d − 1 further along each axis, asking visit.skip(tLeap) instead of visiting the cells in
 // between, and the walk starts afresh there ("proximity clouds", Cohen & Sheffer 1994, with one
@@ -98,7 +98,7 @@ struct WalkLevel {
 //
 // Boundaries are computed afresh at every step (base + k·delta) rather than accumulated, so
 // their error stays at a few ulps however many cells are crossed; the cells' overlap margin (see
-// grid_build.cpp) is what makes that error harmless, at both levels.
+// build.cpp) is what makes that error harmless, at both levels.
 //
 // Written for speed (this loop is most of a ray's time): the per-axis state lives in plain
 // scalars, one copy of the stepping code per axis, so that nothing is indexed by a run-time

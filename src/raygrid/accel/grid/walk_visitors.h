@@ -14,7 +14,7 @@ namespace raygrid::gridvisit {
 // What both queries share: the data they read, their counters and mailbox, and the loop over a
 // leaf cell's references. Derived supplies test(ref) for spheres and testPair(a, b) for two
 // triangles, each returning true when the walk may stop at once, and mayStop(tExit), asked after
-// every cell. A leaf holds its triangles first, an even number of them (grid_leaf_pairs.h: an odd
+// every cell. A leaf holds its triangles first, an even number of them (leaf_pairs.h: an odd
 // run repeats its last triangle), so they go two at a time through the SSE2 test with no scalar
 // test and no branch for an odd one out; then its spheres. Only spheres go through the mailbox:
 // two triangles are cheaper to test again than to look up (measured: fewer instructions and
