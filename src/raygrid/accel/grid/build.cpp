@@ -179,6 +179,283 @@ struct MemoryRefusal : std::runtime_error {
                   refs, mib(double(limit))));
 }
 
+// The grid's primitives under one index, triangles first and then spheres, as the top level's
+// passes number them.
+struct Primitives {
+  std::span<const Triangle> triangles;
+  std::span<const Sphere> spheres;
+
+  std::size_t size() const { return triangles.size() + spheres.size(); }
+  Box bounds(std::size_t i) const {
+    const std::size_t nt = triangles.size();
+    return i < nt ? triangles[i].bounds() : spheres[i - nt].bounds();
+  }
+  // Primitive i's reference; multiBit is gridref::kMultiCellBit or 0.
+  std::uint32_t ref(std::size_t i, std::uint32_t multiBit) const {
+    const std::size_t nt = triangles.size();
+    return i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
+  }
+  // Calls emit(cell) for every cell of `binner` that primitive i overlaps.
+  template <class Emit>
+  void bin(const Binner& binner, std::size_t i, Emit& emit) const {
+    const std::size_t nt = triangles.size();
+    if (i < nt)
+      binner.triangle(triangles[i], emit);
+    else
+      binner.sphere(spheres[i - nt], emit);
+  }
+};
+
+void checkReferenceable(const Primitives& prims) {
+  if (prims.triangles.size() > gridref::kMaxIndex || prims.spheres.size() > gridref::kMaxIndex)
+    throw std::runtime_error(fmt::format("grid: {} triangles and {} spheres; at most {} of each can be referenced",
+                                         prims.triangles.size(), prims.spheres.size(), gridref::kMaxIndex));
+}
+
+// The top level's resolution for `count` primitives in `bounds`: the one asked for, or the
+// automatic rule's, whose λ is lowered until the cells alone take at most half the limit (and
+// Grid::build halves it further when the references do not fit in the rest). Refuses one whose
+// cells alone pass the limit.
+GridResolution chooseResolution(const Box& bounds, std::size_t count, const GridSettings& settings) {
+  GridResolution res{1, 1, 1};
+  if (!bounds.empty()) {
+    if (settings.resolution.isAuto()) {
+      double lambda = settings.lambda > 0 ? settings.lambda : autoLambda(count);
+      res = autoResolution(bounds, count, lambda);
+      while (lambda > 1e-3 &&
+             twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 2) {
+        lambda /= 2;
+        res = autoResolution(bounds, count, lambda);
+      }
+    } else {
+      res = settings.resolution;
+      if (res.nx <= 0 || res.ny <= 0 || res.nz <= 0)
+        throw std::runtime_error(fmt::format("grid resolution {}: every axis needs at least one cell", res.str()));
+    }
+  }
+  const double cellsEstimate = double(res.nx) * res.ny * res.nz;
+  if (cellsEstimate * double(8 + sizeof(GridTopCell)) > double(settings.memoryLimitBytes))
+    refuse(res, cellsEstimate, 0, true, settings.memoryLimitBytes);
+  return res;
+}
+
+struct CellSize {
+  Vec3 size, inverse;
+};
+
+// An empty grid's one cell is a unit cube.
+CellSize cellSizes(const Box& bounds, GridResolution res) {
+  const Vec3 size = bounds.empty() ? Vec3(1) : bounds.size();
+  CellSize cell;
+  for (int a = 0; a < 3; ++a) {
+    const int n = a == 0 ? res.nx : (a == 1 ? res.ny : res.nz);
+    cell.size[a] = size[a] / n;
+    cell.inverse[a] = n / size[a];
+  }
+  return cell;
+}
+
+// Both passes over the primitives run in chunks of kPrimGrain, in parallel; cells are shared, so
+// their counters are updated atomically, and each cell's references are sorted afterwards, which
+// makes the grid independent of the thread count.
+std::size_t chunkCount(std::size_t prims) { return (prims + kPrimGrain - 1) / kPrimGrain; }
+std::pair<std::size_t, std::size_t> chunkRange(std::size_t j, std::size_t prims) {
+  return {j * kPrimGrain, std::min(prims, (j + 1) * kPrimGrain)};
+}
+
+// What the count pass leaves the fill pass.
+struct ReferenceCount {
+  std::size_t total = 0, multiCell = 0;  // references; primitives in more than one cell
+  // Per chunk, its primitives' cells, the last of each marked kLastCell; with replay false, the
+  // fill pass bins again and reads none of it.
+  std::vector<std::vector<std::uint32_t>> log;
+  bool replay = false;
+};
+
+// The count pass: per-cell counts into `counts` (cells + 1 zeros on entry), which primitives span
+// several cells (only those need the traversal's mailbox) or none (role), and each primitive's
+// cells logged, so that the fill pass replays the log instead of binning again: the overlap tests
+// are most of either pass. Each chunk of primitives logs into a vector of its own, as long as it
+// is: sizing shared stretches in advance took a pass of its own over every primitive's box (3 %
+// of teapot_size125's build instructions). When the log and the references together pass the
+// references' share of the memory limit (huge boxes at a fine resolution), or the grid has more
+// than 2^31 cells (bit 31 is the marker), the fill pass bins again instead. Refuses references
+// past the memory limit.
+ReferenceCount countReferences(const Primitives& prims, const Binner& binner, GridResolution res,
+                               std::size_t memoryLimit, std::vector<std::uint8_t>& role,
+                               BulkVector<std::uint32_t>& counts) {
+  const std::size_t cells = counts.size() - 1;
+  std::atomic<std::size_t> total{0}, multi{0};
+  const std::size_t refLimit = std::min<std::size_t>(
+      (memoryLimit - std::min(memoryLimit, twoLevelMemoryBytes(cells, cells, 0))) / sizeof(std::uint32_t), 0xffffffffu);
+  const std::size_t chunks = chunkCount(role.size());
+  // The log holds an entry per reference, so it fits beside them while twice the references
+  // counted so far do; that sum only grows, so a chunk that gives up knows the whole log
+  // would not have fit either.
+  ReferenceCount out;
+  std::vector<std::vector<std::uint32_t>>& log = out.log;
+  log.resize(chunks);
+  std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
+  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
+    std::size_t localTotal = 0, localMulti = 0;
+    bool logThis = logging.load(std::memory_order_relaxed);
+    std::vector<std::uint32_t>& chunkLog = log[j];
+    if (logThis) chunkLog.reserve(2 * kPrimGrain);
+    for (auto [i, end] = chunkRange(j, role.size()); i != end; ++i) {
+      if (role[i] == kOutlier) continue;
+      std::size_t n = 0;
+      auto count = [&](std::size_t c) {
+        std::atomic_ref<std::uint32_t>(counts[c]).fetch_add(1, std::memory_order_relaxed);
+        if (logThis) chunkLog.push_back(std::uint32_t(c));
+        ++n;
+      };
+      prims.bin(binner, i, count);
+      if (logThis && n > 0) chunkLog.back() |= kLastCell;
+      if (n == 0) role[i] = kNoCell;
+      if (n > 1) {
+        role[i] = kMultiCell;
+        ++localMulti;
+      }
+      localTotal += n;
+      const std::size_t sofar = total.load(std::memory_order_relaxed) + localTotal;
+      if (sofar > refLimit) {
+        if (sofar > 0xffffffffu && twoLevelMemoryBytes(cells, cells, sofar) <= memoryLimit)
+          throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
+        refuse(res, double(cells), double(sofar), true, memoryLimit);
+      }
+      if (logThis && 2 * sofar > refLimit) {
+        logThis = false;
+        logging.store(false, std::memory_order_relaxed);
+        std::vector<std::uint32_t>().swap(chunkLog);
+      }
+    }
+    total += localTotal;
+    multi += localMulti;
+    if (!logThis) logging.store(false, std::memory_order_relaxed);
+  });
+  out.total = total;
+  out.multiCell = multi;
+  out.replay = logging.load() && 2 * total <= refLimit;
+  if (!out.replay) std::vector<std::vector<std::uint32_t>>(chunks).swap(log);
+  return out;
+}
+
+// Per-cell counts become each cell's end, and the last entry the total: the fill pass decrements
+// them, which leaves every cell's start in place.
+void countsToCellEnds(BulkVector<std::uint32_t>& offsets) {
+  const std::size_t cells = offsets.size() - 1;
+  std::uint32_t running = 0;
+  for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
+  offsets[cells] = running;
+}
+
+// The fill pass: every primitive's reference into each of its cells, from the count pass's log
+// (which it frees) or binned again; `offsets` go from the cells' ends to their starts.
+BulkVector<std::uint32_t> fillReferences(const Primitives& prims, const Binner& binner,
+                                         const std::vector<std::uint8_t>& role, ReferenceCount& counted,
+                                         BulkVector<std::uint32_t>& offsets) {
+  BulkVector<std::uint32_t> refs;
+  refs.resize(counted.total);
+  const bool replay = counted.replay;
+  const std::vector<std::vector<std::uint32_t>>& log = counted.log;
+  tbb::parallel_for(std::size_t(0), chunkCount(role.size()), [&](std::size_t j) {
+    std::size_t at = 0;
+    for (auto [i, end] = chunkRange(j, role.size()); i != end; ++i) {
+      if (role[i] == kOutlier || role[i] == kNoCell) continue;
+      const std::uint32_t ref = prims.ref(i, role[i] == kMultiCell ? gridref::kMultiCellBit : 0);
+      auto put = [&](std::size_t c) {
+        refs[std::atomic_ref<std::uint32_t>(offsets[c]).fetch_sub(1, std::memory_order_relaxed) - 1] = ref;
+      };
+      if (replay) {
+        std::uint32_t entry;
+        do {
+          entry = log[j][at++];
+          put(entry & ~kLastCell);
+        } while (!(entry & kLastCell));
+      } else
+        prims.bin(binner, i, put);
+    }
+  });
+  std::vector<std::vector<std::uint32_t>>().swap(counted.log);
+  return refs;
+}
+
+// Each cell's references in key order, whatever order the threads filled them in.
+void sortCellReferences(const BulkVector<std::uint32_t>& offsets, BulkVector<std::uint32_t>& refs) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, offsets.size() - 1, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t c = range.begin(); c != range.end(); ++c)
+                        std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
+                                  [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
+                    });
+}
+
+// The octant distance fields (build_distances.h) over the cells that hold references.
+BulkVector<std::uint8_t> topDistances(GridResolution res, const BulkVector<std::uint32_t>& offsets) {
+  const std::size_t cells = offsets.size() - 1;
+  BulkVector<std::uint8_t> occupied(cells);
+  for (std::size_t c = 0; c < cells; ++c) occupied[c] = offsets[c + 1] > offsets[c];
+  return octantDistances(res, occupied);
+}
+
+std::size_t mostCellReferences(const BulkVector<std::uint32_t>& offsets) {
+  std::size_t most = 0;
+  for (std::size_t c = 0; c + 1 < offsets.size(); ++c) most = std::max<std::size_t>(most, offsets[c + 1] - offsets[c]);
+  return most;
+}
+
+// The leaves: nested grids if asked for; a flat grid when they would not fit in the memory
+// limit, and a refusal when even that, padded to pairs, does not.
+LeafLevel buildLeaves(const TopBinning& binning, const GridSettings& settings) {
+  const bool nest = settings.nestedLambda > 0, withBlocks = quadTestAvailable();
+  std::optional<LeafLevel> leafLevel = buildLeafLevel(binning, settings, nest, withBlocks);
+  if (!leafLevel && nest) leafLevel = buildLeafLevel(binning, settings, false, withBlocks);
+  if (!leafLevel)
+    refuse(binning.res, double(binning.offsets.size() - 1), double(binning.refs.size()), false,
+           settings.memoryLimitBytes);
+  return std::move(*leafLevel);
+}
+
+// What a build computes before it commits to the grid: both levels, and their figures.
+struct GridLevels {
+  BulkVector<std::uint8_t> distance;
+  LeafLevel leaves;
+  CellBoxFrame boxFrame{Vec3(0), Vec3(1)};
+  std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0;
+};
+
+// A grid with nothing in it: one empty cell, every distance 1.
+GridLevels emptyLevels() {
+  GridLevels out;
+  out.leaves.top.assign(1, GridTopCell{});
+  out.distance.assign(8, 1);
+  out.leaves.leafOffsets.assign(1, 0);
+  return out;
+}
+
+// The top level binned (count, cell ends, fill, sort), its distance fields, then the leaves.
+GridLevels binLevels(const Primitives& prims, const Box& bounds, GridResolution res, const CellSize& cell,
+                     const GridSettings& settings, std::vector<std::uint8_t>& role) {
+  const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
+  const Binner binner(bounds, res);
+  BulkVector<std::uint32_t> offsets;
+  offsets.assign(cells + 1, 0);
+  ReferenceCount counted = countReferences(prims, binner, res, settings.memoryLimitBytes, role, offsets);
+  countsToCellEnds(offsets);
+  BulkVector<std::uint32_t> refs = fillReferences(prims, binner, role, counted, offsets);
+  sortCellReferences(offsets, refs);
+  GridLevels out;
+  out.distance = topDistances(res, offsets);
+  out.multiCell = counted.multiCell;
+  out.topRefs = refs.size();
+  out.maxTopRefs = mostCellReferences(offsets);
+  const TopBinning binning{prims.triangles, prims.spheres,      res,     bounds.lo, cell.size,
+                           cell.inverse,    binner.magnitude(), offsets, refs};
+  out.leaves = buildLeaves(binning, settings);
+  out.boxFrame = cellBoxFrame(cell.size, binner.magnitude());
+  return out;
+}
+
 }  // namespace
 
 void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings& settings) {
@@ -202,212 +479,40 @@ void Grid::build(std::span<const Triangle> triangles, std::span<const Sphere> sp
 
 void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere> spheres,
                      const GridSettings& settings) {
-  if (triangles.size() > gridref::kMaxIndex || spheres.size() > gridref::kMaxIndex)
-    throw std::runtime_error(fmt::format("grid: {} triangles and {} spheres; at most {} of each can be referenced",
-                                         triangles.size(), spheres.size(), gridref::kMaxIndex));
-  const std::size_t nt = triangles.size();
-  auto primBox = [&](std::size_t i) { return i < nt ? triangles[i].bounds() : spheres[i - nt].bounds(); };
+  const Primitives prims{triangles, spheres};
+  checkReferenceable(prims);
   // Per primitive: kInGrid, kMultiCell or kNoCell (set by the count pass), or kOutlier.
-  std::vector<std::uint8_t> role(nt + spheres.size(), kInGrid);
+  std::vector<std::uint8_t> role(prims.size(), kInGrid);
   Box primitives;
-  std::vector<std::uint32_t> outliers = chooseOutliers(role.size(), primBox, role, primitives);
-  for (std::uint32_t& o : outliers) o = o < nt ? o : (gridref::kSphereBit | std::uint32_t(o - nt));
+  std::vector<std::uint32_t> outliers = chooseOutliers(
+      role.size(), [&](std::size_t i) { return prims.bounds(i); }, role, primitives);
+  for (std::uint32_t& o : outliers) o = prims.ref(o, 0);
   const Box bounds = cushionedBounds(primitives);
-
-  GridResolution res{1, 1, 1};
-  if (!bounds.empty()) {
-    const std::size_t count = role.size() - outliers.size();
-    if (settings.resolution.isAuto()) {
-      // Auto lowers λ until the cells alone take at most half the limit (and Grid::build halves it
-      // further when the references do not fit in the rest).
-      double lambda = settings.lambda > 0 ? settings.lambda : autoLambda(count);
-      res = autoResolution(bounds, count, lambda);
-      while (lambda > 1e-3 &&
-             twoLevelMemoryBytes(std::size_t(res.nx) * res.ny * res.nz, 0, 0) > settings.memoryLimitBytes / 2) {
-        lambda /= 2;
-        res = autoResolution(bounds, count, lambda);
-      }
-    } else {
-      res = settings.resolution;
-      if (res.nx <= 0 || res.ny <= 0 || res.nz <= 0)
-        throw std::runtime_error(fmt::format("grid resolution {}: every axis needs at least one cell", res.str()));
-    }
-  }
-  const double cellsEstimate = double(res.nx) * res.ny * res.nz;
-  if (cellsEstimate * double(8 + sizeof(GridTopCell)) > double(settings.memoryLimitBytes))
-    refuse(res, cellsEstimate, 0, true, settings.memoryLimitBytes);
-
-  const Vec3 size = bounds.empty() ? Vec3(1) : bounds.size();
-  Vec3 cellSize, invCellSize;
-  for (int a = 0; a < 3; ++a) {
-    const int n = a == 0 ? res.nx : (a == 1 ? res.ny : res.nz);
-    cellSize[a] = size[a] / n;
-    invCellSize[a] = n / size[a];
-  }
-  BulkVector<std::uint8_t> distance;
-  BulkVector<GridTopCell> top;
-  CellBoxFrame boxFrame{Vec3(0), Vec3(1)};
-  BulkVector<std::uint32_t> leafOffsets;
-  BulkVector<std::uint32_t> leafRefs;
-  LeafBlocks blocks;
-  std::size_t multiCell = 0, topRefs = 0, maxTopRefs = 0, nestedGrids = 0;
-  if (!bounds.empty()) {
-    BulkVector<std::uint32_t> offsets;
-    BulkVector<std::uint32_t> refs;
-    const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
-    const Binner binner(bounds, res);
-    offsets.assign(cells + 1, 0);
-    // Both passes run over the primitives in parallel; cells are shared, so their counters are
-    // updated atomically, and each cell's references are sorted afterwards, which makes the
-    // grid independent of the thread count.
-    auto bin = [&](std::size_t i, auto&& emit) {
-      if (i < nt)
-        binner.triangle(triangles[i], emit);
-      else
-        binner.sphere(spheres[i - nt], emit);
-    };
-    // Count pass: per-cell counts, and which primitives span several cells (only those need
-    // the traversal's mailbox).
-    std::atomic<std::size_t> total{0}, multi{0};
-    const std::size_t refLimit = std::min<std::size_t>(
-        (settings.memoryLimitBytes - std::min(settings.memoryLimitBytes, twoLevelMemoryBytes(cells, cells, 0))) /
-            sizeof(std::uint32_t),
-        0xffffffffu);
-    // The count pass also logs each primitive's cells, and the fill pass replays the log instead
-    // of binning again: the overlap tests are most of either pass. Each chunk of primitives logs
-    // into a vector of its own, as long as it is: sizing shared stretches in advance took a pass
-    // of its own over every primitive's box (3 % of teapot_size125's build instructions). When
-    // the log and the references together pass the references' share of the memory limit (huge
-    // boxes at a fine resolution), or the grid has more than 2^31 cells (bit 31 is the marker),
-    // the fill pass bins again instead.
-    const std::size_t chunks = (role.size() + kPrimGrain - 1) / kPrimGrain;
-    auto chunkRange = [&](std::size_t j) {
-      return std::pair{j * kPrimGrain, std::min(role.size(), (j + 1) * kPrimGrain)};
-    };
-    // The log holds an entry per reference, so it fits beside them while twice the references
-    // counted so far do; that sum only grows, so a chunk that gives up knows the whole log
-    // would not have fit either.
-    std::vector<std::vector<std::uint32_t>> log(chunks);
-    std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
-    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t localTotal = 0, localMulti = 0;
-      bool logThis = logging.load(std::memory_order_relaxed);
-      std::vector<std::uint32_t>& chunkLog = log[j];
-      if (logThis) chunkLog.reserve(2 * kPrimGrain);
-      for (auto [i, end] = chunkRange(j); i != end; ++i) {
-        if (role[i] == kOutlier) continue;
-        std::size_t n = 0;
-        bin(i, [&](std::size_t c) {
-          std::atomic_ref<std::uint32_t>(offsets[c]).fetch_add(1, std::memory_order_relaxed);
-          if (logThis) chunkLog.push_back(std::uint32_t(c));
-          ++n;
-        });
-        if (logThis && n > 0) chunkLog.back() |= kLastCell;
-        if (n == 0) role[i] = kNoCell;
-        if (n > 1) {
-          role[i] = kMultiCell;
-          ++localMulti;
-        }
-        localTotal += n;
-        const std::size_t sofar = total.load(std::memory_order_relaxed) + localTotal;
-        if (sofar > refLimit) {
-          if (sofar > 0xffffffffu && twoLevelMemoryBytes(cells, cells, sofar) <= settings.memoryLimitBytes)
-            throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", res.str()));
-          refuse(res, double(cells), double(sofar), true, settings.memoryLimitBytes);
-        }
-        if (logThis && 2 * sofar > refLimit) {
-          logThis = false;
-          logging.store(false, std::memory_order_relaxed);
-          std::vector<std::uint32_t>().swap(chunkLog);
-        }
-      }
-      total += localTotal;
-      multi += localMulti;
-      if (!logThis) logging.store(false, std::memory_order_relaxed);
-    });
-    multiCell = multi;
-    const bool replay = logging.load() && 2 * total <= refLimit;
-    if (!replay) std::vector<std::vector<std::uint32_t>>(chunks).swap(log);
-    // Offsets become the end of each cell; the fill pass decrements them, which leaves every
-    // cell's start in place.
-    std::uint32_t running = 0;
-    for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
-    offsets[cells] = running;
-    refs.resize(total);
-    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
-      std::size_t at = 0;
-      for (auto [i, end] = chunkRange(j); i != end; ++i) {
-        if (role[i] == kOutlier || role[i] == kNoCell) continue;
-        const std::uint32_t multiBit = role[i] == kMultiCell ? gridref::kMultiCellBit : 0;
-        const std::uint32_t ref =
-            i < nt ? (multiBit | std::uint32_t(i)) : (gridref::kSphereBit | multiBit | std::uint32_t(i - nt));
-        auto put = [&](std::size_t c) {
-          refs[std::atomic_ref<std::uint32_t>(offsets[c]).fetch_sub(1, std::memory_order_relaxed) - 1] = ref;
-        };
-        if (replay) {
-          std::uint32_t entry;
-          do {
-            entry = log[j][at++];
-            put(entry & ~kLastCell);
-          } while (!(entry & kLastCell));
-        } else
-          bin(i, put);
-      }
-    });
-    std::vector<std::vector<std::uint32_t>>().swap(log);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t c = range.begin(); c != range.end(); ++c)
-                          std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
-                                    [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
-                      });
-    BulkVector<std::uint8_t> occupied(cells);
-    for (std::size_t c = 0; c < cells; ++c) occupied[c] = offsets[c + 1] > offsets[c];
-    distance = octantDistances(res, occupied);
-    topRefs = refs.size();
-    for (std::size_t c = 0; c < cells; ++c) maxTopRefs = std::max<std::size_t>(maxTopRefs, offsets[c + 1] - offsets[c]);
-
-    const TopBinning binning{triangles,          spheres, res, bounds.lo, cellSize, invCellSize,
-                             binner.magnitude(), offsets, refs};
-    // Nested grids if asked for; a flat grid when they would not fit in the memory limit, and a
-    // refusal when even that, padded to pairs, does not.
-    const bool nest = settings.nestedLambda > 0, withBlocks = quadTestAvailable();
-    std::optional<LeafLevel> leafLevel = buildLeafLevel(binning, settings, nest, withBlocks);
-    if (!leafLevel && nest) leafLevel = buildLeafLevel(binning, settings, false, withBlocks);
-    if (!leafLevel) refuse(res, double(cells), double(refs.size()), false, settings.memoryLimitBytes);
-    boxFrame = cellBoxFrame(cellSize, binner.magnitude());
-    top = std::move(leafLevel->top);
-    leafOffsets = std::move(leafLevel->leafOffsets);
-    leafRefs = std::move(leafLevel->leafRefs);
-    nestedGrids = leafLevel->nestedGrids;
-    blocks = std::move(leafLevel->blocks);
-  } else {
-    top.assign(1, GridTopCell{});
-    distance.assign(8, 1);
-    leafOffsets.assign(1, 0);
-  }
+  const GridResolution res = chooseResolution(bounds, role.size() - outliers.size(), settings);
+  const CellSize cell = cellSizes(bounds, res);
+  GridLevels levels = bounds.empty() ? emptyLevels() : binLevels(prims, bounds, res, cell, settings, role);
 
   // Commit only now, so that a refused build leaves the grid as it was.
   m_triangles = triangles;
   m_spheres = spheres;
   m_res = res;
   m_bounds = bounds;
-  m_cellSize = cellSize;
-  m_invCellSize = invCellSize;
-  m_boxFrameGrowth = boxFrame.growth;
-  m_boxStep = boxFrame.step;
-  m_distance = std::move(distance);
-  m_top = std::move(top);
-  m_leafOffsets = std::move(leafOffsets);
-  m_leafRefs = std::move(leafRefs);
-  m_quads = std::move(blocks.quads);
-  m_blockedLeaves = blocks.blockedLeaves;
-  m_minBlockedLeafTriangles = blocks.minTriangles;
-  m_nestedGrids = nestedGrids;
-  m_topRefs = topRefs;
-  m_maxTopRefs = maxTopRefs;
+  m_cellSize = cell.size;
+  m_invCellSize = cell.inverse;
+  m_boxFrameGrowth = levels.boxFrame.growth;
+  m_boxStep = levels.boxFrame.step;
+  m_distance = std::move(levels.distance);
+  m_top = std::move(levels.leaves.top);
+  m_leafOffsets = std::move(levels.leaves.leafOffsets);
+  m_leafRefs = std::move(levels.leaves.leafRefs);
+  m_quads = std::move(levels.leaves.blocks.quads);
+  m_blockedLeaves = levels.leaves.blocks.blockedLeaves;
+  m_minBlockedLeafTriangles = levels.leaves.blocks.minTriangles;
+  m_nestedGrids = levels.leaves.nestedGrids;
+  m_topRefs = levels.topRefs;
+  m_maxTopRefs = levels.maxTopRefs;
   m_outliers = std::move(outliers);
-  m_multiCellPrims = multiCell;
+  m_multiCellPrims = levels.multiCell;
 }
 
 }  // namespace raygrid

@@ -183,174 +183,246 @@ enum class Binned { kDone, kOverCap, kGaveUp };
   return Binned::kDone;
 }
 
-}  // namespace
+// A nested leaf's triangles, leaf j of `nested` starting at `at`: its size, in a cell without
+// spheres (no need to read it again).
+std::uint32_t nestedTriangles(const NestedLeaves& nested, std::size_t j, std::size_t at) {
+  if (!nested.spheres) return nested.sizes[j];
+  std::uint32_t t = 0;
+  while (t < nested.sizes[j] && !(nested.refs[at + t] & gridref::kSphereBit)) ++t;
+  return t;
+}
 
-std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest, bool blocks) {
-  const std::size_t cells = cellCount(in);
-  LeafLevel out;
-  // Every record is written by the loop below, empty cells' too: no serial pass to initialise them.
-  out.top.resize(cells);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t c = range.begin(); c != range.end(); ++c) {
-      out.top[c] = GridTopCell{};
-      if (refCount(in, c) > 0) out.top[c].n[0] = out.top[c].n[1] = out.top[c].n[2] = 1;
+// An unsplit cell's leaf's triangles, padded to pairs as laid out.
+std::uint32_t unsplitTriangles(const TopBinning& in, std::size_t c) {
+  std::uint32_t t = 0;
+  for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) t += !(in.refs[i] & gridref::kSphereBit);
+  return t + (t & 1);
+}
+
+// buildLeafLevel() in its steps, over what they share: the top cells' records, the crowded cells
+// and their leaves until they are laid out, and with blocks the leaves' triangle counts.
+class LeafLevelBuilder {
+ public:
+  LeafLevelBuilder(const TopBinning& in, const GridSettings& settings, bool nest, bool blocks)
+      : m_in(in),
+        m_settings(settings),
+        m_nest(nest),
+        m_blocks(blocks),
+        m_cells(cellCount(in)),
+        m_frame(cellBoxFrame(in.cellSize, in.magnitude)),
+        m_margin(cellBoxMargin(in.cellSize, in.magnitude)) {}
+
+  std::optional<LeafLevel> build() {
+    const std::size_t limit = m_settings.memoryLimitBytes;
+    initialiseTopCells();
+    findCrowdedCells();
+    if (!nestCrowdedCells()) return std::nullopt;
+    const std::size_t leaves = numberLeaves();
+    if (twoLevelMemoryBytes(m_cells, leaves, m_in.refs.size()) > limit) return std::nullopt;
+    sizeNestedLeaves(leaves);
+    sizeUnsplitLeaves();
+    const std::size_t total = leafStarts(leaves);
+    const std::size_t used = twoLevelMemoryBytes(m_cells, leaves, total);
+    if (used > limit) return std::nullopt;
+    // The blocks are planned before the references are laid out, so that each reference is
+    // copied once, to its place after any blocked leaf's two words: addLeafBlocks() after the
+    // level had copied every reference a second time, into fresh memory (teapot_size125: 20 MB,
+    // some 0.05 s).
+    if (m_blocks) planBlocks(total, limit - used);
+    const bool blocked = !m_out.blocks.quads.empty();
+    m_out.leafRefs.resize(total + 2 * m_out.blocks.blockedLeaves);  // every reference written below
+    std::vector<BlockedLeaf> blockedLeaves;
+    if (blocked) {
+      blockedLeaves = findBlockedLeaves();
+      shiftLeafOffsets(blockedLeaves, m_out.leafOffsets);
     }
-  });
-  std::vector<std::uint32_t> crowded;
-  if (nest)
+    copyUnsplitLeaves();
+    copyNestedLeaves();
+    if (blocked) {
+      writeLeafBlockWords(blockedLeaves, m_out.leafOffsets, m_out.leafRefs);
+      fillLeafBlocks(m_in.triangles, m_out.leafOffsets, m_out.leafRefs, m_out.blocks);
+    }
+    return std::move(m_out);
+  }
+
+ private:
+  // Every record is written here, empty cells' too: no serial pass to initialise them. An
+  // occupied cell is one leaf until it is nested.
+  void initialiseTopCells() {
+    m_out.top.resize(m_cells);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_cells, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                          m_out.top[c] = GridTopCell{};
+                          if (refCount(m_in, c) > 0) m_out.top[c].n[0] = m_out.top[c].n[1] = m_out.top[c].n[2] = 1;
+                        }
+                      });
+  }
+
+  void findCrowdedCells() {
+    if (!m_nest) return;
+    const std::size_t cells = m_cells, threshold = m_settings.nestThreshold;
     for (std::size_t c = 0; c < cells; ++c)
-      if (refCount(in, c) > settings.nestThreshold) crowded.push_back(std::uint32_t(c));
+      if (refCount(m_in, c) > threshold) m_crowded.push_back(std::uint32_t(c));
+  }
 
   // The crowded cells are binned before the leaves are numbered: a cell's resolution is known
   // only once its growth cap has been checked, and the check sums what the binning computes
   // anyway. Their leaves wait in per-thread arenas; the binning gives up (and the level is
-  // refused, as it would be once laid out) as soon as the references it has taken alone pass the
-  // memory limit.
-  const CellBoxFrame frame = cellBoxFrame(in.cellSize, in.magnitude);
-  const Vec3 margin = cellBoxMargin(in.cellSize, in.magnitude);
-  std::vector<NestedLeaves> nestedLeaves(crowded.size());
-  tbb::enumerable_thread_specific<LeafArena> arenas;
-  std::atomic<std::size_t> taken{0};
-  std::atomic<bool> overLimit{false};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 4), [&](const tbb::blocked_range<std::size_t>& range) {
-    thread_local BinScratch scratch;
-    for (std::size_t k = range.begin(); k != range.end() && !overLimit.load(std::memory_order_relaxed); ++k) {
-      const std::size_t c = crowded[k];
-      GridResolution sub =
-          autoResolution(Box{Vec3(0), in.cellSize}, refCount(in, c), settings.nestedLambda, kMaxNestedPerAxis);
-      if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) continue;  // unsplit
-      const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
-      Box box;
-      const Binned binned =
-          binNestedCell(in, c, n, kMaxNestedGrowth * refCount(in, c), margin, arenas.local(), scratch, nestedLeaves[k], box);
-      if (binned != Binned::kDone) {
-        // Past the growth cap at the first resolution, or likely to be (rare but for long
-        // primitives): the cap's estimate alone, then the binning at what it leaves.
-        if (binned == Binned::kOverCap) sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
-        scratch.boxes.clear();
-        for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) scratch.boxes.push_back(primitiveBox(in, in.refs[i]));
-        sub = capNestedGrowth(in, c, sub, scratch.boxes);
-        if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) continue;
-        const std::uint8_t m[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
-        box = Box{};
-        binNestedCell(in, c, m, std::size_t(-1), margin, arenas.local(), scratch, nestedLeaves[k], box);
-      }
-      GridTopCell& tc = out.top[c];
-      tc.n[0] = std::uint8_t(sub.nx);
-      tc.n[1] = std::uint8_t(sub.ny);
-      tc.n[2] = std::uint8_t(sub.nz);
-      quantizeCellBox(in, frame, c, box, tc);
-      const std::size_t sofar = taken += nestedLeaves[k].refs.size();
-      if (twoLevelMemoryBytes(cells, 0, sofar) > settings.memoryLimitBytes)
-        overLimit.store(true, std::memory_order_relaxed);
-    }
-  });
-  if (overLimit) return std::nullopt;
-
-  std::size_t leaves = 0, nestedGrids = 0;
-  for (std::size_t c = 0; c < cells; ++c) {
-    const std::size_t n = std::size_t(out.top[c].n[0]) * out.top[c].n[1] * out.top[c].n[2];
-    out.top[c].firstLeaf = std::uint32_t(leaves);
-    leaves += n;
-    nestedGrids += n > 1;
-    if (leaves >= 0xffffffffu)
-      throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 cells", in.res.str()));
+  // refused, as it would be once laid out: false) as soon as the references it has taken alone
+  // pass the memory limit.
+  bool nestCrowdedCells() {
+    m_nestedLeaves.resize(m_crowded.size());
+    std::atomic<std::size_t> taken{0};
+    std::atomic<bool> overLimit{false};
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, m_crowded.size(), 4), [&](const tbb::blocked_range<std::size_t>& range) {
+          thread_local BinScratch scratch;
+          for (std::size_t k = range.begin(); k != range.end() && !overLimit.load(std::memory_order_relaxed); ++k) {
+            if (!nestCell(k, scratch)) continue;
+            const std::size_t sofar = taken += m_nestedLeaves[k].refs.size();
+            if (twoLevelMemoryBytes(m_cells, 0, sofar) > m_settings.memoryLimitBytes)
+              overLimit.store(true, std::memory_order_relaxed);
+          }
+        });
+    return !overLimit;
   }
-  if (twoLevelMemoryBytes(cells, leaves, in.refs.size()) > settings.memoryLimitBytes) return std::nullopt;
-  out.nestedGrids = nestedGrids;
 
-  // Per leaf its size first (every leaf belongs to one occupied cell, which writes it), then its
-  // start offset; with blocks, the leaves' triangle counts (padded to pairs, as laid out) summed.
-  BulkVector<std::uint32_t>& offsets = out.leafOffsets;
-  offsets.resize(leaves + 1);
-  tbb::enumerable_thread_specific<LeafTriangleCounts> nestedCounts, unsplitCounts;
-  // A nested leaf's triangles: its size, in a cell without spheres (no need to read it again).
-  auto nestedTriangles = [&](const NestedLeaves& nested, std::size_t j, std::size_t at) {
-    if (!nested.spheres) return nested.sizes[j];
-    std::uint32_t t = 0;
-    while (t < nested.sizes[j] && !(nested.refs[at + t] & gridref::kSphereBit)) ++t;
-    return t;
-  };
-  auto unsplitTriangles = [&](std::size_t c) {
-    std::uint32_t t = 0;
-    for (std::uint32_t i = in.offsets[c]; i < in.offsets[c + 1]; ++i) t += !(in.refs[i] & gridref::kSphereBit);
-    return t + (t & 1);
-  };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      LeafTriangleCounts* counts = blocks ? &nestedCounts.local() : nullptr;
-                      for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const NestedLeaves& nested = nestedLeaves[k];
-                        const std::size_t first = out.top[crowded[k]].firstLeaf;
-                        std::copy(nested.sizes.begin(), nested.sizes.end(), offsets.begin() + first);
-                        if (!counts) continue;
-                        // Fewer than 4 references, fewer than 4 triangles: no blocks.
-                        for (std::size_t j = 0, at = 0; j < nested.sizes.size(); at += nested.sizes[j], ++j)
-                          if (nested.sizes[j] >= 4) counts->add(nestedTriangles(nested, j, at));
-                      }
-                    });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
-    LeafTriangleCounts* counts = blocks ? &unsplitCounts.local() : nullptr;
-    for (std::size_t c = range.begin(); c != range.end(); ++c) {
-      GridTopCell& tc = out.top[c];
-      if (!unsplit(tc)) continue;
-      const std::uint32_t* begin = in.refs.data() + in.offsets[c];
-      const std::uint32_t* end = in.refs.data() + in.offsets[c + 1];
-      offsets[tc.firstLeaf] = pairedSize(begin, end);
-      Box box;
-      std::uint32_t t = 0;
-      for (const std::uint32_t* r = begin; r != end; ++r) {
-        const Box b = primitiveBox(in, *r);
-        box.extend(b.lo - margin);
-        box.extend(b.hi + margin);
-        t += !(*r & gridref::kSphereBit);
-      }
-      if (counts) counts->add(t + (t & 1));
-      quantizeCellBox(in, frame, c, box, tc);
+  // Crowded cell k's nested grid: its resolution, its leaves and its box; false when it stays
+  // unsplit after all.
+  bool nestCell(std::size_t k, BinScratch& scratch) {
+    const std::size_t c = m_crowded[k];
+    GridResolution sub =
+        autoResolution(Box{Vec3(0), m_in.cellSize}, refCount(m_in, c), m_settings.nestedLambda, kMaxNestedPerAxis);
+    if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) return false;
+    const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
+    Box box;
+    const Binned binned = binNestedCell(m_in, c, n, kMaxNestedGrowth * refCount(m_in, c), m_margin, m_arenas.local(),
+                                        scratch, m_nestedLeaves[k], box);
+    if (binned != Binned::kDone) {
+      // Past the growth cap at the first resolution, or likely to be (rare but for long
+      // primitives): the cap's estimate alone, then the binning at what it leaves.
+      if (binned == Binned::kOverCap) sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
+      scratch.boxes.clear();
+      for (std::uint32_t i = m_in.offsets[c]; i < m_in.offsets[c + 1]; ++i)
+        scratch.boxes.push_back(primitiveBox(m_in, m_in.refs[i]));
+      sub = capNestedGrowth(m_in, c, sub, scratch.boxes);
+      if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) return false;
+      const std::uint8_t m[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
+      box = Box{};
+      binNestedCell(m_in, c, m, std::size_t(-1), m_margin, m_arenas.local(), scratch, m_nestedLeaves[k], box);
     }
-  });
-  std::size_t total = 0;
-  for (std::size_t l = 0; l < leaves; ++l) {
-    const std::size_t n = offsets[l];
-    offsets[l] = std::uint32_t(total);
-    total += n;
-    if (total > 0xffffffffu)
-      throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", in.res.str()));
+    GridTopCell& tc = m_out.top[c];
+    tc.n[0] = std::uint8_t(sub.nx);
+    tc.n[1] = std::uint8_t(sub.ny);
+    tc.n[2] = std::uint8_t(sub.nz);
+    quantizeCellBox(m_in, m_frame, c, box, tc);
+    return true;
   }
-  offsets[leaves] = std::uint32_t(total);
-  const std::size_t used = twoLevelMemoryBytes(cells, leaves, total);
-  if (used > settings.memoryLimitBytes) return std::nullopt;
 
-  // The blocks are planned before the references are laid out, so that each reference is copied
-  // once, to its place after any blocked leaf's two words: addLeafBlocks() after the level had
-  // copied every reference a second time, into fresh memory (teapot_size125: 20 MB, some 0.05 s).
-  if (blocks) {
+  // Each top cell's first leaf: the leaves, numbered cell after cell. Throws past 2^32.
+  std::size_t numberLeaves() {
+    BulkVector<GridTopCell>& top = m_out.top;
+    const std::size_t cells = m_cells;
+    std::size_t leaves = 0, nestedGrids = 0;
+    for (std::size_t c = 0; c < cells; ++c) {
+      const std::size_t n = std::size_t(top[c].n[0]) * top[c].n[1] * top[c].n[2];
+      top[c].firstLeaf = std::uint32_t(leaves);
+      leaves += n;
+      nestedGrids += n > 1;
+      if (leaves >= 0xffffffffu)
+        throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 cells", m_in.res.str()));
+    }
+    m_out.nestedGrids = nestedGrids;
+    return leaves;
+  }
+
+  // Per leaf its size first, in the offsets (every leaf belongs to one occupied cell, which
+  // writes it); with blocks, the leaves' triangle counts (padded to pairs, as laid out) summed.
+  void sizeNestedLeaves(std::size_t leaves) {
+    m_out.leafOffsets.resize(leaves + 1);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_crowded.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        LeafTriangleCounts* counts = m_blocks ? &m_nestedCounts.local() : nullptr;
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          const NestedLeaves& nested = m_nestedLeaves[k];
+                          const std::size_t first = m_out.top[m_crowded[k]].firstLeaf;
+                          std::copy(nested.sizes.begin(), nested.sizes.end(), m_out.leafOffsets.begin() + first);
+                          if (!counts) continue;
+                          // Fewer than 4 references, fewer than 4 triangles: no blocks.
+                          for (std::size_t j = 0, at = 0; j < nested.sizes.size(); at += nested.sizes[j], ++j)
+                            if (nested.sizes[j] >= 4) counts->add(nestedTriangles(nested, j, at));
+                        }
+                      });
+  }
+
+  // The unsplit cells' leaf sizes, as sizeNestedLeaves() writes the nested ones, and their boxes.
+  void sizeUnsplitLeaves() {
+    BulkVector<std::uint32_t>& offsets = m_out.leafOffsets;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_cells, 1024),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        LeafTriangleCounts* counts = m_blocks ? &m_unsplitCounts.local() : nullptr;
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                          GridTopCell& tc = m_out.top[c];
+                          if (!unsplit(tc)) continue;
+                          const std::uint32_t* begin = m_in.refs.data() + m_in.offsets[c];
+                          const std::uint32_t* end = m_in.refs.data() + m_in.offsets[c + 1];
+                          offsets[tc.firstLeaf] = pairedSize(begin, end);
+                          Box box;
+                          std::uint32_t t = 0;
+                          for (const std::uint32_t* r = begin; r != end; ++r) {
+                            const Box b = primitiveBox(m_in, *r);
+                            box.extend(b.lo - m_margin);
+                            box.extend(b.hi + m_margin);
+                            t += !(*r & gridref::kSphereBit);
+                          }
+                          if (counts) counts->add(t + (t & 1));
+                          quantizeCellBox(m_in, m_frame, c, box, tc);
+                        }
+                      });
+  }
+
+  // The leaves' sizes become their start offsets; returns the references in all. Throws past 2^32.
+  std::size_t leafStarts(std::size_t leaves) {
+    BulkVector<std::uint32_t>& offsets = m_out.leafOffsets;
+    std::size_t total = 0;
+    for (std::size_t l = 0; l < leaves; ++l) {
+      const std::size_t n = offsets[l];
+      offsets[l] = std::uint32_t(total);
+      total += n;
+      if (total > 0xffffffffu)
+        throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", m_in.res.str()));
+    }
+    offsets[leaves] = std::uint32_t(total);
+    return total;
+  }
+
+  void planBlocks(std::size_t refs, std::size_t byteLimit) {
     LeafTriangleCounts counts;
-    nestedCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
-    unsplitCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
-    out.blocks = planLeafBlocks(counts, total, settings.memoryLimitBytes - used);
+    m_nestedCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
+    m_unsplitCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });
+    m_out.blocks = planLeafBlocks(counts, refs, byteLimit);
   }
-  const bool blocked = !out.blocks.quads.empty();
-  out.leafRefs.resize(total + 2 * out.blocks.blockedLeaves);  // every reference written below
+
   // The leaves the plan serves, found again where their triangles are counted (a leaf holds no
   // more triangles than references; a kind of leaf whose largest count is below the threshold
   // is not looked at), in order.
-  std::vector<BlockedLeaf> blockedLeaves;
-  if (blocked) {
-    const std::uint32_t least = out.blocks.minTriangles;
+  std::vector<BlockedLeaf> findBlockedLeaves() {
+    const BulkVector<std::uint32_t>& offsets = m_out.leafOffsets;
+    const std::uint32_t least = m_out.blocks.minTriangles;
     auto most = [](tbb::enumerable_thread_specific<LeafTriangleCounts>& parts) {
       std::uint32_t m = 0;
       parts.combine_each([&](const LeafTriangleCounts& part) { m = std::max(m, part.most); });
       return m;
     };
-    const std::size_t crowdedToSearch = most(nestedCounts) >= least ? crowded.size() : 0;
-    const std::size_t cellsToSearch = most(unsplitCounts) >= least ? cells : 0;
+    const std::size_t crowdedToSearch = most(m_nestedCounts) >= least ? m_crowded.size() : 0;
+    const std::size_t cellsToSearch = most(m_unsplitCounts) >= least ? m_cells : 0;
     tbb::enumerable_thread_specific<std::vector<BlockedLeaf>> found;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowdedToSearch, 64),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                          const NestedLeaves& nested = nestedLeaves[k];
-                          const std::size_t first = out.top[crowded[k]].firstLeaf;
+                          const NestedLeaves& nested = m_nestedLeaves[k];
+                          const std::size_t first = m_out.top[m_crowded[k]].firstLeaf;
                           for (std::size_t j = 0, at = 0; j < nested.sizes.size(); at += nested.sizes[j], ++j) {
                             if (nested.sizes[j] < least) continue;
                             const std::uint32_t t = nestedTriangles(nested, j, at);
@@ -361,50 +433,75 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cellsToSearch, 1024),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t c = range.begin(); c != range.end(); ++c) {
-                          const std::uint32_t l = out.top[c].firstLeaf;
-                          if (!unsplit(out.top[c]) || offsets[l + 1] - offsets[l] < least) continue;
-                          const std::uint32_t t = unsplitTriangles(c);
+                          const std::uint32_t l = m_out.top[c].firstLeaf;
+                          if (!unsplit(m_out.top[c]) || offsets[l + 1] - offsets[l] < least) continue;
+                          const std::uint32_t t = unsplitTriangles(m_in, c);
                           if (t >= least) found.local().push_back({l, t / 4});
                         }
                       });
-    blockedLeaves.reserve(out.blocks.blockedLeaves);
+    std::vector<BlockedLeaf> blockedLeaves;
+    blockedLeaves.reserve(m_out.blocks.blockedLeaves);
     found.combine_each([&](const std::vector<BlockedLeaf>& part) {
       blockedLeaves.insert(blockedLeaves.end(), part.begin(), part.end());
     });
     std::sort(blockedLeaves.begin(), blockedLeaves.end(),
               [](const BlockedLeaf& x, const BlockedLeaf& y) { return x.leaf < y.leaf; });
-    shiftLeafOffsets(blockedLeaves, offsets);
+    return blockedLeaves;
   }
+
   // Where leaf l's references go: after its two words if it has blocks.
-  auto place = [&](std::size_t l) {
-    return out.leafRefs.data() + (offsets[l] & gridleaf::kOffsetMask) + (offsets[l] & gridleaf::kBlocked ? 2 : 0);
-  };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t c = range.begin(); c != range.end(); ++c)
-      if (unsplit(out.top[c]))
-        copyPairedLeaf(in.refs.data() + in.offsets[c], in.refs.data() + in.offsets[c + 1], place(out.top[c].firstLeaf));
-  });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, crowded.size(), 64),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const auto [sizes, refs, spheres] = nestedLeaves[k];
-                        const std::size_t first = out.top[crowded[k]].firstLeaf, n = sizes.size();
-                        if (n == 0) continue;  // unsplit after all
-                        // In one piece unless a leaf of the cell has words of its own.
-                        const std::size_t from = offsets[first] & gridleaf::kOffsetMask;
-                        if ((offsets[first + n] & gridleaf::kOffsetMask) - from == refs.size()) {
-                          std::copy(refs.begin(), refs.end(), out.leafRefs.begin() + from);
-                          continue;
-                        }
-                        for (std::size_t j = 0, at = 0; j < n; at += sizes[j], ++j)
-                          std::copy(refs.begin() + at, refs.begin() + at + sizes[j], place(first + j));
-                      }
-                    });
-  if (blocked) {
-    writeLeafBlockWords(blockedLeaves, offsets, out.leafRefs);
-    fillLeafBlocks(in.triangles, offsets, out.leafRefs, out.blocks);
+  std::uint32_t* place(std::size_t l) {
+    const BulkVector<std::uint32_t>& offsets = m_out.leafOffsets;
+    return m_out.leafRefs.data() + (offsets[l] & gridleaf::kOffsetMask) + (offsets[l] & gridleaf::kBlocked ? 2 : 0);
   }
-  return out;
+
+  void copyUnsplitLeaves() {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_cells, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c)
+                          if (unsplit(m_out.top[c]))
+                            copyPairedLeaf(m_in.refs.data() + m_in.offsets[c], m_in.refs.data() + m_in.offsets[c + 1],
+                                           place(m_out.top[c].firstLeaf));
+                      });
+  }
+
+  void copyNestedLeaves() {
+    const BulkVector<std::uint32_t>& offsets = m_out.leafOffsets;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_crowded.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          const auto [sizes, refs, spheres] = m_nestedLeaves[k];
+                          const std::size_t first = m_out.top[m_crowded[k]].firstLeaf, n = sizes.size();
+                          if (n == 0) continue;  // unsplit after all
+                          // In one piece unless a leaf of the cell has words of its own.
+                          const std::size_t from = offsets[first] & gridleaf::kOffsetMask;
+                          if ((offsets[first + n] & gridleaf::kOffsetMask) - from == refs.size()) {
+                            std::copy(refs.begin(), refs.end(), m_out.leafRefs.begin() + from);
+                            continue;
+                          }
+                          for (std::size_t j = 0, at = 0; j < n; at += sizes[j], ++j)
+                            std::copy(refs.begin() + at, refs.begin() + at + sizes[j], place(first + j));
+                        }
+                      });
+  }
+
+  const TopBinning& m_in;
+  const GridSettings& m_settings;
+  const bool m_nest, m_blocks;
+  const std::size_t m_cells;
+  const CellBoxFrame m_frame;
+  const Vec3 m_margin;
+  LeafLevel m_out;
+  std::vector<std::uint32_t> m_crowded;                 // the top cells to nest
+  std::vector<NestedLeaves> m_nestedLeaves;             // per crowded cell; empty if it stays unsplit
+  tbb::enumerable_thread_specific<LeafArena> m_arenas;  // what m_nestedLeaves point into
+  tbb::enumerable_thread_specific<LeafTriangleCounts> m_nestedCounts, m_unsplitCounts;
+};
+
+}  // namespace
+
+std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings& settings, bool nest, bool blocks) {
+  return LeafLevelBuilder(in, settings, nest, blocks).build();
 }
 
 }  // namespace raygrid
