@@ -9,7 +9,7 @@
 //           fresh memory as a build's arrays are; its order within a cell is not deterministic,
 //           so a real build, which must be, costs more than this;
 //   raygrid Grid::build at the automatic resolution, which the floor uses too.
-// It states the 50 ns per primitive against what cannot be avoided: see
+// It sets the 50 ns per primitive aimed at against what cannot be avoided: see
 // docs/performance.md, "Build time".
 #include <algorithm>
 #include <atomic>

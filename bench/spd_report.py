@@ -17,7 +17,7 @@ import sys
 
 FAMILIES = ["teapot", "tetra", "balls"]
 # The size each SPD program writes by default (../shared/scenes/spd/README.md): the set the
-# issue's bar is stated on. The other sizes show how each family scales.
+# targets are stated on. The other sizes show how each family scales.
 DEFAULT_SIZES = {"balls_size4", "gears_size4", "mount_size6", "rings_size7", "teapot_size6", "tetra_size6",
                  "tree_size11"}
 

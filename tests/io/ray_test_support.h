@@ -1,4 +1,4 @@
-// Helpers shared by the .ray reader tests: a scratch folder for scenes written at run time and
+// What the .ray reader tests share: a scratch folder for scenes written at run time and
 // a way to catch the reader's error message.
 #pragma once
 

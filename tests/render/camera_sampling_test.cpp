@@ -1,4 +1,4 @@
-// The camera formula of the issue for non-square images, the depth limit of ray trees, and
+// The camera formula for non-square images, the depth limit of ray trees, and
 // antialiasing: jittered Gaussian-weighted samples soften edges that one centre sample leaves hard.
 #include <gtest/gtest.h>
 

@@ -170,7 +170,7 @@ TEST(Renderer, FirstPassCoversEveryPixel) {
 }
 
 TEST(Renderer, LitPlaneFortyKilometresAwayHasNoSpeckles) {
-  // The seed's stippling: a fixed epsilon fails far from the origin. Plane y = 40000 (40 km),
+  // Stippling: a fixed epsilon fails far from the origin. Plane y = 40000 (40 km),
   // light 0.25 above it, camera 3 units above: every pixel must be lit, and smoothly.
   SceneDesc d;
   d.materials.push_back(diffuseOnly({1, 1, 1}));

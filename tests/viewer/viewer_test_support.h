@@ -1,4 +1,4 @@
-// Helpers shared by the viewer's window tests: a two-colour scene whose views are disjoint,
+// What the viewer's window tests share: a two-colour scene whose views are disjoint,
 // running commands under Xvfb, and reading the frames and index that --dump-frames writes.
 #pragma once
 

@@ -137,8 +137,8 @@ class Binner {
   }
 
  private:
-  // Up to this many cells the exact test costs less than setting up the sieve: callgrind on
-  // tetra_size8 counted fewer build instructions at 2 than at 8.
+  // Up to this many cells the exact test costs less than setting up the sieve (docs/grid.md,
+  // "Build: levers tried").
   static constexpr std::size_t kExactTestsUpTo = 2;
   static constexpr int kShortRow = 3;
 

@@ -275,8 +275,8 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
         0xffffffffu);
     // The count pass also logs each primitive's cells, and the fill pass replays the log instead
     // of binning again: the overlap tests are most of either pass. Each chunk of primitives logs
-    // into a vector of its own, as long as it is: sizing shared stretches in advance took a pass
-    // of its own over every primitive's box (3 % of teapot_size125's build instructions). When
+    // into a vector of its own, as long as it is: sizing shared stretches in advance would take a
+    // pass of its own over every primitive's box (docs/grid.md, "Build: levers tried"). When
     // the log and the references together pass the references' share of the memory limit (huge
     // boxes at a fine resolution), or the grid has more than 2^31 cells (bit 31 is the marker),
     // the fill pass bins again instead.

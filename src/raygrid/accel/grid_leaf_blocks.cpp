@@ -126,8 +126,8 @@ LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::ui
                          BulkVector<std::uint32_t>& leafRefs, std::size_t byteLimit) {
   if (leafOffsets.size() < 2) return {};
   const std::size_t leaves = leafOffsets.size() - 1;
-  // Per leaf its triangles. Every array here is a BulkVector written whole by the loops: on
-  // teapot_size125 (3 million leaves) zero-filled small pages cost more than all the rest.
+  // Per leaf its triangles. Every array here is a BulkVector written whole by the loops: over
+  // millions of leaves, zero-filled small pages cost more than all the rest.
   BulkVector<std::uint32_t> tris(leaves);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, kLeafGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {

@@ -38,7 +38,7 @@ LeafBlocks planLeafBlocks(std::span<const std::uint32_t> tris, std::size_t refs,
 
 // What planLeafBlocks() reads of the leaves' triangle counts: per count from 4 up (the last
 // bucket gathering every larger one) the leaves and their blocks. Summed as the leaves are laid
-// out, it spares the builder a count per leaf (tetra_size10: 14 MB, for no block at all).
+// out, it spares the builder a count per leaf, 4 bytes a leaf even where no leaf gets a block.
 struct LeafTriangleCounts {
   static constexpr std::uint32_t kBuckets = 1024;
   std::vector<std::size_t> leaves = std::vector<std::size_t>(kBuckets + 1, 0);
@@ -75,7 +75,7 @@ void layOutLeafBlocks(std::span<const std::uint32_t> tris, const LeafBlocks& blo
                       std::span<std::uint32_t> refs);
 // layOutLeafBlocks() in two steps for the blocked leaves (in order), so that the words can be
 // written after the references, once parallel copies have brought the references' fresh pages in
-// (a serial first touch of them cost teapot_size125 some 5 % of its build): the offsets shifted
+// (a serial first touch faults them in on one thread: docs/grid.md, "Build"): the offsets shifted
 // and marked, then the words.
 void shiftLeafOffsets(std::span<const BlockedLeaf> blocked, std::span<std::uint32_t> offsets);
 void writeLeafBlockWords(std::span<const BlockedLeaf> blocked, std::span<const std::uint32_t> offsets,
@@ -85,8 +85,8 @@ void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::ui
                     std::span<const std::uint32_t> refs, LeafBlocks& blocks);
 
 // What the blocks may take: at most kMaxBlockBudget (the blocks copy the triangles they cover,
-// and measured on the SPD scenes, copies beyond the caches' reach cost more than the gathers
-// they save), never more than byteLimit (the grid's own memory limit, minus what the rest of it
+// and copies beyond the caches' reach cost more than the gathers they save: docs/grid.md,
+// "Build", Blocks), never more than byteLimit (the grid's own memory limit, minus what the rest of it
 // takes). The environment variable RAYGRID_BLOCK_MIB replaces
 // the 4 MiB, for measuring the trade.
 constexpr std::size_t kMaxBlockBudget = std::size_t(4) << 20;

@@ -47,9 +47,9 @@ Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
 
 // Long primitives (the thin facets of a tessellated cylinder) lie in many nested cells each. A
 // nested grid whose references, counted by their bounding boxes, would pass kMaxNestedGrowth
-// times the cell's own is coarsened, every axis halved, until it does not: on rings_size7 the
-// uncapped grids took 7 references per top-level one, 150 MiB and a 5.5 s build; capped at 16,
-// 2.2 references, 45 MiB and 1.3 s, for 15 % slower rays (docs/grid.md). `boxes` are the cell's
+// times the cell's own is coarsened, every axis halved, until it does not: uncapped, long facets
+// multiply the level's references, memory and build time far beyond what the rays gain
+// (docs/grid.md, "Build: levers tried"). `boxes` are the cell's
 // references' bounding boxes, in order: the cells that get here are those the cap coarsens, often
 // more than once, and the boxes, per-thread scratch, are taken once for all the halvings.
 GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResolution sub, std::span<const Box> boxes) {
@@ -67,8 +67,8 @@ GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResoluti
 }
 
 // Where a thread keeps the leaves of the nested cells it bins until they are laid out: blocks of
-// huge pages, filled one after the other. Per-cell vectors had cost a malloc each and a fault per
-// fresh 4 KiB page (some 10 µs on the VM measured; rings_size7's cells hold 39 MB).
+// huge pages, filled one after the other. Per-cell vectors would cost a malloc each and a fault per
+// fresh 4 KiB page (scene/bulk_allocator.h).
 class LeafArena {
  public:
   std::span<std::uint32_t> take(std::size_t n) {
@@ -108,13 +108,12 @@ struct BinScratch {
 // so that the growth cap's estimate costs no pass of its own at the resolution most cells keep:
 // past `cap` the cell gives up before taking any room (kOverCap). So does it, without knowing
 // (kGaveUp), when the sum outruns the cap's pace (cap / references per reference, allowing 8
-// references' worth from the start): binning a cell that the cap then coarsens is wasted
-// (rings_size7's long facets: 26 % more build instructions when only the cap stopped it), and
-// the cap's own estimate costs far less than the binning.
+// references' worth from the start): binning a cell that the cap then coarsens is wasted, and
+// the cap's own estimate costs far less than the binning (docs/grid.md, "Build: levers tried").
 //
-// Everything it calls is inlined (flatten): the binner's per-reference helpers are the nested
+// Everything it calls is inlined (flatten): the binner's per-reference functions are the nested
 // level's inner loop, and left to itself the compiler kept some of them calls as this file grew
-// (callgrind: teapot_size50 -1.7 %, rings_size7 -1.9 % of the build's instructions with it).
+// (docs/grid.md, "Build: levers tried").
 enum class Binned { kDone, kOverCap, kGaveUp };
 [[gnu::flatten]] Binned binNestedCell(const TopBinning& in, std::size_t c, const std::uint8_t n[3], std::size_t cap,
                                       const Vec3& margin, LeafArena& arena, BinScratch& scratch, NestedLeaves& leaves,
@@ -322,8 +321,8 @@ std::optional<LeafLevel> buildLeafLevel(const TopBinning& in, const GridSettings
   if (used > settings.memoryLimitBytes) return std::nullopt;
 
   // The blocks are planned before the references are laid out, so that each reference is copied
-  // once, to its place after any blocked leaf's two words: addLeafBlocks() after the level had
-  // copied every reference a second time, into fresh memory (teapot_size125: 20 MB, some 0.05 s).
+  // once, to its place after any blocked leaf's two words: addLeafBlocks() after the level copies
+  // every reference a second time, into fresh memory.
   if (blocks) {
     LeafTriangleCounts counts;
     nestedCounts.combine_each([&](const LeafTriangleCounts& part) { counts.merge(part); });

@@ -33,24 +33,22 @@ bool packetLanesAvx() {
   return avx;
 }
 
-// The widest frustum, in cells of a slice at either end, that a packet is walked together with.
-// Measured (callgrind, 512², tetra 6, teapot 6, mount 6): 4, 8 and 16 within 3 % on primary rays;
-// on shadow rays 16 cost tetra 6 11 % more than 8 and 4 cost teapot and mount 2–3 % more.
+// The widest frustum, in cells of a slice at either end, that a packet is walked together with:
+// a wider one costs shadow rays more cells than their rays share, a narrower one splits packets
+// that would share them (docs/performance.md, "Levers tried").
 constexpr int kPacketMaxCells = 8;
 // The most slices apart that a packet's rays may start (shadow rays leave surfaces at different
-// depths, and the frustum covers each ray's line from the first start on). Measured as above: 1
-// took tetra 6's shadow rays from 2,065 to 1,821 instructions a ray (0: 1,783, but primary rays
-// 3–10 % more), the others within 1 %.
+// depths, and the frustum covers each ray's line from the first start on): one slice sends the
+// staggered shadow packets ray by ray and keeps the primary ones together (docs/performance.md,
+// "Levers tried").
 constexpr int kPacketMaxStagger = 1;
 // At most this many rays meeting an unsplit cell's box test its leaf ray by ray, as single rays
 // do (four triangles a test in its blocks, two in pairs), rather than one triangle against lanes
-// mostly empty. Measured as above: 2 took tetra 6's primary rays from 1,101 to 1,049 instructions,
-// mount 6 and gears 4 2 % fewer, teapot 6 1 %; 3 cost gears 4 1 % more than 2.
+// mostly empty (docs/performance.md, "Levers tried").
 constexpr int kFewRays = 2;
-// The widest spread of a packet's origins, in cells on any axis, before its plan: wider ones go
-// ray by ray at once. Measured as above on shadow rays (primary rays share their origin): 0.5 took
-// tetra 6 from 1,831 to 1,606 instructions a ray, gears 4 from 1,409 to 1,307, mount 6 and teapot 6
-// 1–2 % (1 cell: 1,654 and 1,313; 0.25: teapot 6 +6 %).
+// The widest spread of a packet's origins, in cells on any axis, before its plan: wider ones
+// (shadow rays leaving different surfaces) go ray by ray at once, for a few instructions rather
+// than the whole plan (docs/performance.md, "Levers tried").
 constexpr double kMaxOriginSpread = 0.5;
 
 // What the packet walk reads of the grid; Grid fills it (its members are private).

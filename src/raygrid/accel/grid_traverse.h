@@ -104,7 +104,7 @@ struct WalkLevel {
 // scalars, one copy of the stepping code per axis, so that nothing is indexed by a run-time
 // axis and the compiler keeps the loop in registers. (A branch-free choice of the axis, with
 // the state indexed by it, measured faster for incoherent secondary rays but slower for primary
-// and shadow rays, whose steps the branch predictor follows.)
+// and shadow rays, whose steps the branch predictor follows: docs/performance.md, "Levers tried".)
 template <bool kSkipEmpty, class Visitor>
 bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double org[3], const double dir[3],
                const double inv[3], double t0, double t1, Visitor& visit) {
@@ -192,9 +192,8 @@ bool walkCells(const WalkLevel& g, const std::uint8_t* distance, const double or
 // The walk over the top level: the slab clip of Box::clip with the same arithmetic (the same
 // reciprocal, the same NaN rule), then the cells from the ray's entry to its exit or tmax.
 // intersect and occluded, its only callers, have already turned away a tmax that is not
-// positive and a ray that is not finite. Forced inline: once the packets' visitors moved to a
-// header of their own GCC stopped inlining it into both callers, which cost the single rays 3 %
-// of their traversal instructions (callgrind, tetra 6); inlined, they are back to what they were.
+// positive and a ray that is not finite. Forced inline: GCC does not inline it into both callers
+// by itself, and the single rays then pay for the call (docs/performance.md, "Levers tried").
 template <class Visitor>
 [[gnu::always_inline]] inline void Grid::walk(const Ray& r, double tmax, Visitor& visit) const {
   if (m_topRefs == 0) return;

@@ -17,9 +17,8 @@ namespace raygrid::gridvisit {
 // every cell. A leaf holds its triangles first, an even number of them (grid_leaf_pairs.h: an odd
 // run repeats its last triangle), so they go two at a time through the SSE2 test with no scalar
 // test and no branch for an odd one out; then its spheres. Only spheres go through the mailbox:
-// two triangles are cheaper to test again than to look up (measured: fewer instructions and
-// branch misses, faster on every SPD scene tried, the thin facets of rings included), and a
-// repeated test cannot change the answer.
+// two triangles are cheaper to test again than to look up (docs/grid.md, "Traversal", Mailbox),
+// and a repeated test cannot change the answer.
 template <class Derived>
 struct CellVisitor {
   CellVisitor(const Grid::Leaves& l, const Triangle* tr, const Sphere* sp, const Ray& r, double tm)

@@ -140,8 +140,8 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
 
 void putWidestCornerFirst(SceneDesc& desc) {
   // Only narrow corners are moved: relabelling also changes which edge Möller–Trumbore tests as
-  // u + v <= 1, and on a large quad's diagonal that opens cracks of its own (with every triangle
-  // of rings relabelled, 13 of 512² eye rays went through its floor in raygrid and 39 disagreed).
+  // u + v <= 1, and on a large quad's diagonal that opens cracks of its own (docs/performance.md,
+  // "Levers tried").
   constexpr double kNarrowSine = 1.0 / 16;
   const auto sineAt = [](const TriangleDesc& t, int k) {
     const Vec3 a = t.v[(k + 1) % 3].position - t.v[k].position, b = t.v[(k + 2) % 3].position - t.v[k].position;

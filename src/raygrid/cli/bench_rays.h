@@ -56,7 +56,7 @@ void roundGeometryToFloat(SceneDesc& desc);
 // vertex 0 becomes the corner whose angle has the largest sine. Embree's float Möller–Trumbore
 // takes the face normal as the cross product of the two edges at vertex 0; at the 0.4° corner of
 // a cylinder facet that product loses 7 bits to cancellation and t moves by up to 1e-6 of the
-// facet's length (rings: 0.09 % of secondary rays beyond the 1e-4 rule). raygrid's double test
+// facet's length (docs/performance.md, "Agreement"). raygrid's double test
 // gives the same answer either way, to rounding.
 void putWidestCornerFirst(SceneDesc& desc);
 

@@ -12,7 +12,7 @@ namespace raygrid {
 // Hit points are reconstructed on the surface (barycentrics, sphere reprojection, plane
 // projection), so their error is a few ulps of their largest coordinate. The push is 2^-32 of
 // that magnitude (~2·10⁷ ulps in double), far above the error and far below any feature size
-// that matters: 40 km from the origin it is 10 µm. A fixed epsilon (the seed's stippling) is
+// that matters: 40 km from the origin it is 10 µm. A fixed epsilon (surfaces stippled by self-hits) is
 // wrong at one scale or another; this one scales with the coordinates.
 constexpr double kRayOffsetRelative = 0x1.0p-32;
 

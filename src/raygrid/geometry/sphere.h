@@ -22,8 +22,9 @@ struct Sphere {
   // An open cone or cylinder (an NFF `c` read exactly) rides in the same slot: the grid, the World
   // and the Embree peer handle their second kind of primitive alike, and each function here
   // dispatches on `cone`. Its nine numbers are kept in inv's nine slots (an ellipsoid's, unused by a
-  // cone): a Cone member beside them made every Sphere 264 bytes instead of 184, and balls 6's rays
-  // 2-14 % slower. center is then the cone's box centre and radius its larger radius.
+  // cone): a Cone member beside them would make every Sphere larger and sphere scenes' rays slower
+  // (docs/performance.md, "Levers tried"). center is then the cone's box centre and radius its
+  // larger radius.
   void setCone(const Cone& c) {
     cone = true;
     ellipsoid = false;
@@ -81,9 +82,8 @@ struct Sphere {
   }
 };
 
-// A cone's test out of line: inlined into every sphere test, it cost sphere scenes 4-6 % more
-// instructions in the grid's loops though no sphere takes it; out of line, the check costs 1-2 %
-// (callgrind, balls 4, the bench's timed loops).
+// A cone's test out of line: inlined into every sphere test, it costs sphere scenes instructions
+// in the grid's loops though no sphere takes it (docs/performance.md, "Levers tried").
 [[gnu::noinline]] inline bool intersectConeOf(const Sphere& s, const Ray& r, double tmin, double tmax, double& t) {
   return intersectCone(s.coneSide(), r, tmin, tmax, t);
 }

@@ -79,7 +79,7 @@ class RayFileParser {
   void warn(const RayToken& at, const std::string& message);
   SourceLocation locate(const RayToken& at) const;
 
-  // Argument helpers. numbers() parses every argument of cmd as a finite number.
+  // Argument accessors. numbers() parses every argument of cmd as a finite number.
   const RayToken& keywordOf(const RayCommand& cmd) const { return m_tokens->at(cmd.keyword); }
   const RayToken& arg(const RayCommand& cmd, std::size_t i) const { return m_tokens->at(cmd.firstArg + i); }
   double number(const RayToken& t) const;

@@ -1,4 +1,4 @@
-// The ray queue of the seed: every ray carries its pixel, the fraction of the pixel's colour it
+// The ray queue: every ray carries its pixel, the fraction of the pixel's colour it
 // computes (its weight), its depth and random stream; rendering is popping rays until empty.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Everything that controls a render besides the scene and the camera.
-// Defaults are the seed's: 16 jittered samples per pixel, Gaussian weights, depth 5.
+// Defaults: 16 jittered samples per pixel, Gaussian weights, depth 5.
 #pragma once
 
 #include <cstdint>

@@ -18,9 +18,9 @@
 
 namespace raygrid {
 
-// Blocks from 2 MiB up are 2 MiB aligned and advised MADV_HUGEPAGE: on the VM this was measured
-// on, fresh 4 KiB pages cost ~10 µs each to fault in (2.7 ms per MiB, far more than all the
-// arithmetic of the World's build), huge pages 0.1–1 ms per MiB. Smaller blocks: small
+// Blocks from 2 MiB up are 2 MiB aligned and advised MADV_HUGEPAGE: faulting fresh 4 KiB pages in
+// costs far more than all the arithmetic of the World's build, huge pages a fraction of that
+// (docs/grid.md, "Build"). Smaller blocks: small
 // pages, aligned as T asks (the leaf blocks are loaded 32 bytes at a time).
 //
 // resize() leaves elements of trivially copyable, trivially destructible types (implicit-lifetime
@@ -91,7 +91,8 @@ template <class T, bool kHugePages = true>
 using BulkVector = std::vector<T, BulkAllocator<T, kHugePages>>;
 
 // The scene's long lists (a million triangles is 200 MB of TriangleDesc): huge pages, elements
-// constructed as usual. Faulting in fresh small pages was half of teapot_size125's parse.
+// constructed as usual. Faulting in fresh small pages would be half of a large scene's parse
+// (docs/formats.md, "Errors and speed").
 template <class T>
 using SceneVector = std::vector<T, BulkAllocator<T, true, false>>;
 
