@@ -5,21 +5,20 @@
 #include <bit>
 #include <cstdint>
 
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_traverse.h"
-#include "raygrid/accel/grid_triangle_pair.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/walk.h"
+#include "raygrid/geometry/triangle_pair.h"
 
 namespace raygrid::gridvisit {
 
 // What both queries share: the data they read, their counters and mailbox, and the loop over a
 // leaf cell's references. Derived supplies test(ref) for spheres and testPair(a, b) for two
 // triangles, each returning true when the walk may stop at once, and mayStop(tExit), asked after
-// every cell. A leaf holds its triangles first, an even number of them (grid_leaf_pairs.h: an odd
+// every cell. A leaf holds its triangles first, an even number of them (leaf_pairs.h: an odd
 // run repeats its last triangle), so they go two at a time through the SSE2 test with no scalar
 // test and no branch for an odd one out; then its spheres. Only spheres go through the mailbox:
-// two triangles are cheaper to test again than to look up (measured: fewer instructions and
-// branch misses, faster on every SPD scene tried, the thin facets of rings included), and a
-// repeated test cannot change the answer.
+// two triangles are cheaper to test again than to look up (docs/grid.md, "Traversal", Mailbox),
+// and a repeated test cannot change the answer.
 template <class Derived>
 struct CellVisitor {
   CellVisitor(const Grid::Leaves& l, const Triangle* tr, const Sphere* sp, const Ray& r, double tm)

@@ -9,13 +9,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include "grid_test_scenes.h"
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_binner.h"
-#include "raygrid/accel/grid_cell_bounds.h"
-#include "raygrid/accel/grid_leaf_blocks.h"
-#include "raygrid/accel/grid_leaf_pairs.h"
-#include "raygrid/accel/grid_nested.h"
+#include "test_scenes.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/build_binner.h"
+#include "raygrid/accel/grid/build_cell_bounds.h"
+#include "raygrid/accel/grid/leaf_blocks.h"
+#include "raygrid/accel/grid/leaf_pairs.h"
+#include "raygrid/accel/grid/build_nested.h"
 #include "raygrid/accel/world.h"
 
 namespace raygrid {
@@ -571,7 +571,7 @@ TEST(GridLeafLevel, LeavesAreTheExactCellsInKeyOrderPaddedToPairs) {
   }
 }
 
-// The nested level plans the leaf blocks before it lays its leaves out (grid_nested.cpp): the
+// The nested level plans the leaf blocks before it lays its leaves out (build_nested.cpp): the
 // result must be what addLeafBlocks() gives the level built without them, array for array, with
 // every crowded leaf blocked and with a memory limit that leaves room for only some of them.
 // Top cells crowded (nested) and sparse (one leaf each), leaves in one piece and broken up.
