@@ -1,4 +1,4 @@
-// Helpers shared by the command-line tests: a scratch folder per test and running the raygrid
+// Shared by the command-line tests: a scratch folder per test and running the raygrid
 // binary with its exit status, stdout and stderr captured.
 #pragma once
 
