@@ -15,3 +15,5 @@ endforeach()
 
 # The EXR tests write their inputs with OpenEXR's own writers and read its headers.
 target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)
+# The Embree oracle compares with Embree through the bench's own loops (cli/bench_trace.h).
+target_link_libraries(embree_oracle_test PRIVATE raygrid_bench_cli)

@@ -17,9 +17,14 @@ endif()
 target_include_directories(raygrid PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(raygrid PUBLIC fmt::fmt TBB::tbb Threads::Threads
                       PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+
+# The Embree peer (peer/): Embree 3 holding a World's geometry, which `raygrid bench` times raygrid
+# against and the oracle tests compare with. Only they link it: the core library knows no Embree.
 if(RAYGRID_EMBREE)
-  target_link_libraries(raygrid PUBLIC embree)
-  target_compile_definitions(raygrid PUBLIC RAYGRID_HAVE_EMBREE=1)
+  file(GLOB peer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/peer/*.cpp)
+  add_library(raygrid_embree_peer STATIC ${peer_sources})
+  target_link_libraries(raygrid_embree_peer PUBLIC raygrid embree)
+  target_compile_definitions(raygrid_embree_peer PUBLIC RAYGRID_HAVE_EMBREE=1)
 endif()
 
 # The viewer is optional: a headless build leaves it out and 'raygrid view' says so.
@@ -32,10 +37,20 @@ if(RAYGRID_VIEWER AND viewer_sources)
   target_compile_definitions(raygrid_viewer PUBLIC RAYGRID_HAVE_VIEWER=1)
 endif()
 
+# The subcommands but bench, and what they share; the bench subcommand apart, the one to link the
+# Embree peer; main.cpp and commands.cpp (runCli, which registers every subcommand) make the
+# raygrid executable (../../CMakeLists.txt).
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-list(FILTER cli_sources EXCLUDE REGEX ".*/main\\.cpp$")
+set(bench_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_command.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_trace.cpp)
+list(REMOVE_ITEM cli_sources ${bench_cli_sources} ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands.cpp)
 add_library(raygrid_cli_lib STATIC ${cli_sources})
 target_link_libraries(raygrid_cli_lib PUBLIC raygrid CLI11::CLI11)
 if(TARGET raygrid_viewer)
   target_link_libraries(raygrid_cli_lib PUBLIC raygrid_viewer)
+endif()
+add_library(raygrid_bench_cli STATIC ${bench_cli_sources})
+target_link_libraries(raygrid_bench_cli PUBLIC raygrid_cli_lib)
+if(TARGET raygrid_embree_peer)
+  target_link_libraries(raygrid_bench_cli PUBLIC raygrid_embree_peer)
 endif()

@@ -2,7 +2,7 @@
 // or on a TBB arena of n threads, writing every ray's result so that the peers can be compared.
 #pragma once
 
-#include "raygrid/accel/embree_scene.h"
+#include "raygrid/peer/embree_scene.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/cli/bench_rays.h"
 

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "grid/test_scenes.h"
-#include "raygrid/accel/embree_scene.h"
+#include "../accel/grid/test_scenes.h"
+#include "raygrid/peer/embree_scene.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"

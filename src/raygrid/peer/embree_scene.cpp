@@ -1,6 +1,6 @@
 // Embree 3 scene built from a World: triangles and spheres natively, ellipsoids, open cones and planes as
 // user geometry that calls raygrid's own double-precision tests.
-#include "raygrid/accel/embree_scene.h"
+#include "raygrid/peer/embree_scene.h"
 
 #ifdef RAYGRID_HAVE_EMBREE
 

@@ -1,5 +1,6 @@
 // Embree 3 holding exactly a World's geometry: the peer that `raygrid bench` times raygrid
-// against and the oracle the Embree tests compare World::intersect with. Only with RAYGRID_HAVE_EMBREE.
+// against and the oracle the Embree tests compare World::intersect with. Only with RAYGRID_HAVE_EMBREE,
+// which linking the raygrid_embree_peer library defines (src/raygrid/CMakeLists.txt).
 #pragma once
 
 #ifdef RAYGRID_HAVE_EMBREE
