@@ -13,12 +13,14 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "raygrid/cli/aov_output.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/progress_reporter.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/io/image_io.h"
+#include "raygrid/render/aov.h"
 #include "raygrid/render/renderer.h"
 #include "raygrid/scene/default_light.h"
 
@@ -73,8 +75,10 @@ int runRender(const RenderOptions& opt) {
   const RenderProgress done = renderer.progress();
   progress.finish(done);
 
-  Image image = renderer.snapshot();
-  saveImage(image, opt.output, ImageWriteOptions{opt.srgb});
+  Image image = isSingleRayAov(settings.aov) ? aovOutputImage(renderer, opt.output, opt.aovMax, stderr)
+                                             : renderer.snapshot();
+  // The colour map's values are meant to be shown as they are: no second encoding.
+  saveImage(image, opt.output, ImageWriteOptions{opt.srgb && !isCountAov(settings.aov)});
   if (opt.stats) {
     // The render time is the renderer's own (from the first pass to the last), not the polling
     // loop's, whose 50 ms steps would blur short renders.
@@ -100,9 +104,16 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->default_val("out.png");
   cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve (default: values as written)");
   cmd->add_option("--aov", opt->aov,
-                  "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss)")
-      ->check(CLI::IsMember({"color", "depth"}))
+                  "what to write: color; or, from one ray through each pixel's centre, depth (distance to the "
+                  "first hit, inf for a miss), cells (grid cells visited), tests (primitives tested), normal, "
+                  "albedo (diffuse times texture) or prim (primitive id as a colour). PNG and PPM show cells and "
+                  "tests through the viridis colour map; their min, max and mean go to stderr")
+      ->check(CLI::IsMember(std::vector<std::string>(aovNames().begin(), aovNames().end())))
       ->default_val("color");
+  cmd->add_option("--aov-max", opt->aovMax,
+                  "the count shown as the colour map's top for --aov cells or tests (default: the image's max), "
+                  "so that renders can share a scale")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--stats", opt->stats, "print times, rays by kind, grid and memory statistics");
   cmd->add_flag("-q,--quiet", opt->quiet, "no progress or warnings on stderr");
   cmd->callback([opt, &exitCode] {

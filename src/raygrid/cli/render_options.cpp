@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/render/aov.h"
 
 namespace raygrid {
 
@@ -26,7 +27,7 @@ RenderSettings RenderOptions::settings(const SceneDesc& desc) const {
   s.gloss = gloss;
   s.shadowRaysPerLight = shadowRays;
   s.glossyRaysPerHit = glossyRays;
-  s.aov = aov == "depth" ? Aov::Depth : Aov::Color;
+  s.aov = parseAov(aov).value_or(Aov::Color);
   return s;
 }
 

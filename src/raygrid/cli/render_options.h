@@ -26,6 +26,7 @@ struct RenderOptions {
   std::string dialect = "auto";
   int nffCones = kDefaultConeSegments;  // facets per NFF cone; 0: exact open cones
   std::string aov = "color";
+  double aovMax = 0;  // the count at the top of the cells/tests colour map; 0: the image's max
   int spp = 16;
   std::uint64_t seed = 0;
   int threads = 0;

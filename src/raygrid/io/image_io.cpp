@@ -266,6 +266,11 @@ void checkOutputPath(const std::string& path) {
     fail(path, "the folder '" + folder.string() + "' does not exist");
 }
 
+bool isEightBitImagePath(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".png" || ext == ".ppm";
+}
+
 void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options) {
   checkOutputPath(path);
   const std::string ext = lowerExtension(path);

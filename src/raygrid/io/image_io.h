@@ -36,6 +36,9 @@ void saveImage(const Image& image, const std::string& path, const ImageWriteOpti
 // command can refuse a bad output path before spending time on a render.
 void checkOutputPath(const std::string& path);
 
+// True for the 8-bit formats (.png, .ppm), false for the float ones (.pfm, .exr) and the rest.
+bool isEightBitImagePath(const std::string& path);
+
 // Reads a PFM written by saveImage (for tests and regression references).
 Image loadPfm(const std::string& path);
 

@@ -6,7 +6,8 @@
 
 namespace raygrid {
 
-enum class Aov : std::uint8_t { Color, Depth };
+// What a render writes: the shaded colour, or one of the outputs of render/aov.h.
+enum class Aov : std::uint8_t { Color, Depth, Cells, Tests, Normal, Albedo, Prim };
 
 struct RenderSettings {
   int width = 512, height = 512;

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "raygrid/math/sampling.h"
+#include "raygrid/render/aov.h"
 #include "raygrid/render/gaussian_filter.h"
 #include "raygrid/render/shader.h"
 
@@ -110,7 +111,7 @@ void Renderer::joinWorker() {
 RenderProgress Renderer::progress() const {
   RenderProgress p;
   p.samplesDone = m_samplesDone.load();
-  const int spp = m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp);
+  const int spp = isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp);
   p.samplesTotal = std::uint64_t(m_film->width()) * m_film->height() * std::uint64_t(spp);
   p.raysTraced = m_raysTraced.load();
   p.passesDone = m_passesDone.load();
@@ -137,7 +138,7 @@ void Renderer::resetProgress() {
 
 void Renderer::runPasses() {
   const auto t0 = std::chrono::steady_clock::now();
-  const int spp = m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp);
+  const int spp = isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp);
   const std::vector<int> bounds = passBoundaries(spp);
   const int tiles = m_film->tileCount();
   const int workers =
@@ -190,7 +191,7 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
   double weight[Film::kTileSize * Film::kTileSize] = {};
 
   const GaussianFilter filter{m_settings.filterRadius, m_settings.filterSigma};
-  const auto spp = std::uint32_t(m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp));
+  const auto spp = std::uint32_t(isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp));
   RayQueue queue;
   for (int ly = 0; ly < h; ++ly) {
     for (int lx = 0; lx < w; ++lx) {
@@ -217,10 +218,8 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
         eye.kind = RayKind::Eye;
 
         Color sum;
-        if (m_settings.aov == Aov::Depth) {
-          ++stats.rays[int(RayKind::Eye)];
-          const auto hit = m_world->intersect(eye.ray, kInfinity, &stats.traversal);
-          sum = Color(hit ? hit->t : kInfinity);
+        if (isSingleRayAov(m_settings.aov)) {
+          sum = aovSample(*m_world, eye.ray, m_settings.aov, stats);
         } else {
           const double cutoff = m_settings.minWeight * fw;
           queue.push(eye);
