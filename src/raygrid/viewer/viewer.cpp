@@ -48,6 +48,7 @@ const char* viewerHelpText() {
          "  ], [               double, halve the samples per pixel\n"
          "  L                  soft shadows on/off\n"
          "  O                  glossy reflections on/off\n"
+         "  M                  map: colour, cells visited, primitives tested, normal\n"
          "  P                  pause/resume\n"
          "  C                  print the camera as a #camera line\n"
          "  Shift-S, Ctrl-S    save the film as a PNG in the current folder\n"

@@ -304,6 +304,7 @@ void ViewerApp::onKey(const SDL_KeyboardEvent& key) {
       showMessage(m_settings.glossy ? "gloss on" : "gloss off");
       viewChanged();
       break;
+    case SDLK_m: cycleMap(); break;
     case SDLK_p: togglePause(); break;
     case SDLK_c: printCamera(); break;
     case SDLK_i: m_showOverlay = !m_showOverlay; break;
@@ -428,7 +429,7 @@ void ViewerApp::saveFilm() {
                                .string();
   const std::string path = fmt::format("{}-view-{:03}.png", stem.empty() ? "raygrid" : stem, ++m_saves);
   try {
-    saveImage(m_renderer->snapshot(), path);
+    saveImage(shownImage(), path);  // as shown: the map too
     const RenderProgress p = m_renderer->progress();
     const std::string text =
         fmt::format("saved {} ({}x{}, {}/{} samples)", path, m_settings.width, m_settings.height, p.samplesDone, p.samplesTotal);

@@ -66,6 +66,9 @@ class ViewerApp {
   void showMessage(const std::string& text, double forMs = 3000);
   void viewChanged() { m_restartPending = true; }
   std::string gridText() const;
+  void cycleMap();  // M: colour, cells, tests, normal (viewer_maps.cpp)
+  // The film as shown: the colour, or the map's 8-bit view; sets m_mapLegend.
+  Image shownImage();
 
   ViewerOptions m_options;
   SceneDesc m_scene;
@@ -99,6 +102,7 @@ class ViewerApp {
   double m_lastSamplesMs = 0;
   double m_lastStatusPrintMs = -1e9;
   std::string m_message;
+  std::string m_mapLegend;  // the counts' range while a count map is shown
   double m_messageUntilMs = 0;
   int m_saves = 0;
   GridResolution m_gridRes;

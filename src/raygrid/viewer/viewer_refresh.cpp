@@ -32,7 +32,7 @@ std::string joined(const std::vector<std::string>& fields, const char* separator
 void ViewerApp::refresh() {
   // Progress is read before the snapshot: a frame marked finished then really holds every pass.
   const RenderProgress progress = m_renderer->progress();
-  const Image shown = m_renderer->snapshot();
+  const Image shown = shownImage();
   const double t = nowMs();
   ++m_refreshes;
   m_refreshTimes.push_back(t);
@@ -95,6 +95,7 @@ std::vector<std::string> ViewerApp::statusFields(const RenderProgress& p) const 
       fmt::format("{:.1f} fps", framesPerSecond()),
       fmt::format("spp {}", m_settings.spp),
   };
+  if (!m_mapLegend.empty()) f.push_back(m_mapLegend);
   if (nowMs() < m_messageUntilMs) f.push_back(m_message);
   return f;
 }
@@ -102,7 +103,7 @@ std::vector<std::string> ViewerApp::statusFields(const RenderProgress& p) const 
 void ViewerApp::publishStatus(const RenderProgress& p, const std::vector<std::string>& fields) {
   if (m_showHelp) {
     m_window->setTitle("raygrid view keys: L-drag orbit, R/M-drag pan, wheel dolly, WASDQE fly, arrows look, +/- speed, "
-                       "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, P pause, C camera, "
+                       "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, M maps, P pause, C camera, "
                        "Shift-S save, I overlay, H help, Esc quit");
   } else {
     m_window->setTitle("raygrid view | " + joined(fields, " | "));
