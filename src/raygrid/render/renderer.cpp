@@ -218,7 +218,7 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
         eye.kind = RayKind::Eye;
 
         Color sum;
-        if (isSingleRayAov(m_settings.aov)) {
+        if (isSingleRayAov(m_settings.aov)) [[unlikely]] {
           sum = aovSample(*m_world, eye.ray, m_settings.aov, stats);
         } else {
           const double cutoff = m_settings.minWeight * fw;
