@@ -8,12 +8,6 @@
 
 namespace raygrid {
 
-bool isEightBitImagePath(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext == ".png" || ext == ".ppm";
-}
-
 DepthRange mapDepthForDisplay(Image& image) {
   DepthRange r;
   r.nearest = INFINITY;

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <string>
 
+#include "raygrid/io/image_io.h"  // isEightBitImagePath
 #include "raygrid/scene/image.h"
 
 namespace raygrid {
@@ -13,9 +14,6 @@ struct DepthRange {
   double nearest = 0, farthest = 0;
   std::size_t hits = 0;  // pixels whose ray hit something (finite depth)
 };
-
-// True for the output formats that hold 8 bits a channel (.png, .ppm).
-bool isEightBitImagePath(const std::string& path);
 
 // Maps every finite depth linearly from the nearest (1, white) to the farthest (kFarthestGrey)
 // and a miss (infinite or NaN) to 0, so that the farthest hit still differs from no hit.

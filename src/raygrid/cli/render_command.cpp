@@ -13,12 +13,14 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "raygrid/cli/aov_output.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/depth_preview.h"
 #include "raygrid/cli/progress_reporter.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/io/image_io.h"
+#include "raygrid/render/aov.h"
 #include "raygrid/render/camera.h"
 #include "raygrid/render/renderer.h"
 
@@ -35,6 +37,7 @@ struct RenderOptions {
   std::string resolution;   // empty: the scene's own, else 512x512
   std::string output = "out.png";
   std::string aov = "color";
+  double aovMax = 0;  // the count at the top of the cells/tests colour map; 0: the image's max
   bool srgb = false;
   bool stats = false;
   bool quiet = false;
@@ -64,7 +67,7 @@ int runRender(RenderOptions opt) {
     settings.width = res.width;
     settings.height = res.height;
   }
-  settings.aov = opt.aov == "depth" ? Aov::Depth : Aov::Color;
+  settings.aov = parseAov(opt.aov).value_or(Aov::Color);
   checkFilmFits(settings.width, settings.height);
   Renderer renderer(world, settings);
   const Camera camera(sceneCamera(desc, world.bounds(), double(settings.width) / settings.height), settings.width,
@@ -91,11 +94,14 @@ int runRender(RenderOptions opt) {
   const RenderProgress done = renderer.progress();
   progress.finish(done);
 
-  Image image = renderer.snapshot();
-  ImageWriteOptions write{opt.srgb};
+  Image image = isSingleRayAov(settings.aov) ? aovOutputImage(renderer, opt.output, opt.aovMax, stderr)
+                                             : renderer.snapshot();
+  // The colour map's values and the depth mapping are meant to be shown as they are: no second
+  // encoding.
+  ImageWriteOptions write{opt.srgb && !isCountAov(settings.aov)};
   if (settings.aov == Aov::Depth && isEightBitImagePath(opt.output)) {
     const DepthRange range = mapDepthForDisplay(image);
-    write.srgb = false;  // the mapping is the display curve
+    write.srgb = false;
     if (!opt.quiet) fmt::print(stderr, "{}\n", depthMappingNote(opt.output, range));
   }
   saveImage(image, opt.output, write);
@@ -126,10 +132,17 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->capture_default_str();
   cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve (default: values as written)");
   cmd->add_option("--aov", opt->aov,
-                  "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss; in .png "
-                  "and .ppm mapped from white at the nearest hit to grey at the farthest)")
-      ->check(CLI::IsMember({"color", "depth"}))
+                  "what to write: color; or, from one ray through each pixel's centre, depth (distance to the "
+                  "first hit, inf for a miss; in .png and .ppm mapped from white at the nearest hit to grey at the "
+                  "farthest), cells (grid cells visited), tests (primitives tested), normal, albedo (diffuse times "
+                  "texture) or prim (primitive id as a colour). PNG and PPM show cells and tests through the "
+                  "viridis colour map; their min, max and mean go to stderr")
+      ->check(CLI::IsMember(std::vector<std::string>(aovNames().begin(), aovNames().end())))
       ->capture_default_str();
+  cmd->add_option("--aov-max", opt->aovMax,
+                  "the count shown as the colour map's top for --aov cells or tests (default: the image's max), "
+                  "so that renders can share a scale")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--stats", opt->stats, "print times, rays by kind, grid and memory statistics");
   cmd->add_flag("-q,--quiet", opt->quiet, "no progress or warnings on stderr");
   cmd->callback([opt, &exitCode] {

@@ -6,7 +6,8 @@
 
 namespace raygrid {
 
-enum class Aov : std::uint8_t { Color, Depth };
+// What a render writes: the shaded colour, or one of the outputs of render/aov.h.
+enum class Aov : std::uint8_t { Color, Depth, Cells, Tests, Normal, Albedo, Prim };
 
 // The most samples per pixel a render or the viewer's ] key may ask for.
 constexpr int kMaxSpp = 1 << 20;
