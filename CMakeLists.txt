@@ -49,6 +49,8 @@ add_subdirectory(src/raygrid)
 add_executable(raygrid_cli src/raygrid/cli/main.cpp src/raygrid/cli/commands.cpp)
 set_target_properties(raygrid_cli PROPERTIES OUTPUT_NAME raygrid RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(raygrid_cli PRIVATE raygrid_cli_lib raygrid_bench_cli)
+# commands.cpp (--version) is compiled here, not in raygrid_cli_lib.
+target_compile_definitions(raygrid_cli PRIVATE RAYGRID_VERSION="${PROJECT_VERSION}")
 
 if(RAYGRID_TESTS)
   enable_testing()

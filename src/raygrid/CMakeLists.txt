@@ -46,7 +46,6 @@ list(REMOVE_ITEM cli_sources ${bench_cli_sources} ${CMAKE_CURRENT_SOURCE_DIR}/cl
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands.cpp)
 add_library(raygrid_cli_lib STATIC ${cli_sources})
 target_link_libraries(raygrid_cli_lib PUBLIC raygrid CLI11::CLI11)
-target_compile_definitions(raygrid_cli_lib PRIVATE RAYGRID_VERSION="${PROJECT_VERSION}")
 if(TARGET raygrid_viewer)
   target_link_libraries(raygrid_cli_lib PUBLIC raygrid_viewer)
 endif()
