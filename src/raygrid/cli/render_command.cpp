@@ -15,6 +15,7 @@
 
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/progress_reporter.h"
+#include "raygrid/cli/render_across_ranks.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
@@ -30,6 +31,7 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void onSigint(int) { g_interrupted = true; }
 
 int runRender(const RenderOptions& opt) {
+  if (const int ranks = launchedRankCount(); ranks > 1) return renderAcrossRanks(opt, ranks);
   using Clock = std::chrono::steady_clock;
   checkOutputPath(opt.output);
   const auto t0 = Clock::now();

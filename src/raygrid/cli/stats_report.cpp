@@ -10,8 +10,11 @@ std::string mib(std::size_t bytes) { return fmt::format("{:.2f} MiB", double(byt
 
 void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const Renderer& renderer,
                 const StatsTimes& times) {
-  const RenderStats s = renderer.stats();
-  const RenderSettings& rs = renderer.settings();
+  printStats(out, desc, world, renderer.stats(), renderer.settings(), times);
+}
+
+void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const RenderStats& s,
+                const RenderSettings& rs, const StatsTimes& times) {
   const char* names[] = {"eye", "shadow", "reflection", "refraction", "glossy"};
   fmt::print(out, "stats: scene {} ({} triangles, {} spheres, {} cones, {} planes, {} lights)\n", desc.sourcePath,
              desc.triangles.size(), desc.spheres.size(), desc.cones.size(), desc.planes.size(), desc.lights.size());

@@ -16,5 +16,8 @@ struct StatsTimes {
 
 void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const Renderer& renderer,
                 const StatsTimes& times);
+// The same for counters gathered elsewhere (every rank's of a distributed render, summed).
+void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const RenderStats& s,
+                const RenderSettings& rs, const StatsTimes& times);
 
 }  // namespace raygrid

@@ -9,11 +9,9 @@
 
 namespace raygrid {
 
-namespace {
-
 // Passes of 1, 1, 2, 4, 8, … samples per pixel: a complete rough image comes first, and every
 // later pass doubles what is there, so the display refines at an even pace.
-std::vector<int> passBoundaries(int spp) {
+std::vector<int> Renderer::passBoundaries(int spp) {
   std::vector<int> b{0};
   int next = 1;
   while (b.back() < spp) {
@@ -22,8 +20,6 @@ std::vector<int> passBoundaries(int spp) {
   }
   return b;
 }
-
-}  // namespace
 
 Renderer::Renderer(const World& world, RenderSettings settings)
     : m_world(&world), m_settings(settings), m_film(std::make_unique<Film>(settings.width, settings.height)) {}
@@ -181,13 +177,23 @@ void Renderer::runPasses() {
 }
 
 void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats) {
+  TileSums sums;
+  if (!renderTileSums(m_camera, tileIndex, pass.firstSample, pass.endSample, shader, sums, stats)) return;
+  m_film->commitTile(tileIndex, sums.colour, sums.weight);
+  m_samplesDone += std::uint64_t(sums.width) * sums.height * std::uint64_t(pass.endSample - pass.firstSample);
+}
+
+bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample,
+                              const Shader& shader, TileSums& sums, RenderStats& stats) const {
   const Film& film = *m_film;
   const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
   const int y0 = (tileIndex / film.tilesX()) * Film::kTileSize;
   const int w = std::min(Film::kTileSize, film.width() - x0);
   const int h = std::min(Film::kTileSize, film.height() - y0);
-  Color colour[Film::kTileSize * Film::kTileSize] = {};
-  double weight[Film::kTileSize * Film::kTileSize] = {};
+  sums.width = w;
+  sums.height = h;
+  Color* colour = sums.colour;
+  double* weight = sums.weight;
 
   const GaussianFilter filter{m_settings.filterRadius, m_settings.filterSigma};
   const auto spp = std::uint32_t(m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp));
@@ -198,8 +204,8 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
       const auto pixel = std::uint32_t(y * film.width() + x);
       const std::uint64_t pixelKey = mix64(m_settings.seed ^ mix64(pixel));
       const int local = ly * w + lx;
-      for (int s = pass.firstSample; s < pass.endSample; ++s) {
-        if (cancelled()) return;  // drop the tile: its partial sums never reach the film
+      for (int s = firstSample; s < endSample; ++s) {
+        if (cancelled()) return false;  // drop the tile: its partial sums never reach the film
         QueuedRay eye;
         eye.rng = RandomStream::make(m_settings.seed, pixel, std::uint32_t(s), 0);
         eye.pixelKey = pixelKey;
@@ -212,7 +218,7 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
           offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
         }
         const double fw = spp > 1 ? filter.weight(offset) : 1.0;
-        eye.ray = m_camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
+        eye.ray = camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
         eye.weight = Color(fw);
         eye.kind = RayKind::Eye;
 
@@ -227,7 +233,7 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
           while (!queue.empty()) {
             if (cancelled()) {
               queue.clear();
-              return;
+              return false;
             }
             shader.process(queue.pop(), queue, sum, cutoff, stats);
           }
@@ -237,9 +243,7 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
       }
     }
   }
-  if (cancelled()) return;
-  m_film->commitTile(tileIndex, colour, weight);
-  m_samplesDone += std::uint64_t(w) * h * std::uint64_t(pass.endSample - pass.firstSample);
+  return !cancelled();
 }
 
 }  // namespace raygrid

@@ -70,6 +70,19 @@ class Renderer {
   const Film& film() const { return *m_film; }
   RenderStats stats() const;
 
+  // The distributed renderer's unit of work: samples [firstSample, endSample) of one tile as raw
+  // tile-local sums (x + y·tileW), exactly what a pass would add to the film for it, left for the
+  // caller to commit. Safe from many threads at once; false if the renderer was cancelled meanwhile.
+  struct TileSums {
+    int width = 0, height = 0;  // the tile's pixels (edge tiles are smaller)
+    Color colour[Film::kTileSize * Film::kTileSize] = {};
+    double weight[Film::kTileSize * Film::kTileSize] = {};
+  };
+  bool renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample, const Shader& shader,
+                      TileSums& sums, RenderStats& stats) const;
+  // The first sample of every pass and, last, spp: {0, 1, 2, 4, 8, …, spp}.
+  static std::vector<int> passBoundaries(int spp);
+
  private:
   struct Pass {
     int firstSample, endSample;

@@ -1,0 +1,145 @@
+#include "raygrid/cli/render_across_ranks.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <new>
+#include <optional>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "raygrid/cli/progress_reporter.h"
+#include "raygrid/cli/scene_setup.h"
+#include "raygrid/cli/stats_report.h"
+#include "raygrid/distributed/frame_across_ranks.h"
+#include "raygrid/io/image_io.h"
+#include "raygrid/scene/default_light.h"
+
+namespace raygrid {
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void onSigintAcrossRanks(int) { g_interrupted = true; }
+
+// Everything a rank needs before the frame; any rank may fail to get it.
+struct RankScene {
+  std::optional<SceneDesc> desc;
+  std::optional<World> world;
+  RenderSettings settings;
+  double parseSeconds = 0, buildSeconds = 0;
+};
+
+// Loads and builds as the single-process render does; only rank 0 (unless quiet) speaks.
+void prepare(const RenderOptions& opt, bool root, RankScene& scene) {
+  using Clock = std::chrono::steady_clock;
+  const bool speak = root && !opt.quiet;
+  if (root) checkOutputPath(opt.output);
+  const auto t0 = Clock::now();
+  scene.desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
+  SceneDesc& desc = *scene.desc;
+  const auto t1 = Clock::now();
+  if (speak) {
+    for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);
+    if (!desc.dialectNote.empty()) fmt::print(stderr, "{}\n", desc.dialectNote);
+  }
+  const bool lit = opt.defaultLight && addDefaultLight(desc);
+  if (speak && lit) fmt::print(stderr, "{}\n", defaultLightNote(desc.sourcePath));
+  if (speak && desc.lights.empty())
+    fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
+               desc.sourcePath);
+  scene.world.emplace(World::build(desc, opt.gridSettings()));
+  scene.parseSeconds = std::chrono::duration<double>(t1 - t0).count();
+  scene.buildSeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  scene.settings = opt.settings(desc);
+  checkFilmFits(scene.settings.width, scene.settings.height);
+}
+
+void printRankStats(const std::vector<RankReport>& ranks, double seconds) {
+  for (const RankReport& r : ranks) {
+    const double capacity = seconds * r.threads;
+    fmt::print(stderr, "stats: rank {} ({}): {} threads, {} tiles, {} rays, busy {:.3f} s ({:.0f}% of its threads)\n",
+               r.rank, r.host, r.threads, r.units, r.stats.totalRays(), r.busySeconds,
+               capacity > 0 ? 100 * r.busySeconds / capacity : 0.0);
+  }
+}
+
+}  // namespace
+
+int renderAcrossRanks(const RenderOptions& opt, int launchedRanks) {
+  if (!RankGroup::builtIn()) {
+    if (launchedRank() == 0)
+      fmt::print(stderr,
+                 "raygrid: error: launched as {} MPI ranks, but this raygrid is built without MPI (install "
+                 "libopenmpi-dev and rebuild), so it cannot share one image between them\n",
+                 launchedRanks);
+    return 1;
+  }
+  RankGroup group(launchedRanks);
+  const bool root = group.rank() == 0;
+
+  // A rank that cannot load the scene (a file missing on its node, say) fails them all; the
+  // lowest such rank says why, so a scene error common to all is printed once.
+  RankScene scene;
+  std::string error;
+  try {
+    prepare(opt, root, scene);
+  } catch (const std::bad_alloc&) {
+    error = "raygrid: error: out of memory (try a smaller --res or --grid)";
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (const int failed = group.firstFailure(!error.empty()); failed >= 0) {
+    if (failed == group.rank())
+      fmt::print(stderr, "{}{}\n", root ? "" : fmt::format("raygrid: rank {} ({}): ", failed, group.host()), error);
+    return 1;
+  }
+
+  const World& world = *scene.world;
+  Renderer renderer(world, scene.settings);
+  const Camera camera(sceneCamera(*scene.desc, world), scene.settings.width, scene.settings.height);
+  if (!root) {
+    // Rank 0 decides when to stop; srun hands a Ctrl-C to every task.
+    const auto previous = std::signal(SIGINT, SIG_IGN);
+    renderFrameAcrossRanks(group, renderer, world, camera, {});
+    std::signal(SIGINT, previous);
+    return 0;
+  }
+
+  if (!opt.quiet)
+    fmt::print(stderr, "rendering across {} ranks; rank 0 is pid {} on {} (SIGINT to it stops and keeps the image)\n",
+               group.size(), getpid(), group.host());
+  g_interrupted = false;
+  const auto previous = std::signal(SIGINT, onSigintAcrossRanks);
+  ProgressReporter progress(
+      opt.quiet ? ProgressReporter::Mode::Silent
+                : (isatty(fileno(stderr)) ? ProgressReporter::Mode::Bar : ProgressReporter::Mode::Lines));
+  const DistributedFrame frame = renderFrameAcrossRanks(group, renderer, world, camera, [&](const RenderProgress& p) {
+    progress.update(p);
+    return !g_interrupted;
+  });
+  std::signal(SIGINT, previous);
+  progress.finish(frame.progress);
+
+  saveImage(frame.image, opt.output, ImageWriteOptions{opt.srgb});
+  if (opt.stats) {
+    RenderStats total;
+    for (const RankReport& r : frame.ranks) total += r.stats;
+    printStats(stderr, *scene.desc, world, total, scene.settings,
+               StatsTimes{scene.parseSeconds, scene.buildSeconds, frame.seconds});
+    printRankStats(frame.ranks, frame.seconds);
+  }
+  if (!frame.progress.finished) {
+    fmt::print(stderr, "raygrid: interrupted: wrote the partial image {} ({} of {} samples)\n", opt.output,
+               frame.progress.samplesDone, frame.progress.samplesTotal);
+    return 130;
+  }
+  if (!opt.quiet) fmt::print(stderr, "wrote {}\n", opt.output);
+  return 0;
+}
+
+}  // namespace raygrid
