@@ -7,6 +7,7 @@
 #include <new>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include <unistd.h>
 
@@ -77,6 +78,8 @@ int renderAcrossRanks(const RenderOptions& opt, int launchedRanks) {
                  "raygrid: error: launched as {} MPI ranks, but this raygrid is built without MPI (install "
                  "libopenmpi-dev and rebuild), so it cannot share one image between them\n",
                  launchedRanks);
+    else  // mpirun ends the job at the first failure: let rank 0's message out first
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
     return 1;
   }
   RankGroup group(launchedRanks);

@@ -8,8 +8,8 @@ namespace raygrid {
 
 class RankGroup {
  public:
-  // Initializes MPI (only the calling thread talks to it). Throws std::runtime_error in a build
-  // without MPI, naming launchedRanks.
+  // Initializes MPI (only the calling thread talks to it). Throws std::runtime_error when MPI
+  // sees another number of ranks than the launcher started, std::logic_error without MPI.
   explicit RankGroup(int launchedRanks);
   ~RankGroup();
   RankGroup(const RankGroup&) = delete;

@@ -2,19 +2,13 @@
 // whole image once per rank.
 #include <stdexcept>
 
-#include <fmt/format.h>
-
 #include "raygrid/distributed/frame_across_ranks.h"
 #include "raygrid/distributed/rank_group.h"
 
 namespace raygrid {
 
-RankGroup::RankGroup(int launchedRanks) {
-  throw std::runtime_error(fmt::format(
-      "raygrid: error: launched as {} MPI ranks, but this raygrid is built without MPI (install libopenmpi-dev "
-      "and rebuild with -DRAYGRID_MPI=ON), so it cannot share one image between them",
-      launchedRanks));
-}
+// Callers check builtIn() first and say so to the user.
+RankGroup::RankGroup(int) { throw std::logic_error("RankGroup: built without MPI"); }
 
 RankGroup::~RankGroup() = default;
 
