@@ -259,6 +259,8 @@ void renderAsWorker(RankGroup& group, Renderer& renderer, const World& world, co
       backoff.reset();
       continue;
     }
+    // A large message needs both sides to call MPI before it completes: poll often meanwhile.
+    if (!sending.empty()) backoff.reset();
     std::unique_lock lock(mutex);
     outboxCv.wait_for(lock, backoff.next(), [&] { return !outbox.empty(); });
   }
