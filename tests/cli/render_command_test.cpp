@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "command_runner.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/io/scene_loader.h"
@@ -20,37 +21,9 @@
 
 namespace fs = std::filesystem;
 using namespace raygrid;
+using namespace raygrid::command_test;
 
 namespace {
-
-const std::string kBinary = RAYGRID_BINARY;
-const std::string kDefaultScene = std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";
-
-fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() / ("raygrid_cli_" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-// Runs a shell command, returns its exit status.
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " 2>/tmp/raygrid_cli_stderr_" + std::to_string(getpid())).c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string lastStderr() {
-  std::ifstream f("/tmp/raygrid_cli_stderr_" + std::to_string(getpid()));
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 TEST(RenderCommand, RendersTheDefaultSceneToPng) {
   const fs::path out = tempDir() / "default.png";

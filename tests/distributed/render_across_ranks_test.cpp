@@ -16,30 +16,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../cli/command_runner.h"
 #include "raygrid/io/image_io.h"
 
 namespace fs = std::filesystem;
 using namespace raygrid;
+using namespace raygrid::command_test;
 
 namespace {
-
-const std::string kBinary = RAYGRID_BINARY;
-const std::string kDefaultScene = std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";
-
-fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() / ("raygrid_mpi_" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-const fs::path kStderr = tempDir() / "stderr.txt";
 
 // CI runs as root, which Open MPI refuses unless told twice.
 std::string mpirun(int ranks) {
@@ -51,11 +35,6 @@ std::string mpirun(int ranks) {
 #endif
 }
 
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " 2>" + kStderr.string()).c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 int count(const std::string& text, const std::string& what) {
   int n = 0;
   for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
@@ -64,10 +43,11 @@ int count(const std::string& text, const std::string& what) {
 
 // Starts mpirun in the background (its own process group); returns its pid.
 pid_t spawn(const std::string& cmd) {
+  const std::string shell = "exec " + cmd + " 2>" + stderrPath();  // the parent's pid names the file
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
-    execl("/bin/sh", "sh", "-c", ("exec " + cmd + " 2>" + kStderr.string()).c_str(), static_cast<char*>(nullptr));
+    execl("/bin/sh", "sh", "-c", shell.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;
@@ -79,12 +59,12 @@ pid_t rankPid(pid_t launcher, int rank) {
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::istringstream stat(readText(e.path() / "stat"));
+    std::istringstream stat(readBytes(e.path() / "stat"));
     std::string pid, comm, state;
     long parent = 0;
     stat >> pid >> comm >> state >> parent;
     if (parent != launcher) continue;
-    std::string env = readText(e.path() / "environ");
+    std::string env = readBytes(e.path() / "environ");
     std::replace(env.begin(), env.end(), '\0', '\n');
     if (count("\n" + env + "\n", "\n" + want + "\n") > 0) return pid_t(std::stol(pid));
   }
@@ -109,13 +89,24 @@ int waitExit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Starts a render of many samples on `ranks` ranks, sends `signal` to one of them once it has
+// rendered for a while, and returns mpirun's exit status (-2 if the rank never showed up).
+int signalRankMidFrame(int ranks, int rank, int signal, const fs::path& out) {
+  const pid_t launcher = spawn(mpirun(ranks) + kBinary + " render " + kDefaultScene +
+                               " --res 300x200 --spp 4096 --threads 1 -q -o " + out.string());
+  const pid_t target = waitForRank(launcher, rank);
+  if (target > 0) kill(target, signal);
+  const int status = waitExit(launcher);
+  return target > 0 ? status : -2;
+}
+
+}  // namespace
+
 #ifdef RAYGRID_HAVE_MPI
 #define REQUIRE_MPI()
 #else
 #define REQUIRE_MPI() GTEST_SKIP() << "built without MPI"
 #endif
-
-}  // namespace
 
 TEST(RenderAcrossRanks, EveryRankCountGivesTheBytesOfOneProcess) {
   REQUIRE_MPI();
@@ -123,14 +114,14 @@ TEST(RenderAcrossRanks, EveryRankCountGivesTheBytesOfOneProcess) {
   // Edge tiles, five passes, soft shadows and glossy rays: every kind of sum.
   const std::string options =
       " render " + kDefaultScene + " --res 72x40 --spp 16 --seed 11 --light-radius 0.3 --gloss 0.1 -q -o ";
-  ASSERT_EQ(run(kBinary + options + (dir / "one.pfm").string() + " --threads 2"), 0) << readText(kStderr);
-  const std::string expected = readText(dir / "one.pfm");
+  ASSERT_EQ(run(kBinary + options + (dir / "one.pfm").string() + " --threads 2"), 0) << lastStderr();
+  const std::string expected = readBytes(dir / "one.pfm");
   ASSERT_GT(expected.size(), 72u * 40u * 12u);
   for (int ranks = 1; ranks <= 4; ++ranks) {
     const fs::path out = dir / ("ranks" + std::to_string(ranks) + ".pfm");
     ASSERT_EQ(run(mpirun(ranks) + kBinary + options + out.string() + " --threads 1"), 0)
-        << ranks << ": " << readText(kStderr);
-    EXPECT_EQ(readText(out), expected) << ranks << " ranks";
+        << ranks << ": " << lastStderr();
+    EXPECT_EQ(readBytes(out), expected) << ranks << " ranks";
   }
 }
 
@@ -139,10 +130,10 @@ TEST(RenderAcrossRanks, StatsListEveryRankAndSumToTheWholeFrame) {
   const fs::path dir = tempDir();
   const std::string options = " render " + kDefaultScene + " --res 64x48 --spp 4 --threads 1 -q --stats -o ";
   ASSERT_EQ(run(kBinary + options + (dir / "one.png").string()), 0);
-  const std::string single = readText(kStderr);
-  ASSERT_EQ(run(mpirun(3) + kBinary + options + (dir / "three.png").string()), 0) << readText(kStderr);
-  const std::string err = readText(kStderr);
-  EXPECT_EQ(readText(dir / "three.png"), readText(dir / "one.png"));
+  const std::string single = lastStderr();
+  ASSERT_EQ(run(mpirun(3) + kBinary + options + (dir / "three.png").string()), 0) << lastStderr();
+  const std::string err = lastStderr();
+  EXPECT_EQ(readBytes(dir / "three.png"), readBytes(dir / "one.png"));
   // The summed ray counts are those of one process.
   const std::regex raysLine("stats: rays [^\n]*");
   std::smatch a, b;
@@ -170,15 +161,13 @@ TEST(RenderAcrossRanks, AKilledRankEndsTheJobNamingItAndWritesNothing) {
   REQUIRE_MPI();
   const fs::path out = tempDir() / "kept.png";
   std::ofstream(out) << "previous contents";
-  const pid_t launcher = spawn(mpirun(3) + kBinary + " render " + kDefaultScene +
-                               " --res 300x200 --spp 4096 --threads 1 -q -o " + out.string());
-  const pid_t victim = waitForRank(launcher, 2);
-  ASSERT_GT(victim, 0);
-  kill(victim, SIGKILL);
-  EXPECT_NE(waitExit(launcher), 0);
-  const std::string err = readText(kStderr);
+  const int status = signalRankMidFrame(3, 2, SIGKILL, out);
+  EXPECT_NE(status, -2);
+  EXPECT_NE(status, 0);
+  const std::string err = lastStderr();
   EXPECT_NE(err.find("rank 2"), std::string::npos) << err;
-  EXPECT_EQ(readText(out), "previous contents");
+  EXPECT_NE(err.find("signal 9"), std::string::npos) << err;
+  EXPECT_EQ(readBytes(out), "previous contents");
   int files = 0;
   for (const auto& e : fs::directory_iterator(out.parent_path()))
     files += e.path().filename().string().find("kept.png") != std::string::npos;
@@ -189,13 +178,8 @@ TEST(RenderAcrossRanks, InterruptingRankZeroWritesThePartialImage) {
   REQUIRE_MPI();
   const fs::path out = tempDir() / "partial.png";
   fs::remove(out);
-  const pid_t launcher = spawn(mpirun(2) + kBinary + " render " + kDefaultScene +
-                               " --res 300x200 --spp 4096 --threads 1 -q -o " + out.string());
-  const pid_t root = waitForRank(launcher, 0);
-  ASSERT_GT(root, 0);
-  kill(root, SIGINT);
-  EXPECT_EQ(waitExit(launcher), 130);
-  const std::string err = readText(kStderr);
+  EXPECT_EQ(signalRankMidFrame(2, 0, SIGINT, out), 130);
+  const std::string err = lastStderr();
   EXPECT_NE(err.find("interrupted: wrote the partial image"), std::string::npos) << err;
   ASSERT_TRUE(fs::exists(out));
   const Image img = loadImage(out.string());
@@ -212,7 +196,7 @@ TEST(RenderAcrossRanks, ASceneErrorIsPrintedOnceAndEveryRankFails) {
   std::ofstream(scene) << "#camera 0 0 5  0 0 -1  0 1 0  0.5\n#shape_sphere 1 2\n";
   const fs::path out = dir / "bad.png";
   EXPECT_NE(run(mpirun(3) + kBinary + " render " + scene.string() + " -o " + out.string()), 0);
-  const std::string err = readText(kStderr);
+  const std::string err = lastStderr();
   EXPECT_EQ(count(err, "bad.ray:2:"), 1) << err;
   EXPECT_FALSE(fs::exists(out));
 }
@@ -223,6 +207,6 @@ TEST(RenderAcrossRanks, ABuildWithoutMpiRefusesSeveralRanks) {
 #endif
   const fs::path out = tempDir() / "none.png";
   EXPECT_EQ(run(mpirun(2) + kBinary + " render " + kDefaultScene + " --res 16 --spp 1 -o " + out.string()), 1);
-  EXPECT_NE(readText(kStderr).find("built without MPI"), std::string::npos) << readText(kStderr);
+  EXPECT_NE(lastStderr().find("built without MPI"), std::string::npos) << lastStderr();
   EXPECT_FALSE(fs::exists(out));
 }
