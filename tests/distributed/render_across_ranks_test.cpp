@@ -167,6 +167,7 @@ TEST(RenderAcrossRanks, AKilledRankEndsTheJobNamingItAndWritesNothing) {
   const std::string err = lastStderr();
   EXPECT_NE(err.find("rank 2"), std::string::npos) << err;
   EXPECT_NE(err.find("signal 9"), std::string::npos) << err;
+  EXPECT_NE(err.find("no image written"), std::string::npos) << err;
   EXPECT_EQ(readBytes(out), "previous contents");
   int files = 0;
   for (const auto& e : fs::directory_iterator(out.parent_path()))

@@ -26,6 +26,14 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSigintAcrossRanks(int) { g_interrupted = true; }
+// mpirun ends every rank with SIGTERM when one dies or when it is interrupted itself: say that
+// the image is not written, and why it may be, beside mpirun's own message.
+extern "C" void onSigtermAcrossRanks(int) {
+  static const char kMessage[] =
+      "raygrid: rank 0: the job is being ended (a rank failed, or the launcher was stopped): no image written\n";
+  [[maybe_unused]] const auto written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  _exit(143);
+}
 
 // Everything a rank needs before the frame; any rank may fail to get it.
 struct RankScene {
@@ -118,6 +126,7 @@ int renderAcrossRanks(const RenderOptions& opt, int launchedRanks) {
                group.size(), getpid(), group.host());
   g_interrupted = false;
   const auto previous = std::signal(SIGINT, onSigintAcrossRanks);
+  const auto previousTerm = std::signal(SIGTERM, onSigtermAcrossRanks);
   ProgressReporter progress(
       opt.quiet ? ProgressReporter::Mode::Silent
                 : (isatty(fileno(stderr)) ? ProgressReporter::Mode::Bar : ProgressReporter::Mode::Lines));
@@ -126,6 +135,7 @@ int renderAcrossRanks(const RenderOptions& opt, int launchedRanks) {
     return !g_interrupted;
   });
   std::signal(SIGINT, previous);
+  std::signal(SIGTERM, previousTerm);
   progress.finish(frame.progress);
 
   saveImage(frame.image, opt.output, ImageWriteOptions{opt.srgb});
