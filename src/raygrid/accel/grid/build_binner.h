@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "raygrid/accel/grid.h"
-#include "raygrid/accel/grid_overlap.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/build_overlap.h"
 
 namespace raygrid {
 
@@ -29,7 +29,7 @@ class Binner {
     }
     m_magnitude = std::max(maxAbs(bounds.lo), maxAbs(bounds.hi));
   }
-  // A nested grid: cells computed as the walk computes them (grid_traverse.h), the margin's
+  // A nested grid: cells computed as the walk computes them (walk.h), the margin's
   // magnitude that of the whole grid.
   Binner(const Vec3& lo, const Vec3& topCell, const Vec3& topInv, const std::uint8_t n[3], double magnitude)
       : m_lo(lo), m_n{n[0], n[1], n[2]}, m_magnitude(magnitude) {
@@ -137,8 +137,8 @@ class Binner {
   }
 
  private:
-  // Up to this many cells the exact test costs less than setting up the sieve: callgrind on
-  // tetra_size8 counted fewer build instructions at 2 than at 8.
+  // Up to this many cells the exact test costs less than setting up the sieve (docs/grid.md,
+  // "Build: levers tried").
   static constexpr std::size_t kExactTestsUpTo = 2;
   static constexpr int kShortRow = 3;
 

@@ -1,6 +1,6 @@
 // Blocks of four triangles for the crowded leaves: a count per leaf, a threshold, the leaves laid
 // out again with their two words, then the blocks filled in parallel.
-#include "raygrid/accel/grid_leaf_blocks.h"
+#include "raygrid/accel/grid/leaf_blocks.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -8,7 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "raygrid/accel/grid.h"
+#include "raygrid/accel/grid/grid.h"
 
 namespace raygrid {
 
@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::size_t kLeafGrain = 4096;
 
-// How many of the references [begin, end) are triangles: they come first (grid_leaf_pairs.h).
+// How many of the references [begin, end) are triangles: they come first (leaf_pairs.h).
 std::uint32_t leadingTriangles(const BulkVector<std::uint32_t>& refs, std::uint32_t begin, std::uint32_t end) {
   std::uint32_t i = begin;
   while (i < end && !(refs[i] & gridref::kSphereBit)) ++i;
@@ -126,8 +126,8 @@ LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::ui
                          BulkVector<std::uint32_t>& leafRefs, std::size_t byteLimit) {
   if (leafOffsets.size() < 2) return {};
   const std::size_t leaves = leafOffsets.size() - 1;
-  // Per leaf its triangles. Every array here is a BulkVector written whole by the loops: on
-  // teapot_size125 (3 million leaves) zero-filled small pages cost more than all the rest.
+  // Per leaf its triangles. Every array here is a BulkVector written whole by the loops: over
+  // millions of leaves, zero-filled small pages cost more than all the rest.
   BulkVector<std::uint32_t> tris(leaves);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, kLeafGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
