@@ -24,7 +24,8 @@ struct DistributedFrame {
 using FrameProgressHook = std::function<bool(const RenderProgress&)>;
 
 // Collective: every rank calls it with the same world, camera and settings (the renderer's).
-// Work units in flight per rank: two per thread, so a rank never waits for rank 0's answer.
+// Work in flight per rank: three last-pass units' worth per thread (one rendering, two asked for
+// ahead), so a rank does not wait for rank 0's answers.
 DistributedFrame renderFrameAcrossRanks(RankGroup& group, Renderer& renderer, const World& world, const Camera& camera,
                                         const FrameProgressHook& onProgress);
 

@@ -22,7 +22,11 @@ namespace {
 // Rank 0 to a rank: a unit to render (its index), or stop (1 if the frame was cancelled).
 // A rank to rank 0: a rendered unit, and last of all its report.
 constexpr int kTagWork = 1, kTagStop = 2, kTagTile = 3, kTagReport = 4;
-constexpr int kUnitsInFlightPerThread = 2;
+// Work in flight per thread of a rank, in units of the last pass: the one it renders and two
+// asked for ahead, so that a reply late by a whole unit's time (a busy rank 0, a slow network)
+// still finds work queued. Counted in samples, so that early passes, whose units are small,
+// keep as much work queued as late ones.
+constexpr int kUnitsInFlightPerThread = 3;
 
 struct TileHeader {
   std::int32_t unit, width, height, pad;
@@ -68,7 +72,7 @@ class Backoff {
   }
 
  private:
-  static constexpr std::chrono::microseconds kShortest{50}, kLongest{2000};
+  static constexpr std::chrono::microseconds kShortest{50}, kLongest{1000};
   std::chrono::microseconds m_wait = kShortest;
 };
 
@@ -111,14 +115,25 @@ DistributedFrame renderAsRoot(RankGroup& group, Renderer& renderer, const World&
   };
   TileWorkers local(renderer, world, camera, plan, mine, take, add);
 
-  auto handOut = [&](int rank) {
-    const std::optional<int> unit = take();
-    if (!unit) return;
-    const std::int32_t index = *unit;
-    MPI_Send(&index, 1, MPI_INT32_T, rank, kTagWork, MPI_COMM_WORLD);
+  auto unitSamples = [&](int index) {
+    const WorkUnit u = plan.unit(index);
+    return std::int64_t(plan.tilePixels(u.tile)) * (u.endSample - u.firstSample);
   };
-  for (int r = 1; r < size; ++r)
-    for (int k = 0; k < kUnitsInFlightPerThread * threads[std::size_t(r)]; ++k) handOut(r);
+  const WorkUnit last = plan.unit(plan.unitCount() - 1);
+  const std::int64_t lastUnitSamples =
+      std::int64_t(Film::kTileSize) * Film::kTileSize * (last.endSample - last.firstSample);
+  std::vector<std::int64_t> inFlight(std::size_t(size), 0);
+  auto handOut = [&](int rank) {
+    const std::int64_t budget = kUnitsInFlightPerThread * threads[std::size_t(rank)] * lastUnitSamples;
+    while (inFlight[std::size_t(rank)] < budget) {
+      const std::optional<int> unit = take();
+      if (!unit) return;
+      const std::int32_t index = *unit;
+      MPI_Send(&index, 1, MPI_INT32_T, rank, kTagWork, MPI_COMM_WORLD);
+      inFlight[std::size_t(rank)] += unitSamples(index);
+    }
+  };
+  for (int r = 1; r < size; ++r) handOut(r);
 
   DistributedFrame frame;
   frame.ranks.resize(std::size_t(size));
@@ -142,7 +157,8 @@ DistributedFrame renderAsRoot(RankGroup& group, Renderer& renderer, const World&
       if (status.MPI_TAG == kTagTile) {
         const TileHeader header = unpackTile(received.data(), *sums);
         add(header.unit, *sums, header.rays);
-        // Each unit that comes back asks for the next one.
+        // Each unit that comes back asks for more.
+        inFlight[std::size_t(from)] -= unitSamples(header.unit);
         if (!stopSent) handOut(from);
       } else if (status.MPI_TAG == kTagReport) {
         std::memcpy(&frame.ranks[std::size_t(from)], received.data(), sizeof(RankReport));
