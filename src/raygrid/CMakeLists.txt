@@ -37,6 +37,22 @@ if(RAYGRID_VIEWER AND viewer_sources)
   target_compile_definitions(raygrid_viewer PUBLIC RAYGRID_HAVE_VIEWER=1)
 endif()
 
+# One image across MPI ranks: only this library sees MPI; without it, a launch of several ranks
+# is refused with a message.
+file(GLOB distributed_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)
+if(RAYGRID_MPI)
+  list(FILTER distributed_sources EXCLUDE REGEX ".*_without_mpi\\.cpp$")
+else()
+  list(FILTER distributed_sources EXCLUDE REGEX ".*_mpi\\.cpp$")
+  list(APPEND distributed_sources ${CMAKE_CURRENT_SOURCE_DIR}/distributed/rank_group_without_mpi.cpp)
+endif()
+add_library(raygrid_distributed STATIC ${distributed_sources})
+target_link_libraries(raygrid_distributed PUBLIC raygrid)
+if(RAYGRID_MPI)
+  target_link_libraries(raygrid_distributed PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(raygrid_distributed PUBLIC RAYGRID_HAVE_MPI=1 RAYGRID_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
 # The subcommands but bench, and what they share; the bench subcommand apart, the one to link the
 # Embree peer; main.cpp and commands.cpp (runCli, which registers every subcommand) make the
 # raygrid executable (../../CMakeLists.txt).
@@ -45,7 +61,7 @@ set(bench_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_command.cpp ${CMAKE_
 list(REMOVE_ITEM cli_sources ${bench_cli_sources} ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands.cpp)
 add_library(raygrid_cli_lib STATIC ${cli_sources})
-target_link_libraries(raygrid_cli_lib PUBLIC raygrid CLI11::CLI11)
+target_link_libraries(raygrid_cli_lib PUBLIC raygrid raygrid_distributed CLI11::CLI11)
 if(TARGET raygrid_viewer)
   target_link_libraries(raygrid_cli_lib PUBLIC raygrid_viewer)
 endif()

@@ -17,6 +17,7 @@
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/depth_preview.h"
 #include "raygrid/cli/progress_reporter.h"
+#include "raygrid/cli/render_across_ranks.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/io/image_io.h"
@@ -31,44 +32,15 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSigint(int) { g_interrupted = true; }
 
-struct RenderOptions {
-  SceneOptions scene;
-  RenderSettings settings;  // width and height from --res or the scene
-  std::string resolution;   // empty: the scene's own, else 512x512
-  std::string output = "out.png";
-  std::string aov = "color";
-  double aovMax = 0;  // the count at the top of the cells/tests colour map; 0: the image's max
-  bool srgb = false;
-  bool stats = false;
-  bool quiet = false;
-};
 
-// Everything that can be refused without reading the scene is refused before reading it.
-void checkBeforeLoading(const RenderOptions& opt) {
-  checkCanCreate(opt.output, "output image");
-  checkOutputPath(opt.output);
-  checkSceneOptions(opt.scene);
-  if (!opt.resolution.empty()) {
-    const Resolution r = parseResolution(opt.resolution);
-    checkFilmFits(r.width, r.height);
-  }
-}
-
-int runRender(RenderOptions opt) {
+int runRender(const RenderOptions& opt) {
+  if (const int ranks = launchedRankCount(); ranks > 1) return renderAcrossRanks(opt, ranks);
   checkBeforeLoading(opt);
   LoadedWorld loaded = loadWorld(opt.scene, opt.quiet ? nullptr : stderr);
   const SceneDesc& desc = loaded.desc;
   const World& world = loaded.world;
 
-  RenderSettings& settings = opt.settings;
-  const Resolution res =
-      opt.resolution.empty() ? Resolution{desc.imageWidth, desc.imageHeight} : parseResolution(opt.resolution);
-  if (res.width > 0 && res.height > 0) {
-    settings.width = res.width;
-    settings.height = res.height;
-  }
-  settings.aov = parseAov(opt.aov).value_or(Aov::Color);
-  checkFilmFits(settings.width, settings.height);
+  const RenderSettings settings = renderSettingsFor(opt, desc);
   Renderer renderer(world, settings);
   const Camera camera(sceneCamera(desc, world.bounds(), double(settings.width) / settings.height), settings.width,
                       settings.height);

@@ -34,6 +34,20 @@ struct SceneOptions {
   GridSettings gridSettings() const;
 };
 
+// What 'render' takes: the scene, its shading, and where and how the image is written (shared
+// by the single-process render and the render across MPI ranks).
+struct RenderOptions {
+  SceneOptions scene;
+  RenderSettings settings;  // width and height from --res or the scene
+  std::string resolution;   // empty: the scene's own, else 512x512
+  std::string output = "out.png";
+  std::string aov = "color";
+  double aovMax = 0;  // the count at the top of the cells/tests colour map; 0: the image's max
+  bool srgb = false;
+  bool stats = false;
+  bool quiet = false;
+};
+
 // The scene argument, --dialect, --nff-cones, --lenient, the grid options, and for a subcommand
 // that shades (opt.shading) --no-default-light.
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);

@@ -11,7 +11,9 @@
 
 #include <fmt/format.h>
 
+#include "raygrid/io/image_io.h"
 #include "raygrid/io/scene_loader.h"
+#include "raygrid/render/aov.h"
 #include "raygrid/scene/default_light.h"
 
 namespace raygrid {
@@ -113,6 +115,29 @@ LoadedWorld loadWorld(const SceneOptions& opt, std::FILE* messages, const std::f
   const auto t3 = Clock::now();
   return LoadedWorld{std::move(desc), std::move(world), std::chrono::duration<double>(t1 - t0).count(),
                      std::chrono::duration<double>(t3 - t2).count()};
+}
+
+void checkBeforeLoading(const RenderOptions& opt) {
+  checkCanCreate(opt.output, "output image");
+  checkOutputPath(opt.output);
+  checkSceneOptions(opt.scene);
+  if (!opt.resolution.empty()) {
+    const Resolution r = parseResolution(opt.resolution);
+    checkFilmFits(r.width, r.height);
+  }
+}
+
+RenderSettings renderSettingsFor(const RenderOptions& opt, const SceneDesc& desc) {
+  RenderSettings settings = opt.settings;
+  const Resolution res =
+      opt.resolution.empty() ? Resolution{desc.imageWidth, desc.imageHeight} : parseResolution(opt.resolution);
+  if (res.width > 0 && res.height > 0) {
+    settings.width = res.width;
+    settings.height = res.height;
+  }
+  settings.aov = parseAov(opt.aov).value_or(Aov::Color);
+  checkFilmFits(settings.width, settings.height);
+  return settings;
 }
 
 }  // namespace raygrid

@@ -36,6 +36,12 @@ void checkCanCreateFolder(const std::string& path, const std::string& what);
 // Every scene option checked without reading the scene (dialect, grid resolution).
 void checkSceneOptions(const SceneOptions& opt);
 
+// Everything in a render's options that can be refused without reading the scene: the output
+// (that it can be created, its format), the scene options, the film's size.
+void checkBeforeLoading(const RenderOptions& opt);
+// The render's settings for this scene: its own resolution where --res gave none, the AOV.
+RenderSettings renderSettingsFor(const RenderOptions& opt, const SceneDesc& desc);
+
 struct LoadedWorld {
   SceneDesc desc;
   World world;
