@@ -123,9 +123,7 @@ TEST(Shading, TextureModulatesTheWholeColour) {
   m.texture = 0;
   desc.materials.push_back(m);
   TextureDesc tex;
-  tex.image = Image(2, 1);
-  tex.image.at(0, 0) = {1, 0, 0};
-  tex.image.at(1, 0) = {0, 1, 0};
+  tex.image = TextureImage::fromBytes(2, 1, {255, 0, 0, 0, 255, 0}, 1.0 / 255.0);
   desc.textures.push_back(tex);
   addQuad(desc, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, 0);
   World w = World::build(desc);

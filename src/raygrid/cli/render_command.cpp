@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <iterator>
 #include <new>
 #include <stdexcept>
 #include <thread>
@@ -26,8 +27,11 @@ namespace raygrid {
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void onSigint(int) { g_interrupted = true; }
+// The signal that stopped the render (SIGINT, SIGTERM or SIGHUP), or 0. All three are treated
+// alike: the partial image is written, then the exit status is the conventional 128 + signal.
+std::atomic<int> g_interrupted{0};
+extern "C" void onInterrupt(int signal) { g_interrupted = signal; }
+constexpr int kInterruptSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
 int runRender(const RenderOptions& opt) {
   using Clock = std::chrono::steady_clock;
@@ -52,8 +56,10 @@ int runRender(const RenderOptions& opt) {
   Renderer renderer(world, settings);
   const Camera camera(sceneCamera(desc, world), settings.width, settings.height);
 
-  g_interrupted = false;
-  auto previous = std::signal(SIGINT, onSigint);
+  g_interrupted = 0;
+  void (*previous[std::size(kInterruptSignals)])(int);
+  for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i)
+    previous[i] = std::signal(kInterruptSignals[i], onInterrupt);
   ProgressReporter progress(
       opt.quiet ? ProgressReporter::Mode::Silent
                 : (isatty(fileno(stderr)) ? ProgressReporter::Mode::Bar : ProgressReporter::Mode::Lines));
@@ -62,14 +68,14 @@ int runRender(const RenderOptions& opt) {
     const RenderProgress p = renderer.progress();
     progress.update(p);
     if (p.finished) break;
-    if (g_interrupted) {
+    if (g_interrupted != 0) {
       renderer.stop();
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   renderer.wait();
-  std::signal(SIGINT, previous);
+  for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i) std::signal(kInterruptSignals[i], previous[i]);
   const RenderProgress done = renderer.progress();
   progress.finish(done);
 
@@ -83,9 +89,11 @@ int runRender(const RenderOptions& opt) {
     printStats(stderr, desc, world, renderer, times);
   }
   if (!done.finished) {
-    fmt::print(stderr, "raygrid: interrupted: wrote the partial image {} ({} of {} samples)\n", opt.output,
-               done.samplesDone, done.samplesTotal);
-    return 130;
+    const int signal = g_interrupted.load();
+    fmt::print(stderr, "raygrid: interrupted by {}: wrote the partial image {} ({} of {} samples)\n",
+               signal == SIGTERM ? "SIGTERM" : signal == SIGHUP ? "SIGHUP" : "SIGINT", opt.output, done.samplesDone,
+               done.samplesTotal);
+    return 128 + (signal != 0 ? signal : SIGINT);
   }
   if (!opt.quiet) fmt::print(stderr, "wrote {}\n", opt.output);
   return 0;

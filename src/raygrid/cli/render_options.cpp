@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/io/file_access.h"
 
 namespace raygrid {
 
@@ -61,6 +62,17 @@ void addDialectOption(CLI::App& cmd, std::string& dialect, int& nffCones) {
                  "NFF cones and cylinders: facets around each (at least 3), or 0 for exact open cones")
       ->default_val(kDefaultConeSegments)
       ->check(CLI::Range(0, 1 << 16));
+  // Process-wide, as every reader opens its files through io/file_access.h.
+  cmd.add_option_function<std::string>(
+      "--restrict-paths",
+      [](const std::string& list) {
+        try {
+          setReadableFolders(splitFolderList(list));
+        } catch (const std::runtime_error& e) {
+          throw CLI::ValidationError("--restrict-paths", e.what());
+        }
+      },
+      "read only files that resolve, after symlinks, inside these folders (DIR[,DIR...]); for untrusted scenes");
 }
 
 void addDefaultLightOption(CLI::App& cmd, bool& defaultLight) {

@@ -98,7 +98,7 @@ std::vector<unsigned char> encodeExr(const Image& image, const std::string& path
   }
 }
 
-Image decodeExr(const std::vector<unsigned char>& bytes, const std::string& path) {
+TextureImage decodeExr(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
   MemoryIStream in(bytes);
   std::unique_ptr<Imf::InputFile> file;
   try {
@@ -115,26 +115,25 @@ Image decodeExr(const std::vector<unsigned char>& bytes, const std::string& path
   const bool grey = !rgb && channels.findChannel("Y");
   if (!rgb && !grey) fail(path, "EXR has none of the channels R, G, B or Y");
 
-  std::vector<float> channel[3];
+  takeTextureBytes(TextureImage::bytesFor(w, h, 4), budgetLeft, path);
+  // One interleaved buffer, each channel a slice of it three floats apart.
+  std::vector<float> texels(std::size_t(w * h) * 3, 0.0f);
   try {
     Imf::FrameBuffer frame;
     const char* names[3] = {"R", "G", "B"};
-    for (int c = 0; c < (grey ? 1 : 3); ++c) {
-      channel[c].assign(std::size_t(w * h), 0.0f);
-      // Slice::Make puts the data window's corner at the start of the vector, whatever its
-      // origin. A channel the file lacks keeps the fill value, 0.
-      frame.insert(grey ? "Y" : names[c], Imf::Slice::Make(Imf::FLOAT, channel[c].data(), window));
-    }
+    // Slice::Make puts the data window's corner at the start of the buffer, whatever its
+    // origin. A channel the file lacks keeps the fill value, 0.
+    for (int c = 0; c < (grey ? 1 : 3); ++c)
+      frame.insert(grey ? "Y" : names[c], Imf::Slice::Make(Imf::FLOAT, texels.data() + c, window, 3 * sizeof(float),
+                                                           std::size_t(w) * 3 * sizeof(float)));
     file->setFrameBuffer(frame);
     file->readPixels(window.min.y, window.max.y);
   } catch (const std::exception& e) {
     fail(path, std::string("cannot decode EXR: ") + e.what());
   }
-  Image image{int(w), int(h)};
-  for (std::size_t i = 0; i < image.pixels.size(); ++i)
-    image.pixels[i] = grey ? Color(double(channel[0][i]))
-                           : Color(double(channel[0][i]), double(channel[1][i]), double(channel[2][i]));
-  return image;
+  if (grey)
+    for (std::size_t i = 0; i < texels.size(); i += 3) texels[i + 1] = texels[i + 2] = texels[i];
+  return TextureImage::fromFloats(int(w), int(h), std::move(texels));
 }
 
 }  // namespace raygrid

@@ -2,10 +2,12 @@
 // textures from any RGB or luminance EXR. Private to the io layer.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "raygrid/scene/image.h"
+#include "raygrid/scene/texture_image.h"
 
 namespace raygrid {
 
@@ -17,9 +19,10 @@ bool looksLikeExr(const std::vector<unsigned char>& bytes);
 // naming `path` if OpenEXR refuses.
 std::vector<unsigned char> encodeExr(const Image& image, const std::string& path);
 
-// An EXR file's data window as an image: R, G and B (a missing one reads 0), or Y alone as grey,
-// whatever their pixel type (half, float or uint). Throws std::runtime_error naming `path` for a
-// file OpenEXR cannot read or one with none of those channels.
-Image decodeExr(const std::vector<unsigned char>& bytes, const std::string& path);
+// An EXR file's data window as float texels: R, G and B (a missing one reads 0), or Y alone as
+// grey, whatever their pixel type (half, float or uint); the texels are taken from budgetLeft
+// before they are allocated. Throws std::runtime_error naming `path` for a file OpenEXR cannot
+// read, one with none of those channels, or one over the budget.
+TextureImage decodeExr(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft);
 
 }  // namespace raygrid

@@ -2,6 +2,8 @@
 
 #include "raygrid/io/atomic_file.h"
 #include "raygrid/io/exr_io.h"
+#include "raygrid/io/file_access.h"
+#include "raygrid/io/image_decoders.h"
 
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -21,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace raygrid {
@@ -36,12 +39,12 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
+// An image file may be larger than its texels (ASCII Netpbm takes up to 6 bytes a sample).
+constexpr std::uint64_t kMaxImageFileBytes = 4 * kTextureBudgetBytes;
+
 std::vector<unsigned char> readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail(path, "read error");
-  return bytes;
+  const std::string text = readRegularFile(path, "image", kMaxImageFileBytes);
+  return std::vector<unsigned char>(text.begin(), text.end());
 }
 
 // Netpbm headers and the ASCII formats: whitespace-separated decimal fields with '#' comments
@@ -84,7 +87,7 @@ class PnmScanner {
 
 // Netpbm is read here rather than by stb_image: stb reads no ASCII (P2/P3), and this Debian
 // version byte-swaps 16-bit samples (Netpbm stores the most significant byte first).
-Image loadPnm(const std::vector<unsigned char>& bytes, const std::string& path) {
+TextureImage decodePnmImpl(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
   const char kind = char(bytes[1]);
   const bool rgb = kind == '3' || kind == '6';
   const bool ascii = kind == '2' || kind == '3';
@@ -92,14 +95,23 @@ Image loadPnm(const std::vector<unsigned char>& bytes, const std::string& path) 
   const long w = scan.next("width"), h = scan.next("height"), maxval = scan.next("maxval");
   if (!imageSizeAllowed(w, h)) fail(path, "malformed PNM: bad size");
   if (maxval <= 0 || maxval > 65535) fail(path, "malformed PNM: maxval must be in 1..65535");
-  Image image(static_cast<int>(w), static_cast<int>(h));
   const double inv = 1.0 / double(maxval);
   const int channels = rgb ? 3 : 1;
-
-  std::size_t pos = scan.position() + 1;  // one whitespace byte ends the header
   const std::size_t sampleBytes = maxval > 255 ? 2 : 1;
-  if (!ascii && bytes.size() < pos + image.pixels.size() * channels * sampleBytes) fail(path, "truncated PNM data");
-  auto sample = [&]() -> double {
+
+  // The payload before any allocation: a 20-byte header may not ask for gigabytes.
+  std::size_t pos = scan.position() + 1;  // one whitespace byte ends the header
+  const std::uint64_t samples = std::uint64_t(w) * std::uint64_t(h) * std::uint64_t(channels);
+  const std::uint64_t payload = bytes.size() > pos ? bytes.size() - pos : 0;
+  // An ASCII sample takes a digit and a separator (the last one may end the file).
+  const std::uint64_t needed = ascii ? 2 * samples - 1 : samples * sampleBytes;
+  if (payload < needed)
+    fail(path, "truncated PNM data: its " + std::to_string(w) + "x" + std::to_string(h) + " pixels need " +
+                   (ascii ? "at least " : "") + std::to_string(needed) + " bytes after the header, the file has " +
+                   std::to_string(payload));
+  takeTextureBytes(TextureImage::bytesFor(w, h, int(sampleBytes)), budgetLeft, path);
+
+  auto sample = [&]() -> long {
     long v = 0;
     if (ascii) {
       v = scan.next("a sample");
@@ -109,25 +121,27 @@ Image loadPnm(const std::vector<unsigned char>& bytes, const std::string& path) 
     } else {
       v = bytes[pos++];
     }
-    return double(std::min(v, maxval)) * inv;
+    return std::min(v, maxval);
   };
-  for (auto& px : image.pixels) {
-    if (rgb) {
-      const double r = sample(), g = sample();
-      px = Color(r, g, sample());
-    } else {
-      px = Color(sample());
+  // Grey is kept as RGB, so that every texture is looked up alike.
+  auto fill = [&](auto& texels) {
+    for (std::size_t i = 0; i < texels.size(); i += 3) {
+      if (rgb) {
+        for (int c = 0; c < 3; ++c) texels[i + std::size_t(c)] = static_cast<std::remove_reference_t<decltype(texels[0])>>(sample());
+      } else {
+        texels[i] = texels[i + 1] = texels[i + 2] = static_cast<std::remove_reference_t<decltype(texels[0])>>(sample());
+      }
     }
+  };
+  const std::size_t count = std::size_t(w) * std::size_t(h) * 3;
+  if (sampleBytes == 1) {
+    std::vector<std::uint8_t> texels(count);
+    fill(texels);
+    return TextureImage::fromBytes(int(w), int(h), std::move(texels), inv);
   }
-  return image;
-}
-
-template <typename T>
-Image fromInterleaved(const T* data, int w, int h, double scale) {
-  Image image(w, h);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i)
-    image.pixels[i] = Color(data[3 * i], data[3 * i + 1], data[3 * i + 2]) * scale;
-  return image;
+  std::vector<std::uint16_t> texels(count);
+  fill(texels);
+  return TextureImage::fromShorts(int(w), int(h), std::move(texels), inv);
 }
 
 double srgbEncode(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055; }
@@ -226,35 +240,127 @@ void checkBmpLength(const std::vector<unsigned char>& b, const std::string& path
 
 }  // namespace
 
-Image loadImage(const std::string& path) {
-  const std::vector<unsigned char> bytes = readAll(path);
+void takeTextureBytes(std::uint64_t bytes, std::uint64_t& budgetLeft, const std::string& path) {
+  if (bytes > budgetLeft)
+    fail(path, "its texels would take " + std::to_string(bytes >> 20) + " MiB, more than the " +
+                   std::to_string(budgetLeft >> 20) + " MiB left of the " + std::to_string(kTextureBudgetBytes >> 20) +
+                   " MiB a scene's textures may take together");
+  budgetLeft -= bytes;
+}
+
+TextureImage decodePnm(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
+  if (bytes.size() < 2 || bytes[0] != 'P' || bytes[1] < '2' || bytes[1] > '6' || bytes[1] == '4')
+    fail(path, "not a Netpbm file (expected P2, P3, P5 or P6)");
+  return decodePnmImpl(bytes, path, budgetLeft);
+}
+
+TextureImage decodeTexture(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '2' && bytes[1] <= '6' && bytes[1] != '4')
-    return loadPnm(bytes, path);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) return loadPfm(path);
-  if (looksLikeExr(bytes)) return decodeExr(bytes, path);
+    return decodePnmImpl(bytes, path, budgetLeft);
+  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f'))
+    return decodePfm(bytes, path, budgetLeft);
+  if (looksLikeExr(bytes)) return decodeExr(bytes, path, budgetLeft);
+  return decodeStbImage(bytes, path, budgetLeft);
+}
+
+TextureImage loadTexture(const std::string& path, std::uint64_t& budgetLeft) {
+  return decodeTexture(readAll(path), path, budgetLeft);
+}
+
+TextureImage decodeStbImage(const std::vector<unsigned char>& bytes, const std::string& path,
+                            std::uint64_t& budgetLeft) {
   if (bytes.size() > size_t(INT32_MAX)) fail(path, "file too large");
 
   const auto* data = bytes.data();
   const int size = static_cast<int>(bytes.size());
   int w = 0, h = 0, channels = 0;
   // The size first: stb_image allocates what a header says before it reads the pixels.
-  if (stbi_info_from_memory(data, size, &w, &h, &channels) && !imageSizeAllowed(w, h))
-    fail(path, "the header says " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than " +
-                   std::to_string(kMaxImagePixels) + " (a corrupt header?)");
+  if (stbi_info_from_memory(data, size, &w, &h, &channels)) {
+    if (!imageSizeAllowed(w, h))
+      fail(path, "the header says " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than " +
+                     std::to_string(kMaxImagePixels) + " (a corrupt header?)");
+    const std::uint64_t texels = TextureImage::bytesFor(w, h, stbi_is_16_bit_from_memory(data, size) ? 2 : 1);
+    if (texels > kMaxCompressionRatio * bytes.size())
+      fail(path, "the header says " + std::to_string(w) + "x" + std::to_string(h) + " pixels, " +
+                     std::to_string(texels) + " bytes, more than any file of " + std::to_string(bytes.size()) +
+                     " bytes can hold (a corrupt header?)");
+    takeTextureBytes(texels, budgetLeft, path);
+  }
   checkBmpLength(bytes, path);
   // 16-bit PNG and PNM keep their precision; everything else arrives as 8 bits.
   if (stbi_is_16_bit_from_memory(data, size)) {
     stbi_us* pixels = stbi_load_16_from_memory(data, size, &w, &h, &channels, 3);
     if (!pixels) fail(path, std::string("cannot decode: ") + stbi_failure_reason());
-    Image image = fromInterleaved(pixels, w, h, 1.0 / 65535.0);
+    std::vector<std::uint16_t> texels(pixels, pixels + std::size_t(w) * std::size_t(h) * 3);
     stbi_image_free(pixels);
-    return image;
+    return TextureImage::fromShorts(w, h, std::move(texels), 1.0 / 65535.0);
   }
   stbi_uc* pixels = stbi_load_from_memory(data, size, &w, &h, &channels, 3);
   if (!pixels) fail(path, std::string("cannot decode: ") + stbi_failure_reason());
-  Image image = fromInterleaved(pixels, w, h, 1.0 / 255.0);
+  std::vector<std::uint8_t> texels(pixels, pixels + std::size_t(w) * std::size_t(h) * 3);
   stbi_image_free(pixels);
-  return image;
+  return TextureImage::fromBytes(w, h, std::move(texels), 1.0 / 255.0);
+}
+
+TextureImage decodePfm(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
+  if (bytes.size() < 3 || bytes[0] != 'P' || (bytes[1] != 'F' && bytes[1] != 'f'))
+    fail(path, "not a PFM file (expected 'PF' or 'Pf')");
+  const int channels = bytes[1] == 'F' ? 3 : 1;
+
+  // Header: magic, width, height, scale, each ended by whitespace; one whitespace byte before data.
+  std::size_t pos = 2;
+  auto field = [&](const char* what) {
+    while (pos < bytes.size() && std::isspace(bytes[pos])) ++pos;
+    const std::size_t start = pos;
+    while (pos < bytes.size() && !std::isspace(bytes[pos])) ++pos;
+    if (start == pos) fail(path, std::string("malformed PFM header: expected ") + what);
+    return std::string(bytes.begin() + long(start), bytes.begin() + long(pos));
+  };
+  int w = 0, h = 0;
+  double scale = 0;
+  try {
+    w = std::stoi(field("width"));
+    h = std::stoi(field("height"));
+    scale = std::stod(field("scale"));
+  } catch (const std::logic_error&) {
+    fail(path, "malformed PFM header: a field is not a number");
+  }
+  ++pos;  // the single whitespace byte that ends the header
+  if (!imageSizeAllowed(w, h) || scale == 0) fail(path, "malformed PFM header: bad size or zero scale");
+  const std::size_t count = std::size_t(w) * std::size_t(h) * std::size_t(channels);
+  if (bytes.size() < pos + count * 4) fail(path, "truncated PFM data");
+
+  takeTextureBytes(TextureImage::bytesFor(w, h, 4), budgetLeft, path);
+  const bool littleEndian = scale < 0;
+  std::vector<float> texels(std::size_t(w) * std::size_t(h) * 3);
+  const unsigned char* p = bytes.data() + pos;
+  auto readFloat = [&]() {
+    std::uint32_t bits = 0;
+    for (int i = 0; i < 4; ++i) {
+      const std::uint32_t b = p[littleEndian ? i : 3 - i];
+      bits |= b << (8 * i);
+    }
+    p += 4;
+    return std::bit_cast<float>(bits);
+  };
+  // PFM rows run bottom to top.
+  for (int y = h - 1; y >= 0; --y) {
+    float* row = texels.data() + std::size_t(y) * std::size_t(w) * 3;
+    for (int x = 0; x < w; ++x, row += 3) {
+      if (channels == 3) {
+        for (int c = 0; c < 3; ++c) row[c] = readFloat();
+      } else {
+        row[0] = row[1] = row[2] = readFloat();
+      }
+    }
+  }
+  return TextureImage::fromFloats(w, h, std::move(texels));
+}
+
+
+Image loadImage(const std::string& path) {
+  std::uint64_t unlimited = UINT64_MAX;
+  return loadTexture(path, unlimited).toImage();
 }
 
 void checkOutputPath(const std::string& path) {
@@ -286,56 +392,8 @@ void saveImage(const Image& image, const std::string& path, const ImageWriteOpti
 
 Image loadPfm(const std::string& path) {
   const std::vector<unsigned char> bytes = readAll(path);
-  if (bytes.size() < 3 || bytes[0] != 'P' || (bytes[1] != 'F' && bytes[1] != 'f'))
-    fail(path, "not a PFM file (expected 'PF' or 'Pf')");
-  const int channels = bytes[1] == 'F' ? 3 : 1;
-
-  // Header: magic, width, height, scale, each ended by whitespace; one whitespace byte before data.
-  std::size_t pos = 2;
-  auto field = [&](const char* what) {
-    while (pos < bytes.size() && std::isspace(bytes[pos])) ++pos;
-    const std::size_t start = pos;
-    while (pos < bytes.size() && !std::isspace(bytes[pos])) ++pos;
-    if (start == pos) fail(path, std::string("malformed PFM header: expected ") + what);
-    return std::string(bytes.begin() + long(start), bytes.begin() + long(pos));
-  };
-  int w = 0, h = 0;
-  double scale = 0;
-  try {
-    w = std::stoi(field("width"));
-    h = std::stoi(field("height"));
-    scale = std::stod(field("scale"));
-  } catch (const std::logic_error&) {
-    fail(path, "malformed PFM header: a field is not a number");
-  }
-  ++pos;  // the single whitespace byte that ends the header
-  if (!imageSizeAllowed(w, h) || scale == 0) fail(path, "malformed PFM header: bad size or zero scale");
-  const std::size_t count = std::size_t(w) * std::size_t(h) * std::size_t(channels);
-  if (bytes.size() < pos + count * 4) fail(path, "truncated PFM data");
-
-  const bool littleEndian = scale < 0;
-  Image image(w, h);
-  const unsigned char* p = bytes.data() + pos;
-  auto readFloat = [&]() {
-    std::uint32_t bits = 0;
-    for (int i = 0; i < 4; ++i) {
-      const std::uint32_t b = p[littleEndian ? i : 3 - i];
-      bits |= b << (8 * i);
-    }
-    p += 4;
-    return double(std::bit_cast<float>(bits));
-  };
-  for (int y = h - 1; y >= 0; --y) {
-    for (int x = 0; x < w; ++x) {
-      if (channels == 3) {
-        const double r = readFloat(), g = readFloat(), b = readFloat();
-        image.at(x, y) = Color(r, g, b);
-      } else {
-        image.at(x, y) = Color(readFloat());
-      }
-    }
-  }
-  return image;
+  std::uint64_t unlimited = UINT64_MAX;
+  return decodePfm(bytes, path, unlimited).toImage();
 }
 
 }  // namespace raygrid

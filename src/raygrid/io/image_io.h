@@ -7,20 +7,38 @@
 #include <string>
 
 #include "raygrid/scene/image.h"
+#include "raygrid/scene/texture_image.h"
 
 namespace raygrid {
 
 // The most pixels an image read may have, in every format: more than any texture or render
 // raygrid makes, few enough that a corrupt header cannot make a reader ask for more memory than
-// the machine has (an image is 24 bytes a pixel once loaded).
+// the machine has.
 constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
 constexpr bool imageSizeAllowed(std::int64_t w, std::int64_t h) {
   return w > 0 && h > 0 && w <= kMaxImagePixels / h;
 }
 
-// Loads an image as linear values: 8- and 16-bit formats in [0, 1] (values / 255 or / 65535, as
-// written; no gamma), PFM and EXR as stored (unclamped floats).
-// Throws std::runtime_error naming the path and the reason.
+// What the textures of one scene may take together, in the precision they are kept in (3 bytes
+// a texel for 8-bit files, 6 for 16-bit, 12 for float).
+constexpr std::uint64_t kTextureBudgetBytes = std::uint64_t(1) << 30;
+// A compressed image (PNG, JPEG, TGA, RLE BMP) whose header claims more texel bytes than this
+// many times its file's size is refused as damaged before it is decoded: deflate, the best of
+// them, packs at most about 1032 to 1.
+constexpr std::uint64_t kMaxCompressionRatio = 2048;
+
+// Loads an image as a texture, its texels kept as the file holds them: 8- and 16-bit formats
+// scale to [0, 1] (values / 255, / 65535 or / maxval, as written; no gamma), PFM and EXR are
+// floats as stored (unclamped). The file must be a regular file (file_access.h). Before it
+// allocates, the payload its header describes is checked against the file's size and its texels
+// against budgetLeft, which they are then taken from. Throws std::runtime_error naming the path
+// and the reason.
+TextureImage loadTexture(const std::string& path, std::uint64_t& budgetLeft);
+
+// Takes bytes from budgetLeft, or throws std::runtime_error naming path when they are not left.
+void takeTextureBytes(std::uint64_t bytes, std::uint64_t& budgetLeft, const std::string& path);
+
+// The same image as linear Colors (no budget but kMaxImagePixels).
 Image loadImage(const std::string& path);
 
 struct ImageWriteOptions {

@@ -12,15 +12,17 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <memory>
+#include <new>
 #include <filesystem>
 #include <numbers>
-#include <optional>
 #include <stdexcept>
 #include <vector>
 
-#include <fcntl.h>
-#include <sys/wait.h>
+#include <lzma.h>
+#include <unistd.h>
 
+#include "raygrid/io/file_access.h"
 #include "raygrid/io/polygon_triangulation.h"
 #include "raygrid/io/scene_error.h"
 
@@ -28,25 +30,142 @@ namespace raygrid {
 namespace {
 
 constexpr std::size_t kChunkBytes = std::size_t(1) << 20;
+// No NFF word or number comes near this; a longer token is an error before it fills memory.
+constexpr std::size_t kMaxTokenBytes = 4096;
+
+// Where the lexer's bytes come from: a regular file, or an .xz archive decompressed in process.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  // Fills up to n bytes; 0 at the end of input. Throws std::runtime_error on a read or decode error.
+  virtual std::size_t read(char* out, std::size_t n) = 0;
+};
+
+class FileSource : public ByteSource {
+ public:
+  FileSource(RegularFile& file, const std::string& path) : m_file(file), m_path(path) {}
+  std::size_t read(char* out, std::size_t n) override {
+    for (;;) {
+      const ssize_t got = ::read(m_file.fd(), out, n);
+      if (got >= 0) return std::size_t(got);
+      if (errno != EINTR) throw std::runtime_error("scene '" + m_path + "': read error: " + std::strerror(errno));
+    }
+  }
+
+ private:
+  RegularFile& m_file;
+  const std::string& m_path;
+};
+
+const char* lzmaMessage(lzma_ret r) {
+  switch (r) {
+    case LZMA_MEM_ERROR: return "out of memory";
+    case LZMA_MEMLIMIT_ERROR: return "memory limit reached";
+    case LZMA_FORMAT_ERROR: return "not in the .xz format";
+    case LZMA_OPTIONS_ERROR: return "unsupported compression options";
+    case LZMA_DATA_ERROR: return "corrupt data";
+    case LZMA_BUF_ERROR: return "the archive is truncated";
+    default: return "decoder error";
+  }
+}
+
+// liblzma in process: the archive's compressed bytes are read in chunks and decoded into the
+// lexer's buffer as it asks for them.
+class XzSource : public ByteSource {
+ public:
+  XzSource(RegularFile& file, const std::string& path) : m_file(file), m_path(path), m_in(kChunkBytes) {
+    const lzma_ret r = lzma_stream_decoder(&m_stream, UINT64_MAX, LZMA_CONCATENATED);
+    if (r != LZMA_OK) fail(r);
+  }
+  ~XzSource() override { lzma_end(&m_stream); }
+
+  std::size_t read(char* out, std::size_t n) override {
+    if (m_done) return 0;
+    m_stream.next_out = reinterpret_cast<std::uint8_t*>(out);
+    m_stream.avail_out = n;
+    while (m_stream.avail_out == n) {
+      if (m_stream.avail_in == 0 && !m_inputEnded) {
+        FileSource raw(m_file, m_path);
+        const std::size_t got = raw.read(reinterpret_cast<char*>(m_in.data()), m_in.size());
+        m_stream.next_in = m_in.data();
+        m_stream.avail_in = got;
+        m_inputEnded = got == 0;
+      }
+      const lzma_ret r = lzma_code(&m_stream, m_inputEnded ? LZMA_FINISH : LZMA_RUN);
+      if (r == LZMA_STREAM_END) {
+        m_done = true;
+        break;
+      }
+      if (r != LZMA_OK) fail(r);
+    }
+    return n - m_stream.avail_out;
+  }
+
+ private:
+  [[noreturn]] void fail(lzma_ret r) const {
+    throw std::runtime_error(fmt::format("cannot decompress scene '{}': liblzma: {}", m_path, lzmaMessage(r)));
+  }
+
+  RegularFile& m_file;
+  const std::string& m_path;
+  lzma_stream m_stream = LZMA_STREAM_INIT;
+  std::vector<std::uint8_t> m_in;
+  bool m_inputEnded = false, m_done = false;
+};
+
+// The uncompressed size from the last stream's index, or 0 if it cannot be read: only a hint for
+// reserving memory. Leaves the file's offset at the start.
+std::uint64_t xzUncompressedSize(const RegularFile& file) {
+  std::uint8_t footer[LZMA_STREAM_HEADER_SIZE];
+  std::uint64_t end = file.size();
+  // Stream padding: zero bytes in fours after the last stream.
+  for (;;) {
+    if (end < 2 * LZMA_STREAM_HEADER_SIZE) return 0;
+    if (::pread(file.fd(), footer, sizeof footer, off_t(end - sizeof footer)) != ssize_t(sizeof footer)) return 0;
+    if (footer[sizeof footer - 1] != 0) break;
+    end -= 4;
+  }
+  lzma_stream_flags flags;
+  if (lzma_stream_footer_decode(&flags, footer) != LZMA_OK) return 0;
+  if (flags.backward_size > end - 2 * LZMA_STREAM_HEADER_SIZE || flags.backward_size > (std::uint64_t(1) << 30))
+    return 0;
+  std::vector<std::uint8_t> index(flags.backward_size);
+  const off_t at = off_t(end - LZMA_STREAM_HEADER_SIZE - flags.backward_size);
+  if (::pread(file.fd(), index.data(), index.size(), at) != ssize_t(index.size())) return 0;
+  lzma_index* decoded = nullptr;
+  std::uint64_t memlimit = std::uint64_t(1) << 30;
+  std::size_t pos = 0;
+  if (lzma_index_buffer_decode(&decoded, &memlimit, nullptr, index.data(), &pos, index.size()) != LZMA_OK) return 0;
+  const std::uint64_t size = lzma_index_uncompressed_size(decoded);
+  lzma_index_end(decoded, nullptr);
+  return size;
+}
 
 // Whitespace-separated tokens with '#' comments to the end of the line. Line breaks carry no
 // meaning (the original NFF puts a cone's numbers on two lines, the SPD on one). Input comes
-// from memory or is read from a FILE in chunks, so that parsing overlaps xz decompression.
+// from memory or is read in chunks, so that memory follows the scene, not the file.
 class NffLexer {
  public:
   struct Token {
     std::string_view text;  // valid until the next call to next() or peekChar()
-    int line = 0;
-    int column = 0;
+    std::int64_t line = 0;  // 64-bit: a file may pass 2^31 lines
+    std::int64_t column = 0;
   };
 
-  NffLexer(std::FILE* file, std::string fileName) : m_file(file), m_fileName(std::move(fileName)) {}
+  NffLexer(ByteSource& source, std::string fileName) : m_source(&source), m_fileName(std::move(fileName)) {}
   NffLexer(std::string_view text, std::string fileName)
       : m_buf(text.begin(), text.end()), m_end(m_buf.size()), m_total(m_buf.size()), m_eof(true),
-        m_fileName(std::move(fileName)) {}
+        m_fileName(std::move(fileName)) {
+    skipByteOrderMark();
+  }
 
   // Skips blanks and comments; the first byte of the next token, or -1 at the end of input.
   int peekChar() {
+    if (!m_started) {
+      m_started = true;
+      if (m_end < 3) fill(nullptr);
+      skipByteOrderMark();
+    }
     for (;;) {
       if (m_pos == m_end && !fill(nullptr)) return -1;
       const char ch = m_buf[m_pos];
@@ -54,6 +173,8 @@ class NffLexer {
         ++m_pos;
         ++m_line;
         m_lineStart = m_pos;
+        m_lineStartOffset = m_dropped + m_pos;
+        m_lineHead.clear();
       } else if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\f' || ch == '\v') {
         ++m_pos;
       } else if (ch == '#') {
@@ -70,7 +191,7 @@ class NffLexer {
 
   // The next token; its text is empty at the end of input.
   Token next() {
-    if (peekChar() < 0) return Token{{}, m_line, int(m_pos - m_lineStart) + 1};
+    if (peekChar() < 0) return Token{{}, m_line, column(m_pos)};
     std::size_t start = m_pos;
     for (;;) {
       if (m_pos == m_end) {
@@ -80,8 +201,12 @@ class NffLexer {
       const char ch = m_buf[m_pos];
       if (ch == ' ' || ch == '\n' || ch == '\t' || ch == '\r' || ch == '\f' || ch == '\v') break;
       ++m_pos;
+      if (m_pos - start > kMaxTokenBytes) {
+        const Token at{std::string_view(m_buf.data() + start, m_pos - start), m_line, column(start)};
+        error(at, fmt::format("a word of more than {} bytes ('{}'): not NFF", kMaxTokenBytes, quotedToken(at.text)));
+      }
     }
-    return Token{std::string_view(m_buf.data() + start, m_pos - start), m_line, int(start - m_lineStart) + 1};
+    return Token{std::string_view(m_buf.data() + start, m_pos - start), m_line, column(start)};
   }
 
   [[noreturn]] void error(const Token& at, const std::string& message) const {
@@ -89,9 +214,10 @@ class NffLexer {
                      at.line == m_line ? currentLineText() : std::string());
   }
   [[noreturn]] void errorAtEnd(const std::string& message) const {
-    throw SceneError(SourceLocation{m_fileName, m_line, int(m_pos - m_lineStart) + 1}, message, currentLineText());
+    throw SceneError(SourceLocation{m_fileName, m_line, column(m_pos)}, message, currentLineText());
   }
   const std::string& fileName() const { return m_fileName; }
+  std::int64_t line() const { return m_line; }
   bool atEnd() const { return m_eof && m_pos == m_end; }
   // Bytes of input consumed so far, and the whole input's size when known (0 if not).
   std::uint64_t bytesRead() const { return m_dropped + m_pos; }
@@ -99,30 +225,42 @@ class NffLexer {
   void setTotalBytes(std::uint64_t total) { m_total = total; }
 
  private:
+  // An editor's UTF-8 byte-order mark is no part of the first command.
+  void skipByteOrderMark() {
+    if (m_pos == 0 && m_end >= 3 && std::memcmp(m_buf.data(), "\xEF\xBB\xBF", 3) == 0)
+      m_pos = m_lineStart = m_lineStartOffset = 3;
+  }
+
+  std::int64_t column(std::size_t at) const { return std::int64_t(m_dropped + at - m_lineStartOffset) + 1; }
+
   std::string currentLineText() const {
+    if (!m_lineHead.empty()) return m_lineHead;
     std::size_t end = m_lineStart;
-    while (end < m_end && m_buf[end] != '\n' && m_buf[end] != '\r') ++end;
+    while (end < m_end && end - m_lineStart <= kMaxQuotedLine && m_buf[end] != '\n' && m_buf[end] != '\r') ++end;
     return std::string(m_buf.data() + m_lineStart, end - m_lineStart);
   }
 
-  // Reads more input, keeping the current line (error messages quote it) and the token being
-  // scanned. False at the end of input.
+  // Reads more input, keeping the token being scanned and the current line's start (error
+  // messages quote it); of a line longer than a quote, only the quote is kept, so that a file
+  // of one endless line does not fill memory. False at the end of input.
   bool fill(std::size_t* tokenStart) {
     if (m_eof) return false;
-    std::size_t keep = std::min(m_lineStart, m_pos);
+    if (m_lineHead.empty() && m_pos - m_lineStart > kMaxQuotedLine) {
+      m_lineHead.assign(m_buf.data() + m_lineStart, kMaxQuotedLine + 1);
+    }
+    std::size_t keep = m_lineHead.empty() ? std::min(m_lineStart, m_pos) : m_pos;
     if (tokenStart) keep = std::min(keep, *tokenStart);
     if (keep > 0) {
       std::memmove(m_buf.data(), m_buf.data() + keep, m_end - keep);
       m_end -= keep;
       m_dropped += keep;
       m_pos -= keep;
-      m_lineStart -= keep;
+      m_lineStart = m_lineStart >= keep ? m_lineStart - keep : 0;
       if (tokenStart) *tokenStart -= keep;
     }
     if (m_buf.size() - m_end < kChunkBytes) m_buf.resize(m_end + kChunkBytes);
-    const std::size_t got = std::fread(m_buf.data() + m_end, 1, m_buf.size() - m_end, m_file);
+    const std::size_t got = m_source->read(m_buf.data() + m_end, m_buf.size() - m_end);
     if (got == 0) {
-      if (std::ferror(m_file)) throw std::runtime_error("scene '" + m_fileName + "': read error");
       m_eof = true;
       return false;
     }
@@ -130,12 +268,14 @@ class NffLexer {
     return true;
   }
 
-  std::FILE* m_file = nullptr;
+  ByteSource* m_source = nullptr;
   std::vector<char> m_buf;
   std::size_t m_pos = 0, m_end = 0, m_lineStart = 0;
   std::uint64_t m_dropped = 0, m_total = 0;
-  bool m_eof = false;
-  int m_line = 1;
+  bool m_eof = false, m_started = false;
+  std::int64_t m_line = 1;
+  std::uint64_t m_lineStartOffset = 0;  // of the current line, from the start of the input
+  std::string m_lineHead;               // the start of a long current line whose bytes were dropped
   std::string m_fileName;
 };
 
@@ -169,7 +309,8 @@ class NffParser {
       else if (c == "b") m_scene.background = vec3("background colour");
       else if (c == "v") readView();
       else
-        m_lex.error(command, fmt::format("unknown NFF command '{}' (expected b, v, l, f, s, c, p or pp)", c));
+        m_lex.error(command,
+                  fmt::format("unknown NFF command '{}' (expected b, v, l, f, s, c, p or pp)", quotedToken(c)));
     }
     // The SPD writes lights without colour and means them to share a unit budget.
     const double share = 1.0 / std::sqrt(double(std::max<std::size_t>(1, m_scene.lights.size())));
@@ -206,7 +347,7 @@ class NffParser {
     int value = 0;
     const auto [ptr, ec] = std::from_chars(t.text.data(), t.text.data() + t.text.size(), value);
     if (ec != std::errc() || ptr != t.text.data() + t.text.size())
-      m_lex.error(t, fmt::format("expected {} (a whole number), found '{}'", what, t.text));
+      m_lex.error(t, fmt::format("expected {} (a whole number), found '{}'", what, quotedToken(t.text)));
     if (value < minimum) m_lex.error(t, fmt::format("{} must be at least {}, found {}", what, minimum, value));
     return value;
   }
@@ -222,7 +363,7 @@ class NffParser {
     if (t.text.empty()) m_lex.errorAtEnd(fmt::format("unexpected end of file: expected '{}' in the view block", expected));
     if (t.text != expected)
       m_lex.error(t, fmt::format("expected '{}' in the view block (from, at, up, angle, hither, resolution), found '{}'",
-                                 expected, t.text));
+                                 expected, quotedToken(t.text)));
     return t;
   }
 
@@ -263,7 +404,7 @@ class NffParser {
     double value = 0;
     const auto [ptr, ec] = std::from_chars(first, last, value);
     if (ec != std::errc() || ptr != last || !std::isfinite(value))
-      m_lex.error(t, fmt::format("expected {} (a number), found '{}'", what, t.text));
+      m_lex.error(t, fmt::format("expected {} (a number), found '{}'", what, quotedToken(t.text)));
     return value;
   }
 
@@ -408,31 +549,6 @@ class NffParser {
   bool m_exactCones = false;                             // coneSegments 0: ConeDescs, no facets
 };
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
-// The uncompressed size from the archive's index (`xz --robot --list`), or 0 if unknown; only a
-// hint for reserving memory.
-std::uint64_t xzUncompressedSize(const std::string& path) {
-  const std::string command = "xz --robot --list -- " + shellQuote(path) + " 2>/dev/null";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return 0;
-  std::uint64_t size = 0;
-  char line[512];
-  while (std::fgets(line, sizeof line, pipe)) {
-    // totals <streams> <blocks> <compressed> <uncompressed> ...
-    if (std::strncmp(line, "totals\t", 7) != 0) continue;
-    const char* field = line;
-    for (int tabs = 0; tabs < 4 && field; ++tabs) field = std::strchr(field, '\t') ? std::strchr(field, '\t') + 1 : nullptr;
-    if (field) std::from_chars(field, line + std::strlen(line), size);
-  }
-  ::pclose(pipe);
-  return size;
-}
-
 bool endsWith(const std::string& s, std::string_view suffix) {
   if (s.size() < suffix.size()) return false;
   return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
@@ -447,54 +563,20 @@ SceneDesc readNffText(std::string_view text, const std::string& fileName, const 
 }
 
 SceneDesc readNffFile(const std::string& path, const NffReadOptions& options) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw std::runtime_error("cannot open scene '" + path + "': no such file");
-  if (!endsWith(path, ".xz")) {
-    std::FILE* file = std::fopen(path.c_str(), "rb");
-    if (!file) throw std::runtime_error("cannot open scene '" + path + "': " + std::strerror(errno));
-    try {
-      NffLexer lexer(file, path);
-      const std::uintmax_t size = std::filesystem::file_size(path, ec);
-      lexer.setTotalBytes(ec ? 0 : size);
-      SceneDesc scene = NffParser(lexer, options).run();
-      std::fclose(file);
-      return scene;
-    } catch (...) {
-      std::fclose(file);
-      throw;
-    }
-  }
-
-  const std::string command = "xz -dc -- " + shellQuote(path);
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot run '" + command + "': " + std::strerror(errno));
-  // A pipe holds 64 KiB by default: xz, that far ahead, waits while a 1 MiB chunk is parsed, and
-  // the two take turns instead of overlapping (teapot_size125: 1.8 s, the sum of xz's 0.8 s and
-  // the parse's 1.05). A chunk's worth lets xz fill the next one meanwhile. Only a hint: where
-  // the system refuses, the pipe stays as it is.
-#ifdef F_SETPIPE_SZ
-  ::fcntl(::fileno(pipe), F_SETPIPE_SZ, int(kChunkBytes));
-#endif
-  NffLexer lexer(pipe, path);
-  lexer.setTotalBytes(xzUncompressedSize(path));
-  std::optional<SceneDesc> scene;
-  std::exception_ptr parseError;
+  RegularFile file(path, "scene");
+  const bool xz = endsWith(path, ".xz");
+  std::unique_ptr<ByteSource> source;
+  if (xz)
+    source = std::make_unique<XzSource>(file, path);
+  else
+    source = std::make_unique<FileSource>(file, path);
+  NffLexer lexer(*source, path);
+  lexer.setTotalBytes(xz ? xzUncompressedSize(file) : file.size());
   try {
-    scene = NffParser(lexer, options).run();
-  } catch (...) {
-    parseError = std::current_exception();
+    return NffParser(lexer, options).run();
+  } catch (const std::bad_alloc&) {
+    throw SceneError(SourceLocation{path, lexer.line(), 0}, "out of memory (the scene holds more than this machine can)");
   }
-  // A truncated or corrupt archive shows up as a parse error at the end of what xz gave us, or
-  // as an empty scene: blame the archive then. An error before the end is the text's own (xz
-  // then dies of the closed pipe, which says nothing).
-  const bool sawEnd = lexer.atEnd();
-  const int status = ::pclose(pipe);
-  if (status != 0 && (sawEnd || !parseError))
-    throw std::runtime_error(fmt::format("cannot decompress scene '{}': '{}' failed (status {})", path, command,
-                                         WIFEXITED(status) ? WEXITSTATUS(status) : status));
-  if (parseError) std::rethrow_exception(parseError);
-  return std::move(*scene);
 }
 
 }  // namespace raygrid

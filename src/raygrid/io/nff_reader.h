@@ -17,9 +17,9 @@ struct NffReadOptions {
   int coneSegments = kDefaultConeSegments;
 };
 
-// Reads path; a name ending in .xz is decompressed through `xz -dc` on the fly.
-// Throws SceneError located at file:line:col for malformed input, std::runtime_error when the
-// file cannot be opened or decompressed.
+// Reads path, which must be a regular file (file_access.h); a name ending in .xz is decompressed
+// by liblzma on the fly. Throws SceneError located at file:line:col for malformed input or when
+// memory runs out, std::runtime_error when the file cannot be opened or decompressed.
 SceneDesc readNffFile(const std::string& path, const NffReadOptions& options = {});
 
 // Reads NFF text held in memory; fileName is used in error messages and as sourcePath.

@@ -1,17 +1,24 @@
 #include "raygrid/io/obj_reader.h"
 
+#include <fmt/format.h>
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
 #include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 #include <vector>
 
+#include "raygrid/io/file_access.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/io/polygon_triangulation.h"
 #include "raygrid/io/scene_error.h"
@@ -23,11 +30,12 @@ namespace fs = std::filesystem;
 
 // tinyobjloader reports problems as free text, some ending in "(line N.)"; pull N out so that
 // the message can be located like every other scene error.
-int lineNumberIn(const std::string& message) {
+std::int64_t lineNumberIn(const std::string& message) {
   static const std::regex kLine(R"(line (\d+))");
   std::smatch m;
-  if (std::regex_search(message, m, kLine)) return std::stoi(m[1].str());
-  return 0;
+  std::int64_t line = 0;
+  if (std::regex_search(message, m, kLine)) std::from_chars(&*m[1].first, &*m[1].first + m[1].length(), line);
+  return line;
 }
 
 std::vector<std::string> nonEmptyLines(const std::string& text) {
@@ -89,6 +97,7 @@ void convertMaterials(const std::vector<tinyobj::material_t>& materials, const s
                       SceneDesc& scene) {
   TextureFinder finder(objPath);
   std::map<std::string, int> textureIndex;
+  std::uint64_t budgetLeft = kTextureBudgetBytes;
   for (const tinyobj::material_t& src : materials) {
     MaterialDesc m;
     m.name = src.name;
@@ -110,18 +119,27 @@ void convertMaterials(const std::vector<tinyobj::material_t>& materials, const s
       const std::string key = texPath.lexically_normal().string();
       auto found = textureIndex.find(key);
       if (found == textureIndex.end()) {
-        try {
+        std::error_code ec;
+        if (!fs::exists(texPath, ec)) {
+          // Meshes from elsewhere often come without their textures: a warning, not an error.
+          scene.warnings.push_back(formatLocated(SourceLocation{objPath, 0, 0}, "warning",
+                                                 "material '" + quotedToken(src.name) + "': map_Kd '" +
+                                                     quotedToken(key) + "' not found, untextured"));
+          found = textureIndex.emplace(key, -1).first;
+        } else {
           TextureDesc tex;
           tex.path = key;
-          tex.image = loadImage(key);
+          try {
+            tex.image = loadTexture(key, budgetLeft);
+          } catch (const std::bad_alloc&) {
+            throw SceneError(SourceLocation{objPath, 0, 0},
+                             "material '" + quotedToken(src.name) + "': map_Kd: out of memory loading '" + key + "'");
+          } catch (const std::runtime_error& e) {
+            throw SceneError(SourceLocation{objPath, 0, 0},
+                             "material '" + quotedToken(src.name) + "': map_Kd: " + e.what());
+          }
           found = textureIndex.emplace(key, int(scene.textures.size())).first;
           scene.textures.push_back(std::move(tex));
-        } catch (const std::runtime_error& e) {
-          scene.warnings.push_back(formatLocated(SourceLocation{objPath, 0, 0}, "warning",
-                                                 "material '" + src.name + "': map_Kd not loaded, untextured: " +
-                                                     e.what()));
-          textureIndex.emplace(key, -1);
-          found = textureIndex.find(key);
         }
       }
       m.texture = found->second;
@@ -149,6 +167,86 @@ std::pair<int, std::string> faceLine(const std::string& path, std::size_t face, 
     if (seen++ == face) found = {line, text};
   }
   return seen == faces ? found : std::pair<int, std::string>{0, ""};
+}
+
+// Reads the .mtl files an OBJ names as every other file is read (file_access.h): a fifo, a device
+// or a file outside the readable folders is an error, a missing one a warning (as tinyobjloader
+// gives it).
+class MaterialLibraryReader : public tinyobj::MaterialReader {
+ public:
+  MaterialLibraryReader(fs::path dir, const std::string* inMemory) : m_dir(std::move(dir)), m_inMemory(inMemory) {}
+
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* materialMap, std::string* warn, std::string* err) override {
+    if (m_inMemory) {
+      std::istringstream in(*m_inMemory);
+      tinyobj::LoadMtl(materialMap, materials, &in, warn, err);
+      return true;
+    }
+    const fs::path path = m_dir / name;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+      if (warn) *warn += "material library '" + quotedToken(name) + "' not found (looked for '" + path.string() + "')\n";
+      return false;
+    }
+    std::string text;
+    try {
+      text = readRegularFile(path.string(), "material library", kMaxMaterialLibraryBytes);
+    } catch (const std::exception& e) {
+      if (m_error.empty()) m_error = e.what();
+      return false;
+    }
+    std::istringstream in(std::move(text));
+    tinyobj::LoadMtl(materialMap, materials, &in, warn, err);
+    return true;
+  }
+
+  // The first library that could not be read, or empty.
+  const std::string& error() const { return m_error; }
+
+ private:
+  // A .mtl is text of a few lines a material; no scene's comes near this.
+  static constexpr std::uint64_t kMaxMaterialLibraryBytes = std::uint64_t(1) << 28;
+  fs::path m_dir;
+  const std::string* m_inMemory;
+  std::string m_error;
+};
+
+// tinyobjloader reads "nan", "inf", "1e999" and words where numbers belong without a word (as 0,
+// or as an infinity): the coordinates of v, vn and vt lines are checked here as the .ray and NFF
+// readers check theirs, every one a finite number, else an error at its line.
+void checkCoordinates(std::string_view text, const std::string& path) {
+  std::int64_t line = 0;
+  for (std::size_t pos = 0; pos < text.size();) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    ++line;
+    const std::string_view source = text.substr(pos, end - pos);
+    pos = end + 1;
+    std::string_view l = source;
+    auto word = [&l]() {
+      const std::size_t start = l.find_first_not_of(" \t\r");
+      if (start == std::string_view::npos) return std::string_view();
+      l.remove_prefix(start);
+      const std::size_t stop = std::min(l.find_first_of(" \t\r"), l.size());
+      const std::string_view w = l.substr(0, stop);
+      l.remove_prefix(stop);
+      return w;
+    };
+    const std::string_view keyword = word();
+    if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
+    const char* what = keyword == "v" ? "vertex" : keyword == "vn" ? "normal" : "texture";
+    for (std::string_view w = word(); !w.empty(); w = word()) {
+      std::string_view digits = w;
+      if (digits.size() > 1 && digits[0] == '+') digits.remove_prefix(1);
+      double value = 0;
+      const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+      if (ec == std::errc() && ptr == digits.data() + digits.size() && std::isfinite(value)) continue;
+      throw SceneError(SourceLocation{path, line, std::int64_t(w.data() - source.data()) + 1},
+                       fmt::format("{} coordinate '{}' is not a finite number; expected one", what, quotedToken(w)),
+                       std::string(source.substr(0, kMaxQuotedLine + 1)));
+    }
+  }
 }
 
 class MeshConverter {
@@ -249,34 +347,56 @@ class MeshConverter {
 }  // namespace
 
 SceneDesc readObjFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw std::runtime_error("cannot open scene '" + path + "': no such file");
+  std::string text;
+  try {
+    text = readRegularFile(path, "scene");
+  } catch (const std::bad_alloc&) {
+    throw SceneError(SourceLocation{path, 0, 0}, "out of memory reading the file");
+  }
+  return readObjText(text, path);
+}
 
-  const fs::path objDir = fs::path(path).parent_path();
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = false;  // ours handles concave faces; tinyobjloader's fan does not
-  config.vertex_color = false;
-  config.mtl_search_path = objDir.empty() ? std::string("./") : objDir.string() + "/";
+SceneDesc readObjText(std::string_view text, const std::string& path, const std::string* materialLibrary) {
+  if (text.substr(0, 4096).find('\0') != std::string_view::npos)
+    throw SceneError(SourceLocation{path, 0, 0}, "binary data, not an OBJ mesh (an OBJ file is text)");
+  // A UTF-8 byte-order mark would glue itself to the first line's keyword, which tinyobjloader
+  // then skips without a word.
+  std::string_view body(text);
+  if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);
 
-  tinyobj::ObjReader reader;
-  const bool ok = reader.ParseFromFile(path, config);
+  checkCoordinates(body, path);
+  // Relative material libraries are found beside the .obj.
+  MaterialLibraryReader materialReader(fs::path(path).parent_path(), materialLibrary);
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> objMaterials;
+  std::string warn, err;
+  bool ok = false;
+  try {
+    std::istringstream in{std::string(body)};
+    // No triangulation (ours handles concave faces; tinyobjloader's fan does not), no colours.
+    ok = tinyobj::LoadObj(&attrib, &shapes, &objMaterials, &warn, &err, &in, &materialReader, false, false);
+  } catch (const std::bad_alloc&) {
+    throw SceneError(SourceLocation{path, 0, 0}, "out of memory reading the mesh");
+  }
+  if (!materialReader.error().empty()) throw SceneError(SourceLocation{path, 0, 0}, materialReader.error());
   if (!ok) {
-    const std::vector<std::string> lines = nonEmptyLines(reader.Error());
+    const std::vector<std::string> lines = nonEmptyLines(err);
     const std::string message = lines.empty() ? std::string("tinyobjloader could not read the file") : lines.front();
-    throw SceneError(SourceLocation{path, lineNumberIn(message), 0}, message);
+    throw SceneError(SourceLocation{path, lineNumberIn(message), 0}, quotedLine(message));
   }
 
   SceneDesc scene;
   scene.sourcePath = path;
   scene.hasCamera = false;
-  for (const std::string& w : nonEmptyLines(reader.Warning() + reader.Error()))
-    scene.warnings.push_back(formatLocated(SourceLocation{path, lineNumberIn(w), 0}, "warning", w));
+  for (const std::string& w : nonEmptyLines(warn + err))
+    scene.warnings.push_back(formatLocated(SourceLocation{path, lineNumberIn(w), 0}, "warning", quotedLine(w)));
 
-  convertMaterials(reader.GetMaterials(), path, scene);
+  convertMaterials(objMaterials, path, scene);
   std::size_t faces = 0;
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) faces += shape.mesh.num_face_vertices.size();
-  MeshConverter converter(reader.GetAttrib(), path, faces, scene);
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) converter.convert(shape);
+  for (const tinyobj::shape_t& shape : shapes) faces += shape.mesh.num_face_vertices.size();
+  MeshConverter converter(attrib, path, faces, scene);
+  for (const tinyobj::shape_t& shape : shapes) converter.convert(shape);
   if (converter.degenerateFaces() > 0)
     scene.warnings.push_back(formatLocated(SourceLocation{path, 0, 0}, "warning",
                                            std::to_string(converter.degenerateFaces()) +

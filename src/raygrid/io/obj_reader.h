@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "raygrid/scene/scene_desc.h"
 
@@ -11,8 +12,14 @@ namespace raygrid {
 // Reads path and the .mtl files it names (looked up in the .obj's folder). OBJ has no camera
 // or lights: the result has hasCamera = false and no lights, so the front end frames the box.
 // Throws SceneError (located at the line tinyobjloader names, when it names one) for malformed
-// input and std::runtime_error when the file cannot be opened. A missing .mtl or texture is a
-// warning: the faces keep the default material or go untextured.
+// input (non-finite numbers, binary data included) and std::runtime_error when the file cannot
+// be opened. A missing .mtl or texture is a warning: the faces keep the default material or go
+// untextured; one that exists but cannot be read (not a regular file, outside the readable
+// folders, corrupt) is an error.
 SceneDesc readObjFile(const std::string& path);
+
+// The same for text held in memory, read as if it were the file at path. materialLibrary, when
+// given, is the text every mtllib line reads instead of a file (for fuzzing).
+SceneDesc readObjText(std::string_view text, const std::string& path, const std::string* materialLibrary = nullptr);
 
 }  // namespace raygrid

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <new>
+
+#include "raygrid/io/file_access.h"
 
 namespace raygrid {
 namespace {
@@ -33,7 +35,8 @@ bool isNffWord(std::string_view w) { return w == "from" || w == "hither" || w ==
 // Counts the numbers in front of a material's name token: the dialect is decided by it.
 std::size_t numbersBeforeName(const std::vector<RayToken>& tokens, const RayCommand& cmd) {
   std::size_t n = 0;
-  while (n < cmd.argCount && looksNumeric(tokens[cmd.firstArg + n].text)) ++n;
+  const std::size_t stored = std::min(cmd.argCount, tokens.size() - cmd.firstArg);
+  while (n < stored && looksNumeric(tokens[cmd.firstArg + n].text)) ++n;
   return n;
 }
 
@@ -46,52 +49,56 @@ bool looksNumeric(std::string_view t) {
   return startsWithNoCase(t, "nan") || startsWithNoCase(t, "inf");
 }
 
-RayFileParser::RayFileParser(RayReadState& state, std::string path, Dialect inherited, bool topLevel)
-    : m_state(state), m_scene(*state.scene), m_path(std::move(path)), m_topLevel(topLevel), m_inherited(inherited) {
+RayFileParser::RayFileParser(RayReadState& state, std::string path, std::string source, Dialect inherited,
+                             bool topLevel)
+    : m_state(state), m_scene(*state.scene), m_path(std::move(path)), m_topLevel(topLevel), m_inherited(inherited),
+      m_source(std::move(source)) {
   m_dir = fs::path(m_path).parent_path().string();
 }
 
+RayFileParser::RayFileParser(RayReadState& state, std::string path, Dialect inherited, bool topLevel)
+    : RayFileParser(state, path, readSource(path), inherited, topLevel) {}
+
+std::string RayFileParser::readSource(const std::string& path) {
+  try {
+    return readRegularFile(path, "scene");
+  } catch (const std::bad_alloc&) {
+    throw SceneError({path, 0, 0}, "out of memory reading the file");
+  } catch (const FileAccessError& e) {
+    throw SceneError({path, 0, 0}, e.what());
+  }
+}
+
 void RayFileParser::parse() {
-  loadSource();
+  m_lexer = std::make_unique<RayLexer>(m_source);
+  m_tokens = &m_lexer->tokens();
   rejectOtherFormats();
   chooseDialect();
   m_groups.push_back(Frame{});
-  const auto& commands = m_lexer->commands();
-  if (commands.empty() && m_topLevel)
+  if (m_lexer->atEnd() && m_topLevel)
     m_scene.warnings.push_back(formatLocated({m_path, 0, 0}, "warning", "the file holds no commands: empty scene"));
-  for (m_commandIndex = 0; m_commandIndex < commands.size(); ++m_commandIndex) {
-    const RayCommand& cmd = commands[m_commandIndex];
+  while (m_lexer->next()) {
+    const RayCommand& cmd = m_lexer->command();
     m_current = &cmd;
-    (this->*handlerFor(keywordOf(cmd).text))(cmd);
+    const Handler handler = handlerFor(keywordOf(cmd).text);
+    if (cmd.argCount > RayLexer::kMaxStoredArgs && handler != &RayFileParser::onUnknown)
+      fail(keywordOf(cmd), fmt::format("{} arguments, more than any command takes ({})", cmd.argCount,
+                                       RayLexer::kMaxStoredArgs));
+    try {
+      (this->*handler)(cmd);
+    } catch (const std::bad_alloc&) {
+      fail(keywordOf(cmd), "out of memory (the scene holds more than this machine can)");
+    }
   }
   m_current = nullptr;
   finish();
 }
 
-void RayFileParser::loadSource() {
-  std::error_code ec;
-  if (fs::is_directory(m_path, ec)) failFile("is a directory, not a scene file");
-  std::ifstream in(m_path, std::ios::binary);
-  if (!in) failFile(fmt::format("cannot open: {}", std::strerror(errno)));
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (size > 0) {
-    text.resize(std::size_t(size));
-    in.read(text.data(), size);
-    text.resize(std::size_t(in.gcount()));
-  }
-  if (in.bad()) failFile("read error");
-  m_lexer = std::make_unique<RayLexer>(std::move(text));
-  m_tokens = &m_lexer->tokens();
-}
-
 void RayFileParser::rejectOtherFormats() {
   if (m_lexer->looksBinary()) failFile("binary data, not a .ray scene (a .ray file is text)");
-  const std::size_t leading = m_lexer->leadingTokenCount();
+  const std::size_t leading = m_lexer->leadingTokens().size();
   if (leading == 0) return;
-  const auto& toks = *m_tokens;
+  const auto& toks = m_lexer->leadingTokens();
   const RayToken& first = toks[0];
   if (first.text == "SBT-raytracer")
     fail(first,
@@ -100,11 +107,11 @@ void RayFileParser::rejectOtherFormats() {
   for (std::size_t i = 0; i < leading; ++i)
     if (isRayshadeWord(toks[i].text))
       fail(toks[i], fmt::format("this is a Rayshade scene ('{}' is a Rayshade keyword), not a .ray scene-graph file",
-                                toks[i].text));
+                                quotedToken(toks[i].text)));
   for (std::size_t i = 0; i < std::min<std::size_t>(leading, 64); ++i)
     if (isNffWord(toks[i].text))
       fail(toks[i], "this looks like an NFF scene; rename it to .nff, it is not a .ray scene-graph file");
-  fail(first, fmt::format("expected a #command such as #camera or #shape_sphere, found '{}'", first.text));
+  fail(first, fmt::format("expected a #command such as #camera or #shape_sphere, found '{}'", quotedToken(first.text)));
 }
 
 void RayFileParser::chooseDialect() {
@@ -113,13 +120,16 @@ void RayFileParser::chooseDialect() {
     m_dialectNote = fmt::format("dialect: {} (forced by option)", dialectName(m_dialect));
     return;
   }
-  for (const RayCommand& cmd : m_lexer->commands()) {
-    if (keywordOf(cmd).text != "#material") continue;
-    const std::size_t n = numbersBeforeName(*m_tokens, cmd);
+  // A first look through the file of its own, which keeps no more than the parse does.
+  RayLexer scan(m_source);
+  while (scan.next()) {
+    const RayToken& keyword = scan.tokens()[scan.command().keyword];
+    if (keyword.text != "#material") continue;
+    const std::size_t n = numbersBeforeName(scan.tokens(), scan.command());
     if (n != 16 && n != 18) continue;  // reported when the command itself is read
     m_dialect = n == 16 ? Dialect::Princeton : Dialect::Jhu;
     m_dialectNote = fmt::format("dialect: {} (detected from {}-number #material at {}:{})", dialectName(m_dialect), n,
-                                m_path, keywordOf(cmd).line);
+                                m_path, keyword.line);
     return;
   }
   if (m_inherited != Dialect::Auto) {
@@ -133,7 +143,7 @@ void RayFileParser::chooseDialect() {
 
 void RayFileParser::finish() {
   if (m_groups.size() > 1) {
-    const RayToken at{{}, m_groups.back().line, 1, true};
+    const RayToken at{{}, m_groups.back().line, 1, 0, true};
     warn(at, fmt::format("{} group{} still open at the end of the file (innermost opened here); closed there",
                          m_groups.size() - 1, m_groups.size() > 2 ? "s" : ""));
   }
@@ -187,10 +197,9 @@ RayFileParser::Handler RayFileParser::handlerFor(std::string_view keyword) {
 SourceLocation RayFileParser::locate(const RayToken& at) const { return {m_path, at.line, at.column}; }
 
 void RayFileParser::fail(const RayToken& at, const std::string& message) const {
-  const std::string prefix = m_current ? std::string(keywordOf(*m_current).text) + ": " : std::string();
+  const std::string prefix = m_current ? quotedToken(keywordOf(*m_current).text) + ": " : std::string();
   std::vector<SourceLocation> chain(m_state.includedFrom.rbegin(), m_state.includedFrom.rend());
-  throw SceneError(locate(at), prefix + message, m_lexer ? m_lexer->lineText(at.line) : std::string(),
-                   std::move(chain));
+  throw SceneError(locate(at), prefix + message, m_lexer ? m_lexer->lineText(at) : std::string(), std::move(chain));
 }
 
 void RayFileParser::failFile(const std::string& message) const {
@@ -199,7 +208,7 @@ void RayFileParser::failFile(const std::string& message) const {
 }
 
 void RayFileParser::warn(const RayToken& at, const std::string& message) {
-  const std::string prefix = m_current ? std::string(keywordOf(*m_current).text) + ": " : std::string();
+  const std::string prefix = m_current ? quotedToken(keywordOf(*m_current).text) + ": " : std::string();
   m_scene.warnings.push_back(formatLocated(locate(at), "warning", prefix + message));
 }
 
@@ -209,15 +218,15 @@ double RayFileParser::number(const RayToken& t) const {
   if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
   double value = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec == std::errc::result_out_of_range) fail(t, fmt::format("number '{}' is out of range", t.text));
-  if (ec != std::errc() || end != s.data() + s.size()) fail(t, fmt::format("malformed number '{}'", t.text));
-  if (!std::isfinite(value)) fail(t, fmt::format("non-finite number '{}'", t.text));
+  if (ec == std::errc::result_out_of_range) fail(t, fmt::format("number '{}' is out of range", quotedToken(t.text)));
+  if (ec != std::errc() || end != s.data() + s.size()) fail(t, fmt::format("malformed number '{}'", quotedToken(t.text)));
+  if (!std::isfinite(value)) fail(t, fmt::format("non-finite number '{}'", quotedToken(t.text)));
   return value;
 }
 
 int RayFileParser::integer(const RayToken& t, double value, const char* what) const {
   if (value != std::floor(value) || std::abs(value) > 1e9)
-    fail(t, fmt::format("{} must be an integer, found '{}'", what, t.text));
+    fail(t, fmt::format("{} must be an integer, found '{}'", what, quotedToken(t.text)));
   return static_cast<int>(value);
 }
 
@@ -228,7 +237,7 @@ const std::vector<double>& RayFileParser::numbers(const RayCommand& cmd) {
 }
 
 void RayFileParser::failCount(const RayCommand& cmd, const std::string& expected) const {
-  const bool atEnd = m_commandIndex + 1 == m_lexer->commands().size();
+  const bool atEnd = lastCommand();
   fail(keywordOf(cmd), fmt::format("expected {}, got {}{}", expected, cmd.argCount,
                                    atEnd && cmd.argCount > 0 ? " (the file ends here)" : ""));
 }

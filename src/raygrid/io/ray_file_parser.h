@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "raygrid/io/image_io.h"
 #include "raygrid/io/ray_lexer.h"
 #include "raygrid/io/ray_reader.h"
 #include "raygrid/io/scene_error.h"
@@ -35,6 +37,8 @@ struct RayReadState {
   std::vector<std::string> openNames;                  // the same files as named to the user
   std::vector<SourceLocation> includedFrom;            // the #ray_file commands, outermost first
   std::unordered_map<std::string, int> textureByPath;  // one load per image file
+  std::uint64_t textureBytesLeft = kTextureBudgetBytes;  // what every texture of the scene may still take
+  std::size_t instancedBytes = 0;                      // of the copies #ray_file_instance made, in every file
   std::unordered_set<std::string> warnedOnce;          // keys of warnings given once per scene
 };
 
@@ -42,10 +46,22 @@ struct RayReadState {
 // ends a material's numbers and is its name.
 bool looksNumeric(std::string_view token);
 
+// Includes nest at most this deep: each level is a parser on the stack, and no scene needs more.
+constexpr std::size_t kMaxIncludeDepth = 100;
+// Instances may copy at most this many bytes of primitives into a scene, in all: nine files of
+// 1.4 KB, each instancing the last ten times, would otherwise ask for 10^9 spheres.
+constexpr std::size_t kMaxInstancedBytes = std::size_t(1) << 30;
+
 class RayFileParser {
  public:
   // inherited: the including file's dialect (Auto for the top file, which defaults to JHU).
+  // source: the file's text, read by the caller (readRegularFile).
+  RayFileParser(RayReadState& state, std::string path, std::string source, Dialect inherited, bool topLevel);
+  // The same, reading path itself (readSource).
   RayFileParser(RayReadState& state, std::string path, Dialect inherited, bool topLevel);
+
+  // A scene file's text (readRegularFile), or a SceneError naming it.
+  static std::string readSource(const std::string& path);
 
   // Reads the whole file; throws SceneError.
   void parse();
@@ -59,7 +75,7 @@ class RayFileParser {
   using Handler = void (RayFileParser::*)(const RayCommand&);
   struct Frame {
     ShapeTransform transform;
-    int line = 0;  // where the group began, for the unclosed-group warning
+    std::int64_t line = 0;  // where the group began, for the unclosed-group warning
   };
   struct DeclaredCount {
     bool given = false;
@@ -67,7 +83,6 @@ class RayFileParser {
     SourceLocation where;
   };
 
-  void loadSource();
   void rejectOtherFormats();
   void chooseDialect();
   void finish();
@@ -78,6 +93,9 @@ class RayFileParser {
   [[noreturn]] void failFile(const std::string& message) const;
   void warn(const RayToken& at, const std::string& message);
   SourceLocation locate(const RayToken& at) const;
+
+  // Whether the current command is the file's last (a file cut short ends in it).
+  bool lastCommand() const { return m_lexer->atEnd(); }
 
   // Argument helpers. numbers() parses every argument of cmd as a finite number.
   const RayToken& keywordOf(const RayCommand& cmd) const { return m_tokens->at(cmd.keyword); }
@@ -132,10 +150,10 @@ class RayFileParser {
   Dialect m_dialect = Dialect::Jhu;
   std::string m_dialectNote;
 
+  std::string m_source;
   std::unique_ptr<RayLexer> m_lexer;
-  const std::vector<RayToken>* m_tokens = nullptr;
-  const RayCommand* m_current = nullptr;  // the command being read, for message prefixes
-  std::size_t m_commandIndex = 0;
+  const std::vector<RayToken>* m_tokens = nullptr;  // the current command's
+  const RayCommand* m_current = nullptr;            // the command being read, for message prefixes
   std::vector<double> m_numbers;
 
   // This file's numbering, mapped to the scene's.

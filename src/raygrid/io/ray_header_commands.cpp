@@ -6,8 +6,10 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <new>
 #include <numbers>
 
+#include "raygrid/io/file_access.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/io/ray_file_parser.h"
 
@@ -201,15 +203,17 @@ void RayFileParser::onTexture(const RayCommand& cmd) {
     m_textures.push_back(cached->second);
     return;
   }
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    fail(keywordOf(cmd), fmt::format("cannot open texture '{}' (looked for '{}')", name.text, path));
   TextureDesc texture;
   texture.path = path;
   try {
-    texture.image = loadImage(path);
+    texture.image = loadTexture(path, m_state.textureBytesLeft);
+  } catch (const FileAccessError& e) {
+    fail(keywordOf(cmd), fmt::format("cannot open texture '{}' (looked for '{}'): {}", quotedToken(name.text),
+                                     quotedToken(path), e.reason()));
+  } catch (const std::bad_alloc&) {
+    fail(keywordOf(cmd), fmt::format("cannot load texture '{}': out of memory", quotedToken(name.text)));
   } catch (const std::exception& e) {
-    fail(keywordOf(cmd), fmt::format("cannot load texture '{}': {}", name.text, e.what()));
+    fail(keywordOf(cmd), fmt::format("cannot load texture '{}': {}", quotedToken(name.text), e.what()));
   }
   const int index = int(m_scene.textures.size());
   m_scene.textures.push_back(std::move(texture));
@@ -289,8 +293,19 @@ void RayFileParser::onRayFile(const RayCommand& cmd) {
   const RayToken& kw = keywordOf(cmd);
   const RayToken& name = singleWord(cmd, "path");
   const std::string path = resolvePath(name);
+  if (m_state.includedFrom.size() >= kMaxIncludeDepth)
+    fail(kw, fmt::format("includes nest more than {} deep ({} -> ... -> {} -> {}; the whole chain below)",
+                         kMaxIncludeDepth, m_state.openNames.front(), m_path, quotedToken(path)));
+  std::string source;
+  try {
+    source = readRegularFile(path, "included file");
+  } catch (const FileAccessError& e) {
+    fail(kw, fmt::format("cannot open '{}' (looked for '{}'): {}", quotedToken(name.text), quotedToken(path),
+                         e.reason()));
+  } catch (const std::bad_alloc&) {
+    fail(kw, fmt::format("cannot read '{}': out of memory", quotedToken(name.text)));
+  }
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) fail(kw, fmt::format("cannot open '{}' (looked for '{}')", name.text, path));
   const std::string canonical = fs::weakly_canonical(path, ec).string();
   const auto open = std::find(m_state.openFiles.begin(), m_state.openFiles.end(), canonical);
   if (open != m_state.openFiles.end()) {
@@ -302,7 +317,7 @@ void RayFileParser::onRayFile(const RayCommand& cmd) {
   m_state.openFiles.push_back(canonical);
   m_state.openNames.push_back(path);
   m_state.includedFrom.push_back(locate(kw));
-  RayFileParser child(m_state, path, m_dialect, false);
+  RayFileParser child(m_state, path, std::move(source), m_dialect, false);
   child.parse();
   m_state.includedFrom.pop_back();
   m_state.openNames.pop_back();

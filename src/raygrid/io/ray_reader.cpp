@@ -9,6 +9,10 @@
 namespace raygrid {
 
 SceneDesc readRayFile(const std::string& path, const RayReadOptions& options) {
+  return readRayText(RayFileParser::readSource(path), path, options);
+}
+
+SceneDesc readRayText(std::string source, const std::string& path, const RayReadOptions& options) {
   SceneDesc scene;
   scene.sourcePath = path;
   RayReadState state;
@@ -18,7 +22,7 @@ SceneDesc readRayFile(const std::string& path, const RayReadOptions& options) {
   state.openFiles.push_back(std::filesystem::weakly_canonical(path, ec).string());
   state.openNames.push_back(path);
 
-  RayFileParser top(state, path, Dialect::Auto, true);
+  RayFileParser top(state, path, std::move(source), Dialect::Auto, true);
   top.parse();
   RayGeometry& geometry = top.geometry();
   scene.triangles = std::move(geometry.triangles);

@@ -20,4 +20,8 @@ struct RayReadOptions {
 // file:line:col with the offending line and the include chain, on anything it cannot read.
 SceneDesc readRayFile(const std::string& path, const RayReadOptions& options = {});
 
+// The same for text held in memory, read as if it were the file at path (which names it in
+// messages; the files it includes are taken from path's folder).
+SceneDesc readRayText(std::string text, const std::string& path, const RayReadOptions& options = {});
+
 }  // namespace raygrid

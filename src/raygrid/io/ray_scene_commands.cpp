@@ -120,7 +120,7 @@ void RayFileParser::addTriangles(const std::vector<TriangleDesc>& local) {
 void RayFileParser::onGroupBegin(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
   const RayToken& kw = keywordOf(cmd);
-  const bool last = m_commandIndex + 1 == m_lexer->commands().size();
+  const bool last = lastCommand();
   if (v.size() < 16 && last) {
     // A file cut short inside its final #group_begin (dog.ray): the group could hold nothing.
     return warn(kw, fmt::format("the file ends after {} of its 16 numbers; the empty group is ignored", v.size()));
@@ -138,7 +138,7 @@ void RayFileParser::onGroupBegin(const RayCommand& cmd) {
 }
 
 void RayFileParser::onGroupEnd(const RayCommand& cmd) {
-  if (cmd.argCount != 0) fail(arg(cmd, 0), fmt::format("expected no arguments, found '{}'", arg(cmd, 0).text));
+  if (cmd.argCount != 0) fail(arg(cmd, 0), fmt::format("expected no arguments, found '{}'", quotedToken(arg(cmd, 0).text)));
   if (m_groups.size() <= 1) fail(keywordOf(cmd), "no open group to close");
   m_groups.pop_back();
 }
@@ -150,6 +150,14 @@ void RayFileParser::onInstance(const RayCommand& cmd) {
   if (k < 0 || std::size_t(k) >= m_rayFiles.size())
     fail(keywordOf(cmd), fmt::format("ray file index {} out of range ({} ray files defined)", k, m_rayFiles.size()));
   const RayGeometry& sub = m_rayFiles[std::size_t(k)];
+  // Counted before any copy, so that instances of instances are refused while still small.
+  const std::size_t copies = sub.triangles.size() + sub.spheres.size() + sub.planes.size();
+  m_state.instancedBytes += sub.triangles.size() * sizeof(TriangleDesc) + sub.spheres.size() * sizeof(SphereDesc) +
+                            sub.planes.size() * sizeof(PlaneDesc);
+  if (m_state.instancedBytes > kMaxInstancedBytes)
+    fail(keywordOf(cmd), fmt::format("instances would copy {} more primitives, {} MiB of instances in all, more than "
+                                     "the {} MiB a scene's instances may take: refused",
+                                     copies, m_state.instancedBytes >> 20, kMaxInstancedBytes >> 20));
   const ShapeTransform& transform = m_groups.back().transform;
   m_geometry.triangles.reserve(m_geometry.triangles.size() + sub.triangles.size());
   for (const TriangleDesc& t : sub.triangles) m_geometry.triangles.push_back(transform.apply(t));
@@ -180,7 +188,7 @@ void RayFileParser::onUnknown(const RayCommand& cmd) {
            fmt::format("this is a Rayshade scene ('{}' is a Rayshade keyword), not a .ray scene-graph file",
                        arg(cmd, i).text));
     }
-  if (m_state.warnedOnce.insert("unknown:" + std::string(kw.text)).second)
+  if (m_state.warnedOnce.insert("unknown:" + quotedToken(kw.text)).second)
     warn(kw,
          fmt::format("unknown command, skipped with its {} argument{}", cmd.argCount, cmd.argCount == 1 ? "" : "s"));
 }

@@ -1,4 +1,4 @@
-// A linear-RGB float image: the texel storage of textures and the output of the film.
+// A linear-RGB image of doubles: the output of the film (textures are TextureImages).
 // Row 0 is the top row as displayed; (x, y) with y downward, like the camera's pixels.
 #pragma once
 
@@ -19,10 +19,6 @@ struct Image {
   bool empty() const { return width <= 0 || height <= 0; }
   Color& at(int x, int y) { return pixels[std::size_t(y) * width + x]; }
   const Color& at(int x, int y) const { return pixels[std::size_t(y) * width + x]; }
-
-  // Bilinear lookup with wrap-around at texture coordinates (s, t): (0, 0) is the bottom-left
-  // of the image as displayed and (1, 1) the top-right; texel centres sit at half-integers.
-  Color bilinear(double s, double t) const;
 };
 
 }  // namespace raygrid

@@ -8,7 +8,7 @@
 
 #include "raygrid/math/vec3.h"
 #include "raygrid/scene/bulk_allocator.h"
-#include "raygrid/scene/image.h"
+#include "raygrid/scene/texture_image.h"
 
 namespace raygrid {
 
@@ -58,8 +58,8 @@ struct MaterialDesc {
 };
 
 struct TextureDesc {
-  std::string path;  // as resolved (absolute or relative to the working directory)
-  Image image;       // linear texel values as stored in the file, scaled to [0, 1]
+  std::string path;    // as resolved (absolute or relative to the working directory)
+  TextureImage image;  // linear texel values as stored in the file, in its precision
 };
 
 struct VertexDesc {
