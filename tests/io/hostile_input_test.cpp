@@ -21,7 +21,9 @@
 namespace raygrid::testing {
 namespace {
 
-const std::string kBinary = RAYGRID_BINARY;
+// RAYGRID_TEST_BINARY runs the cases against another build (to see them fail on one without the
+// defences).
+const std::string kBinary = std::getenv("RAYGRID_TEST_BINARY") ? std::getenv("RAYGRID_TEST_BINARY") : RAYGRID_BINARY;
 
 // AddressSanitizer reserves terabytes of shadow memory, so the address-space limit is left out
 // in sanitizer builds (the timeout still holds).
@@ -63,8 +65,7 @@ const std::string kSphere = "#shape_sphere -1 0 0 0 1\n";
 TEST(HostileInput, TenThousandChainedIncludesAreRefusedByDepth) {
   ScratchDir dir;
   const int n = 10000;
-  for (int i = 0; i < n; ++i)
-    dir.write(fmt::format("c{}.ray", i), fmt::format("#ray_file c{}.ray\n", i + 1));
+  for (int i = 0; i < n; ++i) dir.write(fmt::format("c{}.ray", i), fmt::format("#ray_file c{}.ray\n", i + 1));
   dir.write(fmt::format("c{}.ray", n), kSphere);
   const Outcome o = runLimited(dir, "info c0.ray");
   EXPECT_EQ(o.status, 1) << o.err;
@@ -149,8 +150,7 @@ TEST(HostileInput, ATwentyByteTextureHeaderAllocatesNothing) {
   dir.write("tex.ray", "#texture big.ppm\n" + kSphere);
   Outcome o = runLimited(dir, "info tex.ray", 512, 10);
   EXPECT_EQ(o.status, 1) << o.err;
-  EXPECT_NE(o.err.find("truncated PNM data: its 16384x16384 pixels need 805306368 bytes"), std::string::npos)
-      << o.err;
+  EXPECT_NE(o.err.find("truncated PNM data: its 16384x16384 pixels need 805306368 bytes"), std::string::npos) << o.err;
   // Through an OBJ's map_Kd it is an error too, not an untextured render with exit 0.
   dir.write("m.mtl", "newmtl m\nmap_Kd big.ppm\n");
   dir.write("map.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
@@ -285,7 +285,9 @@ TEST(HostileInput, InstancesOfInstancesAreRefusedEarly) {
   const Outcome o = runLimited(dir, "info l9.ray", 4096, 60);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(o.status, 1) << o.err;
-  EXPECT_NE(o.err.find("l7.ray:10:1: error: #ray_file_instance: instances would copy 1000000 more primitives"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("l7.ray:10:1: error: #ray_file_instance: instances would copy 1000000 more primitives"),
+            std::string::npos)
+      << o.err;
   EXPECT_LT(seconds, 30);
 }
 

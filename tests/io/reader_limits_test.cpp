@@ -77,7 +77,8 @@ TEST(ReaderLimits, TexturesKeepThePrecisionTheyWereReadIn) {
   ScratchDir dir;
   std::uint64_t budget = kTextureBudgetBytes;
   // 8-bit: 3 bytes a texel, each value byte * (1/255) exactly as a double.
-  const std::string ppm = std::string("P6\n2 1\n255\n") + char(255) + char(128) + char(1) + char(0) + char(7) + char(200);
+  const std::string ppm =
+      std::string("P6\n2 1\n255\n") + char(255) + char(128) + char(1) + char(0) + char(7) + char(200);
   const TextureImage t8 = loadTexture(dir.write("a.ppm", ppm), budget);
   EXPECT_EQ(t8.bytes(), 6u);
   EXPECT_EQ(budget, kTextureBudgetBytes - 6);
@@ -131,9 +132,9 @@ TEST(ReaderLimits, AHeaderMayNotClaimMoreThanItsFileHolds) {
   EXPECT_NE(error("b.ppm", "P3\n1000 1000\n255\n1 2 3\n").find("truncated PNM data"), std::string::npos);
   EXPECT_NE(error("c.pfm", "PF\n16384 16384\n-1\n").find("truncated PFM data"), std::string::npos);
   // A PNG header (IHDR) of 16384 x 16384 RGB in a file of a few dozen bytes.
-  const unsigned char png[] = {0x89, 'P',  'N',  'G',  0x0d, 0x0a, 0x1a, 0x0a, 0,    0,    0,    13,   'I',
-                               'H',  'D',  'R',  0,    0,    0x40, 0,    0,    0,    0x40, 0,    8,    2,
-                               0,    0,    0,    0,    0,    0,    0,    0,    0,    'I',  'D',  'A',  'T'};
+  const unsigned char png[] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a, 0, 0,    0,   13,  'I',
+                               'H',  'D', 'R', 0,   0,    0x40, 0,    0,    0, 0x40, 0,   8,   2,
+                               0,    0,   0,   0,   0,    0,    0,    0,    0, 'I',  'D', 'A', 'T'};
   EXPECT_NE(error("d.png", std::string(reinterpret_cast<const char*>(png), sizeof png)).find("more than any file of"),
             std::string::npos);
   EXPECT_EQ(budget, kTextureBudgetBytes);
@@ -146,8 +147,7 @@ TEST(ReaderLimits, MessagesQuoteALinesWorth) {
   const SceneError e({"f.ray", 3, 150000}, "bad", token);
   const std::string what = e.what();
   EXPECT_LT(what.size(), 300u);
-  EXPECT_NE(what.find("f.ray:3:150000: error: bad\n  " + std::string(kMaxQuotedLine, 'q') + " ..."),
-            std::string::npos);
+  EXPECT_NE(what.find("f.ray:3:150000: error: bad\n  " + std::string(kMaxQuotedLine, 'q') + " ..."), std::string::npos);
 }
 
 }  // namespace

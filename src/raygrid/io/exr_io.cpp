@@ -99,6 +99,14 @@ std::vector<unsigned char> encodeExr(const Image& image, const std::string& path
 }
 
 TextureImage decodeExr(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
+  // OpenEXR sizes its line-offset table from the header's data window before any check of ours:
+  // its own limits make a damaged header an exception instead of a gigabyte allocation.
+  static const bool kLimited = [] {
+    Imf::Header::setMaxImageSize(1 << 16, 1 << 16);
+    Imf::Header::setMaxTileSize(1 << 12, 1 << 12);
+    return true;
+  }();
+  (void)kLimited;
   MemoryIStream in(bytes);
   std::unique_ptr<Imf::InputFile> file;
   try {

@@ -107,8 +107,8 @@ int RegularFile::release() {
 
 std::string RegularFile::readAll(std::uint64_t maxBytes) {
   if (m_size > maxBytes)
-    throw FileAccessError(fmt::format("cannot read {} '{}': {} bytes, more than the {} a {} may have", m_what,
-                                      m_path, m_size, maxBytes, m_what),
+    throw FileAccessError(fmt::format("cannot read {} '{}': {} bytes, more than the {} a {} may have", m_what, m_path,
+                                      m_size, maxBytes, m_what),
                           fmt::format("{} bytes, more than the {} a {} may have", m_size, maxBytes, m_what));
   std::string out;
   out.resize(std::size_t(m_size));

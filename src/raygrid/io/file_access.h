@@ -54,7 +54,6 @@ class RegularFile {
 };
 
 // The whole of a regular file (see RegularFile), refused past maxBytes.
-std::string readRegularFile(const std::string& path, const char* what,
-                            std::uint64_t maxBytes = std::uint64_t(1) << 40);
+std::string readRegularFile(const std::string& path, const char* what, std::uint64_t maxBytes = std::uint64_t(1) << 40);
 
 }  // namespace raygrid

@@ -87,7 +87,8 @@ class PnmScanner {
 
 // Netpbm is read here rather than by stb_image: stb reads no ASCII (P2/P3), and this Debian
 // version byte-swaps 16-bit samples (Netpbm stores the most significant byte first).
-TextureImage decodePnmImpl(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
+TextureImage decodePnmImpl(const std::vector<unsigned char>& bytes, const std::string& path,
+                           std::uint64_t& budgetLeft) {
   const char kind = char(bytes[1]);
   const bool rgb = kind == '3' || kind == '6';
   const bool ascii = kind == '2' || kind == '3';
@@ -127,7 +128,8 @@ TextureImage decodePnmImpl(const std::vector<unsigned char>& bytes, const std::s
   auto fill = [&](auto& texels) {
     for (std::size_t i = 0; i < texels.size(); i += 3) {
       if (rgb) {
-        for (int c = 0; c < 3; ++c) texels[i + std::size_t(c)] = static_cast<std::remove_reference_t<decltype(texels[0])>>(sample());
+        for (int c = 0; c < 3; ++c)
+          texels[i + std::size_t(c)] = static_cast<std::remove_reference_t<decltype(texels[0])>>(sample());
       } else {
         texels[i] = texels[i + 1] = texels[i + 2] = static_cast<std::remove_reference_t<decltype(texels[0])>>(sample());
       }
@@ -254,7 +256,8 @@ TextureImage decodePnm(const std::vector<unsigned char>& bytes, const std::strin
   return decodePnmImpl(bytes, path, budgetLeft);
 }
 
-TextureImage decodeTexture(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
+TextureImage decodeTexture(const std::vector<unsigned char>& bytes, const std::string& path,
+                           std::uint64_t& budgetLeft) {
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '2' && bytes[1] <= '6' && bytes[1] != '4')
     return decodePnmImpl(bytes, path, budgetLeft);
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f'))
@@ -356,7 +359,6 @@ TextureImage decodePfm(const std::vector<unsigned char>& bytes, const std::strin
   }
   return TextureImage::fromFloats(w, h, std::move(texels));
 }
-
 
 Image loadImage(const std::string& path) {
   std::uint64_t unlimited = UINT64_MAX;

@@ -4,17 +4,17 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <new>
-#include <filesystem>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -59,13 +59,20 @@ class FileSource : public ByteSource {
 
 const char* lzmaMessage(lzma_ret r) {
   switch (r) {
-    case LZMA_MEM_ERROR: return "out of memory";
-    case LZMA_MEMLIMIT_ERROR: return "memory limit reached";
-    case LZMA_FORMAT_ERROR: return "not in the .xz format";
-    case LZMA_OPTIONS_ERROR: return "unsupported compression options";
-    case LZMA_DATA_ERROR: return "corrupt data";
-    case LZMA_BUF_ERROR: return "the archive is truncated";
-    default: return "decoder error";
+    case LZMA_MEM_ERROR:
+      return "out of memory";
+    case LZMA_MEMLIMIT_ERROR:
+      return "memory limit reached";
+    case LZMA_FORMAT_ERROR:
+      return "not in the .xz format";
+    case LZMA_OPTIONS_ERROR:
+      return "unsupported compression options";
+    case LZMA_DATA_ERROR:
+      return "corrupt data";
+    case LZMA_BUF_ERROR:
+      return "the archive is truncated";
+    default:
+      return "decoder error";
   }
 }
 
@@ -154,7 +161,10 @@ class NffLexer {
 
   NffLexer(ByteSource& source, std::string fileName) : m_source(&source), m_fileName(std::move(fileName)) {}
   NffLexer(std::string_view text, std::string fileName)
-      : m_buf(text.begin(), text.end()), m_end(m_buf.size()), m_total(m_buf.size()), m_eof(true),
+      : m_buf(text.begin(), text.end()),
+        m_end(m_buf.size()),
+        m_total(m_buf.size()),
+        m_eof(true),
         m_fileName(std::move(fileName)) {
     skipByteOrderMark();
   }
@@ -310,7 +320,7 @@ class NffParser {
       else if (c == "v") readView();
       else
         m_lex.error(command,
-                  fmt::format("unknown NFF command '{}' (expected b, v, l, f, s, c, p or pp)", quotedToken(c)));
+                    fmt::format("unknown NFF command '{}' (expected b, v, l, f, s, c, p or pp)", quotedToken(c)));
     }
     // The SPD writes lights without colour and means them to share a unit budget.
     const double share = 1.0 / std::sqrt(double(std::max<std::size_t>(1, m_scene.lights.size())));
@@ -362,8 +372,9 @@ class NffParser {
     const Token t = m_lex.next();
     if (t.text.empty()) m_lex.errorAtEnd(fmt::format("unexpected end of file: expected '{}' in the view block", expected));
     if (t.text != expected)
-      m_lex.error(t, fmt::format("expected '{}' in the view block (from, at, up, angle, hither, resolution), found '{}'",
-                                 expected, quotedToken(t.text)));
+      m_lex.error(t,
+                  fmt::format("expected '{}' in the view block (from, at, up, angle, hither, resolution), found '{}'",
+                              expected, quotedToken(t.text)));
     return t;
   }
 
@@ -575,7 +586,8 @@ SceneDesc readNffFile(const std::string& path, const NffReadOptions& options) {
   try {
     return NffParser(lexer, options).run();
   } catch (const std::bad_alloc&) {
-    throw SceneError(SourceLocation{path, lexer.line(), 0}, "out of memory (the scene holds more than this machine can)");
+    throw SceneError(SourceLocation{path, lexer.line(), 0},
+                     "out of memory (the scene holds more than this machine can)");
   }
 }
 

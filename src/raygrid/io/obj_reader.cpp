@@ -122,9 +122,9 @@ void convertMaterials(const std::vector<tinyobj::material_t>& materials, const s
         std::error_code ec;
         if (!fs::exists(texPath, ec)) {
           // Meshes from elsewhere often come without their textures: a warning, not an error.
-          scene.warnings.push_back(formatLocated(SourceLocation{objPath, 0, 0}, "warning",
-                                                 "material '" + quotedToken(src.name) + "': map_Kd '" +
-                                                     quotedToken(key) + "' not found, untextured"));
+          scene.warnings.push_back(formatLocated(
+              SourceLocation{objPath, 0, 0}, "warning",
+              "material '" + quotedToken(src.name) + "': map_Kd '" + quotedToken(key) + "' not found, untextured"));
           found = textureIndex.emplace(key, -1).first;
         } else {
           TextureDesc tex;
@@ -186,7 +186,8 @@ class MaterialLibraryReader : public tinyobj::MaterialReader {
     const fs::path path = m_dir / name;
     std::error_code ec;
     if (!fs::exists(path, ec)) {
-      if (warn) *warn += "material library '" + quotedToken(name) + "' not found (looked for '" + path.string() + "')\n";
+      if (warn)
+        *warn += "material library '" + quotedToken(name) + "' not found (looked for '" + path.string() + "')\n";
       return false;
     }
     std::string text;

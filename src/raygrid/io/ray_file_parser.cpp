@@ -51,7 +51,11 @@ bool looksNumeric(std::string_view t) {
 
 RayFileParser::RayFileParser(RayReadState& state, std::string path, std::string source, Dialect inherited,
                              bool topLevel)
-    : m_state(state), m_scene(*state.scene), m_path(std::move(path)), m_topLevel(topLevel), m_inherited(inherited),
+    : m_state(state),
+      m_scene(*state.scene),
+      m_path(std::move(path)),
+      m_topLevel(topLevel),
+      m_inherited(inherited),
       m_source(std::move(source)) {
   m_dir = fs::path(m_path).parent_path().string();
 }
@@ -82,8 +86,8 @@ void RayFileParser::parse() {
     m_current = &cmd;
     const Handler handler = handlerFor(keywordOf(cmd).text);
     if (cmd.argCount > RayLexer::kMaxStoredArgs && handler != &RayFileParser::onUnknown)
-      fail(keywordOf(cmd), fmt::format("{} arguments, more than any command takes ({})", cmd.argCount,
-                                       RayLexer::kMaxStoredArgs));
+      fail(keywordOf(cmd),
+           fmt::format("{} arguments, more than any command takes ({})", cmd.argCount, RayLexer::kMaxStoredArgs));
     try {
       (this->*handler)(cmd);
     } catch (const std::bad_alloc&) {
@@ -219,7 +223,8 @@ double RayFileParser::number(const RayToken& t) const {
   double value = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec == std::errc::result_out_of_range) fail(t, fmt::format("number '{}' is out of range", quotedToken(t.text)));
-  if (ec != std::errc() || end != s.data() + s.size()) fail(t, fmt::format("malformed number '{}'", quotedToken(t.text)));
+  if (ec != std::errc() || end != s.data() + s.size())
+    fail(t, fmt::format("malformed number '{}'", quotedToken(t.text)));
   if (!std::isfinite(value)) fail(t, fmt::format("non-finite number '{}'", quotedToken(t.text)));
   return value;
 }

@@ -38,7 +38,7 @@ struct RayReadState {
   std::vector<SourceLocation> includedFrom;            // the #ray_file commands, outermost first
   std::unordered_map<std::string, int> textureByPath;  // one load per image file
   std::uint64_t textureBytesLeft = kTextureBudgetBytes;  // what every texture of the scene may still take
-  std::size_t instancedBytes = 0;                      // of the copies #ray_file_instance made, in every file
+  std::size_t instancedBytes = 0;                        // of the copies #ray_file_instance made, in every file
   std::unordered_set<std::string> warnedOnce;          // keys of warnings given once per scene
 };
 

@@ -300,8 +300,8 @@ void RayFileParser::onRayFile(const RayCommand& cmd) {
   try {
     source = readRegularFile(path, "included file");
   } catch (const FileAccessError& e) {
-    fail(kw, fmt::format("cannot open '{}' (looked for '{}'): {}", quotedToken(name.text), quotedToken(path),
-                         e.reason()));
+    fail(kw,
+         fmt::format("cannot open '{}' (looked for '{}'): {}", quotedToken(name.text), quotedToken(path), e.reason()));
   } catch (const std::bad_alloc&) {
     fail(kw, fmt::format("cannot read '{}': out of memory", quotedToken(name.text)));
   }

@@ -19,15 +19,19 @@ RayLexer::RayLexer(std::string_view source) : m_source(source) {
   m_binary = m_source.substr(0, probe).find('\0') != std::string_view::npos;
   // A UTF-8 byte-order mark is an editor's artefact, not a token.
   if (m_source.substr(0, 3) == "\xEF\xBB\xBF") m_pos = 3;
+  collectUntilKeyword(m_leadingTokens, m_leading);
+}
+
+void RayLexer::collectUntilKeyword(std::vector<RayToken>& into, std::size_t& count) {
   RayToken token;
   while (scan(token)) {
     if (token.isKeyword) {
       m_pending = token;
       m_havePending = true;
-      break;
+      return;
     }
-    if (m_leadingTokens.size() < kMaxStoredArgs) m_leadingTokens.push_back(token);
-    ++m_leading;
+    if (count < kMaxStoredArgs) into.push_back(token);
+    ++count;
   }
 }
 
@@ -37,16 +41,7 @@ bool RayLexer::next() {
   m_tokens.push_back(m_pending);
   m_havePending = false;
   m_command = RayCommand{0, 1, 0};
-  RayToken token;
-  while (scan(token)) {
-    if (token.isKeyword) {
-      m_pending = token;
-      m_havePending = true;
-      break;
-    }
-    if (m_command.argCount < kMaxStoredArgs) m_tokens.push_back(token);
-    ++m_command.argCount;
-  }
+  collectUntilKeyword(m_tokens, m_command.argCount);
   return true;
 }
 

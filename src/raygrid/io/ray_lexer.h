@@ -55,6 +55,9 @@ class RayLexer {
 
  private:
   bool scan(RayToken& token);
+  // Scans tokens up to the next keyword (kept in m_pending) or the end, storing at most
+  // kMaxStoredArgs of them in into and counting them all.
+  void collectUntilKeyword(std::vector<RayToken>& into, std::size_t& count);
 
   std::string_view m_source;
   std::size_t m_pos = 0;

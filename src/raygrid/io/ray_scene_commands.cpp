@@ -138,7 +138,8 @@ void RayFileParser::onGroupBegin(const RayCommand& cmd) {
 }
 
 void RayFileParser::onGroupEnd(const RayCommand& cmd) {
-  if (cmd.argCount != 0) fail(arg(cmd, 0), fmt::format("expected no arguments, found '{}'", quotedToken(arg(cmd, 0).text)));
+  if (cmd.argCount != 0)
+    fail(arg(cmd, 0), fmt::format("expected no arguments, found '{}'", quotedToken(arg(cmd, 0).text)));
   if (m_groups.size() <= 1) fail(keywordOf(cmd), "no open group to close");
   m_groups.pop_back();
 }

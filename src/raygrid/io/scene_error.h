@@ -20,7 +20,8 @@ struct SourceLocation {
 class SceneError : public std::runtime_error {
  public:
   // message: what is wrong and what was expected. sourceLine: the text of the offending line
-  // (may be empty; quoted by quotedLine, so kMaxQuotedLine + 1 bytes of it are enough). includeChain: "included from" locations, innermost first.
+  // (may be empty; quoted by quotedLine, so kMaxQuotedLine + 1 bytes of it are enough). includeChain: "included from"
+  // locations, innermost first.
   SceneError(SourceLocation where, const std::string& message, const std::string& sourceLine = {},
              std::vector<SourceLocation> includeChain = {});
   const SourceLocation& where() const { return m_where; }
