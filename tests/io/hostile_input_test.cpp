@@ -48,8 +48,10 @@ struct Outcome {
 Outcome runLimited(const ScratchDir& dir, const std::string& args, int memoryMiB = 1024, int seconds = 20) {
   const std::string errFile = (dir.path() / "stderr.txt").string();
   std::string limit = kSanitized ? "" : "prlimit --as=" + std::to_string(std::int64_t(memoryMiB) << 20) + " ";
+  // The sanitizers run the readers some five times slower.
+  const int timeout = kSanitized ? 5 * seconds : seconds;
   const std::string cmd = "cd '" + dir.path().string() + "' && " + limit + "timeout -s KILL " +
-                          std::to_string(seconds) + " " + kBinary + " " + args + " >/dev/null 2>'" + errFile + "'";
+                          std::to_string(timeout) + " " + kBinary + " " + args + " >/dev/null 2>'" + errFile + "'";
   const int status = std::system(cmd.c_str());
   Outcome out;
   out.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -14,6 +14,7 @@
 #include <OpenEXR/ImfRgbaFile.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -341,7 +342,10 @@ TEST_F(ImageIoTest, LoadsHalfRgbaExrWithAnOffsetDataWindow) {
     texels[i] = Imf::Rgba(kQuad[3 * i] / 255.0f, kQuad[3 * i + 1] / 255.0f, kQuad[3 * i + 2] / 255.0f, 0.5f);
   {
     Imf::RgbaOutputFile out(file("q.exr").c_str(), window, window, Imf::WRITE_RGBA);
-    out.setFrameBuffer(texels - window.min.x - window.min.y * 2, 1, 2);
+    // OpenEXR addresses pixel (x, y) at base + x + 2 y: base lies outside the array, so it is
+    // computed as an address (a pointer past an array's bounds is undefined, and UBSan says so).
+    const std::intptr_t offset = std::intptr_t(window.min.x + window.min.y * 2) * std::intptr_t(sizeof(Imf::Rgba));
+    out.setFrameBuffer(reinterpret_cast<Imf::Rgba*>(reinterpret_cast<std::intptr_t>(texels) - offset), 1, 2);
     out.writePixels(2);
   }
   expectQuad(loadImage(file("q.exr")), 0.0);

@@ -140,6 +140,24 @@ TEST(ReaderLimits, AHeaderMayNotClaimMoreThanItsFileHolds) {
   EXPECT_EQ(budget, kTextureBudgetBytes);
 }
 
+// Found by fuzzing: OpenEXR allocates a header attribute at the size the file claims before
+// reading it, 1.6 GB for this file of 40 bytes.
+TEST(ReaderLimits, AnExrHeaderAttributeMayNotClaimMoreThanTheFileHolds) {
+  ScratchDir dir;
+  std::string exr("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+  exr += std::string("comment\0string\0", 15) + std::string("\x00\x00\x68\x61", 4) + "abcd";
+  const std::string path = dir.write("huge.exr", exr);
+  std::uint64_t budget = kTextureBudgetBytes;
+  try {
+    loadTexture(path, budget);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a header attribute claims 1634205696 bytes, more than the 4 left"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ReaderLimits, MessagesQuoteALinesWorth) {
   const std::string token(100000, 'q');
   EXPECT_EQ(quotedToken(token), std::string(kMaxQuotedToken, 'q') + "... (100000 bytes)");

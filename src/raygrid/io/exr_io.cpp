@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <map>
 #include <memory>
 #include <stdexcept>
 
@@ -98,6 +99,80 @@ std::vector<unsigned char> encodeExr(const Image& image, const std::string& path
   }
 }
 
+namespace {
+
+// OpenEXR allocates an attribute at the size the file gives it before reading it (a 40-byte file
+// claiming 1.6 GB did, found by fuzzing), so the header is walked first as OpenEXR walks it: a
+// list of (name, type name, 32-bit size, value) ended by an empty name (a multi-part file has
+// several, ended by one more), each value read by its type, fixed-size types at their own size
+// whatever the file claims, a channel list up to its empty name, the rest at the claimed size.
+void checkExrHeaderSizes(const std::vector<unsigned char>& bytes, const std::string& path) {
+  auto damaged = [&](const std::string& why) { fail(path, "cannot decode EXR: " + why); };
+  if (bytes.size() < 8) damaged("the file ends inside its header");
+  const bool multipart = (bytes[5] & 0x10) != 0;
+  // Names as OpenEXR reads them: at most 32 bytes (256 with the long-names flag) up to a NUL.
+  const std::size_t maxName = (bytes[5] & 0x04) != 0 ? 256 : 32;
+  std::size_t pos = 8;
+  auto need = [&](std::size_t n) {
+    if (n > bytes.size() - pos)
+      damaged("a header attribute claims " + std::to_string(n) + " bytes, more than the " +
+              std::to_string(bytes.size() - pos) + " left in the file");
+  };
+  auto name = [&]() {
+    const std::size_t start = pos;
+    for (;;) {
+      need(1);
+      if (bytes[pos++] == 0) return std::string(bytes.begin() + long(start), bytes.begin() + long(pos - 1));
+      if (pos - start == maxName) return std::string(bytes.begin() + long(start), bytes.begin() + long(pos));
+    }
+  };
+  static const std::map<std::string, std::size_t> kFixed = {
+      {"box2i", 16},     {"box2f", 16},       {"v2i", 8},          {"v2f", 8},        {"v2d", 16},
+      {"v3i", 12},       {"v3f", 12},         {"v3d", 24},         {"float", 4},      {"int", 4},
+      {"double", 8},     {"compression", 1},  {"lineOrder", 1},    {"envmap", 1},     {"deepImageState", 1},
+      {"rational", 8},   {"timecode", 8},     {"keycode", 28},     {"tiledesc", 9},   {"chromaticities", 32},
+      {"m33f", 36},      {"m33d", 72},        {"m44f", 64},        {"m44d", 128}};
+  for (;;) {
+    std::size_t attributes = 0;
+    while (!name().empty()) {
+      const std::string type = name();
+      need(4);
+      const std::uint32_t size = std::uint32_t(bytes[pos]) | std::uint32_t(bytes[pos + 1]) << 8 |
+                                 std::uint32_t(bytes[pos + 2]) << 16 | std::uint32_t(bytes[pos + 3]) << 24;
+      pos += 4;
+      const auto fixed = kFixed.find(type);
+      if (fixed != kFixed.end()) {
+        need(fixed->second);
+        pos += fixed->second;
+      } else if (type == "preview") {
+        // Its width and height, then 4 bytes a pixel: OpenEXR allocates by those, not the size.
+        need(8);
+        const std::uint64_t w = std::uint64_t(bytes[pos]) | std::uint64_t(bytes[pos + 1]) << 8 |
+                                std::uint64_t(bytes[pos + 2]) << 16 | std::uint64_t(bytes[pos + 3]) << 24;
+        const std::uint64_t h = std::uint64_t(bytes[pos + 4]) | std::uint64_t(bytes[pos + 5]) << 8 |
+                                std::uint64_t(bytes[pos + 6]) << 16 | std::uint64_t(bytes[pos + 7]) << 24;
+        pos += 8;
+        // Saturated, so that a product past 64 bits still reads as too large.
+        const std::uint64_t previewBytes = h != 0 && w > (std::uint64_t(1) << 40) / h ? UINT64_MAX : 4 * w * h;
+        need(std::size_t(std::min<std::uint64_t>(previewBytes, bytes.size() + 1)));
+        pos += std::size_t(previewBytes);
+      } else if (type == "chlist") {
+        while (!name().empty()) {
+          need(16);
+          pos += 16;
+        }
+      } else {
+        need(size);
+        pos += size;
+      }
+      ++attributes;
+    }
+    if (!multipart || attributes == 0) return;
+  }
+}
+
+}  // namespace
+
 TextureImage decodeExr(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft) {
   // OpenEXR sizes its line-offset table from the header's data window before any check of ours:
   // its own limits make a damaged header an exception instead of a gigabyte allocation.
@@ -107,6 +182,7 @@ TextureImage decodeExr(const std::vector<unsigned char>& bytes, const std::strin
     return true;
   }();
   (void)kLimited;
+  checkExrHeaderSizes(bytes, path);
   MemoryIStream in(bytes);
   std::unique_ptr<Imf::InputFile> file;
   try {
