@@ -90,9 +90,9 @@ int runRender(const RenderOptions& opt) {
   }
   if (!done.finished) {
     const int signal = g_interrupted.load();
-    fmt::print(stderr, "raygrid: interrupted by {}: wrote the partial image {} ({} of {} samples)\n",
-               signal == SIGTERM ? "SIGTERM" : signal == SIGHUP ? "SIGHUP" : "SIGINT", opt.output, done.samplesDone,
-               done.samplesTotal);
+    const char* name = signal == SIGTERM ? "SIGTERM" : (signal == SIGHUP ? "SIGHUP" : "SIGINT");
+    fmt::print(stderr, "raygrid: interrupted by {}: wrote the partial image {} ({} of {} samples)\n", name, opt.output,
+               done.samplesDone, done.samplesTotal);
     return 128 + (signal != 0 ? signal : SIGINT);
   }
   if (!opt.quiet) fmt::print(stderr, "wrote {}\n", opt.output);
