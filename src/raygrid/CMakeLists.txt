@@ -15,8 +15,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
                               PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
 endif()
 target_include_directories(raygrid PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(raygrid PUBLIC fmt::fmt TBB::tbb Threads::Threads
-                      PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+if(RAYGRID_TBB)
+  target_link_libraries(raygrid PUBLIC TBB::tbb)
+else()
+  target_include_directories(raygrid BEFORE PUBLIC ${PROJECT_SOURCE_DIR}/src/serial_tbb)
+endif()
+target_link_libraries(raygrid PUBLIC fmt::fmt Threads::Threads
+                      PRIVATE PkgConfig::STB PkgConfig::LZMA tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
 
 # The Embree peer (peer/): Embree 3 holding a World's geometry, which `raygrid bench` times raygrid
 # against and the oracle tests compare with. Only they link it: the core library knows no Embree.

@@ -245,7 +245,7 @@ TEST(Aov, NormalFacesTheRayAndAlbedoIsDiffuseTimesTexture) {
   MaterialDesc m = diffuseOnly({0.5, 0.4, 0.8});
   m.texture = 0;
   d.materials.push_back(m);
-  d.textures.push_back(TextureDesc{"", Image(1, 1, Color{0.5, 1.0, 0.25})});
+  d.textures.push_back(TextureDesc{"", TextureImage::fromFloats(1, 1, {0.5f, 1.0f, 0.25f})});
   // A quad in the plane z = 0 whose own normal points away from the camera (clockwise as seen).
   addQuad(d, {-1, -1, 0}, {-1, 1, 0}, {1, 1, 0}, {1, -1, 0}, 0);
   const World w = World::build(d);

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/io/file_access.h"
 
 namespace raygrid {
 
@@ -41,6 +42,17 @@ void addSceneOptions(CLI::App& cmd, SceneOptions& opt) {
       ->capture_default_str();
   cmd.add_flag("--lenient", opt.lenient,
                ".ray: skip unknown commands with a warning (files of other course variants) instead of failing");
+  // Process-wide, as every reader opens its files through io/file_access.h.
+  cmd.add_option_function<std::string>(
+      "--restrict-paths",
+      [](const std::string& list) {
+        try {
+          setReadableFolders(splitFolderList(list));
+        } catch (const std::runtime_error& e) {
+          throw CLI::ValidationError("--restrict-paths", e.what());
+        }
+      },
+      "read only files that resolve, after symlinks, inside these folders (DIR[,DIR...]); for untrusted scenes");
   cmd.add_option("--nff-cones", opt.nffCones,
                  "NFF cones and cylinders: facets around each (at least 3), or 0 for exact open cones")
       ->capture_default_str()

@@ -21,6 +21,10 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
 }
 
 std::string nearestWord(std::string_view word, const std::vector<std::string>& candidates) {
+  // No command or option is this long, and the distance costs the word's length times each
+  // candidate's: a hostile token of a gigabyte must not cost minutes here.
+  constexpr std::size_t kLongestSuggested = 64;
+  if (word.size() > kLongestSuggested) return {};
   const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
   std::string best;
   std::size_t bestDistance = limit + 1;
