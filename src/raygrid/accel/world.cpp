@@ -20,6 +20,10 @@ int resolveMaterial(int m, int count) { return (m < 0 || m >= count) ? count : m
 // (a microsecond or so) is small against its work, small enough to balance two to 64 threads.
 constexpr std::size_t kBuildGrain = 8192;
 
+// Up to this many transmissive triangles and spheres are tested one by one for a shadow ray (a
+// sphere test costs about a tenth of a grid walk's set-up); more get a grid of their own.
+constexpr std::size_t kDirectTransmissive = 8;
+
 // +0 in both coordinates, bit for bit: a triangle whose six are all +0 needs none stored, since
 // interpolating zeros gives +0 exactly as stored ones would.
 bool isPositiveZero(const Vec2& v) {
@@ -147,7 +151,22 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   }
   for (const auto& m : w.m_materials) w.m_anyTransmissive |= m.hasTransmission();
   w.m_grid.build(w.m_triangles, w.m_spheres, settings);
+  if (w.m_anyTransmissive) w.buildTransmissiveGrid(settings);
   return w;
+}
+
+void World::buildTransmissiveGrid(const GridSettings& settings) {
+  const auto transmits = [&](int material) { return m_materials[std::size_t(material)].hasTransmission(); };
+  for (std::size_t i = 0; i < m_triangles.size(); ++i)
+    if (transmits(m_triangleShading[i].material)) m_transmissiveTriangles.push_back(m_triangles[i]);
+  for (std::size_t i = 0; i < m_spheres.size(); ++i)
+    if (transmits(m_sphereMaterial[i])) m_transmissiveSpheres.push_back(m_spheres[i]);
+  for (const int m : m_planeMaterial) m_planeTransmits.push_back(transmits(m) ? 1 : 0);
+  if (m_transmissiveTriangles.size() + m_transmissiveSpheres.size() <= kDirectTransmissive) return;
+  // Its own automatic resolution: a fixed one asked for the whole scene means nothing here.
+  GridSettings own;
+  own.memoryLimitBytes = settings.memoryLimitBytes;
+  m_transmissiveGrid.build(m_transmissiveTriangles, m_transmissiveSpheres, own);
 }
 
 void World::rebuildGrid(const GridSettings& settings) {
@@ -176,6 +195,30 @@ bool World::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
   for (const auto& p : m_planes)
     if (intersectPlane(p, r, 0, tmax, t)) return true;
   return m_grid.occluded(r, tmax, stats);
+}
+
+ShadowOcclusion World::shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats) const {
+  // The transmissive primitives first: usually a few, tested directly, and a ray that crosses
+  // one needs the nearest-first walk whatever else it meets.
+  if (crossesTransmissive(r, tmax, stats)) return ShadowOcclusion::Transmissive;
+  return occluded(r, tmax, stats) ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+}
+
+bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
+  if (!m_anyTransmissive) return false;
+  double t;
+  for (std::size_t i = 0; i < m_planes.size(); ++i)
+    if (m_planeTransmits[i] && intersectPlane(m_planes[i], r, 0, tmax, t)) return true;
+  const std::size_t count = m_transmissiveTriangles.size() + m_transmissiveSpheres.size();
+  if (count > kDirectTransmissive) return m_transmissiveGrid.occluded(r, tmax, stats);
+  // A few glass objects: testing them costs less than setting up a grid walk.
+  if (stats) stats->primTests += count;
+  double u, v;
+  for (const Sphere& s : m_transmissiveSpheres)
+    if (intersectSphere(s, r, 0, tmax, t)) return true;
+  for (const Triangle& tri : m_transmissiveTriangles)
+    if (intersectTriangle(tri, r, 0, tmax, t, u, v)) return true;
+  return false;
 }
 
 unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,

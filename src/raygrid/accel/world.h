@@ -40,6 +40,11 @@ struct TriangleShading {
   bool uvs = false;      // World's coordinate array holds this triangle's; otherwise all +0
 };
 
+// What a shadow ray meets on (0, tmax), for lights behind glass: Clear (nothing), Opaque (only
+// surfaces that do not transmit, so the light is blocked), or Transmissive (at least one surface
+// that transmits, perhaps opaque ones too: the caller walks the hits nearest first to attenuate).
+enum class ShadowOcclusion : std::uint8_t { Clear, Opaque, Transmissive };
+
 // Move-only: the grid refers into the primitive arrays, which a move keeps in place.
 class World {
  public:
@@ -59,6 +64,12 @@ class World {
   [[nodiscard]] bool occluded(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   // Up to Grid::kPacketSize rays at once (bit k of `valid`: ray k is one), answered exactly as
   // intersect and occluded answer each: the mask of the rays hit (occluded), hits[k] for those.
+  // Any-hit walks only: in a scene with transmissive materials, one over those alone (a grid of
+  // their own, usually a handful of primitives), then, when none is crossed, one over everything
+  // that stops at the first surface. The same answer as walking the hits nearest first.
+  [[nodiscard]] ShadowOcclusion shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  // Whether a transmissive triangle, sphere or plane is hit with t in (0, tmax).
+  [[nodiscard]] bool crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
                       TraversalStats* stats = nullptr) const;
   unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats = nullptr) const;
@@ -82,6 +93,8 @@ class World {
   std::size_t geometryBytes() const;
 
  private:
+  void buildTransmissiveGrid(const GridSettings& settings);
+
   template <class T>
   using Bulk = std::vector<T, BulkAllocator<T>>;
 
@@ -103,6 +116,12 @@ class World {
   Box m_bounds;
   bool m_anyTransmissive = false;
   Grid m_grid;
+  // Copies of the transmissive triangles and spheres under a grid of their own: the second walk
+  // of shadowOcclusion. Empty (and the grid unbuilt) when no triangle or sphere transmits.
+  Bulk<Triangle> m_transmissiveTriangles;
+  Bulk<Sphere> m_transmissiveSpheres;
+  std::vector<std::uint8_t> m_planeTransmits;  // per plane
+  Grid m_transmissiveGrid;
 };
 
 }  // namespace raygrid

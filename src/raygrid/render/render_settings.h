@@ -24,6 +24,9 @@ struct RenderSettings {
   int shadowRaysPerLight = 1;  // per eye sample and hit
   int glossyRaysPerHit = 1;    // per eye sample and reflective hit
   Aov aov = Aov::Color;
+  // false: every shadow ray of a scene with transmissive materials walks its hits nearest first
+  // (the reference the any-hit answers are tested against; the image is the same).
+  bool anyHitShadows = true;
 };
 
 }  // namespace raygrid

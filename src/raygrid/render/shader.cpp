@@ -68,6 +68,12 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
     if (!m_world.occluded(r.ray, r.tmax, &stats.traversal)) pixelSum += r.weight;
     return;
   }
+  if (m_settings.anyHitShadows) {
+    // Most shadow rays meet nothing, or only opaque surfaces: any-hit walks answer those.
+    const ShadowOcclusion o = m_world.shadowOcclusion(r.ray, r.tmax, &stats.traversal);
+    if (o == ShadowOcclusion::Clear) pixelSum += r.weight;
+    if (o != ShadowOcclusion::Transmissive) return;
+  }
   // Transmissive occluders attenuate by their transmission at every surface crossed.
   Ray ray = r.ray;
   double tmax = r.tmax;

@@ -1,0 +1,103 @@
+// Benchmark (not a test): one frame of a scene through the renderer, as the viewer and `render`
+// run it, timed over repeats (best kept), with the rays traced and a hash of the image bytes, so
+// that two settings (threads, shadow walk, packets) can be compared for speed and sameness.
+// Usage: realtime_bench [SCENE] [--res N] [--spp N] [--threads N] [--repeats N] [--aov depth]
+//                       [--shadows anyhit|nearest] [--packets on|off] [--coarse]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "raygrid/accel/world.h"
+#include "raygrid/io/scene_loader.h"
+#include "raygrid/render/renderer.h"
+#include "raygrid/scene/default_light.h"
+
+using namespace raygrid;
+
+namespace {
+
+std::string cpuModel() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+// FNV-1a over the image's doubles: equal hashes, equal bytes (for a side-by-side check).
+std::uint64_t imageHash(const Image& img) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto* p = reinterpret_cast<const unsigned char*>(img.pixels.data());
+  for (std::size_t i = 0; i < img.pixels.size() * sizeof(Color); ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scene = std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";
+  RenderSettings s;
+  s.spp = 1;
+  s.threads = 1;
+  int repeats = 3;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&] {
+      if (i + 1 >= argc) {
+        fmt::print(stderr, "realtime_bench: {} needs a value\n", a);
+        std::exit(2);
+      }
+      return std::string(argv[++i]);
+    };
+    if (a == "--res")
+      s.width = s.height = std::stoi(next());
+    else if (a == "--spp")
+      s.spp = std::stoi(next());
+    else if (a == "--threads")
+      s.threads = std::stoi(next());
+    else if (a == "--repeats")
+      repeats = std::max(1, std::stoi(next()));
+    else if (a == "--aov")
+      s.aov = next() == "depth" ? Aov::Depth : Aov::Color;
+    else if (a == "--shadows")
+      s.anyHitShadows = next() != "nearest";
+    else if (a.rfind("--", 0) == 0) {
+      fmt::print(stderr, "realtime_bench: unknown option {}\n", a);
+      return 2;
+    } else
+      scene = a;
+  }
+
+  SceneDesc desc = loadScene(scene);
+  addDefaultLight(desc);
+  const World world = World::build(desc);
+  const CameraDesc cam = desc.hasCamera ? desc.camera : frameBox(world.bounds());
+  fmt::print("machine: {} ({} hardware threads)\n", cpuModel(), std::thread::hardware_concurrency());
+  fmt::print("scene: {} ({} triangles, {} spheres, {} planes, {} lights)\n", scene, desc.triangles.size(),
+             desc.spheres.size(), desc.planes.size(), desc.lights.size());
+  fmt::print("frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, {} repeats (best kept)\n", s.width, s.height, s.spp,
+             s.aov == Aov::Depth ? "depth" : "color", s.threads, s.anyHitShadows ? "anyhit" : "nearest", repeats);
+
+  Renderer renderer(world, s);
+  const Camera camera(cam, s.width, s.height);
+  double best = 1e300;
+  RenderStats stats;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer.render(camera);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, ms);
+    stats = renderer.stats();
+  }
+  fmt::print("rays: {} ({} eye, {} shadow, {} reflection, {} refraction, {} glossy)\n", stats.totalRays(),
+             stats.rays[0], stats.rays[1], stats.rays[2], stats.rays[3], stats.rays[4]);
+  fmt::print("best frame: {:.2f} ms ({:.2f} Mrays/s)\n", best, double(stats.totalRays()) / best * 1e-3);
+  fmt::print("image hash: {:016x}\n", imageHash(renderer.snapshot()));
+  return 0;
+}
