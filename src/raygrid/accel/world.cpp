@@ -278,7 +278,12 @@ std::optional<Hit> World::intersectBruteForce(const Ray& r, double tmax) const {
   return best;
 }
 
-SurfacePoint World::surface(const Ray& r, const Hit& h) const {
+bool World::textured(int material) const {
+  const int t = m_materials[std::size_t(material)].texture;
+  return t >= 0 && t < int(m_textures.size());
+}
+
+SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
   SurfacePoint sp;
   switch (h.prim.kind) {
     case PrimKind::Triangle: {
@@ -306,13 +311,14 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.p = s.project(r.at(h.t));
       sp.ng = s.normalAt(sp.p);
       sp.ns = sp.ng;
-      sp.hasUv = true;
       sp.material = m_sphereMaterial[h.prim.index];
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
       sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
       if (s.cone) {
         const Cone c = s.coneSide();
         // The magnitude of its defining data (ray_offset.h): rim centres plus the larger radius.
         sp.offsetScale = std::max(maxAbs(c.base), maxAbs(c.base + c.axis * c.height)) + c.maxRadius();
+        if (!sp.hasUv) break;
         // (angle around the axis, height along it), both in [0, 1].
         const Vec3 q = sp.p - c.base;
         const double z = dot(q, c.axis);
@@ -321,6 +327,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
         sp.uv = {0.5 + std::atan2(dot(q, v), dot(q, u)) / (2 * 3.14159265358979323846), z / c.height};
         break;
       }
+      if (!sp.hasUv) break;
       // Spherical (longitude, latitude) coordinates around the local y axis.
       const Vec3 local = s.ellipsoid ? Sphere::apply(s.inv, sp.p - s.center) : sp.p - s.center;
       const Vec3 d = normalize(local);
@@ -334,11 +341,13 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.p = q - pl.normal * dot(q - pl.point, pl.normal);
       sp.ng = pl.normal;
       sp.ns = pl.normal;
-      const Frame f = pl.frame();
-      const Vec3 rel = sp.p - pl.point;
-      sp.uv = {dot(rel, f.s), dot(rel, f.t)};
-      sp.hasUv = true;
       sp.material = m_planeMaterial[h.prim.index];
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
+      if (sp.hasUv) {
+        const Frame f = pl.frame();
+        const Vec3 rel = sp.p - pl.point;
+        sp.uv = {dot(rel, f.s), dot(rel, f.t)};
+      }
       sp.offsetScale = maxAbs(pl.point);
       break;
     }

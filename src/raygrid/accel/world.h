@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -76,7 +77,10 @@ class World {
   // Independent oracle: every primitive tested, no acceleration.
   [[nodiscard]] std::optional<Hit> intersectBruteForce(const Ray& r, double tmax) const;
 
-  SurfacePoint surface(const Ray& r, const Hit& h) const;
+  // WhenTextured leaves a sphere's, cone's or plane's coordinates out (hasUv false) unless its
+  // material has a texture: they cost an atan2 and an asin, and nothing else reads them.
+  enum class SurfaceUv : std::uint8_t { Always, WhenTextured };
+  SurfacePoint surface(const Ray& r, const Hit& h, SurfaceUv uvs = SurfaceUv::Always) const;
 
   const Grid& grid() const { return m_grid; }
   std::span<const Triangle> triangles() const { return m_triangles; }
@@ -94,6 +98,7 @@ class World {
 
  private:
   void buildTransmissiveGrid(const GridSettings& settings);
+  bool textured(int material) const;
 
   template <class T>
   using Bulk = std::vector<T, BulkAllocator<T>>;

@@ -4,6 +4,7 @@
 
 #include "raygrid/math/ray.h"
 #include "raygrid/math/sampling.h"
+#include "raygrid/render/shading_power.h"
 
 namespace raygrid {
 
@@ -12,7 +13,7 @@ double attenuation(const LightDesc& light, double d) {
   return denom > 0 ? 1.0 / denom : 1.0;
 }
 
-LightSample sampleLight(const LightDesc& light, const Vec3& p, double radius, Vec2 u) {
+LightSample sampleLight(const LightDesc& light, const Vec3& p, double radius, Vec2 u, double cosCutoff) {
   LightSample s;
   if (light.kind == LightKind::Directional) {
     s.dir = -normalize(light.direction);
@@ -29,8 +30,8 @@ LightSample sampleLight(const LightDesc& light, const Vec3& p, double radius, Ve
   double factor = attenuation(light, d);
   if (light.kind == LightKind::Spot) {
     const double cosTheta = dot(-w, normalize(light.direction));
-    if (cosTheta < std::cos(light.spotCutoff)) return s;
-    factor *= light.spotDropoff == 0 ? 1.0 : std::pow(std::max(0.0, cosTheta), light.spotDropoff);
+    if (cosTheta < cosCutoff) return s;
+    factor *= light.spotDropoff == 0 ? 1.0 : shadingPower(std::max(0.0, cosTheta), light.spotDropoff);
   }
   if (radius > 0 && d > radius) {
     const double sinAlpha = radius / d;

@@ -22,7 +22,8 @@ struct LightSample {
 // makes the mean of max(0, n·l) over the cone equal to cos θ of the centre whenever the sphere
 // is above the horizon, which is the exact irradiance of a uniform sphere — so a sphere light
 // and a point light of the same colour light an unoccluded surface identically.
-LightSample sampleLight(const LightDesc& light, const Vec3& p, double radius, Vec2 u);
+// cosCutoff: cos(light.spotCutoff), computed once per light by the caller (spot lights only).
+LightSample sampleLight(const LightDesc& light, const Vec3& p, double radius, Vec2 u, double cosCutoff);
 
 // colour / (ca + la·d + qa·d²); a non-positive denominator (a malformed light) means no falloff.
 double attenuation(const LightDesc& light, double d);

@@ -5,6 +5,7 @@
 #include "raygrid/geometry/ray_offset.h"
 #include "raygrid/math/sampling.h"
 #include "raygrid/render/light_sample.h"
+#include "raygrid/render/shading_power.h"
 
 namespace raygrid {
 
@@ -36,6 +37,7 @@ Shader::Shader(const World& world, const RenderSettings& settings) : m_world(wor
     double r = settings.lightRadius >= 0 ? settings.lightRadius : l.radius;
     if (!settings.softShadows || l.kind == LightKind::Directional) r = 0;
     m_lightRadius.push_back(r);
+    m_cosCutoff.push_back(std::cos(l.spotCutoff));
   }
   for (const auto& m : world.materials()) {
     double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
@@ -85,7 +87,7 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
       pixelSum += w;
       return;
     }
-    const SurfacePoint sp = m_world.surface(ray, *hit);
+    const SurfacePoint sp = m_world.surface(ray, *hit, World::SurfaceUv::WhenTextured);
     const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
     if (!m.hasTransmission()) return;
     w *= m.transmission * textureAt(m, sp);
@@ -98,7 +100,7 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
 void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
                       RenderStats& stats) const {
   (void)stats;
-  const SurfacePoint sp = m_world.surface(r.ray, h);
+  const SurfacePoint sp = m_world.surface(r.ray, h, World::SurfaceUv::WhenTextured);
   const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
   const Vec3 d = r.ray.dir;
   const bool entering = dot(d, sp.ng) < 0;
@@ -123,13 +125,13 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
         const std::uint32_t dim = kDimLight + 2 * std::uint32_t(k * shadowRays + j);
         u = stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
       }
-      const LightSample ls = sampleLight(lights[k], sp.p, m_lightRadius[k], u);
+      const LightSample ls = sampleLight(lights[k], sp.p, m_lightRadius[k], u, m_cosCutoff[k]);
       if (!ls.valid) continue;
       const double ndotl = dot(n, ls.dir);
       if (ndotl <= 0) continue;
       Color c = m.diffuse * ls.diffuse * ndotl;
       const double rv = dot(reflect(-ls.dir, n), v);
-      if (rv > 0 && maxChannel(m.specular) > 0) c += m.specular * ls.specular * std::pow(rv, m.shininess);
+      if (rv > 0 && maxChannel(m.specular) > 0) c += m.specular * ls.specular * shadingPower(rv, m.shininess);
       c = w * c / double(shadowRays);
       if (maxChannel(c) <= 0) continue;
       QueuedRay s = r;

@@ -28,6 +28,7 @@ class Shader {
   RenderSettings m_settings;
   Color m_ambient;                    // scene ambient plus every light's own ambient term
   std::vector<double> m_lightRadius;  // per light, overrides and the soft-shadow switch applied
+  std::vector<double> m_cosCutoff;    // per light, cos of its spot cut-off angle
   std::vector<double> m_gloss;        // per material, likewise
 };
 

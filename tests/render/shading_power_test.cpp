@@ -1,0 +1,56 @@
+// Integer shading exponents by repeated squaring: within a few ulps of pow, pow itself for the
+// rest; texture coordinates left out of an untextured surface point only when asked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "raygrid/accel/world.h"
+#include "raygrid/render/shading_power.h"
+
+using namespace raygrid;
+
+TEST(ShadingPower, IntegerExponentsAgreeWithPowToAFewUlps) {
+  for (double e : {0.0, 1.0, 2.0, 3.0, 4.0, 7.0, 30.0, 40.0, 60.0, 120.0, 300.0, 1000.0, 1e6})
+    for (double x = 0.0; x <= 1.0; x += 1.0 / 257) {
+      const double expected = std::pow(x, e);
+      const double got = shadingPower(x, e);
+      if (expected < 1e-140) {
+        EXPECT_LT(got, 1e-140) << x << "^" << e;
+        continue;
+      }
+      EXPECT_NEAR(got, expected, expected * (e + 2) * 0x1p-52) << x << "^" << e;
+    }
+}
+
+TEST(ShadingPower, OtherExponentsArePowItself) {
+  for (double e : {0.5, 2.25, 30.5, 1e7 + 0.5, 3e6})
+    for (double x : {0.1, 0.5, 0.999}) EXPECT_EQ(shadingPower(x, e), std::pow(x, e));
+}
+
+TEST(SurfaceUv, UntexturedSpheresAndPlanesSkipTheirCoordinatesOnlyWhenAsked) {
+  SceneDesc desc;
+  MaterialDesc plain, textured;
+  textured.texture = 0;
+  desc.materials = {plain, textured};
+  TextureDesc tex;
+  tex.image = Image(2, 2);
+  desc.textures.push_back(tex);
+  desc.spheres.push_back(SphereDesc{{0, 0, 0}, 1, 0, false, {}});
+  desc.spheres.push_back(SphereDesc{{5, 0, 0}, 1, 1, false, {}});
+  const World world = World::build(desc);
+  for (int i = 0; i < 2; ++i) {
+    const Ray r{{5.0 * i, 0.3, 5}, {0, 0, -1}};
+    const auto h = world.intersect(r, kInfinity);
+    ASSERT_TRUE(h);
+    const SurfacePoint always = world.surface(r, *h);
+    const SurfacePoint lazy = world.surface(r, *h, World::SurfaceUv::WhenTextured);
+    EXPECT_TRUE(always.hasUv);
+    EXPECT_EQ(lazy.hasUv, i == 1);
+    if (i == 1) {
+      EXPECT_EQ(lazy.uv.x, always.uv.x);
+      EXPECT_EQ(lazy.uv.y, always.uv.y);
+    }
+    EXPECT_EQ(lazy.p.x, always.p.x);
+    EXPECT_EQ(lazy.ng.z, always.ng.z);
+  }
+}
