@@ -27,6 +27,7 @@ find_package(TBB REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
 if(RAYGRID_VIEWER)

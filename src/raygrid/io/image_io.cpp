@@ -3,14 +3,15 @@
 #include "raygrid/io/atomic_file.h"
 #include "raygrid/io/exr_io.h"
 
+#include <png.h>
 #include <stb_image.h>
-#include <stb_image_write.h>
 
 #include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <csetjmp>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -141,23 +142,49 @@ std::vector<unsigned char> toBytes(const Image& image, bool srgb) {
       if (!(v > 0)) v = 0;  // also catches NaN
       v = std::min(v, 1.0);
       if (srgb) v = srgbEncode(v);
-      out[3 * i + c] = static_cast<unsigned char>(std::lround(v * 255.0));
+      // lround for x >= 0 without the libm call: x + 0.5 can round up across an integer only
+      // when x lies one ulp below a half, which the test puts back.
+      const double x = v * 255.0;
+      int r = int(x + 0.5);
+      if (r - x > 0.5) --r;
+      out[3 * i + c] = static_cast<unsigned char>(r);
     }
   }
   return out;
 }
 
-void appendToVector(void* context, void* data, int size) {
-  auto* out = static_cast<std::vector<unsigned char>*>(context);
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  out->insert(out->end(), bytes, bytes + size);
+extern "C" void appendPngData(png_structp png, png_bytep data, png_size_t size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + size);
 }
 
+// libpng with zlib's fastest level and the Up filter: a few times faster than stb's encoder
+// (whose own deflate took most of a 1024² depth render's process), files 10-30 % larger.
 std::vector<unsigned char> encodePng(const Image& image, bool srgb, const std::string& path) {
   const std::vector<unsigned char> pixels = toBytes(image, srgb);
   std::vector<unsigned char> out;
-  if (!stbi_write_png_to_func(appendToVector, &out, image.width, image.height, 3, pixels.data(), image.width * 3))
-    fail(path, "PNG encoding failed");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    fail(path, "PNG encoding failed (out of memory)");
+  }
+  std::vector<png_const_bytep> rows(std::size_t(image.height));
+  for (int y = 0; y < image.height; ++y) rows[std::size_t(y)] = pixels.data() + std::size_t(y) * image.width * 3;
+  volatile bool ok = false;  // read after a longjmp from libpng's error handler
+  if (setjmp(png_jmpbuf(png)) == 0) {
+    png_set_write_fn(png, &out, appendPngData, nullptr);
+    png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 1);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_write_info(png, info);
+    png_write_image(png, const_cast<png_bytepp>(rows.data()));
+    png_write_end(png, nullptr);
+    ok = true;
+  }
+  png_destroy_write_struct(&png, &info);
+  if (!ok) fail(path, "PNG encoding failed");
   return out;
 }
 

@@ -19,12 +19,9 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : m_desc(desc), m_
   if (desc.angleSpansPixelCentres && height > 1) tanHalf /= (1.0 - 1.0 / height);
   m_tanY = tanHalf;
   m_tanX = tanHalf * double(width) / double(height);
-}
-
-Ray Camera::ray(double fx, double fy) const {
-  const double sx = (2.0 * fx / m_width - 1.0) * m_tanX;
-  const double sy = (1.0 - 2.0 * fy / m_height) * m_tanY;
-  return Ray{m_desc.eye, normalize(m_d + m_r * sx + m_u * sy)};
+  m_corner = m_d - m_r * m_tanX + m_u * m_tanY;
+  m_stepX = m_r * (2.0 * m_tanX / width);
+  m_stepY = m_u * (-2.0 * m_tanY / height);
 }
 
 CameraDesc frameBox(const Box& box, double halfAngle) {

@@ -2,6 +2,8 @@
 // Centre ray: normalize(D + (2(x+0.5)/W − 1)·tanθ·(W/H)·R + (1 − 2(y+0.5)/H)·tanθ·U).
 #pragma once
 
+#include <cmath>
+
 #include "raygrid/math/box.h"
 #include "raygrid/math/ray.h"
 #include "raygrid/math/sampling.h"
@@ -16,7 +18,11 @@ class Camera {
 
   // Ray through the continuous image point (fx, fy) in pixels: (x + 0.5, y + 0.5) is the
   // centre of pixel (x, y). Direction is unit length.
-  Ray ray(double fx, double fy) const;
+  // From steps per pixel computed once: the corner direction plus fx and fy steps right and down.
+  Ray ray(double fx, double fy) const {
+    const Vec3 d = m_corner + m_stepX * fx + m_stepY * fy;
+    return Ray{m_desc.eye, d * (1.0 / std::sqrt(dot(d, d)))};
+  }
   Ray pixelCentreRay(int x, int y) const { return ray(x + 0.5, y + 0.5); }
 
   const CameraDesc& desc() const { return m_desc; }
@@ -31,6 +37,8 @@ class Camera {
   int m_width = 1, m_height = 1;
   Vec3 m_d{0, 0, -1}, m_r{1, 0, 0}, m_u{0, 1, 0};
   double m_tanX = 1, m_tanY = 1;
+  // Direction through image point (0, 0), and its change per pixel along x and along y.
+  Vec3 m_corner{-1, 1, -1}, m_stepX{2, 0, 0}, m_stepY{0, -2, 0};
 };
 
 // A camera that frames a box: looks along -z from in front of it, with the box filling the

@@ -21,9 +21,19 @@ class Film {
   // Adds finished samples of a whole tile at once, under that tile's lock: a reader never sees
   // a pixel's colour without its weight. colour/weight are indexed tile-locally (x + y·tileW).
   void commitTile(int tileIndex, const Color* colourSums, const double* weightSums);
+  // Makes room for previews; only while nothing else uses the film.
+  void enablePreviews();
+  // A tile's preview (after enablePreviews): colours shown where the tile has no sample yet (a coarse pass's blocks,
+  // already enlarged to the tile's pixels, tile-locally indexed like commitTile's).
+  void commitPreview(int tileIndex, const Color* colours);
+  // Zeroes the tiles committed since the last clear (a new film is already zero), previews too.
   void clear();
 
-  Image resolve() const;  // Σ w·c / Σ w, black where Σ w == 0
+  // Σ w·c / Σ w; where Σ w == 0 the tile's preview, black without one.
+  Image resolve() const;
+  // The same into `out`, dividing again only the tiles changed since the last call (all of them
+  // when out's size is not the film's). For one reader that keeps its image (the viewer).
+  void resolveChanged(Image& out) const;
   Image weights() const;  // Σ w in every channel (for tests)
 
   int tilesX() const { return (m_width + kTileSize - 1) / kTileSize; }
@@ -43,6 +53,18 @@ class Film {
   std::vector<Color> m_colour;
   std::vector<double> m_weight;
   mutable std::vector<std::mutex> m_tileLocks;
+  // Per tile, under its lock: bumped by every commit and clear; dirty since the last clear.
+  std::vector<std::uint64_t> m_version;
+  std::vector<std::uint8_t> m_dirty;
+  std::vector<std::uint8_t> m_hasPreview;  // per tile, under its lock
+  std::vector<Color> m_preview;            // sized by enablePreviews
+  Color pixelValue(std::size_t pixel, std::size_t tile) const {
+    if (m_weight[pixel] > 0) return m_colour[pixel] / m_weight[pixel];
+    return m_hasPreview[tile] ? m_preview[pixel] : Color{};
+  }
+  // The tile versions resolveChanged last wrote, under m_resolveMutex.
+  mutable std::mutex m_resolveMutex;
+  mutable std::vector<std::uint64_t> m_resolvedVersion;
 };
 
 }  // namespace raygrid

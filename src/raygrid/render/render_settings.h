@@ -27,6 +27,9 @@ struct RenderSettings {
   // false: every shadow ray of a scene with transmissive materials walks its hits nearest first
   // (the reference the any-hit answers are tested against; the image is the same).
   bool anyHitShadows = true;
+  // The viewer's: before the full-resolution passes, coarse ones of one ray per 8×8, then 4×4
+  // and 2×2 pixels, each shown enlarged where the film has no sample yet (colour only).
+  bool previewPasses = false;
 };
 
 }  // namespace raygrid

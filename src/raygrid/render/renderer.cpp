@@ -23,6 +23,15 @@ std::vector<int> passBoundaries(int spp) {
   return b;
 }
 
+// Block sizes of the coarse passes, coarsest first; each divides Film::kTileSize.
+constexpr int kPreviewBlocks[] = {8, 4, 2};
+static_assert(Film::kTileSize % 8 == 0);
+
+bool usesPreviews(const RenderSettings& s) { return s.previewPasses && s.aov == Aov::Color; }
+
+// The preview rays' own streams, apart from every sample's (sample indices stay far below).
+constexpr std::uint32_t kPreviewSample = 0xFFFFFF00u;
+
 }  // namespace
 
 Renderer::Renderer(const World& world, RenderSettings settings)
@@ -49,6 +58,7 @@ void Renderer::prepareFrame(const Camera& camera) {
     m_film = std::make_unique<Film>(m_settings.width, m_settings.height);
   else
     m_film->clear();
+  if (usesPreviews(m_settings)) m_film->enablePreviews();
   m_cancel = false;
   m_paused = false;
   resetProgress();
@@ -117,6 +127,9 @@ RenderProgress Renderer::progress() const {
   p.passesTotal = int(passBoundaries(spp).size()) - 1;
   p.finished = m_finished.load();
   p.generation = m_generation.load();
+  p.previewsDone = m_previewsDone.load();
+  p.previewsTotal = usesPreviews(m_settings) ? int(std::size(kPreviewBlocks)) : 0;
+  p.firstPictureMs = m_firstPictureMs.load();
   return p;
 }
 
@@ -130,6 +143,9 @@ void Renderer::resetProgress() {
   m_samplesDone = 0;
   m_raysTraced = 0;
   m_passesDone = 0;
+  m_previewsDone = 0;
+  m_firstPictureMs = -1;
+  m_frameStart = std::chrono::steady_clock::now();
   m_finished = false;
   std::lock_guard lock(m_statsMutex);
   m_stats = {};
@@ -150,17 +166,16 @@ void Renderer::runPasses() {
   };
   std::vector<WorkerStats> perWorker(static_cast<std::size_t>(workers));
   const Shader shader(*m_world, m_settings);
-  for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
-    const Pass pass{bounds[p], bounds[p + 1]};
-    // Workers take tiles from a shared counter; a pass ends when all have joined, so every
-    // pixel's sums are added in sample order whatever thread renders it: the image does not
-    // depend on the thread count. Plain threads keep every synchronization visible to TSan.
+  // Workers take tiles from a shared counter; a pass ends when all have joined, so every
+  // pixel's sums are added in sample order whatever thread renders it: the image does not
+  // depend on the thread count. Plain threads keep every synchronization visible to TSan.
+  auto onEveryTile = [&](auto&& renderOne) {
     std::atomic<int> nextTile{0};
     auto work = [&](RenderStats& stats) {
       for (int t = nextTile.fetch_add(1); t < tiles && !cancelled(); t = nextTile.fetch_add(1)) {
         waitWhilePaused();
         const std::uint64_t before = stats.totalRays();
-        renderTile(t, pass, shader, stats);
+        renderOne(t, stats);
         m_raysTraced += stats.totalRays() - before;
       }
     };
@@ -168,7 +183,21 @@ void Renderer::runPasses() {
     for (int i = 1; i < workers; ++i) pool.emplace_back(work, std::ref(perWorker[std::size_t(i)].stats));
     work(perWorker[0].stats);
     for (auto& t : pool) t.join();
-    if (!cancelled()) ++m_passesDone;
+  };
+  if (usesPreviews(m_settings))
+    for (const int block : kPreviewBlocks) {
+      if (cancelled()) break;
+      onEveryTile([&](int t, RenderStats& stats) { renderPreviewTile(t, block, shader, stats); });
+      if (cancelled()) break;
+      ++m_previewsDone;
+      notePicture();
+    }
+  for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
+    const Pass pass{bounds[p], bounds[p + 1]};
+    onEveryTile([&](int t, RenderStats& stats) { renderTile(t, pass, shader, stats); });
+    if (cancelled()) break;
+    ++m_passesDone;
+    notePicture();
   }
   RenderStats total;
   for (const auto& w : perWorker) total += w.stats;
@@ -180,6 +209,46 @@ void Renderer::runPasses() {
   if (!cancelled()) m_finished = true;
 }
 
+void Renderer::notePicture() {
+  if (m_firstPictureMs.load() >= 0) return;
+  m_firstPictureMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_frameStart).count();
+}
+
+void Renderer::renderPreviewTile(int tileIndex, int block, const Shader& shader, RenderStats& stats) {
+  const Film& film = *m_film;
+  const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
+  const int y0 = (tileIndex / film.tilesX()) * Film::kTileSize;
+  const int w = std::min(Film::kTileSize, film.width() - x0);
+  const int h = std::min(Film::kTileSize, film.height() - y0);
+  Color colour[Film::kTileSize * Film::kTileSize];
+  RayQueue queue;
+  for (int by = 0; by < h; by += block) {
+    for (int bx = 0; bx < w; bx += block) {
+      if (cancelled()) return;
+      const int bw = std::min(block, w - bx), bh = std::min(block, h - by);
+      // The pixel at the block's centre (its top-left one of the middle four) keys the streams.
+      const int px = x0 + bx + (bw - 1) / 2, py = y0 + by + (bh - 1) / 2;
+      const auto pixel = std::uint32_t(py * film.width() + px);
+      QueuedRay eye;
+      eye.rng = RandomStream::make(m_settings.seed, pixel, kPreviewSample + std::uint32_t(block), 0);
+      eye.pixelKey = mix64(m_settings.seed ^ mix64(pixel));
+      eye.ray = m_camera.ray(x0 + bx + 0.5 * bw, y0 + by + 0.5 * bh);
+      eye.weight = Color(1.0);
+      Color sum;
+      queue.push(eye);
+      while (!queue.empty()) {
+        if (cancelled()) return;
+        shader.process(queue.pop(), queue, sum, m_settings.minWeight, stats);
+      }
+      for (int y = by; y < by + bh; ++y)
+        for (int x = bx; x < bx + bw; ++x) colour[y * w + x] = sum;
+    }
+  }
+  if (cancelled()) return;
+  m_film->commitPreview(tileIndex, colour);
+}
+
 void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats) {
   const Film& film = *m_film;
   const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
@@ -189,8 +258,25 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
   Color colour[Film::kTileSize * Film::kTileSize] = {};
   double weight[Film::kTileSize * Film::kTileSize] = {};
 
+  if (m_settings.aov == Aov::Depth) {
+    // One pixel-centre ray each, nothing to sample or shade: no random stream, no queue.
+    for (int ly = 0; ly < h; ++ly) {
+      if (cancelled()) return;
+      for (int lx = 0; lx < w; ++lx) {
+        const auto hit = m_world->intersect(m_camera.pixelCentreRay(x0 + lx, y0 + ly), kInfinity, &stats.traversal);
+        colour[ly * w + lx] = Color(hit ? hit->t : kInfinity);
+        weight[ly * w + lx] = 1;
+      }
+    }
+    stats.rays[int(RayKind::Eye)] += std::uint64_t(w) * h;
+    if (cancelled()) return;
+    m_film->commitTile(tileIndex, colour, weight);
+    m_samplesDone += std::uint64_t(w) * h;
+    return;
+  }
+
   const GaussianFilter filter{m_settings.filterRadius, m_settings.filterSigma};
-  const auto spp = std::uint32_t(m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp));
+  const auto spp = std::uint32_t(std::max(1, m_settings.spp));
   RayQueue queue;
   for (int ly = 0; ly < h; ++ly) {
     for (int lx = 0; lx < w; ++lx) {
@@ -217,20 +303,14 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
         eye.kind = RayKind::Eye;
 
         Color sum;
-        if (m_settings.aov == Aov::Depth) {
-          ++stats.rays[int(RayKind::Eye)];
-          const auto hit = m_world->intersect(eye.ray, kInfinity, &stats.traversal);
-          sum = Color(hit ? hit->t : kInfinity);
-        } else {
-          const double cutoff = m_settings.minWeight * fw;
-          queue.push(eye);
-          while (!queue.empty()) {
-            if (cancelled()) {
-              queue.clear();
-              return;
-            }
-            shader.process(queue.pop(), queue, sum, cutoff, stats);
+        const double cutoff = m_settings.minWeight * fw;
+        queue.push(eye);
+        while (!queue.empty()) {
+          if (cancelled()) {
+            queue.clear();
+            return;
           }
+          shader.process(queue.pop(), queue, sum, cutoff, stats);
         }
         colour[local] += sum;
         weight[local] += fw;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -28,6 +29,9 @@ struct RenderProgress {
   int passesDone = 0;
   int passesTotal = 0;
   bool finished = false;         // all passes complete (not set by cancellation)
+  int previewsDone = 0;          // coarse passes complete (RenderSettings::previewPasses)
+  int previewsTotal = 0;
+  double firstPictureMs = -1;    // from the restart to the first complete picture; -1 until then
   std::uint64_t generation = 0;  // increments on every restart
 };
 
@@ -67,6 +71,9 @@ class Renderer {
   RenderProgress progress() const;
   // The film normalized by the weight of finished samples (black where none yet).
   Image snapshot() const { return m_film->resolve(); }
+  // The same into `out`, dividing again only the tiles changed since the last call: for one
+  // reader that keeps its picture (the viewer), on the thread that restarts the renderer.
+  void updateSnapshot(Image& out) const { m_film->resolveChanged(out); }
   const Film& film() const { return *m_film; }
   RenderStats stats() const;
 
@@ -78,6 +85,10 @@ class Renderer {
   // Renders samples [pass.firstSample, pass.endSample) of every pixel of one tile and commits
   // them to the film unless the render was cancelled meanwhile.
   void renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats);
+  // One ray through the centre of every block×block square of one tile, its colour given to
+  // the whole square, committed as the tile's preview unless cancelled.
+  void renderPreviewTile(int tileIndex, int block, const Shader& shader, RenderStats& stats);
+  void notePicture();  // a pass (coarse or full) is complete: the picture is whole
   void launch();
   // With the workers joined: sizes the film to the settings and clears it, resets progress.
   void prepareFrame(const Camera& camera);
@@ -100,6 +111,9 @@ class Renderer {
   std::atomic<std::uint64_t> m_samplesDone{0};
   std::atomic<int> m_passesDone{0};
   std::atomic<bool> m_finished{false};
+  std::atomic<int> m_previewsDone{0};
+  std::atomic<double> m_firstPictureMs{-1};
+  std::chrono::steady_clock::time_point m_frameStart;
   std::thread m_worker;
   std::mutex m_controlMutex;  // serializes start/restart/stop from different threads
   mutable std::mutex m_statsMutex;

@@ -20,7 +20,9 @@ constexpr int kMaxSpp = 1 << 16;
 // Longest sleep between two looks at the event queue and the renderer: the latency of a key or
 // a drag, and how soon the refresh promised when a render completes follows it.
 constexpr int kPollMs = 4;
-constexpr double kGridStep = 1.26;  // per axis: about twice (or half) the cells per G press
+constexpr double kGridStep = 1.26;
+// Longest wait of a move for the current view's first coarse picture (applyPendingRestart).
+constexpr double kPictureWaitMs = 100;  // per axis: about twice (or half) the cells per G press
 
 int sdlButtonMask(MouseButton b) {
   switch (b) {
@@ -71,6 +73,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   m_settings.spp = std::clamp(options.spp, 1, kMaxSpp);
   m_settings.seed = options.seed;
   m_settings.threads = options.threads;
+  m_settings.previewPasses = true;
   m_gridRes = m_world.grid().resolution();
   m_gridCells = m_world.grid().cellCount();
   m_gridSeconds = m_world.grid().buildSeconds();
@@ -330,7 +333,14 @@ void ViewerApp::checkWindowSize() {
 
 void ViewerApp::applyPendingRestart() {
   if (!m_restartPending || m_rebuilding || m_paused) return;
+  // Every view gets its first coarse picture (a few ms) before the next move replaces it, so a
+  // steady drag still shows a new picture at every refresh; one that has none after
+  // kPictureWaitMs (a stopped renderer, a huge film) is replaced all the same.
+  const RenderProgress p = m_renderer->progress();
+  if (p.firstPictureMs < 0 && !p.finished && nowMs() - m_lastRestartMs < kPictureWaitMs) return;
+  takePicture(p);  // the view's picture is kept for the next refresh before its film is cleared
   m_restartPending = false;
+  m_lastRestartMs = nowMs();
   m_renderer->restart(Camera(m_controller.camera(), m_settings.width, m_settings.height), m_settings);
   ++m_view;
   m_lastSamples = 0;

@@ -54,6 +54,8 @@ class ViewerApp {
   void checkWindowSize();
   void applyPendingRestart();
   void refresh();
+  // Copies the renderer's picture into m_shown if the current view has a whole one.
+  void takePicture(const RenderProgress& progress);
   std::vector<std::string> statusFields(const RenderProgress& progress) const;
   void publishStatus(const RenderProgress& progress, const std::vector<std::string>& fields);
   double framesPerSecond() const;
@@ -89,6 +91,10 @@ class ViewerApp {
   int m_scriptMouseX = 0, m_scriptMouseY = 0;
   std::uint64_t m_view = 0;         // restarts issued by this viewer
   std::uint64_t m_shownFinishedView = ~std::uint64_t(0);
+  Image m_shown;                      // the picture in the window, kept until a new one is whole
+  std::uint64_t m_shownView = 0;      // the view and renderer generation it belongs to
+  std::uint64_t m_shownGeneration = 0;
+  double m_lastRestartMs = 0;
   double m_nextRefreshMs = 0;
   int m_refreshes = 0;
   std::deque<double> m_refreshTimes;  // of the last second, for frames per second

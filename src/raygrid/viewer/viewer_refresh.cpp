@@ -29,10 +29,22 @@ std::string joined(const std::vector<std::string>& fields, const char* separator
 
 }  // namespace
 
+void ViewerApp::takePicture(const RenderProgress& progress) {
+  // The old picture stays until the new view has a whole one (its first coarse pass), unless
+  // the film changed size: a half-drawn or black frame is never shown after a move.
+  const bool whole = progress.firstPictureMs >= 0 || progress.finished;
+  const bool sameSize = m_shown.width == m_renderer->film().width() && m_shown.height == m_renderer->film().height();
+  if (!whole && sameSize) return;
+  m_renderer->updateSnapshot(m_shown);
+  m_shownView = m_view;
+  m_shownGeneration = progress.generation;
+}
+
 void ViewerApp::refresh() {
   // Progress is read before the snapshot: a frame marked finished then really holds every pass.
   const RenderProgress progress = m_renderer->progress();
-  const Image shown = m_renderer->snapshot();
+  takePicture(progress);
+  const Image& shown = m_shown;
   const double t = nowMs();
   ++m_refreshes;
   m_refreshTimes.push_back(t);
@@ -63,8 +75,8 @@ void ViewerApp::refresh() {
   if (m_dumper) {
     FrameInfo info;
     info.timeMs = int(t);
-    info.generation = progress.generation;
-    info.view = m_view;
+    info.generation = m_shownGeneration;  // of the picture shown, which may be the previous view's
+    info.view = m_shownView;
     info.samplesDone = progress.samplesDone;
     info.samplesTotal = progress.samplesTotal;
     info.finished = progress.finished;
@@ -109,10 +121,11 @@ void ViewerApp::publishStatus(const RenderProgress& p, const std::vector<std::st
   }
   if (m_scripted) {
     fmt::print("status t_ms={:.0f} view={} generation={} samples={}/{} passes={}/{} finished={} samples_per_s={:.0f} "
-               "rays_per_s={:.0f} grid={} cells={} fps={:.1f} spp={}\n",
+               "rays_per_s={:.0f} grid={} cells={} fps={:.1f} spp={} previews={}/{} first_picture_ms={:.1f} "
+               "shown_view={}\n",
                nowMs(), m_view, p.generation, p.samplesDone, p.samplesTotal, p.passesDone, p.passesTotal,
                p.finished ? 1 : 0, m_samplesPerSecond, m_raysPerSecond, m_gridRes.str(), m_gridCells, framesPerSecond(),
-               m_settings.spp);
+               m_settings.spp, p.previewsDone, p.previewsTotal, p.firstPictureMs, m_shownView);
     std::fflush(stdout);
   }
 }

@@ -1,0 +1,75 @@
+// The viewer's coarse passes: a film shows a tile's preview only where it has no sample yet,
+// and a render with previews ends on exactly the image of one without them, for any threads.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+#include "raygrid/io/scene_loader.h"
+#include "raygrid/render/film.h"
+#include "raygrid/render/renderer.h"
+
+using namespace raygrid;
+
+namespace {
+
+bool sameBytes(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Color)) == 0;
+}
+
+struct Rendered {
+  Image image;
+  RenderProgress progress;
+};
+
+Rendered renderDefault(bool previews, int threads) {
+  const SceneDesc desc = loadScene(std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray");
+  const World world = World::build(desc);
+  RenderSettings s;
+  s.width = 70;  // not a multiple of the tile or block size: partial tiles and blocks
+  s.height = 45;
+  s.spp = 2;
+  s.threads = threads;
+  s.previewPasses = previews;
+  Renderer r(world, s);
+  r.render(Camera(desc.camera, s.width, s.height));
+  return {r.snapshot(), r.progress()};
+}
+
+}  // namespace
+
+TEST(PreviewPasses, FilmShowsAPreviewOnlyWhereATileHasNoSample) {
+  Film film(20, 18);  // 2 x 2 tiles, three of them partial
+  film.enablePreviews();
+  Color preview[Film::kTileSize * Film::kTileSize];
+  for (auto& c : preview) c = Color(0.25);
+  for (int t = 0; t < film.tileCount(); ++t) film.commitPreview(t, preview);
+  Color colour[Film::kTileSize * Film::kTileSize];
+  double weight[Film::kTileSize * Film::kTileSize];
+  for (int i = 0; i < Film::kTileSize * Film::kTileSize; ++i) {
+    colour[i] = Color(1.5);
+    weight[i] = 2;
+  }
+  film.commitTile(1, colour, weight);  // the top-right tile, 4 x 16 pixels
+  Image kept;
+  film.resolveChanged(kept);
+  const Image img = film.resolve();
+  EXPECT_TRUE(sameBytes(kept, img));
+  for (int y = 0; y < 18; ++y)
+    for (int x = 0; x < 20; ++x) EXPECT_EQ(img.at(x, y).x, (x >= 16 && y < 16) ? 0.75 : 0.25) << x << "," << y;
+  film.clear();  // previews go with the samples
+  film.resolveChanged(kept);
+  for (const Color& c : kept.pixels) EXPECT_EQ(c.x, 0.0);
+}
+
+TEST(PreviewPasses, TheFinishedImageIsTheSameBytesWithOrWithoutThem) {
+  const Rendered plain = renderDefault(false, 1);
+  const Rendered previewed = renderDefault(true, 1);
+  EXPECT_TRUE(sameBytes(plain.image, previewed.image));
+  EXPECT_EQ(previewed.progress.previewsDone, 3);
+  EXPECT_EQ(previewed.progress.previewsTotal, 3);
+  EXPECT_EQ(plain.progress.previewsTotal, 0);
+  EXPECT_GE(previewed.progress.firstPictureMs, 0.0);
+  EXPECT_TRUE(sameBytes(previewed.image, renderDefault(true, 2).image));
+}
