@@ -2,7 +2,9 @@
 // run it, timed over repeats (best kept), with the rays traced and a hash of the image bytes, so
 // that two settings (threads, shadow walk, packets) can be compared for speed and sameness.
 // Usage: realtime_bench [SCENE] [--res N] [--spp N] [--threads N] [--repeats N] [--aov depth]
-//                       [--shadows anyhit|nearest] [--packets on|off] [--coarse]
+//                       [--shadows anyhit|nearest] [--packets on|off] [--previews]
+// --previews: instead of whole frames, the time from a restart (a move of the camera) to the
+// first coarse picture (RenderProgress::firstPictureMs), as in the viewer, best and median.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
   s.spp = 1;
   s.threads = 1;
   int repeats = 3;
+  bool previews = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] {
@@ -67,6 +71,10 @@ int main(int argc, char** argv) {
       s.aov = next() == "depth" ? Aov::Depth : Aov::Color;
     else if (a == "--shadows")
       s.anyHitShadows = next() != "nearest";
+    else if (a == "--packets")
+      s.packets = next() != "off";
+    else if (a == "--previews")
+      previews = true;
     else if (a.rfind("--", 0) == 0) {
       fmt::print(stderr, "realtime_bench: unknown option {}\n", a);
       return 2;
@@ -81,8 +89,28 @@ int main(int argc, char** argv) {
   fmt::print("machine: {} ({} hardware threads)\n", cpuModel(), std::thread::hardware_concurrency());
   fmt::print("scene: {} ({} triangles, {} spheres, {} planes, {} lights)\n", scene, desc.triangles.size(),
              desc.spheres.size(), desc.planes.size(), desc.lights.size());
-  fmt::print("frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, {} repeats (best kept)\n", s.width, s.height, s.spp,
-             s.aov == Aov::Depth ? "depth" : "color", s.threads, s.anyHitShadows ? "anyhit" : "nearest", repeats);
+  fmt::print("frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, packets {}, {} repeats (best kept)\n", s.width,
+             s.height, s.spp,
+             s.aov == Aov::Depth ? "depth" : "color", s.threads, s.anyHitShadows ? "anyhit" : "nearest",
+             s.packets ? "on" : "off", repeats);
+
+  if (previews) {
+    s.previewPasses = true;
+    Renderer renderer(world, s);
+    std::vector<double> ms;
+    for (int r = 0; r < std::max(repeats, 5); ++r) {
+      CameraDesc moved = cam;
+      moved.eye = cam.eye + Vec3(0.01 * r, 0, 0);  // a small move, as a drag makes
+      renderer.restart(Camera(moved, s.width, s.height), s);
+      while (renderer.progress().firstPictureMs < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      ms.push_back(renderer.progress().firstPictureMs);
+    }
+    renderer.stop();
+    std::sort(ms.begin(), ms.end());
+    fmt::print("first coarse picture after a restart: best {:.2f} ms, median {:.2f} ms over {} restarts\n", ms.front(),
+               ms[ms.size() / 2], ms.size());
+    return 0;
+  }
 
   Renderer renderer(world, s);
   const Camera camera(cam, s.width, s.height);

@@ -204,6 +204,18 @@ ShadowOcclusion World::shadowOcclusion(const Ray& r, double tmax, TraversalStats
   return occluded(r, tmax, stats) ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
 }
 
+void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                             TraversalStats* stats) const {
+  const unsigned occluded = occluded8(rays, tmax, valid, stats);
+  for (unsigned m = valid & ((1u << Grid::kPacketSize) - 1); m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    if (!(occluded >> k & 1))
+      out[k] = ShadowOcclusion::Clear;
+    else
+      out[k] = crossesTransmissive(rays[k], tmax[k], stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Opaque;
+  }
+}
+
 bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
   if (!m_anyTransmissive) return false;
   double t;

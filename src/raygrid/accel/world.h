@@ -69,6 +69,10 @@ class World {
   // their own, usually a handful of primitives), then, when none is crossed, one over everything
   // that stops at the first surface. The same answer as walking the hits nearest first.
   [[nodiscard]] ShadowOcclusion shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  // shadowOcclusion for up to Grid::kPacketSize rays (bit k of `valid`), into out[k]: one
+  // occluded8 walk, then the transmissive test for the rays it found occluded.
+  void shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                        TraversalStats* stats = nullptr) const;
   // Whether a transmissive triangle, sphere or plane is hit with t in (0, tmax).
   [[nodiscard]] bool crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,

@@ -27,6 +27,7 @@ RenderSettings RenderOptions::settings(const SceneDesc& desc) const {
   s.shadowRaysPerLight = shadowRays;
   s.glossyRaysPerHit = glossyRays;
   s.aov = aov == "depth" ? Aov::Depth : Aov::Color;
+  s.packets = packets != "off";
   return s;
 }
 
@@ -98,6 +99,11 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("--glossy-rays", opt.glossyRays, "glossy reflection rays per sample and hit")
       ->default_val(1)
       ->check(CLI::Range(1, 1024));
+  cmd.add_option("--packets", opt.packets,
+                 "on: eye rays of 4x2 pixels and their shadow rays traced 8 at a time; off: one at a time "
+                 "(the same image)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->default_val("off");
 }
 
 }  // namespace raygrid

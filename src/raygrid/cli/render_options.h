@@ -38,6 +38,7 @@ struct RenderOptions {
   bool srgb = false;
   bool stats = false;
   bool quiet = false;
+  std::string packets = "off";  // on: eye and shadow rays 8 at a time (the same image either way)
 
   // The settings for this scene (its own resolution applies when none was given).
   RenderSettings settings(const SceneDesc& desc) const;

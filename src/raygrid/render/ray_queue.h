@@ -22,6 +22,8 @@ struct QueuedRay {
   std::uint32_t sample = 0;    // sample index within the pixel (stratum selection)
   std::uint8_t depth = 0;      // 0 for eye rays
   RayKind kind = RayKind::Eye;
+  std::uint16_t light = 0;     // shadow rays: the light they go to
+  std::int8_t shadowAnswer = -1;  // shadow rays: a ShadowOcclusion found in a packet, -1 not yet
 };
 
 // FIFO of one worker: rays are processed in the order they are generated. Each worker owns one,
@@ -41,6 +43,9 @@ class RayQueue {
     m_head = 0;
   }
   std::size_t size() const { return m_rays.size() - m_head; }
+  // The queued rays, first to be popped first, to be answered in place (shadow packets).
+  QueuedRay* begin() { return m_rays.data() + m_head; }
+  QueuedRay* end() { return m_rays.data() + m_rays.size(); }
 
  private:
   std::vector<QueuedRay> m_rays;

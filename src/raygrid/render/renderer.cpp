@@ -262,6 +262,25 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
     // One pixel-centre ray each, nothing to sample or shade: no random stream, no queue.
     for (int ly = 0; ly < h; ++ly) {
       if (cancelled()) return;
+      if (m_settings.packets) {
+        // Eight neighbours of a row at a time.
+        for (int lx = 0; lx < w; lx += Grid::kPacketSize) {
+          Ray rays[Grid::kPacketSize];
+          double tmax[Grid::kPacketSize];
+          Hit hits[Grid::kPacketSize];
+          const int n = std::min(Grid::kPacketSize, w - lx);
+          for (int k = 0; k < n; ++k) {
+            rays[k] = m_camera.pixelCentreRay(x0 + lx + k, y0 + ly);
+            tmax[k] = kInfinity;
+          }
+          const unsigned hit = m_world->intersect8(rays, tmax, (1u << n) - 1, hits, &stats.traversal);
+          for (int k = 0; k < n; ++k) {
+            colour[ly * w + lx + k] = Color(hit >> k & 1 ? hits[k].t : kInfinity);
+            weight[ly * w + lx + k] = 1;
+          }
+        }
+        continue;
+      }
       for (int lx = 0; lx < w; ++lx) {
         const auto hit = m_world->intersect(m_camera.pixelCentreRay(x0 + lx, y0 + ly), kInfinity, &stats.traversal);
         colour[ly * w + lx] = Color(hit ? hit->t : kInfinity);
@@ -277,43 +296,105 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
 
   const GaussianFilter filter{m_settings.filterRadius, m_settings.filterSigma};
   const auto spp = std::uint32_t(std::max(1, m_settings.spp));
-  RayQueue queue;
-  for (int ly = 0; ly < h; ++ly) {
-    for (int lx = 0; lx < w; ++lx) {
-      const int x = x0 + lx, y = y0 + ly;
-      const auto pixel = std::uint32_t(y * film.width() + x);
-      const std::uint64_t pixelKey = mix64(m_settings.seed ^ mix64(pixel));
-      const int local = ly * w + lx;
-      for (int s = pass.firstSample; s < pass.endSample; ++s) {
-        if (cancelled()) return;  // drop the tile: its partial sums never reach the film
-        QueuedRay eye;
-        eye.rng = RandomStream::make(m_settings.seed, pixel, std::uint32_t(s), 0);
-        eye.pixelKey = pixelKey;
-        eye.pixel = std::uint32_t(local);
-        eye.sample = std::uint32_t(s);
-        // One sample per pixel means no antialiasing: the pixel centre, weight one.
-        Vec2 offset{0, 0};
-        if (spp > 1) {
-          const std::uint32_t stratum = permuteIndex(std::uint32_t(s), spp, pixelKey);
-          offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
-        }
-        const double fw = spp > 1 ? filter.weight(offset) : 1.0;
-        eye.ray = m_camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
-        eye.weight = Color(fw);
-        eye.kind = RayKind::Eye;
+  // Sample s of tile pixel (lx, ly): its eye ray and filter weight.
+  auto eyeRay = [&](int lx, int ly, int s, double& fw) {
+    const int x = x0 + lx, y = y0 + ly;
+    const auto pixel = std::uint32_t(y * film.width() + x);
+    QueuedRay eye;
+    eye.rng = RandomStream::make(m_settings.seed, pixel, std::uint32_t(s), 0);
+    eye.pixelKey = mix64(m_settings.seed ^ mix64(pixel));
+    eye.pixel = std::uint32_t(ly * w + lx);
+    eye.sample = std::uint32_t(s);
+    // One sample per pixel means no antialiasing: the pixel centre, weight one.
+    Vec2 offset{0, 0};
+    if (spp > 1) {
+      const std::uint32_t stratum = permuteIndex(std::uint32_t(s), spp, eye.pixelKey);
+      offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
+    }
+    fw = spp > 1 ? filter.weight(offset) : 1.0;
+    eye.ray = m_camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
+    eye.weight = Color(fw);
+    eye.kind = RayKind::Eye;
+    return eye;
+  };
+  // Pops a ray tree to its end; false when cancelled (the tile is then dropped).
+  auto drain = [&](RayQueue& queue, Color& sum, double cutoff) {
+    while (!queue.empty()) {
+      if (cancelled()) {
+        queue.clear();
+        return false;
+      }
+      shader.process(queue.pop(), queue, sum, cutoff, stats);
+    }
+    return true;
+  };
 
-        Color sum;
-        const double cutoff = m_settings.minWeight * fw;
-        queue.push(eye);
-        while (!queue.empty()) {
-          if (cancelled()) {
-            queue.clear();
-            return;
+  if (m_settings.packets) {
+    // Sample by sample, 4×2 pixels at a time: their eye rays in one packet, then the shadow
+    // rays of their hits toward each light in packets, then each pixel's tree as without
+    // packets. A pixel's sums are added in the same order, so the image is the same bytes.
+    constexpr int kPacketW = 4, kPacketH = 2;
+    static_assert(kPacketW * kPacketH == Grid::kPacketSize);
+    RayQueue queues[Grid::kPacketSize];
+    for (int s = pass.firstSample; s < pass.endSample; ++s) {
+      for (int by = 0; by < h; by += kPacketH) {
+        for (int bx = 0; bx < w; bx += kPacketW) {
+          if (cancelled()) return;
+          QueuedRay eyes[Grid::kPacketSize];
+          Ray rays[Grid::kPacketSize];
+          double fw[Grid::kPacketSize], tmax[Grid::kPacketSize];
+          int lanes = 0;
+          for (int ly = by; ly < std::min(h, by + kPacketH); ++ly)
+            for (int lx = bx; lx < std::min(w, bx + kPacketW); ++lx) {
+              eyes[lanes] = eyeRay(lx, ly, s, fw[lanes]);
+              rays[lanes] = eyes[lanes].ray;
+              tmax[lanes] = kInfinity;
+              ++lanes;
+            }
+          Hit hits[Grid::kPacketSize];
+          const unsigned hit = m_world->intersect8(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
+          Color sums[Grid::kPacketSize];
+          for (int k = 0; k < lanes; ++k)
+            shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
+                                 m_settings.minWeight * fw[k], stats);
+          // The queues now hold the hits' shadow rays (then their children): light by light.
+          for (std::size_t light = 0; light < m_world->lights().size(); ++light) {
+            QueuedRay* packet[Grid::kPacketSize];
+            int n = 0;
+            for (int k = 0; k < lanes; ++k)
+              for (QueuedRay& q : queues[k])
+                if (q.kind == RayKind::Shadow && q.light == light) {
+                  packet[n++] = &q;
+                  if (n == Grid::kPacketSize) {
+                    shader.answerShadows(packet, n, stats);
+                    n = 0;
+                  }
+                }
+            if (n > 0) shader.answerShadows(packet, n, stats);
           }
-          shader.process(queue.pop(), queue, sum, cutoff, stats);
+          for (int k = 0; k < lanes; ++k) {
+            if (!drain(queues[k], sums[k], m_settings.minWeight * fw[k])) return;
+            colour[eyes[k].pixel] += sums[k];
+            weight[eyes[k].pixel] += fw[k];
+          }
         }
-        colour[local] += sum;
-        weight[local] += fw;
+      }
+    }
+  } else {
+    RayQueue queue;
+    for (int ly = 0; ly < h; ++ly) {
+      for (int lx = 0; lx < w; ++lx) {
+        const int local = ly * w + lx;
+        for (int s = pass.firstSample; s < pass.endSample; ++s) {
+          if (cancelled()) return;  // drop the tile: its partial sums never reach the film
+          double fw = 1;
+          const QueuedRay eye = eyeRay(lx, ly, s, fw);
+          Color sum;
+          queue.push(eye);
+          if (!drain(queue, sum, m_settings.minWeight * fw)) return;
+          colour[local] += sum;
+          weight[local] += fw;
+        }
       }
     }
   }

@@ -1,5 +1,6 @@
 #include "raygrid/render/shader.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "raygrid/geometry/ray_offset.h"
@@ -65,14 +66,48 @@ void Shader::process(const QueuedRay& r, RayQueue& q, Color& pixelSum, double cu
   shadeHit(r, *hit, q, pixelSum, cutoff, stats);
 }
 
-void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
-  if (!m_world.anyTransmissive()) {
-    if (!m_world.occluded(r.ray, r.tmax, &stats.traversal)) pixelSum += r.weight;
+void Shader::processTraced(const QueuedRay& r, const Hit* hit, RayQueue& q, Color& pixelSum, double cutoff,
+                           RenderStats& stats) const {
+  ++stats.rays[int(r.kind)];
+  if (!hit) {
+    pixelSum += r.weight * m_world.background();
     return;
   }
-  if (m_settings.anyHitShadows) {
-    // Most shadow rays meet nothing, or only opaque surfaces: any-hit walks answer those.
-    const ShadowOcclusion o = m_world.shadowOcclusion(r.ray, r.tmax, &stats.traversal);
+  shadeHit(r, *hit, q, pixelSum, cutoff, stats);
+}
+
+void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const {
+  // Without any-hit shadows a scene with glass walks every shadow ray nearest first: nothing to answer.
+  if (m_world.anyTransmissive() && !m_settings.anyHitShadows) return;
+  Ray packet[Grid::kPacketSize];
+  double tmax[Grid::kPacketSize] = {};
+  ShadowOcclusion answer[Grid::kPacketSize] = {};
+  const int n = std::min(count, Grid::kPacketSize);
+  for (int k = 0; k < n; ++k) {
+    packet[k] = rays[k]->ray;
+    tmax[k] = rays[k]->tmax;
+  }
+  const unsigned valid = (1u << n) - 1;
+  if (m_world.anyTransmissive()) {
+    m_world.shadowOcclusion8(packet, tmax, valid, answer, &stats.traversal);
+  } else {
+    const unsigned occluded = m_world.occluded8(packet, tmax, valid, &stats.traversal);
+    for (int k = 0; k < n; ++k) answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+  }
+  for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(answer[k]);
+}
+
+void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
+  if (r.shadowAnswer >= 0 || !m_world.anyTransmissive() || m_settings.anyHitShadows) {
+    // Most shadow rays meet nothing, or only opaque surfaces: any-hit walks answer those
+    // (here, or before in a packet).
+    ShadowOcclusion o;
+    if (r.shadowAnswer >= 0)
+      o = ShadowOcclusion(r.shadowAnswer);
+    else if (!m_world.anyTransmissive())
+      o = m_world.occluded(r.ray, r.tmax, &stats.traversal) ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+    else
+      o = m_world.shadowOcclusion(r.ray, r.tmax, &stats.traversal);
     if (o == ShadowOcclusion::Clear) pixelSum += r.weight;
     if (o != ShadowOcclusion::Transmissive) return;
   }
@@ -136,6 +171,7 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
       if (maxChannel(c) <= 0) continue;
       QueuedRay s = r;
       s.kind = RayKind::Shadow;
+      s.light = std::uint16_t(k);
       s.ray = Ray{offsetRayOrigin(sp.p, sp.ng, ls.dir, sp.offsetScale), ls.dir};
       s.tmax = ls.distance;
       s.weight = c;

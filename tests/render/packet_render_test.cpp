@@ -1,0 +1,62 @@
+// Packets in the renderer: eye rays of neighbouring pixels and their shadow rays traced 8 at a
+// time give the image of one ray at a time, byte for byte, with glass or without, any threads.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+#include "raygrid/io/scene_loader.h"
+#include "raygrid/render/renderer.h"
+#include "raygrid/scene/default_light.h"
+
+using namespace raygrid;
+
+namespace {
+
+struct Rendered {
+  Image image;
+  RenderStats stats;
+};
+
+Rendered render(const std::string& path, bool packets, int threads, int spp, Aov aov = Aov::Color) {
+  SceneDesc desc = loadScene(path);
+  addDefaultLight(desc);
+  const World world = World::build(desc);
+  RenderSettings s;
+  s.width = 61;  // partial tiles and partial packets
+  s.height = 37;
+  s.spp = spp;
+  s.threads = threads;
+  s.packets = packets;
+  s.aov = aov;
+  Renderer r(world, s);
+  r.render(Camera(desc.hasCamera ? desc.camera : frameBox(world.bounds()), s.width, s.height));
+  return {r.snapshot(), r.stats()};
+}
+
+bool sameBytes(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Color)) == 0;
+}
+
+void expectSameWithAndWithoutPackets(const std::string& path, int spp, Aov aov = Aov::Color) {
+  const Rendered singles = render(path, false, 1, spp, aov);
+  const Rendered packets = render(path, true, 1, spp, aov);
+  EXPECT_TRUE(sameBytes(singles.image, packets.image)) << path;
+  EXPECT_EQ(singles.stats.totalRays(), packets.stats.totalRays()) << path;
+  EXPECT_TRUE(sameBytes(packets.image, render(path, true, 2, spp, aov).image)) << path;
+}
+
+}  // namespace
+
+TEST(PacketRender, DefaultSceneWithGlassIsTheSameBytes) {
+  expectSameWithAndWithoutPackets(std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray", 2);
+}
+
+TEST(PacketRender, SceneWithoutGlassIsTheSameBytes) {
+  expectSameWithAndWithoutPackets(std::string(RAYGRID_SHARED_SCENES) + "/spd/balls_size3.nff", 1);
+}
+
+TEST(PacketRender, DepthIsTheSameBytes) {
+  expectSameWithAndWithoutPackets(std::string(RAYGRID_SHARED_SCENES) + "/spd/teapot_size6.nff", 1, Aov::Depth);
+}
