@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -24,6 +25,12 @@
 using namespace raygrid;
 
 namespace {
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 
 std::string cpuModel() {
   std::ifstream f("/proc/cpuinfo");
@@ -114,18 +121,23 @@ int main(int argc, char** argv) {
 
   Renderer renderer(world, s);
   const Camera camera(cam, s.width, s.height);
-  double best = 1e300;
+  double best = 1e300, bestCpu = 1e300;
   RenderStats stats;
   for (int r = 0; r < repeats; ++r) {
+    const double c0 = threadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     renderer.render(camera);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     best = std::min(best, ms);
+    bestCpu = std::min(bestCpu, threadCpuMs() - c0);
     stats = renderer.stats();
   }
   fmt::print("rays: {} ({} eye, {} shadow, {} reflection, {} refraction, {} glossy)\n", stats.totalRays(),
              stats.rays[0], stats.rays[1], stats.rays[2], stats.rays[3], stats.rays[4]);
   fmt::print("best frame: {:.2f} ms ({:.2f} Mrays/s)\n", best, double(stats.totalRays()) / best * 1e-3);
+  // With one thread the calling thread renders everything: its CPU time is the render's, free
+  // of what other processes on a shared machine take (the bench's own single-thread measure).
+  if (s.threads == 1) fmt::print("best frame thread cpu: {:.2f} ms\n", bestCpu);
   fmt::print("image hash: {:016x}\n", imageHash(renderer.snapshot()));
   return 0;
 }

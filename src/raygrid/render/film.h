@@ -6,6 +6,7 @@
 #include <mutex>
 #include <vector>
 
+#include "raygrid/scene/bulk_allocator.h"
 #include "raygrid/scene/image.h"
 
 namespace raygrid {
@@ -50,14 +51,15 @@ class Film {
   void forTilePixels(int tileIndex, F&& f) const;
 
   int m_width, m_height;
-  std::vector<Color> m_colour;
-  std::vector<double> m_weight;
+  // Huge pages: faulting a 1024² film in 4 KiB pages took a tenth of a depth render's process.
+  SceneVector<Color> m_colour;
+  SceneVector<double> m_weight;
   mutable std::vector<std::mutex> m_tileLocks;
   // Per tile, under its lock: bumped by every commit and clear; dirty since the last clear.
   std::vector<std::uint64_t> m_version;
   std::vector<std::uint8_t> m_dirty;
   std::vector<std::uint8_t> m_hasPreview;  // per tile, under its lock
-  std::vector<Color> m_preview;            // sized by enablePreviews
+  SceneVector<Color> m_preview;            // sized by enablePreviews
   Color pixelValue(std::size_t pixel, std::size_t tile) const {
     if (m_weight[pixel] > 0) return m_colour[pixel] / m_weight[pixel];
     return m_hasPreview[tile] ? m_preview[pixel] : Color{};
