@@ -17,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include "machine_info.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/renderer.h"
@@ -30,14 +31,6 @@ double threadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
-std::string cpuModel() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
 }
 
 // FNV-1a over the image's doubles: equal hashes, equal bytes (for a side-by-side check).
@@ -97,9 +90,8 @@ int main(int argc, char** argv) {
   fmt::print("scene: {} ({} triangles, {} spheres, {} planes, {} lights)\n", scene, desc.triangles.size(),
              desc.spheres.size(), desc.planes.size(), desc.lights.size());
   fmt::print("frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, packets {}, {} repeats (best kept)\n", s.width,
-             s.height, s.spp,
-             s.aov == Aov::Depth ? "depth" : "color", s.threads, s.anyHitShadows ? "anyhit" : "nearest",
-             s.packets ? "on" : "off", repeats);
+             s.height, s.spp, s.aov == Aov::Depth ? "depth" : "color", s.threads,
+             s.anyHitShadows ? "anyhit" : "nearest", s.packets ? "on" : "off", repeats);
 
   if (previews) {
     s.previewPasses = true;

@@ -10,23 +10,12 @@
 
 #include <fmt/format.h>
 
+#include "machine_info.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/renderer.h"
 
 using namespace raygrid;
-
-namespace {
-
-std::string cpuModel() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string scene = argc > 1 ? argv[1] : std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";

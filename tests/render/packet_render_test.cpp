@@ -2,26 +2,16 @@
 // time give the image of one ray at a time, byte for byte, with glass or without, any threads.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <string>
 
-#include "raygrid/io/scene_loader.h"
-#include "raygrid/render/renderer.h"
-#include "raygrid/scene/default_light.h"
+#include "scene_builders.h"
 
 using namespace raygrid;
+using namespace raygrid::test;
 
 namespace {
 
-struct Rendered {
-  Image image;
-  RenderStats stats;
-};
-
-Rendered render(const std::string& path, bool packets, int threads, int spp, Aov aov = Aov::Color) {
-  SceneDesc desc = loadScene(path);
-  addDefaultLight(desc);
-  const World world = World::build(desc);
+RenderedFile render(const std::string& path, bool packets, int threads, int spp, Aov aov = Aov::Color) {
   RenderSettings s;
   s.width = 61;  // partial tiles and partial packets
   s.height = 37;
@@ -29,19 +19,12 @@ Rendered render(const std::string& path, bool packets, int threads, int spp, Aov
   s.threads = threads;
   s.packets = packets;
   s.aov = aov;
-  Renderer r(world, s);
-  r.render(Camera(desc.hasCamera ? desc.camera : frameBox(world.bounds()), s.width, s.height));
-  return {r.snapshot(), r.stats()};
-}
-
-bool sameBytes(const Image& a, const Image& b) {
-  return a.width == b.width && a.height == b.height &&
-         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Color)) == 0;
+  return renderFile(path, s);
 }
 
 void expectSameWithAndWithoutPackets(const std::string& path, int spp, Aov aov = Aov::Color) {
-  const Rendered singles = render(path, false, 1, spp, aov);
-  const Rendered packets = render(path, true, 1, spp, aov);
+  const RenderedFile singles = render(path, false, 1, spp, aov);
+  const RenderedFile packets = render(path, true, 1, spp, aov);
   EXPECT_TRUE(sameBytes(singles.image, packets.image)) << path;
   EXPECT_EQ(singles.stats.totalRays(), packets.stats.totalRays()) << path;
   EXPECT_TRUE(sameBytes(packets.image, render(path, true, 2, spp, aov).image)) << path;

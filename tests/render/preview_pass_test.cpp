@@ -2,39 +2,22 @@
 // and a render with previews ends on exactly the image of one without them, for any threads.
 #include <gtest/gtest.h>
 
-#include <cstring>
-#include <string>
-
-#include "raygrid/io/scene_loader.h"
 #include "raygrid/render/film.h"
-#include "raygrid/render/renderer.h"
+#include "scene_builders.h"
 
 using namespace raygrid;
+using namespace raygrid::test;
 
 namespace {
 
-bool sameBytes(const Image& a, const Image& b) {
-  return a.width == b.width && a.height == b.height &&
-         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Color)) == 0;
-}
-
-struct Rendered {
-  Image image;
-  RenderProgress progress;
-};
-
-Rendered renderDefault(bool previews, int threads) {
-  const SceneDesc desc = loadScene(std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray");
-  const World world = World::build(desc);
+RenderedFile renderDefault(bool previews, int threads) {
   RenderSettings s;
   s.width = 70;  // not a multiple of the tile or block size: partial tiles and blocks
   s.height = 45;
   s.spp = 2;
   s.threads = threads;
   s.previewPasses = previews;
-  Renderer r(world, s);
-  r.render(Camera(desc.camera, s.width, s.height));
-  return {r.snapshot(), r.progress()};
+  return renderFile(defaultScenePath(), s);
 }
 
 }  // namespace
@@ -64,8 +47,8 @@ TEST(PreviewPasses, FilmShowsAPreviewOnlyWhereATileHasNoSample) {
 }
 
 TEST(PreviewPasses, TheFinishedImageIsTheSameBytesWithOrWithoutThem) {
-  const Rendered plain = renderDefault(false, 1);
-  const Rendered previewed = renderDefault(true, 1);
+  const RenderedFile plain = renderDefault(false, 1);
+  const RenderedFile previewed = renderDefault(true, 1);
   EXPECT_TRUE(sameBytes(plain.image, previewed.image));
   EXPECT_EQ(previewed.progress.previewsDone, 3);
   EXPECT_EQ(previewed.progress.previewsTotal, 3);

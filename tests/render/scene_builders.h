@@ -2,8 +2,13 @@
 // materials that isolate one shading term at a time so results can be compared with closed forms.
 #pragma once
 
+#include <cstring>
+#include <string>
+
 #include "raygrid/accel/world.h"
+#include "raygrid/io/scene_loader.h"
 #include "raygrid/render/renderer.h"
+#include "raygrid/scene/default_light.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid::test {
@@ -81,6 +86,28 @@ inline Image renderImage(const World& w, const CameraDesc& cam, RenderSettings s
   Renderer r(w, s);
   r.render(Camera(cam, s.width, s.height));
   return r.snapshot();
+}
+
+// A scene file (lit as `render` lights it) rendered whole with these settings, from its camera.
+struct RenderedFile {
+  Image image;
+  RenderStats stats;
+  RenderProgress progress;
+};
+inline RenderedFile renderFile(const std::string& path, const RenderSettings& s) {
+  SceneDesc desc = loadScene(path);
+  addDefaultLight(desc);
+  const World world = World::build(desc);
+  Renderer r(world, s);
+  r.render(Camera(desc.hasCamera ? desc.camera : frameBox(world.bounds()), s.width, s.height));
+  return {r.snapshot(), r.stats(), r.progress()};
+}
+inline std::string defaultScenePath() { return std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray"; }
+
+// Bit for bit, not within a tolerance.
+inline bool sameBytes(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Color)) == 0;
 }
 
 }  // namespace raygrid::test

@@ -2,12 +2,10 @@
 // one by one, and whole images against the nearest-hit walk they replace, byte for byte.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <random>
 #include <string>
 
 #include "raygrid/accel/world.h"
-#include "raygrid/io/scene_loader.h"
 #include "raygrid/render/renderer.h"
 #include "scene_builders.h"
 
@@ -73,14 +71,7 @@ ShadowOcclusion bruteForce(const World& w, const Ray& r, double tmax) {
   return transmissive ? ShadowOcclusion::Transmissive : ShadowOcclusion::Opaque;
 }
 
-struct Rendered {
-  Image image;
-  RenderStats stats;
-};
-
-Rendered renderDefault(bool anyHit, int threads) {
-  const SceneDesc desc = loadScene(std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray");
-  const World world = World::build(desc);
+RenderedFile renderDefault(bool anyHit, int threads) {
   RenderSettings s;
   s.width = 80;
   s.height = 60;
@@ -88,14 +79,7 @@ Rendered renderDefault(bool anyHit, int threads) {
   s.seed = 3;
   s.threads = threads;
   s.anyHitShadows = anyHit;
-  Renderer r(world, s);
-  r.render(Camera(desc.camera, s.width, s.height));
-  return {r.snapshot(), r.stats()};
-}
-
-bool sameBytes(const Image& a, const Image& b) {
-  return a.width == b.width && a.height == b.height &&
-         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Color)) == 0;
+  return renderFile(defaultScenePath(), s);
 }
 
 }  // namespace
@@ -121,8 +105,8 @@ TEST(ShadowAnyHit, OcclusionClassMatchesEveryPrimitiveTested) {
 
 TEST(ShadowAnyHit, DefaultSceneHasTheNearestHitWalksBytes) {
   // The scene holds glass in front of its lights: shadow rays of all three kinds occur.
-  const Rendered nearest = renderDefault(false, 1);
-  const Rendered anyHit = renderDefault(true, 1);
+  const RenderedFile nearest = renderDefault(false, 1);
+  const RenderedFile anyHit = renderDefault(true, 1);
   EXPECT_TRUE(sameBytes(nearest.image, anyHit.image));
   EXPECT_EQ(nearest.stats.rays[int(RayKind::Shadow)], anyHit.stats.rays[int(RayKind::Shadow)]);
   EXPECT_TRUE(sameBytes(anyHit.image, renderDefault(true, 2).image));
