@@ -21,7 +21,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), load $(cut -d' ' -f1-3 /proc/loadavg)"
-best() { grep "$2" "$1" | sed 's/.*: \([0-9.]*\) ms.*/\1/'; }
+best() { grep "^$2:" "$1" | sed 's/.*: \([0-9.]*\) ms.*/\1/'; }
 
 echo "== 1. default scene, 512x512, 1 spp, one frame (best of $repeats)"
 for t in 2 1; do

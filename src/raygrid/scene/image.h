@@ -6,13 +6,16 @@
 #include <vector>
 
 #include "raygrid/math/vec3.h"
+#include "raygrid/scene/bulk_allocator.h"
 
 namespace raygrid {
 
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<Color> pixels;  // width * height, row-major from the top row
+  // width * height, row-major from the top row; huge pages when large (a 1024² film's image
+  // took 6,000 page faults in 4 KiB pages).
+  SceneVector<Color> pixels;
 
   Image() = default;
   Image(int w, int h, Color fill = {}) : width(w), height(h), pixels(std::size_t(w) * h, fill) {}
