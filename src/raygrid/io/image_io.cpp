@@ -158,8 +158,9 @@ extern "C" void appendPngData(png_structp png, png_bytep data, png_size_t size) 
   out->insert(out->end(), data, data + size);
 }
 
-// libpng with zlib's fastest level and the Up filter: a few times faster than stb's encoder
-// (whose own deflate took most of a 1024² depth render's process), files 10-30 % larger.
+// libpng with zlib's fastest level and the Up filter: several times faster than stb's encoder,
+// whose own deflate took most of a 1024² depth render's process (and no larger files: the
+// default scene at 512² went from 471 to 384 kB).
 std::vector<unsigned char> encodePng(const Image& image, bool srgb, const std::string& path) {
   const std::vector<unsigned char> pixels = toBytes(image, srgb);
   std::vector<unsigned char> out;
