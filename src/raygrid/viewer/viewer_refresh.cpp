@@ -30,11 +30,10 @@ std::string joined(const std::vector<std::string>& fields, const char* separator
 }  // namespace
 
 void ViewerApp::takePicture(const RenderProgress& progress) {
-  // The old picture stays until the new view has a whole one (its first coarse pass), unless
-  // the film changed size: a half-drawn or black frame is never shown after a move.
-  const bool whole = progress.firstPictureMs >= 0 || progress.finished;
-  const bool sameSize = m_shown.width == m_renderer->film().width() && m_shown.height == m_renderer->film().height();
-  if (!whole && sameSize) return;
+  // The old picture stays until the new view has a whole one (its first coarse pass), even
+  // across a resize (drawn at its own size meanwhile): a half-drawn or black frame is never
+  // shown, and before the first picture the window shows only its background.
+  if (progress.firstPictureMs < 0 && !progress.finished) return;
   m_renderer->updateSnapshot(m_shown);
   m_shownView = m_view;
   m_shownGeneration = progress.generation;
@@ -72,7 +71,7 @@ void ViewerApp::refresh() {
   if (m_showHelp) overlay.help = helpLines();
   m_window->present(shown, m_options.scale, overlay);
 
-  if (m_dumper) {
+  if (m_dumper && !m_shown.empty()) {
     FrameInfo info;
     info.timeMs = int(t);
     info.generation = m_shownGeneration;  // of the picture shown, which may be the previous view's
