@@ -1,6 +1,6 @@
 # One library for all rendering; each layer folder adds its own sources by glob so that a new
 # file needs no edit here.
-set(RAYGRID_LAYERS math scene geometry accel render io)
+set(RAYGRID_LAYERS math scene geometry accel accel/grid render io)
 set(RAYGRID_SOURCES)
 foreach(layer ${RAYGRID_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
@@ -11,15 +11,20 @@ add_library(raygrid STATIC ${RAYGRID_SOURCES})
 # The AVX quad test: this file alone is compiled for AVX, and called only where the processor has
 # it, so the binary still runs on any x86-64. No FMA contraction: it must round as the SSE2 test.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accel/grid_triangle_quad_avx.cpp
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geometry/triangle_avx.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
 endif()
 target_include_directories(raygrid PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(raygrid PUBLIC fmt::fmt TBB::tbb Threads::Threads
                       PRIVATE PkgConfig::STB PNG::PNG tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+
+# The Embree peer (peer/): Embree 3 holding a World's geometry, which `raygrid bench` times raygrid
+# against and the oracle tests compare with. Only they link it: the core library knows no Embree.
 if(RAYGRID_EMBREE)
-  target_link_libraries(raygrid PUBLIC embree)
-  target_compile_definitions(raygrid PUBLIC RAYGRID_HAVE_EMBREE=1)
+  file(GLOB peer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/peer/*.cpp)
+  add_library(raygrid_embree_peer STATIC ${peer_sources})
+  target_link_libraries(raygrid_embree_peer PUBLIC raygrid embree)
+  target_compile_definitions(raygrid_embree_peer PUBLIC RAYGRID_HAVE_EMBREE=1)
 endif()
 
 # The viewer is optional: a headless build leaves it out and 'raygrid view' says so.
@@ -32,10 +37,36 @@ if(RAYGRID_VIEWER AND viewer_sources)
   target_compile_definitions(raygrid_viewer PUBLIC RAYGRID_HAVE_VIEWER=1)
 endif()
 
+# One image across MPI ranks: only this library sees MPI; without it, a launch of several ranks
+# is refused with a message.
+file(GLOB distributed_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)
+if(RAYGRID_MPI)
+  list(FILTER distributed_sources EXCLUDE REGEX ".*_without_mpi\\.cpp$")
+else()
+  list(FILTER distributed_sources EXCLUDE REGEX ".*_mpi\\.cpp$")
+  list(APPEND distributed_sources ${CMAKE_CURRENT_SOURCE_DIR}/distributed/rank_group_without_mpi.cpp)
+endif()
+add_library(raygrid_distributed STATIC ${distributed_sources})
+target_link_libraries(raygrid_distributed PUBLIC raygrid)
+if(RAYGRID_MPI)
+  target_link_libraries(raygrid_distributed PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(raygrid_distributed PUBLIC RAYGRID_HAVE_MPI=1 RAYGRID_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
+# The subcommands but bench, and what they share; the bench subcommand apart, the one to link the
+# Embree peer; main.cpp and commands.cpp (runCli, which registers every subcommand) make the
+# raygrid executable (../../CMakeLists.txt).
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-list(FILTER cli_sources EXCLUDE REGEX ".*/main\\.cpp$")
+set(bench_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_command.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_trace.cpp)
+list(REMOVE_ITEM cli_sources ${bench_cli_sources} ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands.cpp)
 add_library(raygrid_cli_lib STATIC ${cli_sources})
-target_link_libraries(raygrid_cli_lib PUBLIC raygrid CLI11::CLI11)
+target_link_libraries(raygrid_cli_lib PUBLIC raygrid raygrid_distributed CLI11::CLI11)
 if(TARGET raygrid_viewer)
   target_link_libraries(raygrid_cli_lib PUBLIC raygrid_viewer)
+endif()
+add_library(raygrid_bench_cli STATIC ${bench_cli_sources})
+target_link_libraries(raygrid_bench_cli PUBLIC raygrid_cli_lib)
+if(TARGET raygrid_embree_peer)
+  target_link_libraries(raygrid_bench_cli PUBLIC raygrid_embree_peer)
 endif()

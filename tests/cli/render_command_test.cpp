@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "command_runner.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/io/scene_loader.h"
@@ -20,37 +21,9 @@
 
 namespace fs = std::filesystem;
 using namespace raygrid;
+using namespace raygrid::command_test;
 
 namespace {
-
-const std::string kBinary = RAYGRID_BINARY;
-const std::string kDefaultScene = std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";
-
-fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() / ("raygrid_cli_" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-// Runs a shell command, returns its exit status.
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " 2>/tmp/raygrid_cli_stderr_" + std::to_string(getpid())).c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string lastStderr() {
-  std::ifstream f("/tmp/raygrid_cli_stderr_" + std::to_string(getpid()));
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 TEST(RenderCommand, RendersTheDefaultSceneToPng) {
   const fs::path out = tempDir() / "default.png";
@@ -195,10 +168,11 @@ TEST(RenderCommand, SceneWithoutLightsGetsADefaultLightUnlessAskedNot) {
   const double unlit = meanOf("--no-default-light", "unlit.pfm");
   EXPECT_NE(lastStderr().find("the image shows only emission, ambient and background"), std::string::npos)
       << lastStderr();
-  // No #ambient either: unlit, the image is black; lit, the quad (the framed view's middle,
-  // facing the camera) shows the default diffuse 0.8 at the light's cosine, 0.84.
+  // No #ambient either: unlit, the image is black; lit, the quad (the framed view's middle, seen
+  // at a three-quarter angle and filling about a fifth of the picture) shows the default diffuse
+  // 0.8 at the light's cosine.
   EXPECT_EQ(unlit, 0.0);
-  EXPECT_GT(lit, 0.15) << "lit " << lit;
+  EXPECT_GT(lit, 0.1) << "lit " << lit;
   // info says what render and view will do.
   const fs::path info = dir / "quad_info.txt";
   ASSERT_EQ(run(kBinary + " info " + scene.string() + " > " + info.string()), 0) << lastStderr();

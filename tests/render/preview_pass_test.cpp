@@ -1,6 +1,10 @@
 // The viewer's coarse passes: a film shows a tile's preview only where it has no sample yet,
-// and a render with previews ends on exactly the image of one without them, for any threads.
+// a render with previews ends on exactly the image of one without them, for any threads, and a
+// map's coarse pictures are of the map.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
 
 #include "raygrid/render/film.h"
 #include "scene_builders.h"
@@ -55,4 +59,33 @@ TEST(PreviewPasses, TheFinishedImageIsTheSameBytesWithOrWithoutThem) {
   EXPECT_EQ(plain.progress.previewsTotal, 0);
   EXPECT_GE(previewed.progress.firstPictureMs, 0.0);
   EXPECT_TRUE(sameBytes(previewed.image, renderDefault(true, 2).image));
+}
+
+TEST(PreviewPasses, AMapsCoarsePicturesShowTheMap) {
+  SceneDesc desc = loadScene(defaultScenePath());
+  addDefaultLight(desc);
+  const World world = World::build(desc);
+  RenderSettings s;
+  s.width = 1024;  // a full pass long enough to be paused in
+  s.height = 768;
+  s.threads = 1;
+  s.previewPasses = true;
+  s.aov = Aov::Normal;
+  Renderer r(world, s);
+  r.start(Camera(sceneCamera(desc, world.bounds(), double(s.width) / s.height), s.width, s.height));
+  while (r.progress().previewsDone < 3 && !r.progress().finished) std::this_thread::yield();
+  r.pause();
+  const Image coarse = r.snapshot();
+  r.resume();
+  r.wait();
+  const Image full = r.snapshot();
+  ASSERT_EQ(coarse.pixels.size(), full.pixels.size());
+  std::size_t fromPreviews = 0;
+  for (std::size_t i = 0; i < coarse.pixels.size(); ++i) {
+    const Color& c = coarse.pixels[i];
+    // A normal is of unit length, a miss 0; a shaded colour is neither.
+    EXPECT_TRUE(c == Color(0.0) || std::abs(length(c) - 1) < 1e-9) << i;
+    if (!(c == full.pixels[i])) ++fromPreviews;
+  }
+  EXPECT_GT(fromPreviews, 0u);  // paused while coarse pixels were still shown
 }

@@ -13,14 +13,17 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "raygrid/cli/aov_output.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/depth_preview.h"
 #include "raygrid/cli/progress_reporter.h"
-#include "raygrid/cli/render_options.h"
+#include "raygrid/cli/render_across_ranks.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/io/image_io.h"
+#include "raygrid/render/aov.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/render/renderer.h"
-#include "raygrid/scene/default_light.h"
 
 namespace raygrid {
 
@@ -29,28 +32,18 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSigint(int) { g_interrupted = true; }
 
-int runRender(const RenderOptions& opt) {
-  using Clock = std::chrono::steady_clock;
-  checkOutputPath(opt.output);
-  const auto t0 = Clock::now();
-  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
-  const auto t1 = Clock::now();
-  if (!opt.quiet) {
-    for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);
-    if (!desc.dialectNote.empty()) fmt::print(stderr, "{}\n", desc.dialectNote);
-  }
-  const bool lit = opt.defaultLight && addDefaultLight(desc);
-  if (!opt.quiet && lit) fmt::print(stderr, "{}\n", defaultLightNote(desc.sourcePath));
-  if (!opt.quiet && desc.lights.empty())
-    fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
-               desc.sourcePath);
-  World world = World::build(desc, opt.gridSettings());
-  const auto t2 = Clock::now();
 
-  RenderSettings settings = opt.settings(desc);
-  checkFilmFits(settings.width, settings.height);
+int runRender(const RenderOptions& opt) {
+  if (const int ranks = launchedRankCount(); ranks > 1) return renderAcrossRanks(opt, ranks);
+  checkBeforeLoading(opt);
+  LoadedWorld loaded = loadWorld(opt.scene, opt.quiet ? nullptr : stderr);
+  const SceneDesc& desc = loaded.desc;
+  const World& world = loaded.world;
+
+  const RenderSettings settings = renderSettingsFor(opt, desc);
   Renderer renderer(world, settings);
-  const Camera camera(sceneCamera(desc, world), settings.width, settings.height);
+  const Camera camera(sceneCamera(desc, world.bounds(), double(settings.width) / settings.height), settings.width,
+                      settings.height);
 
   g_interrupted = false;
   auto previous = std::signal(SIGINT, onSigint);
@@ -73,13 +66,21 @@ int runRender(const RenderOptions& opt) {
   const RenderProgress done = renderer.progress();
   progress.finish(done);
 
-  Image image = renderer.snapshot();
-  saveImage(image, opt.output, ImageWriteOptions{opt.srgb});
+  Image image = isSingleRayAov(settings.aov) ? aovOutputImage(renderer, opt.output, opt.aovMax, stderr)
+                                             : renderer.snapshot();
+  // The colour map's values and the depth mapping are meant to be shown as they are: no second
+  // encoding.
+  ImageWriteOptions write{opt.srgb && !isCountAov(settings.aov)};
+  if (settings.aov == Aov::Depth && isEightBitImagePath(opt.output)) {
+    const DepthRange range = mapDepthForDisplay(image);
+    write.srgb = false;
+    if (!opt.quiet) fmt::print(stderr, "{}\n", depthMappingNote(opt.output, range));
+  }
+  saveImage(image, opt.output, write);
   if (opt.stats) {
     // The render time is the renderer's own (from the first pass to the last), not the polling
     // loop's, whose 50 ms steps would blur short renders.
-    StatsTimes times{std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-                     renderer.stats().seconds};
+    StatsTimes times{loaded.loadSeconds, loaded.buildSeconds, renderer.stats().seconds};
     printStats(stderr, desc, world, renderer, times);
   }
   if (!done.finished) {
@@ -96,13 +97,24 @@ int runRender(const RenderOptions& opt) {
 void registerRenderCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("render", "render a scene file to an image (.png, .ppm, .pfm, .exr)");
   auto opt = std::make_shared<RenderOptions>();
-  addRenderOptions(*cmd, *opt);
-  cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->default_val("out.png");
+  opt->scene.shading = true;
+  addSceneOptions(*cmd, opt->scene);
+  addResolutionOption(*cmd, opt->resolution, "default the scene's own, else 512x512");
+  addShadingOptions(*cmd, opt->settings);
+  cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->capture_default_str();
   cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve (default: values as written)");
   cmd->add_option("--aov", opt->aov,
-                  "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss)")
-      ->check(CLI::IsMember({"color", "depth"}))
-      ->default_val("color");
+                  "what to write: color; or, from one ray through each pixel's centre, depth (distance to the "
+                  "first hit, inf for a miss; in .png and .ppm mapped from white at the nearest hit to grey at the "
+                  "farthest), cells (grid cells visited), tests (primitives tested), normal, albedo (diffuse times "
+                  "texture) or prim (primitive id as a colour). PNG and PPM show cells and tests through the "
+                  "viridis colour map; their min, max and mean go to stderr")
+      ->check(CLI::IsMember(std::vector<std::string>(aovNames().begin(), aovNames().end())))
+      ->capture_default_str();
+  cmd->add_option("--aov-max", opt->aovMax,
+                  "the count shown as the colour map's top for --aov cells or tests (default: the image's max), "
+                  "so that renders can share a scale")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--stats", opt->stats, "print times, rays by kind, grid and memory statistics");
   cmd->add_flag("-q,--quiet", opt->quiet, "no progress or warnings on stderr");
   cmd->callback([opt, &exitCode] {

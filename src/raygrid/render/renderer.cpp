@@ -4,16 +4,15 @@
 #include <chrono>
 
 #include "raygrid/math/sampling.h"
+#include "raygrid/render/aov.h"
 #include "raygrid/render/gaussian_filter.h"
 #include "raygrid/render/shader.h"
 
 namespace raygrid {
 
-namespace {
-
 // Passes of 1, 1, 2, 4, 8, … samples per pixel: a complete rough image comes first, and every
 // later pass doubles what is there, so the display refines at an even pace.
-std::vector<int> passBoundaries(int spp) {
+std::vector<int> Renderer::passBoundaries(int spp) {
   std::vector<int> b{0};
   int next = 1;
   while (b.back() < spp) {
@@ -23,11 +22,14 @@ std::vector<int> passBoundaries(int spp) {
   return b;
 }
 
+namespace {
+
 // Block sizes of the coarse passes, coarsest first; each divides Film::kTileSize.
 constexpr int kPreviewBlocks[] = {8, 4, 2};
 static_assert(Film::kTileSize % 8 == 0);
 
-bool usesPreviews(const RenderSettings& s) { return s.previewPasses && s.aov == Aov::Color; }
+// Every output gets the coarse passes: the colour shaded, a single-ray AOV its own values.
+bool usesPreviews(const RenderSettings& s) { return s.previewPasses; }
 
 // The preview rays' own streams, apart from every sample's (sample indices stay far below).
 constexpr std::uint32_t kPreviewSample = 0xFFFFFF00u;
@@ -120,7 +122,7 @@ void Renderer::joinWorker() {
 RenderProgress Renderer::progress() const {
   RenderProgress p;
   p.samplesDone = m_samplesDone.load();
-  const int spp = m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp);
+  const int spp = isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp);
   p.samplesTotal = std::uint64_t(m_film->width()) * m_film->height() * std::uint64_t(spp);
   p.raysTraced = m_raysTraced.load();
   p.passesDone = m_passesDone.load();
@@ -153,7 +155,7 @@ void Renderer::resetProgress() {
 
 void Renderer::runPasses() {
   const auto t0 = std::chrono::steady_clock::now();
-  const int spp = m_settings.aov == Aov::Depth ? 1 : std::max(1, m_settings.spp);
+  const int spp = isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp);
   const std::vector<int> bounds = passBoundaries(spp);
   const int tiles = m_film->tileCount();
   const int workers =
@@ -236,10 +238,14 @@ void Renderer::renderPreviewTile(int tileIndex, int block, const Shader& shader,
       eye.ray = m_camera.ray(x0 + bx + 0.5 * bw, y0 + by + 0.5 * bh);
       eye.weight = Color(1.0);
       Color sum;
-      queue.push(eye);
-      while (!queue.empty()) {
-        if (cancelled()) return;
-        shader.process(queue.pop(), queue, sum, m_settings.minWeight, stats);
+      if (isSingleRayAov(m_settings.aov)) {
+        sum = aovSample(*m_world, eye.ray, m_settings.aov, stats);  // the map, not the shaded colour
+      } else {
+        queue.push(eye);
+        while (!queue.empty()) {
+          if (cancelled()) return;
+          shader.process(queue.pop(), queue, sum, m_settings.minWeight, stats);
+        }
       }
       for (int y = by; y < by + bh; ++y)
         for (int x = bx; x < bx + bw; ++x) colour[y * w + x] = sum;
@@ -250,48 +256,62 @@ void Renderer::renderPreviewTile(int tileIndex, int block, const Shader& shader,
 }
 
 void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats) {
+  TileSums sums;
+  if (!renderTileSums(m_camera, tileIndex, pass.firstSample, pass.endSample, shader, sums, stats)) return;
+  m_film->commitTile(tileIndex, sums.colour, sums.weight);
+  m_samplesDone += std::uint64_t(sums.width) * sums.height * std::uint64_t(pass.endSample - pass.firstSample);
+}
+
+bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample,
+                              const Shader& shader, TileSums& sums, RenderStats& stats) const {
   const Film& film = *m_film;
   const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
   const int y0 = (tileIndex / film.tilesX()) * Film::kTileSize;
   const int w = std::min(Film::kTileSize, film.width() - x0);
   const int h = std::min(Film::kTileSize, film.height() - y0);
-  Color colour[Film::kTileSize * Film::kTileSize] = {};
-  double weight[Film::kTileSize * Film::kTileSize] = {};
+  sums.width = w;
+  sums.height = h;
+  Color* colour = sums.colour;
+  double* weight = sums.weight;
 
-  if (m_settings.aov == Aov::Depth) {
+  const int samples = endSample - firstSample;
+  if (isSingleRayAov(m_settings.aov)) {
     // One pixel-centre ray each, nothing to sample or shade: no random stream, no queue.
+    const Aov aov = m_settings.aov;
     for (int ly = 0; ly < h; ++ly) {
-      if (cancelled()) return;
-      if (m_settings.packets) {
-        // Eight neighbours of a row at a time.
-        for (int lx = 0; lx < w; lx += Grid::kPacketSize) {
+      if (cancelled()) return false;
+      int lx = 0;
+      if (aov == Aov::Depth && m_settings.packets) {
+        // Eight neighbours of a row at a time (the counts of cells and tests stay ray by ray).
+        for (; lx < w; lx += Grid::kPacketSize) {
           Ray rays[Grid::kPacketSize];
           double tmax[Grid::kPacketSize];
           Hit hits[Grid::kPacketSize];
           const int n = std::min(Grid::kPacketSize, w - lx);
           for (int k = 0; k < n; ++k) {
-            rays[k] = m_camera.pixelCentreRay(x0 + lx + k, y0 + ly);
+            rays[k] = camera.pixelCentreRay(x0 + lx + k, y0 + ly);
             tmax[k] = kInfinity;
           }
           const unsigned hit = m_world->intersect8(rays, tmax, (1u << n) - 1, hits, &stats.traversal);
+          stats.rays[int(RayKind::Eye)] += std::uint64_t(n);
           for (int k = 0; k < n; ++k) {
-            colour[ly * w + lx + k] = Color(hit >> k & 1 ? hits[k].t : kInfinity);
-            weight[ly * w + lx + k] = 1;
+            const Color depth(hit >> k & 1 ? hits[k].t : kInfinity);
+            for (int s = 0; s < samples; ++s) {
+              colour[ly * w + lx + k] += depth;
+              weight[ly * w + lx + k] += 1;
+            }
           }
         }
-        continue;
       }
-      for (int lx = 0; lx < w; ++lx) {
-        const auto hit = m_world->intersect(m_camera.pixelCentreRay(x0 + lx, y0 + ly), kInfinity, &stats.traversal);
-        colour[ly * w + lx] = Color(hit ? hit->t : kInfinity);
-        weight[ly * w + lx] = 1;
+      for (; lx < w; ++lx) {
+        const Color value = aovSample(*m_world, camera.pixelCentreRay(x0 + lx, y0 + ly), aov, stats);
+        for (int s = 0; s < samples; ++s) {
+          colour[ly * w + lx] += value;
+          weight[ly * w + lx] += 1;
+        }
       }
     }
-    stats.rays[int(RayKind::Eye)] += std::uint64_t(w) * h;
-    if (cancelled()) return;
-    m_film->commitTile(tileIndex, colour, weight);
-    m_samplesDone += std::uint64_t(w) * h;
-    return;
+    return !cancelled();
   }
 
   const GaussianFilter filter{m_settings.filterRadius, m_settings.filterSigma};
@@ -312,7 +332,7 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
       offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
     }
     fw = spp > 1 ? filter.weight(offset) : 1.0;
-    eye.ray = m_camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
+    eye.ray = camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
     eye.weight = Color(fw);
     eye.kind = RayKind::Eye;
     return eye;
@@ -336,10 +356,10 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
     constexpr int kPacketW = 4, kPacketH = 2;
     static_assert(kPacketW * kPacketH == Grid::kPacketSize);
     RayQueue queues[Grid::kPacketSize];
-    for (int s = pass.firstSample; s < pass.endSample; ++s) {
+    for (int s = firstSample; s < endSample; ++s) {
       for (int by = 0; by < h; by += kPacketH) {
         for (int bx = 0; bx < w; bx += kPacketW) {
-          if (cancelled()) return;
+          if (cancelled()) return false;
           QueuedRay eyes[Grid::kPacketSize];
           Ray rays[Grid::kPacketSize];
           double fw[Grid::kPacketSize], tmax[Grid::kPacketSize];
@@ -373,7 +393,7 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
             if (n > 0) shader.answerShadows(packet, n, stats);
           }
           for (int k = 0; k < lanes; ++k) {
-            if (!drain(queues[k], sums[k], m_settings.minWeight * fw[k])) return;
+            if (!drain(queues[k], sums[k], m_settings.minWeight * fw[k])) return false;
             colour[eyes[k].pixel] += sums[k];
             weight[eyes[k].pixel] += fw[k];
           }
@@ -385,22 +405,20 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
     for (int ly = 0; ly < h; ++ly) {
       for (int lx = 0; lx < w; ++lx) {
         const int local = ly * w + lx;
-        for (int s = pass.firstSample; s < pass.endSample; ++s) {
-          if (cancelled()) return;  // drop the tile: its partial sums never reach the film
+        for (int s = firstSample; s < endSample; ++s) {
+          if (cancelled()) return false;  // drop the tile: its partial sums never reach the film
           double fw = 1;
           const QueuedRay eye = eyeRay(lx, ly, s, fw);
           Color sum;
           queue.push(eye);
-          if (!drain(queue, sum, m_settings.minWeight * fw)) return;
+          if (!drain(queue, sum, m_settings.minWeight * fw)) return false;
           colour[local] += sum;
           weight[local] += fw;
         }
       }
     }
   }
-  if (cancelled()) return;
-  m_film->commitTile(tileIndex, colour, weight);
-  m_samplesDone += std::uint64_t(w) * h * std::uint64_t(pass.endSample - pass.firstSample);
+  return !cancelled();
 }
 
 }  // namespace raygrid

@@ -25,6 +25,9 @@ struct SDL_KeyboardEvent;
 
 namespace raygrid {
 
+// loadInputScript, with every key name checked against SDL's (std::runtime_error "file:line").
+std::vector<ScriptEvent> loadViewerScript(const std::string& path);
+
 // 950, 12.3k, 4.56M, 1.20G: compact counts for the status line.
 std::string humanCountText(double v);
 
@@ -68,6 +71,9 @@ class ViewerApp {
   void showMessage(const std::string& text, double forMs = 3000);
   void viewChanged() { m_restartPending = true; }
   std::string gridText() const;
+  void cycleMap();  // M: colour, cells, tests, normal (viewer_maps.cpp)
+  // The picture kept in m_shown as shown: the colour, or the map's 8-bit view; sets m_mapLegend.
+  Image shownImage();
 
   ViewerOptions m_options;
   SceneDesc m_scene;
@@ -94,6 +100,7 @@ class ViewerApp {
   Image m_shown;                      // the picture in the window, kept until a new one is whole
   std::uint64_t m_shownView = 0;      // the view and renderer generation it belongs to
   std::uint64_t m_shownGeneration = 0;
+  Aov m_shownAov = Aov::Color;        // what m_shown holds: the colour or a map's values
   double m_lastRestartMs = 0;
   double m_nextRefreshMs = 0;
   int m_refreshes = 0;
@@ -105,6 +112,7 @@ class ViewerApp {
   double m_lastSamplesMs = 0;
   double m_lastStatusPrintMs = -1e9;
   std::string m_message;
+  std::string m_mapLegend;  // the counts' range while a count map is shown
   double m_messageUntilMs = 0;
   int m_saves = 0;
   GridResolution m_gridRes;

@@ -35,6 +35,7 @@ void ViewerApp::takePicture(const RenderProgress& progress) {
   // shown, and before the first picture the window shows only its background.
   if (progress.firstPictureMs < 0 && !progress.finished) return;
   m_renderer->updateSnapshot(m_shown);
+  m_shownAov = m_renderer->settings().aov;
   m_shownView = m_view;
   m_shownGeneration = progress.generation;
 }
@@ -43,7 +44,7 @@ void ViewerApp::refresh() {
   // Progress is read before the snapshot: a frame marked finished then really holds every pass.
   const RenderProgress progress = m_renderer->progress();
   takePicture(progress);
-  const Image& shown = m_shown;
+  const Image shown = shownImage();
   const double t = nowMs();
   ++m_refreshes;
   m_refreshTimes.push_back(t);
@@ -106,6 +107,7 @@ std::vector<std::string> ViewerApp::statusFields(const RenderProgress& p) const 
       fmt::format("{:.1f} fps", framesPerSecond()),
       fmt::format("spp {}", m_settings.spp),
   };
+  if (!m_mapLegend.empty()) f.push_back(m_mapLegend);
   if (nowMs() < m_messageUntilMs) f.push_back(m_message);
   return f;
 }
@@ -113,7 +115,7 @@ std::vector<std::string> ViewerApp::statusFields(const RenderProgress& p) const 
 void ViewerApp::publishStatus(const RenderProgress& p, const std::vector<std::string>& fields) {
   if (m_showHelp) {
     m_window->setTitle("raygrid view keys: L-drag orbit, R/M-drag pan, wheel dolly, WASDQE fly, arrows look, +/- speed, "
-                       "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, P pause, C camera, "
+                       "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, M maps, P pause, C camera, "
                        "Shift-S save, I overlay, H help, Esc quit");
   } else {
     m_window->setTitle("raygrid view | " + joined(fields, " | "));
