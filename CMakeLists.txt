@@ -35,6 +35,7 @@ find_package(tinyobjloader CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)
+find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
 if(RAYGRID_VIEWER)

@@ -20,6 +20,10 @@ int resolveMaterial(int m, int count) { return (m < 0 || m >= count) ? count : m
 // (a microsecond or so) is small against its work, small enough to balance two to 64 threads.
 constexpr std::size_t kBuildGrain = 8192;
 
+// Up to this many transmissive triangles and spheres are tested one by one for a shadow ray (a
+// sphere test costs about a tenth of a grid walk's set-up); more get a grid of their own.
+constexpr std::size_t kDirectTransmissive = 8;
+
 // +0 in both coordinates, bit for bit: a triangle whose six are all +0 needs none stored, since
 // interpolating zeros gives +0 exactly as stored ones would.
 bool isPositiveZero(const Vec2& v) {
@@ -147,7 +151,22 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   }
   for (const auto& m : w.m_materials) w.m_anyTransmissive |= m.hasTransmission();
   w.m_grid.build(w.m_triangles, w.m_spheres, settings);
+  if (w.m_anyTransmissive) w.buildTransmissiveGrid(settings);
   return w;
+}
+
+void World::buildTransmissiveGrid(const GridSettings& settings) {
+  const auto transmits = [&](int material) { return m_materials[std::size_t(material)].hasTransmission(); };
+  for (std::size_t i = 0; i < m_triangles.size(); ++i)
+    if (transmits(m_triangleShading[i].material)) m_transmissiveTriangles.push_back(m_triangles[i]);
+  for (std::size_t i = 0; i < m_spheres.size(); ++i)
+    if (transmits(m_sphereMaterial[i])) m_transmissiveSpheres.push_back(m_spheres[i]);
+  for (const int m : m_planeMaterial) m_planeTransmits.push_back(transmits(m) ? 1 : 0);
+  if (m_transmissiveTriangles.size() + m_transmissiveSpheres.size() <= kDirectTransmissive) return;
+  // Its own automatic resolution: a fixed one asked for the whole scene means nothing here.
+  GridSettings own;
+  own.memoryLimitBytes = settings.memoryLimitBytes;
+  m_transmissiveGrid.build(m_transmissiveTriangles, m_transmissiveSpheres, own);
 }
 
 void World::rebuildGrid(const GridSettings& settings) {
@@ -176,6 +195,42 @@ bool World::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
   for (const auto& p : m_planes)
     if (intersectPlane(p, r, 0, tmax, t)) return true;
   return m_grid.occluded(r, tmax, stats);
+}
+
+ShadowOcclusion World::shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats) const {
+  // The transmissive primitives first: usually a few, tested directly, and a ray that crosses
+  // one needs the nearest-first walk whatever else it meets.
+  if (crossesTransmissive(r, tmax, stats)) return ShadowOcclusion::Transmissive;
+  return occluded(r, tmax, stats) ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+}
+
+void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                             TraversalStats* stats) const {
+  const unsigned occluded = occluded8(rays, tmax, valid, stats);
+  for (unsigned m = valid & ((1u << Grid::kPacketSize) - 1); m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    if (!(occluded >> k & 1))
+      out[k] = ShadowOcclusion::Clear;
+    else
+      out[k] = crossesTransmissive(rays[k], tmax[k], stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Opaque;
+  }
+}
+
+bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
+  if (!m_anyTransmissive) return false;
+  double t;
+  for (std::size_t i = 0; i < m_planes.size(); ++i)
+    if (m_planeTransmits[i] && intersectPlane(m_planes[i], r, 0, tmax, t)) return true;
+  const std::size_t count = m_transmissiveTriangles.size() + m_transmissiveSpheres.size();
+  if (count > kDirectTransmissive) return m_transmissiveGrid.occluded(r, tmax, stats);
+  // A few glass objects: testing them costs less than setting up a grid walk.
+  if (stats) stats->primTests += count;
+  double u, v;
+  for (const Sphere& s : m_transmissiveSpheres)
+    if (intersectSphere(s, r, 0, tmax, t)) return true;
+  for (const Triangle& tri : m_transmissiveTriangles)
+    if (intersectTriangle(tri, r, 0, tmax, t, u, v)) return true;
+  return false;
 }
 
 unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
@@ -235,7 +290,12 @@ std::optional<Hit> World::intersectBruteForce(const Ray& r, double tmax) const {
   return best;
 }
 
-SurfacePoint World::surface(const Ray& r, const Hit& h) const {
+bool World::textured(int material) const {
+  const int t = m_materials[std::size_t(material)].texture;
+  return t >= 0 && t < int(m_textures.size());
+}
+
+SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
   SurfacePoint sp;
   switch (h.prim.kind) {
     case PrimKind::Triangle: {
@@ -263,13 +323,14 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.p = s.project(r.at(h.t));
       sp.ng = s.normalAt(sp.p);
       sp.ns = sp.ng;
-      sp.hasUv = true;
       sp.material = m_sphereMaterial[h.prim.index];
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
       sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
       if (s.cone) {
         const Cone c = s.coneSide();
         // The magnitude of its defining data (ray_offset.h): rim centres plus the larger radius.
         sp.offsetScale = std::max(maxAbs(c.base), maxAbs(c.base + c.axis * c.height)) + c.maxRadius();
+        if (!sp.hasUv) break;
         // (angle around the axis, height along it), both in [0, 1].
         const Vec3 q = sp.p - c.base;
         const double z = dot(q, c.axis);
@@ -278,6 +339,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
         sp.uv = {0.5 + std::atan2(dot(q, v), dot(q, u)) / (2 * 3.14159265358979323846), z / c.height};
         break;
       }
+      if (!sp.hasUv) break;
       // Spherical (longitude, latitude) coordinates around the local y axis.
       const Vec3 local = s.ellipsoid ? Sphere::apply(s.inv, sp.p - s.center) : sp.p - s.center;
       const Vec3 d = normalize(local);
@@ -291,11 +353,13 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.p = q - pl.normal * dot(q - pl.point, pl.normal);
       sp.ng = pl.normal;
       sp.ns = pl.normal;
-      const Frame f = pl.frame();
-      const Vec3 rel = sp.p - pl.point;
-      sp.uv = {dot(rel, f.s), dot(rel, f.t)};
-      sp.hasUv = true;
       sp.material = m_planeMaterial[h.prim.index];
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
+      if (sp.hasUv) {
+        const Frame f = pl.frame();
+        const Vec3 rel = sp.p - pl.point;
+        sp.uv = {dot(rel, f.s), dot(rel, f.t)};
+      }
       sp.offsetScale = maxAbs(pl.point);
       break;
     }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -40,6 +41,11 @@ struct TriangleShading {
   bool uvs = false;      // World's coordinate array holds this triangle's; otherwise all +0
 };
 
+// What a shadow ray meets on (0, tmax), for lights behind glass: Clear (nothing), Opaque (only
+// surfaces that do not transmit, so the light is blocked), or Transmissive (at least one surface
+// that transmits, perhaps opaque ones too: the caller walks the hits nearest first to attenuate).
+enum class ShadowOcclusion : std::uint8_t { Clear, Opaque, Transmissive };
+
 // Move-only: the grid refers into the primitive arrays, which a move keeps in place.
 class World {
  public:
@@ -59,13 +65,26 @@ class World {
   [[nodiscard]] bool occluded(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   // Up to Grid::kPacketSize rays at once (bit k of `valid`: ray k is one), answered exactly as
   // intersect and occluded answer each: the mask of the rays hit (occluded), hits[k] for those.
+  // Any-hit walks only: in a scene with transmissive materials, one over those alone (a grid of
+  // their own, usually a handful of primitives), then, when none is crossed, one over everything
+  // that stops at the first surface. The same answer as walking the hits nearest first.
+  [[nodiscard]] ShadowOcclusion shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  // shadowOcclusion for up to Grid::kPacketSize rays (bit k of `valid`), into out[k]: one
+  // occluded8 walk, then the transmissive test for the rays it found occluded.
+  void shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                        TraversalStats* stats = nullptr) const;
+  // Whether a transmissive triangle, sphere or plane is hit with t in (0, tmax).
+  [[nodiscard]] bool crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
                       TraversalStats* stats = nullptr) const;
   unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats = nullptr) const;
   // Independent oracle: every primitive tested, no acceleration.
   [[nodiscard]] std::optional<Hit> intersectBruteForce(const Ray& r, double tmax) const;
 
-  SurfacePoint surface(const Ray& r, const Hit& h) const;
+  // WhenTextured leaves a sphere's, cone's or plane's coordinates out (hasUv false) unless its
+  // material has a texture: they cost an atan2 and an asin, and nothing else reads them.
+  enum class SurfaceUv : std::uint8_t { Always, WhenTextured };
+  SurfacePoint surface(const Ray& r, const Hit& h, SurfaceUv uvs = SurfaceUv::Always) const;
 
   const Grid& grid() const { return m_grid; }
   std::span<const Triangle> triangles() const { return m_triangles; }
@@ -82,6 +101,9 @@ class World {
   std::size_t geometryBytes() const;
 
  private:
+  void buildTransmissiveGrid(const GridSettings& settings);
+  bool textured(int material) const;
+
   template <class T>
   using Bulk = std::vector<T, BulkAllocator<T>>;
 
@@ -103,6 +125,12 @@ class World {
   Box m_bounds;
   bool m_anyTransmissive = false;
   Grid m_grid;
+  // Copies of the transmissive triangles and spheres under a grid of their own: the second walk
+  // of shadowOcclusion. Empty (and the grid unbuilt) when no triangle or sphere transmits.
+  Bulk<Triangle> m_transmissiveTriangles;
+  Bulk<Sphere> m_transmissiveSpheres;
+  std::vector<std::uint8_t> m_planeTransmits;  // per plane
+  Grid m_transmissiveGrid;
 };
 
 }  // namespace raygrid

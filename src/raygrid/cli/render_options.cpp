@@ -102,6 +102,11 @@ void addShadingOptions(CLI::App& cmd, RenderSettings& s) {
   cmd.add_option("--glossy-rays", s.glossyRaysPerHit, "glossy reflection rays per sample and hit")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxRaysPerHit));
+  cmd.add_option_function<std::string>(
+         "--packets", [&s](const std::string& v) { s.packets = v == "on"; },
+         "on: eye rays of 4x2 pixels and their shadow rays traced 8 at a time; off: one at a time (the same image)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->default_str(s.packets ? "on" : "off");
 }
 
 void addResolutionOption(CLI::App& cmd, std::string& resolution, const std::string& meaning) {

@@ -53,7 +53,7 @@ struct RenderOptions {
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
 
 // --spp, --seed, --threads, --max-depth, --light-radius, --gloss, --shadow-rays, --glossy-rays,
-// bound to the settings' own fields and defaulting to their initial values.
+// --packets, bound to the settings' own fields and defaulting to their initial values.
 void addShadingOptions(CLI::App& cmd, RenderSettings& settings);
 
 // --res, bound to text parsed later by parseResolution (scene_setup.h).

@@ -159,14 +159,12 @@ void RayFileParser::settleGuessedDialect() {
     m_dialectNote = fmt::format("dialect: {} (detected from the {}, the first file that shows it)",
                                 dialectName(m_dialect), m_state.shownNote);
   }
-  if (!m_cameraCommand) return;
-  m_current = m_cameraCommand;
-  setCameraAngle(*m_cameraCommand);
+  if (!m_cameraKeyword) return;
+  setCameraAngle(*m_cameraKeyword, m_cameraHa);
   if (!m_state.shown)
-    warn(keywordOf(*m_cameraCommand),
-         "the angle ha was read as the full vertical angle (jhu) by guess: no file of the scene has a #material to "
-         "show its dialect (--dialect princeton reads it as the half angle)");
-  m_current = nullptr;
+    warn(*m_cameraKeyword,
+         "#camera: the angle ha was read as the full vertical angle (jhu) by guess: no file of the scene has a "
+         "#material to show its dialect (--dialect princeton reads it as the half angle)");
 }
 
 void RayFileParser::finish() {

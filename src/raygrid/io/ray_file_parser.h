@@ -121,7 +121,7 @@ class RayFileParser {
 
   // Header commands (ray_header_commands.cpp).
   void onCamera(const RayCommand& cmd);
-  void setCameraAngle(const RayCommand& cmd);
+  void setCameraAngle(const RayToken& keyword, double ha);
   void onBackground(const RayCommand& cmd);
   void onAmbient(const RayCommand& cmd);
   void onCount(const RayCommand& cmd);
@@ -181,7 +181,9 @@ class RayFileParser {
 
   // The first camera, background and ambient win; these say where they came from.
   std::optional<SourceLocation> m_cameraAt, m_backgroundAt, m_ambientAt;
-  const RayCommand* m_cameraCommand = nullptr;  // the camera that counts, read again once the dialect is known
+  // The camera that counts, whose angle is read again once the dialect is known.
+  std::optional<RayToken> m_cameraKeyword;
+  double m_cameraHa = 0;
 };
 
 }  // namespace raygrid

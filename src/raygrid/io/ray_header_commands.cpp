@@ -71,19 +71,22 @@ void RayFileParser::onCamera(const RayCommand& cmd) {
   m_scene.camera.dir = normalize(dir);
   m_scene.camera.up = normalize(up);
   m_cameraAt = locate(kw);
-  m_cameraCommand = &cmd;
-  // A guessed dialect may still be settled by an included file: the angle is read then.
-  if (!m_dialectGuessed) setCameraAngle(cmd);
+  // A guessed dialect may still be settled by an included file: the angle is read then. The
+  // lexer keeps only the current command, so what that needs is kept here.
+  m_cameraKeyword = kw;
+  m_cameraHa = v[9];
+  if (!m_dialectGuessed) setCameraAngle(kw, v[9]);
 }
 
-void RayFileParser::setCameraAngle(const RayCommand& cmd) {
-  const RayToken& kw = keywordOf(cmd);
-  const double ha = number(arg(cmd, 9));
+void RayFileParser::setCameraAngle(const RayToken& kw, double ha) {
   // Princeton files give the half angle, JHU/UVA files the full one.
   const double half = m_dialect == Dialect::Princeton ? ha : 0.5 * ha;
+  // Read after the whole tree, no command is current to name itself in the message.
+  const std::string who = m_current ? std::string() : "#camera: ";
   if (half >= 0.5 * std::numbers::pi)
-    fail(kw, fmt::format("the angle ha = {} is too wide: the {} dialect reads it as the {} vertical angle, and "
+    fail(kw, fmt::format("{}the angle ha = {} is too wide: the {} dialect reads it as the {} vertical angle, and "
                          "angles are in radians",
+                         who,
                          ha, m_dialect == Dialect::Princeton ? "princeton" : "jhu",
                          m_dialect == Dialect::Princeton ? "half" : "full"));
   m_scene.camera.halfAngle = half;

@@ -28,6 +28,17 @@ struct RenderSettings {
   int shadowRaysPerLight = 1;  // per eye sample and hit
   int glossyRaysPerHit = 1;    // per eye sample and reflective hit
   Aov aov = Aov::Color;
+  // false: every shadow ray of a scene with transmissive materials walks its hits nearest first
+  // (the reference the any-hit answers are tested against; the image is the same).
+  bool anyHitShadows = true;
+  // The viewer's: before the full-resolution passes, coarse ones of one ray per 8×8, then 4×4
+  // and 2×2 pixels, each shown enlarged where the film has no sample yet (colour only).
+  bool previewPasses = false;
+  // Eye rays of 4×2 neighbouring pixels (a row of 8 for depth), and their shadow rays toward
+  // each light, traced 8 at a time (World::intersect8, occluded8): the same image as one ray at
+  // a time. Off by default: on the scenes measured it costs 0-12 % more instructions
+  // (docs/performance.md, "Real time").
+  bool packets = false;
 };
 
 }  // namespace raygrid

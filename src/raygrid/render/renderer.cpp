@@ -22,6 +22,20 @@ std::vector<int> Renderer::passBoundaries(int spp) {
   return b;
 }
 
+namespace {
+
+// Block sizes of the coarse passes, coarsest first; each divides Film::kTileSize.
+constexpr int kPreviewBlocks[] = {8, 4, 2};
+static_assert(Film::kTileSize % 8 == 0);
+
+// Every output gets the coarse passes: the colour shaded, a single-ray AOV its own values.
+bool usesPreviews(const RenderSettings& s) { return s.previewPasses; }
+
+// The preview rays' own streams, apart from every sample's (sample indices stay far below).
+constexpr std::uint32_t kPreviewSample = 0xFFFFFF00u;
+
+}  // namespace
+
 Renderer::Renderer(const World& world, RenderSettings settings)
     : m_world(&world), m_settings(settings), m_film(std::make_unique<Film>(settings.width, settings.height)) {}
 
@@ -46,6 +60,7 @@ void Renderer::prepareFrame(const Camera& camera) {
     m_film = std::make_unique<Film>(m_settings.width, m_settings.height);
   else
     m_film->clear();
+  if (usesPreviews(m_settings)) m_film->enablePreviews();
   m_cancel = false;
   m_paused = false;
   resetProgress();
@@ -114,6 +129,9 @@ RenderProgress Renderer::progress() const {
   p.passesTotal = int(passBoundaries(spp).size()) - 1;
   p.finished = m_finished.load();
   p.generation = m_generation.load();
+  p.previewsDone = m_previewsDone.load();
+  p.previewsTotal = usesPreviews(m_settings) ? int(std::size(kPreviewBlocks)) : 0;
+  p.firstPictureMs = m_firstPictureMs.load();
   return p;
 }
 
@@ -127,6 +145,9 @@ void Renderer::resetProgress() {
   m_samplesDone = 0;
   m_raysTraced = 0;
   m_passesDone = 0;
+  m_previewsDone = 0;
+  m_firstPictureMs = -1;
+  m_frameStart = std::chrono::steady_clock::now();
   m_finished = false;
   std::lock_guard lock(m_statsMutex);
   m_stats = {};
@@ -147,17 +168,16 @@ void Renderer::runPasses() {
   };
   std::vector<WorkerStats> perWorker(static_cast<std::size_t>(workers));
   const Shader shader(*m_world, m_settings);
-  for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
-    const Pass pass{bounds[p], bounds[p + 1]};
-    // Workers take tiles from a shared counter; a pass ends when all have joined, so every
-    // pixel's sums are added in sample order whatever thread renders it: the image does not
-    // depend on the thread count. Plain threads keep every synchronization visible to TSan.
+  // Workers take tiles from a shared counter; a pass ends when all have joined, so every
+  // pixel's sums are added in sample order whatever thread renders it: the image does not
+  // depend on the thread count. Plain threads keep every synchronization visible to TSan.
+  auto onEveryTile = [&](auto&& renderOne) {
     std::atomic<int> nextTile{0};
     auto work = [&](RenderStats& stats) {
       for (int t = nextTile.fetch_add(1); t < tiles && !cancelled(); t = nextTile.fetch_add(1)) {
         waitWhilePaused();
         const std::uint64_t before = stats.totalRays();
-        renderTile(t, pass, shader, stats);
+        renderOne(t, stats);
         m_raysTraced += stats.totalRays() - before;
       }
     };
@@ -165,7 +185,21 @@ void Renderer::runPasses() {
     for (int i = 1; i < workers; ++i) pool.emplace_back(work, std::ref(perWorker[std::size_t(i)].stats));
     work(perWorker[0].stats);
     for (auto& t : pool) t.join();
-    if (!cancelled()) ++m_passesDone;
+  };
+  if (usesPreviews(m_settings))
+    for (const int block : kPreviewBlocks) {
+      if (cancelled()) break;
+      onEveryTile([&](int t, RenderStats& stats) { renderPreviewTile(t, block, shader, stats); });
+      if (cancelled()) break;
+      ++m_previewsDone;
+      notePicture();
+    }
+  for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
+    const Pass pass{bounds[p], bounds[p + 1]};
+    onEveryTile([&](int t, RenderStats& stats) { renderTile(t, pass, shader, stats); });
+    if (cancelled()) break;
+    ++m_passesDone;
+    notePicture();
   }
   RenderStats total;
   for (const auto& w : perWorker) total += w.stats;
@@ -175,6 +209,50 @@ void Renderer::runPasses() {
     m_stats = total;
   }
   if (!cancelled()) m_finished = true;
+}
+
+void Renderer::notePicture() {
+  if (m_firstPictureMs.load() >= 0) return;
+  m_firstPictureMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_frameStart).count();
+}
+
+void Renderer::renderPreviewTile(int tileIndex, int block, const Shader& shader, RenderStats& stats) {
+  const Film& film = *m_film;
+  const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
+  const int y0 = (tileIndex / film.tilesX()) * Film::kTileSize;
+  const int w = std::min(Film::kTileSize, film.width() - x0);
+  const int h = std::min(Film::kTileSize, film.height() - y0);
+  Color colour[Film::kTileSize * Film::kTileSize];
+  RayQueue queue;
+  for (int by = 0; by < h; by += block) {
+    for (int bx = 0; bx < w; bx += block) {
+      if (cancelled()) return;
+      const int bw = std::min(block, w - bx), bh = std::min(block, h - by);
+      // The pixel at the block's centre (its top-left one of the middle four) keys the streams.
+      const int px = x0 + bx + (bw - 1) / 2, py = y0 + by + (bh - 1) / 2;
+      const auto pixel = std::uint32_t(py * film.width() + px);
+      QueuedRay eye;
+      eye.rng = RandomStream::make(m_settings.seed, pixel, kPreviewSample + std::uint32_t(block), 0);
+      eye.pixelKey = mix64(m_settings.seed ^ mix64(pixel));
+      eye.ray = m_camera.ray(x0 + bx + 0.5 * bw, y0 + by + 0.5 * bh);
+      eye.weight = Color(1.0);
+      Color sum;
+      if (isSingleRayAov(m_settings.aov)) {
+        sum = aovSample(*m_world, eye.ray, m_settings.aov, stats);  // the map, not the shaded colour
+      } else {
+        queue.push(eye);
+        while (!queue.empty()) {
+          if (cancelled()) return;
+          shader.process(queue.pop(), queue, sum, m_settings.minWeight, stats);
+        }
+      }
+      for (int y = by; y < by + bh; ++y)
+        for (int x = bx; x < bx + bw; ++x) colour[y * w + x] = sum;
+    }
+  }
+  if (cancelled()) return;
+  m_film->commitPreview(tileIndex, colour);
 }
 
 void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats) {
@@ -196,49 +274,147 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
   Color* colour = sums.colour;
   double* weight = sums.weight;
 
-  const GaussianFilter filter{m_settings.filterRadius, m_settings.filterSigma};
-  const auto spp = std::uint32_t(isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp));
-  RayQueue queue;
-  for (int ly = 0; ly < h; ++ly) {
-    for (int lx = 0; lx < w; ++lx) {
-      const int x = x0 + lx, y = y0 + ly;
-      const auto pixel = std::uint32_t(y * film.width() + x);
-      const std::uint64_t pixelKey = mix64(m_settings.seed ^ mix64(pixel));
-      const int local = ly * w + lx;
-      for (int s = firstSample; s < endSample; ++s) {
-        if (cancelled()) return false;  // drop the tile: its partial sums never reach the film
-        QueuedRay eye;
-        eye.rng = RandomStream::make(m_settings.seed, pixel, std::uint32_t(s), 0);
-        eye.pixelKey = pixelKey;
-        eye.pixel = std::uint32_t(local);
-        eye.sample = std::uint32_t(s);
-        // One sample per pixel means no antialiasing: the pixel centre, weight one.
-        Vec2 offset{0, 0};
-        if (spp > 1) {
-          const std::uint32_t stratum = permuteIndex(std::uint32_t(s), spp, pixelKey);
-          offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
-        }
-        const double fw = spp > 1 ? filter.weight(offset) : 1.0;
-        eye.ray = camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
-        eye.weight = Color(fw);
-        eye.kind = RayKind::Eye;
-
-        Color sum;
-        if (isSingleRayAov(m_settings.aov)) [[unlikely]] {
-          sum = aovSample(*m_world, eye.ray, m_settings.aov, stats);
-        } else {
-          const double cutoff = m_settings.minWeight * fw;
-          queue.push(eye);
-          while (!queue.empty()) {
-            if (cancelled()) {
-              queue.clear();
-              return false;
+  const int samples = endSample - firstSample;
+  if (isSingleRayAov(m_settings.aov)) {
+    // One pixel-centre ray each, nothing to sample or shade: no random stream, no queue.
+    const Aov aov = m_settings.aov;
+    for (int ly = 0; ly < h; ++ly) {
+      if (cancelled()) return false;
+      int lx = 0;
+      if (aov == Aov::Depth && m_settings.packets) {
+        // Eight neighbours of a row at a time (the counts of cells and tests stay ray by ray).
+        for (; lx < w; lx += Grid::kPacketSize) {
+          Ray rays[Grid::kPacketSize];
+          double tmax[Grid::kPacketSize];
+          Hit hits[Grid::kPacketSize];
+          const int n = std::min(Grid::kPacketSize, w - lx);
+          for (int k = 0; k < n; ++k) {
+            rays[k] = camera.pixelCentreRay(x0 + lx + k, y0 + ly);
+            tmax[k] = kInfinity;
+          }
+          const unsigned hit = m_world->intersect8(rays, tmax, (1u << n) - 1, hits, &stats.traversal);
+          stats.rays[int(RayKind::Eye)] += std::uint64_t(n);
+          for (int k = 0; k < n; ++k) {
+            const Color depth(hit >> k & 1 ? hits[k].t : kInfinity);
+            for (int s = 0; s < samples; ++s) {
+              colour[ly * w + lx + k] += depth;
+              weight[ly * w + lx + k] += 1;
             }
-            shader.process(queue.pop(), queue, sum, cutoff, stats);
           }
         }
-        colour[local] += sum;
-        weight[local] += fw;
+      }
+      for (; lx < w; ++lx) {
+        const Color value = aovSample(*m_world, camera.pixelCentreRay(x0 + lx, y0 + ly), aov, stats);
+        for (int s = 0; s < samples; ++s) {
+          colour[ly * w + lx] += value;
+          weight[ly * w + lx] += 1;
+        }
+      }
+    }
+    return !cancelled();
+  }
+
+  const GaussianFilter filter{m_settings.filterRadius, m_settings.filterSigma};
+  const auto spp = std::uint32_t(std::max(1, m_settings.spp));
+  // Sample s of tile pixel (lx, ly): its eye ray and filter weight.
+  auto eyeRay = [&](int lx, int ly, int s, double& fw) {
+    const int x = x0 + lx, y = y0 + ly;
+    const auto pixel = std::uint32_t(y * film.width() + x);
+    QueuedRay eye;
+    eye.rng = RandomStream::make(m_settings.seed, pixel, std::uint32_t(s), 0);
+    eye.pixelKey = mix64(m_settings.seed ^ mix64(pixel));
+    eye.pixel = std::uint32_t(ly * w + lx);
+    eye.sample = std::uint32_t(s);
+    // One sample per pixel means no antialiasing: the pixel centre, weight one.
+    Vec2 offset{0, 0};
+    if (spp > 1) {
+      const std::uint32_t stratum = permuteIndex(std::uint32_t(s), spp, eye.pixelKey);
+      offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
+    }
+    fw = spp > 1 ? filter.weight(offset) : 1.0;
+    eye.ray = camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
+    eye.weight = Color(fw);
+    eye.kind = RayKind::Eye;
+    return eye;
+  };
+  // Pops a ray tree to its end; false when cancelled (the tile is then dropped).
+  auto drain = [&](RayQueue& queue, Color& sum, double cutoff) {
+    while (!queue.empty()) {
+      if (cancelled()) {
+        queue.clear();
+        return false;
+      }
+      shader.process(queue.pop(), queue, sum, cutoff, stats);
+    }
+    return true;
+  };
+
+  if (m_settings.packets) {
+    // Sample by sample, 4×2 pixels at a time: their eye rays in one packet, then the shadow
+    // rays of their hits toward each light in packets, then each pixel's tree as without
+    // packets. A pixel's sums are added in the same order, so the image is the same bytes.
+    constexpr int kPacketW = 4, kPacketH = 2;
+    static_assert(kPacketW * kPacketH == Grid::kPacketSize);
+    RayQueue queues[Grid::kPacketSize];
+    for (int s = firstSample; s < endSample; ++s) {
+      for (int by = 0; by < h; by += kPacketH) {
+        for (int bx = 0; bx < w; bx += kPacketW) {
+          if (cancelled()) return false;
+          QueuedRay eyes[Grid::kPacketSize];
+          Ray rays[Grid::kPacketSize];
+          double fw[Grid::kPacketSize], tmax[Grid::kPacketSize];
+          int lanes = 0;
+          for (int ly = by; ly < std::min(h, by + kPacketH); ++ly)
+            for (int lx = bx; lx < std::min(w, bx + kPacketW); ++lx) {
+              eyes[lanes] = eyeRay(lx, ly, s, fw[lanes]);
+              rays[lanes] = eyes[lanes].ray;
+              tmax[lanes] = kInfinity;
+              ++lanes;
+            }
+          Hit hits[Grid::kPacketSize];
+          const unsigned hit = m_world->intersect8(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
+          Color sums[Grid::kPacketSize];
+          for (int k = 0; k < lanes; ++k)
+            shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
+                                 m_settings.minWeight * fw[k], stats);
+          // The queues now hold the hits' shadow rays (then their children): light by light.
+          for (std::size_t light = 0; light < m_world->lights().size(); ++light) {
+            QueuedRay* packet[Grid::kPacketSize];
+            int n = 0;
+            for (int k = 0; k < lanes; ++k)
+              for (QueuedRay& q : queues[k])
+                if (q.kind == RayKind::Shadow && q.light == light) {
+                  packet[n++] = &q;
+                  if (n == Grid::kPacketSize) {
+                    shader.answerShadows(packet, n, stats);
+                    n = 0;
+                  }
+                }
+            if (n > 0) shader.answerShadows(packet, n, stats);
+          }
+          for (int k = 0; k < lanes; ++k) {
+            if (!drain(queues[k], sums[k], m_settings.minWeight * fw[k])) return false;
+            colour[eyes[k].pixel] += sums[k];
+            weight[eyes[k].pixel] += fw[k];
+          }
+        }
+      }
+    }
+  } else {
+    RayQueue queue;
+    for (int ly = 0; ly < h; ++ly) {
+      for (int lx = 0; lx < w; ++lx) {
+        const int local = ly * w + lx;
+        for (int s = firstSample; s < endSample; ++s) {
+          if (cancelled()) return false;  // drop the tile: its partial sums never reach the film
+          double fw = 1;
+          const QueuedRay eye = eyeRay(lx, ly, s, fw);
+          Color sum;
+          queue.push(eye);
+          if (!drain(queue, sum, m_settings.minWeight * fw)) return false;
+          colour[local] += sum;
+          weight[local] += fw;
+        }
       }
     }
   }

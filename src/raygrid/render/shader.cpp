@@ -1,10 +1,12 @@
 #include "raygrid/render/shader.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "raygrid/geometry/ray_offset.h"
 #include "raygrid/math/sampling.h"
 #include "raygrid/render/light_sample.h"
+#include "raygrid/render/shading_power.h"
 
 namespace raygrid {
 
@@ -36,6 +38,7 @@ Shader::Shader(const World& world, const RenderSettings& settings) : m_world(wor
     double r = settings.lightRadius >= 0 ? settings.lightRadius : l.radius;
     if (!settings.softShadows || l.kind == LightKind::Directional) r = 0;
     m_lightRadius.push_back(r);
+    m_cosCutoff.push_back(std::cos(l.spotCutoff));
   }
   for (const auto& m : world.materials()) {
     double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
@@ -63,10 +66,50 @@ void Shader::process(const QueuedRay& r, RayQueue& q, Color& pixelSum, double cu
   shadeHit(r, *hit, q, pixelSum, cutoff, stats);
 }
 
-void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
-  if (!m_world.anyTransmissive()) {
-    if (!m_world.occluded(r.ray, r.tmax, &stats.traversal)) pixelSum += r.weight;
+void Shader::processTraced(const QueuedRay& r, const Hit* hit, RayQueue& q, Color& pixelSum, double cutoff,
+                           RenderStats& stats) const {
+  ++stats.rays[int(r.kind)];
+  if (!hit) {
+    pixelSum += r.weight * m_world.background();
     return;
+  }
+  shadeHit(r, *hit, q, pixelSum, cutoff, stats);
+}
+
+void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const {
+  // Without any-hit shadows a scene with glass walks every shadow ray nearest first: nothing to answer.
+  if (m_world.anyTransmissive() && !m_settings.anyHitShadows) return;
+  Ray packet[Grid::kPacketSize];
+  double tmax[Grid::kPacketSize] = {};
+  ShadowOcclusion answer[Grid::kPacketSize] = {};
+  const int n = std::min(count, Grid::kPacketSize);
+  for (int k = 0; k < n; ++k) {
+    packet[k] = rays[k]->ray;
+    tmax[k] = rays[k]->tmax;
+  }
+  const unsigned valid = (1u << n) - 1;
+  if (m_world.anyTransmissive()) {
+    m_world.shadowOcclusion8(packet, tmax, valid, answer, &stats.traversal);
+  } else {
+    const unsigned occluded = m_world.occluded8(packet, tmax, valid, &stats.traversal);
+    for (int k = 0; k < n; ++k) answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+  }
+  for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(answer[k]);
+}
+
+void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
+  if (r.shadowAnswer >= 0 || !m_world.anyTransmissive() || m_settings.anyHitShadows) {
+    // Most shadow rays meet nothing, or only opaque surfaces: any-hit walks answer those
+    // (here, or before in a packet).
+    ShadowOcclusion o;
+    if (r.shadowAnswer >= 0)
+      o = ShadowOcclusion(r.shadowAnswer);
+    else if (!m_world.anyTransmissive())
+      o = m_world.occluded(r.ray, r.tmax, &stats.traversal) ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+    else
+      o = m_world.shadowOcclusion(r.ray, r.tmax, &stats.traversal);
+    if (o == ShadowOcclusion::Clear) pixelSum += r.weight;
+    if (o != ShadowOcclusion::Transmissive) return;
   }
   // Transmissive occluders attenuate by their transmission at every surface crossed.
   Ray ray = r.ray;
@@ -79,7 +122,7 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
       pixelSum += w;
       return;
     }
-    const SurfacePoint sp = m_world.surface(ray, *hit);
+    const SurfacePoint sp = m_world.surface(ray, *hit, World::SurfaceUv::WhenTextured);
     const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
     if (!m.hasTransmission()) return;
     w *= m.transmission * textureAt(m, sp);
@@ -92,7 +135,7 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
 void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
                       RenderStats& stats) const {
   (void)stats;
-  const SurfacePoint sp = m_world.surface(r.ray, h);
+  const SurfacePoint sp = m_world.surface(r.ray, h, World::SurfaceUv::WhenTextured);
   const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
   const Vec3 d = r.ray.dir;
   const bool entering = dot(d, sp.ng) < 0;
@@ -117,17 +160,18 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
         const std::uint32_t dim = kDimLight + 2 * std::uint32_t(k * shadowRays + j);
         u = stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
       }
-      const LightSample ls = sampleLight(lights[k], sp.p, m_lightRadius[k], u);
+      const LightSample ls = sampleLight(lights[k], sp.p, m_lightRadius[k], u, m_cosCutoff[k]);
       if (!ls.valid) continue;
       const double ndotl = dot(n, ls.dir);
       if (ndotl <= 0) continue;
       Color c = m.diffuse * ls.diffuse * ndotl;
       const double rv = dot(reflect(-ls.dir, n), v);
-      if (rv > 0 && maxChannel(m.specular) > 0) c += m.specular * ls.specular * std::pow(rv, m.shininess);
+      if (rv > 0 && maxChannel(m.specular) > 0) c += m.specular * ls.specular * shadingPower(rv, m.shininess);
       c = w * c / double(shadowRays);
       if (maxChannel(c) <= 0) continue;
       QueuedRay s = r;
       s.kind = RayKind::Shadow;
+      s.light = std::uint16_t(k);
       s.ray = Ray{offsetRayOrigin(sp.p, sp.ng, ls.dir, sp.offsetScale), ls.dir};
       s.tmax = ls.distance;
       s.weight = c;

@@ -19,7 +19,9 @@ namespace {
 // Longest sleep between two looks at the event queue and the renderer: the latency of a key or
 // a drag, and how soon the refresh promised when a render completes follows it.
 constexpr int kPollMs = 4;
-constexpr double kGridStep = 1.26;  // per axis: about twice (or half) the cells per G press
+constexpr double kGridStep = 1.26;
+// Longest wait of a move for the current view's first coarse picture (applyPendingRestart).
+constexpr double kPictureWaitMs = 100;  // per axis: about twice (or half) the cells per G press
 
 int sdlButtonMask(MouseButton b) {
   switch (b) {
@@ -77,6 +79,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   m_settings.spp = std::clamp(m_settings.spp, 1, kMaxSpp);
   const CameraDesc home = sceneCamera(m_scene, bounds, double(m_settings.width) / m_settings.height);
   m_controller = CameraController(home, bounds);
+  m_settings.previewPasses = true;  // a coarse picture first, of the colour or of the map
   m_gridRes = m_world.grid().resolution();
   m_gridCells = m_world.grid().cellCount();
   m_gridSeconds = m_world.grid().buildSeconds();
@@ -332,7 +335,14 @@ void ViewerApp::checkWindowSize() {
 
 void ViewerApp::applyPendingRestart() {
   if (!m_restartPending || m_rebuilding || m_paused) return;
+  // Every view gets its first coarse picture (a few ms) before the next move replaces it, so a
+  // steady drag still shows a new picture at every refresh; one that has none after
+  // kPictureWaitMs (a stopped renderer, a huge film) is replaced all the same.
+  const RenderProgress p = m_renderer->progress();
+  if (p.firstPictureMs < 0 && !p.finished && nowMs() - m_lastRestartMs < kPictureWaitMs) return;
+  takePicture(p);  // the view's picture is kept for the next refresh before its film is cleared
   m_restartPending = false;
+  m_lastRestartMs = nowMs();
   m_renderer->restart(Camera(m_controller.camera(), m_settings.width, m_settings.height), m_settings);
   ++m_view;
   m_lastSamples = 0;

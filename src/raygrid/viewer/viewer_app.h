@@ -57,6 +57,8 @@ class ViewerApp {
   void checkWindowSize();
   void applyPendingRestart();
   void refresh();
+  // Copies the renderer's picture into m_shown if the current view has a whole one.
+  void takePicture(const RenderProgress& progress);
   std::vector<std::string> statusFields(const RenderProgress& progress) const;
   void publishStatus(const RenderProgress& progress, const std::vector<std::string>& fields);
   double framesPerSecond() const;
@@ -70,7 +72,7 @@ class ViewerApp {
   void viewChanged() { m_restartPending = true; }
   std::string gridText() const;
   void cycleMap();  // M: colour, cells, tests, normal (viewer_maps.cpp)
-  // The film as shown: the colour, or the map's 8-bit view; sets m_mapLegend.
+  // The picture kept in m_shown as shown: the colour, or the map's 8-bit view; sets m_mapLegend.
   Image shownImage();
 
   ViewerOptions m_options;
@@ -95,6 +97,11 @@ class ViewerApp {
   int m_scriptMouseX = 0, m_scriptMouseY = 0;
   std::uint64_t m_view = 0;         // restarts issued by this viewer
   std::uint64_t m_shownFinishedView = ~std::uint64_t(0);
+  Image m_shown;                      // the picture in the window, kept until a new one is whole
+  std::uint64_t m_shownView = 0;      // the view and renderer generation it belongs to
+  std::uint64_t m_shownGeneration = 0;
+  Aov m_shownAov = Aov::Color;        // what m_shown holds: the colour or a map's values
+  double m_lastRestartMs = 0;
   double m_nextRefreshMs = 0;
   int m_refreshes = 0;
   std::deque<double> m_refreshTimes;  // of the last second, for frames per second

@@ -22,15 +22,14 @@ void ViewerApp::cycleMap() {
 }
 
 Image ViewerApp::shownImage() {
-  Image film = m_renderer->snapshot();
-  const Aov aov = m_renderer->settings().aov;  // what the film holds, even before a pending restart
+  const Image& film = m_shown;
+  const Aov aov = m_shownAov;  // what the picture holds, which may be the previous view's
   m_mapLegend.clear();
   if (!isSingleRayAov(aov)) return film;
   double top = 0;
   if (isCountAov(aov)) {
-    // Scaled to the pixels rendered so far, so that a frame in progress is not darkened by zeros.
-    const Image weights = m_renderer->film().weights();
-    const AovRange range = aovRange(film, &weights);
+    // A picture is whole (coarse blocks where no sample is yet): every pixel counts.
+    const AovRange range = aovRange(film);
     top = heatmapTop(range, 0);
     m_mapLegend = aovLegendShort(aov, range, top);
   }
