@@ -26,6 +26,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
+find_package(assimp CONFIG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
 

@@ -15,3 +15,6 @@ endforeach()
 
 # The EXR tests write their inputs with OpenEXR's own writers and read its headers.
 target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)
+
+# The mesh tests convert the real meshes with assimp's own exporter.
+target_link_libraries(mesh_reader_test PRIVATE assimp::assimp)

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config libfmt-dev libcli11-dev libstb-dev libtinyobjloader-dev libtbb-dev
-          libopenexr-dev libgtest-dev libsdl2-dev libembree-dev xz-utils xvfb xauth xdotool python3 gnuplot-nox)
+          libopenexr-dev libassimp-dev libgtest-dev libsdl2-dev libembree-dev xz-utils xvfb xauth xdotool python3 gnuplot-nox)
 tools/apt-install.sh setup "${packages[@]}"
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null

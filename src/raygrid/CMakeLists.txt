@@ -16,7 +16,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
 endif()
 target_include_directories(raygrid PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(raygrid PUBLIC fmt::fmt TBB::tbb Threads::Threads
-                      PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+                      PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader OpenEXR::OpenEXR assimp::assimp)
 if(RAYGRID_EMBREE)
   target_link_libraries(raygrid PUBLIC embree)
   target_compile_definitions(raygrid PUBLIC RAYGRID_HAVE_EMBREE=1)

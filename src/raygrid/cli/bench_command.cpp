@@ -377,7 +377,7 @@ int runBench(const BenchOptions& opt) {
 void registerBenchCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("bench", "time raygrid against Embree on primary, shadow and secondary rays");
   auto opt = std::make_shared<BenchOptions>();
-  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--res", opt->resolution, "image size WxH or N: one primary ray per pixel centre")
       ->default_val("1024x1024");
   cmd->add_option("--threads", opt->threads, "thread counts to measure, comma-separated (0 = every core)")

@@ -79,7 +79,7 @@ void registerInfoCommand(CLI::App& app, int& exitCode) {
   auto* cmd =
       app.add_subcommand("info", "print a scene's dialect, counts, bounds, camera, grid resolution and occupancy");
   auto opt = std::make_shared<InfoOptions>();
-  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("scene", opt->scene, "scene file (.ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl)")->required()->check(CLI::ExistingFile);
   addGridOptions(*cmd, opt->grid, opt->gridLambda, opt->gridNested);
   addDialectOption(*cmd, opt->dialect, opt->nffCones);
   cmd->callback([opt, &exitCode] {

@@ -69,7 +69,7 @@ void addDefaultLightOption(CLI::App& cmd, bool& defaultLight) {
 }
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
-  cmd.add_option("scene", opt.scene, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
+  cmd.add_option("scene", opt.scene, "scene file (.ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl)")->required()->check(CLI::ExistingFile);
   cmd.add_option("--res", opt.resolution, "image size WxH or N (default: the scene's, else 512x512)");
   cmd.add_option("--spp", opt.spp, "jittered samples per pixel, Gaussian-weighted")
       ->default_val(16)

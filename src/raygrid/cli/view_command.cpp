@@ -85,7 +85,7 @@ int runView(const ViewArgs& a) {
 void registerViewCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("view", "open an interactive window whose picture refines progressively");
   auto args = std::make_shared<ViewArgs>();
-  cmd->add_option("scene", args->scene, "scene file (.ray, .nff, .obj)")->required();
+  cmd->add_option("scene", args->scene, "scene file (.ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl)")->required();
   cmd->add_option("--res", args->res, "film resolution WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--scale", args->scale, "window pixels per film pixel")
       ->check(CLI::Range(1, 64))

@@ -226,8 +226,9 @@ void checkBmpLength(const std::vector<unsigned char>& b, const std::string& path
 
 }  // namespace
 
-Image loadImage(const std::string& path) {
-  const std::vector<unsigned char> bytes = readAll(path);
+Image loadImage(const std::string& path) { return decodeImage(readAll(path), path); }
+
+Image decodeImage(const std::vector<unsigned char>& bytes, const std::string& path) {
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '2' && bytes[1] <= '6' && bytes[1] != '4')
     return loadPnm(bytes, path);
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) return loadPfm(path);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "raygrid/scene/image.h"
 
@@ -22,6 +23,9 @@ constexpr bool imageSizeAllowed(std::int64_t w, std::int64_t h) {
 // written; no gamma), PFM and EXR as stored (unclamped floats).
 // Throws std::runtime_error naming the path and the reason.
 Image loadImage(const std::string& path);
+// The same for an image file's bytes already in memory (a texture embedded in a .glb); path
+// only names it in messages.
+Image decodeImage(const std::vector<unsigned char>& bytes, const std::string& path);
 
 struct ImageWriteOptions {
   bool srgb = false;  // encode 8-bit output with the sRGB curve instead of writing values as is

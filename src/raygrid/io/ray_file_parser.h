@@ -105,6 +105,9 @@ class RayFileParser {
   void onMaterial(const RayCommand& cmd);
   void onVertex(const RayCommand& cmd);
   void onRayFile(const RayCommand& cmd);
+  // A mesh (.obj, .ply, .gltf, .glb, .stl) named by #ray_file (ray_mesh_file.cpp).
+  static bool isMeshPath(std::string_view name);
+  void onMeshFile(const RayCommand& cmd);
 
   // Scene commands (ray_scene_commands.cpp).
   void onSphere(const RayCommand& cmd);

@@ -286,6 +286,7 @@ void RayFileParser::onVertex(const RayCommand& cmd) {
 }
 
 void RayFileParser::onRayFile(const RayCommand& cmd) {
+  if (cmd.argCount >= 1 && isMeshPath(arg(cmd, 0).text)) return onMeshFile(cmd);
   const RayToken& kw = keywordOf(cmd);
   const RayToken& name = singleWord(cmd, "path");
   const std::string path = resolvePath(name);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "raygrid/io/mesh_reader.h"
 #include "raygrid/io/nff_reader.h"
 #include "raygrid/io/obj_reader.h"
 #include "raygrid/io/ray_reader.h"
@@ -13,7 +14,7 @@
 namespace raygrid {
 namespace {
 
-constexpr std::string_view kSupported = ".ray, .nff, .nff.xz, .obj";
+constexpr std::string_view kSupported = ".ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl";
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -38,6 +39,7 @@ SceneDesc loadScene(const std::string& path, const LoadOptions& options) {
   const std::string name = lower(std::filesystem::path(path).filename().string());
   if (endsWith(name, ".nff") || endsWith(name, ".nff.xz")) return readNffFile(path, NffReadOptions{options.nffConeSegments});
   if (endsWith(name, ".obj")) return readObjFile(path);
+  if (isMeshFile(name)) return readMeshFile(path);
   if (endsWith(name, ".ray")) {
     RayReadOptions rayOptions;
     rayOptions.dialect = options.dialect;

@@ -1,5 +1,5 @@
-// Loads any supported scene file into a SceneDesc, choosing the reader by extension:
-// .ray, .nff and .nff.xz, .obj. Throws SceneError (located) or std::runtime_error.
+// Loads any supported scene file into a SceneDesc, choosing the reader by extension: .ray, .nff
+// and .nff.xz, .obj, .ply, .gltf, .glb, .stl. Throws SceneError (located) or std::runtime_error.
 #pragma once
 
 #include <string>
