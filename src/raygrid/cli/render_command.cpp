@@ -50,7 +50,8 @@ int runRender(const RenderOptions& opt) {
   RenderSettings settings = opt.settings(desc);
   checkFilmFits(settings.width, settings.height);
   Renderer renderer(world, settings);
-  const Camera camera(sceneCamera(desc, world), settings.width, settings.height);
+  const Camera camera(applyCameraOverrides(sceneCamera(desc, world), opt.camera, world.bounds()), settings.width,
+                      settings.height);
 
   g_interrupted = false;
   auto previous = std::signal(SIGINT, onSigint);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "raygrid/cli/camera_options.h"
 #include "raygrid/cli/scene_setup.h"
 
 namespace raygrid {
@@ -98,6 +99,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
   cmd.add_option("--glossy-rays", opt.glossyRays, "glossy reflection rays per sample and hit")
       ->default_val(1)
       ->check(CLI::Range(1, 1024));
+  addCameraOptions(cmd, opt.camera);
 }
 
 }  // namespace raygrid

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "raygrid/accel/grid/grid.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/render/render_settings.h"
 #include "raygrid/scene/scene_desc.h"
 
@@ -38,6 +39,7 @@ struct RenderOptions {
   bool srgb = false;
   bool stats = false;
   bool quiet = false;
+  CameraOverrides camera;  // --look-from, --look-at, --up, --fov, --aperture, --focus-distance
 
   // The settings for this scene (its own resolution applies when none was given).
   RenderSettings settings(const SceneDesc& desc) const;

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "raygrid/accel/grid/grid.h"
+#include "raygrid/cli/camera_options.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
@@ -36,6 +37,7 @@ struct ViewArgs {
   std::string dialect = "auto";
   int nffCones = kDefaultConeSegments;
   bool defaultLight = true;
+  CameraOverrides camera;
 };
 
 int runView(const ViewArgs& a) {
@@ -72,6 +74,7 @@ int runView(const ViewArgs& a) {
   o.threads = a.threads;
   o.scriptPath = a.script;
   o.dumpDir = a.dumpDir;
+  o.camera = a.camera;
   return runViewer(o);
 #else
   (void)width, (void)height, (void)dialect;
@@ -101,6 +104,7 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--dump-frames", args->dumpDir, "write every displayed frame as PNG into DIR, with index.tsv");
   addDefaultLightOption(*cmd, args->defaultLight);
   addDialectOption(*cmd, args->dialect, args->nffCones);
+  addCameraOptions(*cmd, args->camera);
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 

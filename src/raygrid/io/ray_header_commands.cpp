@@ -49,7 +49,8 @@ std::string materialName(std::string_view token) {
 
 void RayFileParser::onCamera(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 10, "px py pz dx dy dz ux uy uz ha");
+  if (v.size() != 10 && v.size() != 12)
+    failCount(cmd, "10 numbers (px py pz dx dy dz ux uy uz ha), or 12 with a lens (... ha radius focus)");
   const RayToken& kw = keywordOf(cmd);
   if (!m_topLevel) {
     warn(kw, "ignored in an included file (only the top file's camera counts)");
@@ -77,6 +78,12 @@ void RayFileParser::onCamera(const RayCommand& cmd) {
   m_scene.camera.dir = normalize(dir);
   m_scene.camera.up = normalize(up);
   m_scene.camera.halfAngle = half;
+  if (v.size() == 12) {  // the thin-lens extension: lens radius and focus distance
+    if (v[10] < 0) fail(kw, fmt::format("the lens radius must not be negative, got {}", v[10]));
+    if (v[11] <= 0) fail(kw, fmt::format("the focus distance must be positive, got {}", v[11]));
+    m_scene.camera.lensRadius = v[10];
+    m_scene.camera.focusDistance = v[11];
+  }
   m_cameraAt = locate(kw);
 }
 

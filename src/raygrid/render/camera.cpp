@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace raygrid {
 
@@ -25,6 +29,63 @@ Ray Camera::ray(double fx, double fy) const {
   const double sx = (2.0 * fx / m_width - 1.0) * m_tanX;
   const double sy = (1.0 - 2.0 * fy / m_height) * m_tanY;
   return Ray{m_desc.eye, normalize(m_d + m_r * sx + m_u * sy)};
+}
+
+Ray Camera::ray(double fx, double fy, Vec2 lens) const {
+  const Ray pinhole = ray(fx, fy);
+  if (!hasLens()) return pinhole;
+  const Vec2 d = sampleDiskConcentric(lens.x, lens.y);
+  const Vec3 focus = pinhole.at(m_desc.focusDistance / dot(pinhole.dir, m_d));
+  const Vec3 origin = m_desc.eye + (m_r * d.x + m_u * d.y) * m_desc.lensRadius;
+  return Ray{origin, normalize(focus - origin)};
+}
+
+Vec2 lensSample(const RandomStream& eye, std::uint32_t sample, std::uint32_t spp, std::uint64_t pixelKey) {
+  // Child numbers count a ray's children from 0; the lens takes one no ray has that many of.
+  constexpr std::uint32_t kLensChild = 0xFFFFFFF0u;
+  constexpr std::uint64_t kLensOrder = 0x6C656E73u;  // "lens"
+  const RandomStream lens = eye.child(kLensChild);
+  if (spp <= 1) return {lens.uniform(0), lens.uniform(1)};
+  const std::uint32_t stratum = permuteIndex(sample, spp, mix64(pixelKey ^ kLensOrder));
+  return stratified2D(stratum, spp, lens.uniform(0), lens.uniform(1));
+}
+
+CameraDesc applyCameraOverrides(CameraDesc c, const CameraOverrides& o, const Box& sceneBounds) {
+  if (o.lookFrom) c.eye = *o.lookFrom;
+  if (o.lookAt) {
+    if (lengthSquared(*o.lookAt - c.eye) == 0)
+      throw std::invalid_argument("--look-at: the point is at the eye, so there is no view direction");
+    c.dir = normalize(*o.lookAt - c.eye);
+  }
+  if (o.up) {
+    if (lengthSquared(*o.up) == 0) throw std::invalid_argument("--up: the up vector is zero");
+    c.up = normalize(*o.up);
+  }
+  if (o.lookAt || o.up) {
+    if (length(cross(c.dir, normalize(c.up))) < 1e-9)
+      throw std::invalid_argument("--up: the up vector is parallel to the view direction");
+  }
+  if (o.fovDegrees) {
+    if (!(*o.fovDegrees > 0 && *o.fovDegrees < 180))
+      throw std::invalid_argument(fmt::format("--fov: expected degrees between 0 and 180, got {}", *o.fovDegrees));
+    c.halfAngle = 0.5 * *o.fovDegrees * std::numbers::pi / 180;
+    c.angleSpansPixelCentres = false;
+  }
+  if (o.lensRadius) {
+    if (!(*o.lensRadius >= 0)) throw std::invalid_argument("--aperture: expected a lens radius of 0 or more");
+    c.lensRadius = *o.lensRadius;
+    if (!o.focusDistance) {
+      // Focus where the user looks, else on the middle of the scene.
+      const Vec3 target = o.lookAt ? *o.lookAt : sceneBounds.empty() ? c.eye + c.dir : sceneBounds.center();
+      const double along = dot(target - c.eye, normalize(c.dir));
+      c.focusDistance = along > 0 ? along : std::max(length(target - c.eye), 1e-9);
+    }
+  }
+  if (o.focusDistance) {
+    if (!(*o.focusDistance > 0)) throw std::invalid_argument("--focus-distance: expected a positive distance");
+    c.focusDistance = *o.focusDistance;
+  }
+  return c;
 }
 
 CameraDesc frameBox(const Box& box, double halfAngle) {

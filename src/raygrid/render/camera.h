@@ -1,8 +1,11 @@
-// Pinhole camera with square pixels: pixel (x, y) from the top-left, x right, y down.
+// Pinhole or thin-lens camera with square pixels: pixel (x, y) from the top-left, x right, y down.
 // Centre ray: normalize(D + (2(x+0.5)/W − 1)·tanθ·(W/H)·R + (1 − 2(y+0.5)/H)·tanθ·U).
 #pragma once
 
+#include <optional>
+
 #include "raygrid/math/box.h"
+#include "raygrid/math/random.h"
 #include "raygrid/math/ray.h"
 #include "raygrid/math/sampling.h"
 #include "raygrid/scene/scene_desc.h"
@@ -18,6 +21,10 @@ class Camera {
   // centre of pixel (x, y). Direction is unit length.
   Ray ray(double fx, double fy) const;
   Ray pixelCentreRay(int x, int y) const { return ray(x + 0.5, y + 0.5); }
+  // The same through the lens point that lens, uniform in [0, 1)², picks (concentric map onto
+  // the disk): every ray through (fx, fy) meets the pinhole ray on the plane of focus.
+  Ray ray(double fx, double fy, Vec2 lens) const;
+  bool hasLens() const { return m_desc.lensRadius > 0; }
 
   const CameraDesc& desc() const { return m_desc; }
   int width() const { return m_width; }
@@ -32,6 +39,28 @@ class Camera {
   Vec3 m_d{0, 0, -1}, m_r{1, 0, 0}, m_u{0, 1, 0};
   double m_tanX = 1, m_tanY = 1;
 };
+
+// The lens point of an eye sample, in [0, 1)²: the sample's stratum of the pixel's spp, in an
+// order of its own (so that lens and pixel strata are not paired alike in every pixel), jittered
+// by a stream derived from the eye ray's. A pure function of its arguments, like every random
+// choice of the renderer, so images do not depend on the thread count.
+Vec2 lensSample(const RandomStream& eye, std::uint32_t sample, std::uint32_t spp, std::uint64_t pixelKey);
+
+// Replacements for parts of a scene's camera (the command line's --look-from and the rest);
+// what is not set keeps the scene's.
+struct CameraOverrides {
+  std::optional<Vec3> lookFrom, lookAt, up;
+  std::optional<double> fovDegrees;     // the full vertical field of view
+  std::optional<double> lensRadius;     // the aperture: radius of the lens, scene units
+  std::optional<double> focusDistance;  // along the view direction
+  bool any() const { return lookFrom || lookAt || up || fovDegrees || lensRadius || focusDistance; }
+};
+
+// camera with overrides applied. Looking at a point turns the camera towards it; a lens without
+// a focus distance focuses on the look-at point, else on the centre of sceneBounds. Throws
+// std::invalid_argument for a look-at point at the eye, an up vector along the view, a field of
+// view outside (0, 180) degrees or a negative aperture or focus distance.
+CameraDesc applyCameraOverrides(CameraDesc camera, const CameraOverrides& overrides, const Box& sceneBounds);
 
 // A camera that frames a box: looks along -z from in front of it, with the box filling the
 // vertical field of view (used when a scene has no #camera).

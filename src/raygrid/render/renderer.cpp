@@ -212,7 +212,9 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
           offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
         }
         const double fw = spp > 1 ? filter.weight(offset) : 1.0;
-        eye.ray = m_camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
+        eye.ray = m_camera.hasLens() ? m_camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y,
+                                                    lensSample(eye.rng, std::uint32_t(s), spp, pixelKey))
+                                     : m_camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
         eye.weight = Color(fw);
         eye.kind = RayKind::Eye;
 

@@ -21,6 +21,10 @@ struct CameraDesc {
   double halfAngle = 0.5;
   // NFF: the field of view spans the centres of the first and last pixel rows, not the edges.
   bool angleSpansPixelCentres = false;
+  // Thin lens: 0 is a pinhole. Otherwise eye rays start on a disk of this radius around the eye,
+  // perpendicular to dir, and meet on the plane of focus, focusDistance along dir (scene units).
+  double lensRadius = 0;
+  double focusDistance = 1;
 };
 
 enum class LightKind : std::uint8_t { Directional, Point, Spot };

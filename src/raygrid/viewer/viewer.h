@@ -6,6 +6,7 @@
 #include <string>
 
 #include "raygrid/accel/grid/grid.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -24,6 +25,7 @@ struct ViewerOptions {
   int threads = 0;                // 0 = every core
   std::string scriptPath;         // timed input events to replay (see input_script.h)
   std::string dumpDir;            // write every displayed frame here (see frame_dump.h)
+  CameraOverrides camera;         // the command line's changes to the scene's camera
 };
 
 // Runs until the window is closed, Esc is pressed or the script quits. Returns the process

@@ -63,7 +63,8 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   m_options.scale = std::max(m_options.scale, 1);
   m_options.refreshMs = std::max(m_options.refreshMs, 1);
   const Box bounds = m_world.bounds();
-  const CameraDesc home = m_scene.hasCamera ? m_scene.camera : (bounds.empty() ? CameraDesc{} : frameBox(bounds));
+  const CameraDesc home = applyCameraOverrides(
+      m_scene.hasCamera ? m_scene.camera : (bounds.empty() ? CameraDesc{} : frameBox(bounds)), options.camera, bounds);
   m_controller = CameraController(home, bounds);
 
   m_settings.width = std::max(options.width, 1);
@@ -417,8 +418,10 @@ void ViewerApp::printCamera() const {
   const CameraDesc c = m_controller.camera();
   // The file's own convention, so that the line can be pasted back into the scene.
   const double ha = m_scene.dialect == Dialect::Jhu ? 2 * c.halfAngle : c.halfAngle;
-  fmt::print("#camera {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g}\n", c.eye.x, c.eye.y,
-             c.eye.z, c.dir.x, c.dir.y, c.dir.z, c.up.x, c.up.y, c.up.z, ha);
+  fmt::print("#camera {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g}", c.eye.x, c.eye.y, c.eye.z,
+             c.dir.x, c.dir.y, c.dir.z, c.up.x, c.up.y, c.up.z, ha);
+  if (c.lensRadius > 0) fmt::print("  {:.6g} {:.6g}", c.lensRadius, c.focusDistance);
+  fmt::print("\n");
   std::fflush(stdout);
 }
 
