@@ -20,6 +20,7 @@
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/render/renderer.h"
+#include "raygrid/render/tone_map.h"
 #include "raygrid/scene/default_light.h"
 
 namespace raygrid {
@@ -75,6 +76,7 @@ int runRender(const RenderOptions& opt) {
   progress.finish(done);
 
   Image image = renderer.snapshot();
+  if (opt.aov == "color" && isEightBitFormat(opt.output)) toneMapImage(image, opt.tone);
   saveImage(image, opt.output, ImageWriteOptions{opt.srgb});
   if (opt.stats) {
     // The render time is the renderer's own (from the first pass to the last), not the polling
@@ -99,7 +101,7 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
   auto opt = std::make_shared<RenderOptions>();
   addRenderOptions(*cmd, *opt);
   cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->default_val("out.png");
-  cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve (default: values as written)");
+  cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve, after --exposure and --tonemap (default: values as written)");
   cmd->add_option("--aov", opt->aov,
                   "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss)")
       ->check(CLI::IsMember({"color", "depth"}))

@@ -6,6 +6,7 @@
 
 #include "raygrid/cli/camera_options.h"
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/cli/tone_options.h"
 
 namespace raygrid {
 
@@ -100,6 +101,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
       ->default_val(1)
       ->check(CLI::Range(1, 1024));
   addCameraOptions(cmd, opt.camera);
+  addToneOptions(cmd, opt.tone);
 }
 
 }  // namespace raygrid

@@ -8,6 +8,7 @@
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/render/camera.h"
 #include "raygrid/render/render_settings.h"
+#include "raygrid/render/tone_map.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace CLI {
@@ -40,6 +41,7 @@ struct RenderOptions {
   bool stats = false;
   bool quiet = false;
   CameraOverrides camera;  // --look-from, --look-at, --up, --fov, --aperture, --focus-distance
+  ToneMapping tone;        // --exposure, --tonemap
 
   // The settings for this scene (its own resolution applies when none was given).
   RenderSettings settings(const SceneDesc& desc) const;

@@ -10,6 +10,7 @@
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/cli/camera_options.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/tone_options.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/scene/scene_desc.h"
@@ -38,6 +39,7 @@ struct ViewArgs {
   int nffCones = kDefaultConeSegments;
   bool defaultLight = true;
   CameraOverrides camera;
+  ToneMapping tone;
 };
 
 int runView(const ViewArgs& a) {
@@ -75,6 +77,7 @@ int runView(const ViewArgs& a) {
   o.scriptPath = a.script;
   o.dumpDir = a.dumpDir;
   o.camera = a.camera;
+  o.tone = a.tone;
   return runViewer(o);
 #else
   (void)width, (void)height, (void)dialect;
@@ -105,6 +108,7 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
   addDefaultLightOption(*cmd, args->defaultLight);
   addDialectOption(*cmd, args->dialect, args->nffCones);
   addCameraOptions(*cmd, args->camera);
+  addToneOptions(*cmd, args->tone);
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 

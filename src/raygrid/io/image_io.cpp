@@ -258,6 +258,11 @@ Image decodeImage(const std::vector<unsigned char>& bytes, const std::string& pa
   return image;
 }
 
+bool isEightBitFormat(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".png" || ext == ".ppm";
+}
+
 void checkOutputPath(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".ppm" && ext != ".pfm" && ext != ".exr")

@@ -7,6 +7,7 @@
 
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/render/camera.h"
+#include "raygrid/render/tone_map.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -26,6 +27,7 @@ struct ViewerOptions {
   std::string scriptPath;         // timed input events to replay (see input_script.h)
   std::string dumpDir;            // write every displayed frame here (see frame_dump.h)
   CameraOverrides camera;         // the command line's changes to the scene's camera
+  ToneMapping tone;               // exposure and tone curve of what the window shows
 };
 
 // Runs until the window is closed, Esc is pressed or the script quits. Returns the process

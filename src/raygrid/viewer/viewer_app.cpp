@@ -431,7 +431,9 @@ void ViewerApp::saveFilm() {
                                .string();
   const std::string path = fmt::format("{}-view-{:03}.png", stem.empty() ? "raygrid" : stem, ++m_saves);
   try {
-    saveImage(m_renderer->snapshot(), path);
+    Image film = m_renderer->snapshot();
+    toneMapImage(film, m_options.tone);
+    saveImage(film, path);
     const RenderProgress p = m_renderer->progress();
     const std::string text =
         fmt::format("saved {} ({}x{}, {}/{} samples)", path, m_settings.width, m_settings.height, p.samplesDone, p.samplesTotal);

@@ -32,7 +32,8 @@ std::string joined(const std::vector<std::string>& fields, const char* separator
 void ViewerApp::refresh() {
   // Progress is read before the snapshot: a frame marked finished then really holds every pass.
   const RenderProgress progress = m_renderer->progress();
-  const Image shown = m_renderer->snapshot();
+  Image shown = m_renderer->snapshot();
+  toneMapImage(shown, m_options.tone);
   const double t = nowMs();
   ++m_refreshes;
   m_refreshTimes.push_back(t);
