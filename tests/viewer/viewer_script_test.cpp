@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "raygrid/io/camera_path.h"
 #include "viewer_test_support.h"
 
 namespace raygrid::viewertest {
@@ -117,6 +118,33 @@ TEST(ViewerScript, BadScriptIsRefusedWithItsLine) {
   const ScriptRun r = runScript(dir, "100 key w\n200 key nosuchkey\n");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("input.txt:2: unknown key 'nosuchkey'"), std::string::npos) << r.err;
+}
+
+TEST(ViewerScript, RecordWritesACameraPathThatPlayShowsInTurn) {
+  if (!haveTool("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed";
+  TempDir dir("viewer_record");
+  const ScriptRun recorded = runScript(dir, "300 key c\n500 drag left 0 10 64 10\n800 key c\n1000 quit\n",
+                                       "--record path.txt");
+  ASSERT_EQ(recorded.status, 0) << recorded.err;
+  const std::vector<CameraDesc> path = readCameraPath((dir.path / "path.txt").string(), Dialect::Jhu);
+  ASSERT_EQ(path.size(), 2u);
+  EXPECT_EQ(path[0].eye, Vec3(0, 0, 5));
+  EXPECT_LT(path[1].eye.z, -4.9);  // half a turn round the scene
+
+  // Played back: the red side complete first, then the green side, without a key pressed.
+  TempDir play("viewer_play");
+  fs::copy_file(dir.path / "path.txt", play.path / "path.txt");
+  const ScriptRun r = runScript(play, "3000 quit\n", "--play path.txt");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_FALSE(r.frames.empty());
+  bool redComplete = false;
+  for (const auto& f : r.frames)
+    if (f.view == 1 && f.finished) redComplete = countColours(frameImage(play, f)).red == 32 * 32;
+  EXPECT_TRUE(redComplete);
+  const FrameRecord& last = r.frames.back();
+  EXPECT_EQ(last.view, 2);
+  EXPECT_TRUE(last.finished);
+  EXPECT_EQ(countColours(frameImage(play, last)).green, 32 * 32);
 }
 
 #endif  // RAYGRID_HAVE_VIEWER

@@ -42,6 +42,7 @@ struct RenderOptions {
   bool quiet = false;
   CameraOverrides camera;  // --look-from, --look-at, --up, --fov, --aperture, --focus-distance
   ToneMapping tone;        // --exposure, --tonemap
+  std::string cameraPath;  // --camera-path: one frame per camera, output names numbered
 
   // The settings for this scene (its own resolution applies when none was given).
   RenderSettings settings(const SceneDesc& desc) const;

@@ -40,6 +40,7 @@ struct ViewArgs {
   bool defaultLight = true;
   CameraOverrides camera;
   ToneMapping tone;
+  std::string recordPath, playPath;
 };
 
 int runView(const ViewArgs& a) {
@@ -78,6 +79,8 @@ int runView(const ViewArgs& a) {
   o.dumpDir = a.dumpDir;
   o.camera = a.camera;
   o.tone = a.tone;
+  o.recordPath = a.recordPath;
+  o.playPath = a.playPath;
   return runViewer(o);
 #else
   (void)width, (void)height, (void)dialect;
@@ -109,6 +112,10 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
   addDialectOption(*cmd, args->dialect, args->nffCones);
   addCameraOptions(*cmd, args->camera);
   addToneOptions(*cmd, args->tone);
+  cmd->add_option("--record", args->recordPath,
+                  "append a '#camera' line to FILE on every C: a camera path for render --camera-path and --play");
+  cmd->add_option("--play", args->playPath, "show each camera of a camera path in turn, each once it is complete")
+      ->check(CLI::ExistingFile);
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 

@@ -28,6 +28,8 @@ struct ViewerOptions {
   std::string dumpDir;            // write every displayed frame here (see frame_dump.h)
   CameraOverrides camera;         // the command line's changes to the scene's camera
   ToneMapping tone;               // exposure and tone curve of what the window shows
+  std::string recordPath;         // append the camera to this file on every C (a camera path)
+  std::string playPath;           // show each camera of this path in turn, each to completion
 };
 
 // Runs until the window is closed, Esc is pressed or the script quits. Returns the process

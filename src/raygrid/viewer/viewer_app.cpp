@@ -9,6 +9,7 @@
 #include <SDL.h>
 #include <fmt/format.h>
 
+#include "raygrid/io/camera_path.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/render/camera.h"
 
@@ -63,8 +64,15 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   m_options.scale = std::max(m_options.scale, 1);
   m_options.refreshMs = std::max(m_options.refreshMs, 1);
   const Box bounds = m_world.bounds();
-  const CameraDesc home = applyCameraOverrides(
-      m_scene.hasCamera ? m_scene.camera : (bounds.empty() ? CameraDesc{} : frameBox(bounds)), options.camera, bounds);
+  if (!options.playPath.empty()) m_playback = readCameraPath(options.playPath, m_scene.dialect);
+  const CameraDesc start = !m_playback.empty() ? m_playback[m_played++]
+                           : m_scene.hasCamera ? m_scene.camera
+                                               : (bounds.empty() ? CameraDesc{} : frameBox(bounds));
+  const CameraDesc home = applyCameraOverrides(start, options.camera, bounds);
+  if (!options.recordPath.empty()) {
+    m_record.open(options.recordPath, std::ios::app);
+    if (!m_record) throw std::runtime_error(fmt::format("cannot open '{}' to record the camera path", options.recordPath));
+  }
   m_controller = CameraController(home, bounds);
 
   m_settings.width = std::max(options.width, 1);
@@ -414,14 +422,23 @@ void ViewerApp::finishGridRebuild() {
   }
 }
 
-void ViewerApp::printCamera() const {
+void ViewerApp::playNextCamera() {
+  if (m_played >= m_playback.size()) return;
+  m_controller = CameraController(applyCameraOverrides(m_playback[m_played++], m_options.camera, m_world.bounds()),
+                                  m_world.bounds());
+  viewChanged();
+}
+
+void ViewerApp::printCamera() {
   const CameraDesc c = m_controller.camera();
   // The file's own convention, so that the line can be pasted back into the scene.
   const double ha = m_scene.dialect == Dialect::Jhu ? 2 * c.halfAngle : c.halfAngle;
-  fmt::print("#camera {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g}", c.eye.x, c.eye.y, c.eye.z,
-             c.dir.x, c.dir.y, c.dir.z, c.up.x, c.up.y, c.up.z, ha);
-  if (c.lensRadius > 0) fmt::print("  {:.6g} {:.6g}", c.lensRadius, c.focusDistance);
-  fmt::print("\n");
+  const std::string line =
+      fmt::format("#camera {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g}{}\n", c.eye.x,
+                  c.eye.y, c.eye.z, c.dir.x, c.dir.y, c.dir.z, c.up.x, c.up.y, c.up.z, ha,
+                  c.lensRadius > 0 ? fmt::format("  {:.6g} {:.6g}", c.lensRadius, c.focusDistance) : std::string());
+  fmt::print("{}", line);
+  if (m_record.is_open()) m_record << line << std::flush;
   std::fflush(stdout);
 }
 

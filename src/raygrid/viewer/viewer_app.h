@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <fstream>
 #include <future>
 #include <memory>
 #include <string>
@@ -61,11 +62,12 @@ class ViewerApp {
   void finishGridRebuild();
   void changeSpp(bool more);
   void togglePause();
-  void printCamera() const;
+  void printCamera();
   void saveFilm();
   void showMessage(const std::string& text, double forMs = 3000);
   void viewChanged() { m_restartPending = true; }
   std::string gridText() const;
+  void playNextCamera();
 
   ViewerOptions m_options;
   SceneDesc m_scene;
@@ -108,6 +110,9 @@ class ViewerApp {
   GridResolution m_rebuildTarget;
   int m_queuedGridSteps = 0;  // G (+1) and Shift-G (−1) pressed during a rebuild
   double m_firstCompleteMs = -1;
+  std::vector<CameraDesc> m_playback;  // --play: the path's cameras; m_played of them shown
+  std::size_t m_played = 0;
+  std::ofstream m_record;  // --record
   // Last: a pending rebuild is waited for before the world and renderer go away.
   std::future<RebuildResult> m_rebuild;
 };

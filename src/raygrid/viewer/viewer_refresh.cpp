@@ -42,6 +42,7 @@ void ViewerApp::refresh() {
   if (progress.finished && m_shownFinishedView != m_view) {
     m_shownFinishedView = m_view;
     if (m_firstCompleteMs < 0) m_firstCompleteMs = t;
+    playNextCamera();  // --play: the next camera once this one is complete on screen
   }
   // Samples per second over the time since the view started or since the last measurement.
   if (t - m_lastSamplesMs >= 250 || progress.finished) {
