@@ -34,6 +34,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   const int defaultIndex = int(w.m_materials.size());
   w.m_materials.push_back(defaultMaterial());
   w.m_textures = desc.textures;
+  for (const TextureDesc& t : w.m_textures) w.m_mipMaps.emplace_back(t.image);
   w.m_lights = desc.lights;
   w.m_background = desc.background;
   w.m_ambient = desc.ambient;
@@ -253,6 +254,10 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       static constexpr std::array<Vec2, 3> kNoUv{};
       const std::array<Vec2, 3>& uv = sh.uvs ? m_triangleUvs[h.prim.index] : kNoUv;
       sp.uv = uv[0] * w + uv[1] * h.u + uv[2] * h.v;
+      // The square root of the triangle's area in texture space over its area in world space.
+      const Vec2 a{uv[1].x - uv[0].x, uv[1].y - uv[0].y}, b{uv[2].x - uv[0].x, uv[2].y - uv[0].y};
+      const double worldArea = length(cross(tri.e1, tri.e2));
+      sp.uvPerUnit = worldArea > 0 ? std::sqrt(std::abs(a.x * b.y - a.y * b.x) / worldArea) : 0;
       sp.hasUv = sh.hasUv;
       sp.material = sh.material;
       sp.offsetScale = sh.offsetScale;
@@ -266,6 +271,8 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       sp.hasUv = true;
       sp.material = m_sphereMaterial[h.prim.index];
       sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
+      // Latitude runs over half a circumference: 1/(pi r) per unit, r the larger half-extent.
+      sp.uvPerUnit = 2 / (3.14159265358979323846 * std::max(maxComponent(s.bounds().size()), 1e-300));
       if (s.cone) {
         const Cone c = s.coneSide();
         // The magnitude of its defining data (ray_offset.h): rim centres plus the larger radius.
@@ -294,6 +301,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h) const {
       const Frame f = pl.frame();
       const Vec3 rel = sp.p - pl.point;
       sp.uv = {dot(rel, f.s), dot(rel, f.t)};
+      sp.uvPerUnit = 1;
       sp.hasUv = true;
       sp.material = m_planeMaterial[h.prim.index];
       sp.offsetScale = maxAbs(pl.point);

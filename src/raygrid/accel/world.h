@@ -14,6 +14,7 @@
 #include "raygrid/geometry/plane.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"
+#include "raygrid/scene/mip_map.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -27,6 +28,7 @@ struct SurfacePoint {
   bool hasUv = false;
   int material = 0;        // index into World::materials() (never -1)
   double offsetScale = 0;  // magnitude of the primitive's coordinates, for ray offsets
+  double uvPerUnit = 0;    // texture coordinates per world unit here (isotropic): sizes filtered lookups
 };
 
 // Per-triangle data needed only for shading, kept apart from the hot intersection data. Vertex
@@ -73,6 +75,7 @@ class World {
   std::span<const Plane> planes() const { return m_planes; }
   const std::vector<MaterialDesc>& materials() const { return m_materials; }
   const std::vector<TextureDesc>& textures() const { return m_textures; }
+  const std::vector<MipMap>& mipMaps() const { return m_mipMaps; }  // one per texture
   const std::vector<LightDesc>& lights() const { return m_lights; }
   Color background() const { return m_background; }
   Color ambient() const { return m_ambient; }
@@ -98,6 +101,7 @@ class World {
   std::vector<int> m_planeMaterial;
   std::vector<MaterialDesc> m_materials;  // the scene's, then the default material last
   std::vector<TextureDesc> m_textures;
+  std::vector<MipMap> m_mipMaps;
   std::vector<LightDesc> m_lights;
   Color m_background, m_ambient;
   Box m_bounds;

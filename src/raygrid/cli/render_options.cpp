@@ -29,6 +29,7 @@ RenderSettings RenderOptions::settings(const SceneDesc& desc) const {
   s.shadowRaysPerLight = shadowRays;
   s.glossyRaysPerHit = glossyRays;
   s.aov = aov == "depth" ? Aov::Depth : Aov::Color;
+  s.textureFilter = textureFilter == "trilinear" ? TextureFilter::Trilinear : TextureFilter::Bilinear;
   return s;
 }
 
@@ -102,6 +103,10 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& opt) {
       ->check(CLI::Range(1, 1024));
   addCameraOptions(cmd, opt.camera);
   addToneOptions(cmd, opt.tone);
+  cmd.add_option("--texture-filter", opt.textureFilter,
+                 "texture lookups: bilinear (unfiltered, the default) or trilinear (mip-mapped over the pixel's footprint)")
+      ->check(CLI::IsMember({"bilinear", "trilinear"}))
+      ->default_val("bilinear");
 }
 
 }  // namespace raygrid

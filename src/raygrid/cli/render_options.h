@@ -43,6 +43,7 @@ struct RenderOptions {
   CameraOverrides camera;  // --look-from, --look-at, --up, --fov, --aperture, --focus-distance
   ToneMapping tone;        // --exposure, --tonemap
   std::string cameraPath;  // --camera-path: one frame per camera, output names numbered
+  std::string textureFilter = "bilinear";
 
   // The settings for this scene (its own resolution applies when none was given).
   RenderSettings settings(const SceneDesc& desc) const;

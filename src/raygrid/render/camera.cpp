@@ -50,6 +50,11 @@ Vec2 lensSample(const RandomStream& eye, std::uint32_t sample, std::uint32_t spp
   return stratified2D(stratum, spp, lens.uniform(0), lens.uniform(1));
 }
 
+PixelFootprint pixelFootprint(const Camera& camera, int spp) {
+  const double perPixel = 2 * std::tan(camera.desc().halfAngle) / std::max(1, camera.height());
+  return PixelFootprint{camera.desc().eye, perPixel * std::max(0.125, 1 / std::sqrt(double(std::max(1, spp))))};
+}
+
 CameraDesc applyCameraOverrides(CameraDesc c, const CameraOverrides& o, const Box& sceneBounds) {
   if (o.lookFrom) c.eye = *o.lookFrom;
   if (o.lookAt) {

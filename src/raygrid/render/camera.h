@@ -46,6 +46,16 @@ class Camera {
 // choice of the renderer, so images do not depend on the thread count.
 Vec2 lensSample(const RandomStream& eye, std::uint32_t sample, std::uint32_t spp, std::uint64_t pixelKey);
 
+// What sizes a filtered texture lookup, after pbrt-v4's Camera::Approximate_dp_dxy: wherever a
+// ray hits, the footprint is that of a pixel seen from the eye, |p - eye| · radiansPerPixel
+// wide across the line of sight, shrunk by max(1/8, 1/sqrt(spp)) since the samples of a pixel
+// average the texture too.
+struct PixelFootprint {
+  Vec3 eye;
+  double radiansPerPixel = 0;  // 0: no footprint (plain bilinear lookups)
+};
+PixelFootprint pixelFootprint(const Camera& camera, int spp);
+
 // Replacements for parts of a scene's camera (the command line's --look-from and the rest);
 // what is not set keeps the scene's.
 struct CameraOverrides {

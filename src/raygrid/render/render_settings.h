@@ -8,6 +8,10 @@ namespace raygrid {
 
 enum class Aov : std::uint8_t { Color, Depth };
 
+// How textures are looked up: bilinear in the image as stored, or trilinear in its mip map over
+// the pixel's footprint (shader.cpp, docs/rendering.md "Textures").
+enum class TextureFilter : std::uint8_t { Bilinear, Trilinear };
+
 struct RenderSettings {
   int width = 512, height = 512;
   int spp = 16;  // samples per pixel
@@ -24,6 +28,7 @@ struct RenderSettings {
   int shadowRaysPerLight = 1;  // per eye sample and hit
   int glossyRaysPerHit = 1;    // per eye sample and reflective hit
   Aov aov = Aov::Color;
+  TextureFilter textureFilter = TextureFilter::Bilinear;  // as the stored reference images were made
 };
 
 }  // namespace raygrid

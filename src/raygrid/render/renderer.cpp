@@ -149,7 +149,7 @@ void Renderer::runPasses() {
     RenderStats stats;
   };
   std::vector<WorkerStats> perWorker(static_cast<std::size_t>(workers));
-  const Shader shader(*m_world, m_settings);
+  const Shader shader(*m_world, m_settings, pixelFootprint(m_camera, spp));
   for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
     const Pass pass{bounds[p], bounds[p + 1]};
     // Workers take tiles from a shared counter; a pass ends when all have joined, so every

@@ -29,7 +29,8 @@ Vec3 keepAbove(Vec3 dir, const Vec3& facingNg) {
 
 }  // namespace
 
-Shader::Shader(const World& world, const RenderSettings& settings) : m_world(world), m_settings(settings) {
+Shader::Shader(const World& world, const RenderSettings& settings, const PixelFootprint& footprint)
+    : m_world(world), m_settings(settings), m_footprint(footprint) {
   m_ambient = world.ambient();
   for (const auto& l : world.lights()) {
     m_ambient += l.ambient;
@@ -46,7 +47,15 @@ Shader::Shader(const World& world, const RenderSettings& settings) : m_world(wor
 
 Color Shader::textureAt(const MaterialDesc& m, const SurfacePoint& sp) const {
   if (m.texture < 0 || !sp.hasUv || m.texture >= int(m_world.textures().size())) return Color(1.0);
-  return m_world.textures()[std::size_t(m.texture)].image.bilinear(sp.uv.x, sp.uv.y);
+  const std::size_t k = std::size_t(m.texture);
+  if (m_settings.textureFilter == TextureFilter::Bilinear || m_footprint.radiansPerPixel <= 0 || sp.uvPerUnit <= 0)
+    return m_world.textures()[k].image.bilinear(sp.uv.x, sp.uv.y);
+  // The pixel's footprint on the surface, stretched by the slant at which the eye sees it.
+  const Vec3 toEye = m_footprint.eye - sp.p;
+  const double distance = length(toEye);
+  const double slant = std::max(std::abs(dot(toEye, sp.ng)) / std::max(distance, 1e-300), 1e-3);
+  const double width = distance * m_footprint.radiansPerPixel / slant * sp.uvPerUnit;
+  return m_world.mipMaps()[k].trilinear(sp.uv.x, sp.uv.y, width);
 }
 
 void Shader::process(const QueuedRay& r, RayQueue& q, Color& pixelSum, double cutoff, RenderStats& stats) const {

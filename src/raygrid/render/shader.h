@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "raygrid/accel/world.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/render/ray_queue.h"
 #include "raygrid/render/render_settings.h"
 
@@ -12,7 +13,7 @@ namespace raygrid {
 
 class Shader {
  public:
-  Shader(const World& world, const RenderSettings& settings);
+  Shader(const World& world, const RenderSettings& settings, const PixelFootprint& footprint = {});
 
   // Processes one ray: adds what it contributes to `pixelSum` and pushes its children onto q.
   // cutoff: rays whose weight (max channel) falls below it are not queued.
@@ -26,6 +27,7 @@ class Shader {
 
   const World& m_world;
   RenderSettings m_settings;
+  PixelFootprint m_footprint;
   Color m_ambient;                    // scene ambient plus every light's own ambient term
   std::vector<double> m_lightRadius;  // per light, overrides and the soft-shadow switch applied
   std::vector<double> m_gloss;        // per material, likewise
