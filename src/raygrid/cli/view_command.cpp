@@ -41,6 +41,7 @@ struct ViewArgs {
   CameraOverrides camera;
   ToneMapping tone;
   std::string recordPath, playPath;
+  std::string textureFilter = "bilinear";
 };
 
 int runView(const ViewArgs& a) {
@@ -81,6 +82,7 @@ int runView(const ViewArgs& a) {
   o.tone = a.tone;
   o.recordPath = a.recordPath;
   o.playPath = a.playPath;
+  o.textureFilter = a.textureFilter == "trilinear" ? TextureFilter::Trilinear : TextureFilter::Bilinear;
   return runViewer(o);
 #else
   (void)width, (void)height, (void)dialect;
@@ -116,6 +118,9 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
                   "append a '#camera' line to FILE on every C: a camera path for render --camera-path and --play");
   cmd->add_option("--play", args->playPath, "show each camera of a camera path in turn, each once it is complete")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--texture-filter", args->textureFilter, "texture lookups: bilinear or trilinear, as for render")
+      ->check(CLI::IsMember({"bilinear", "trilinear"}))
+      ->capture_default_str();
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 

@@ -7,6 +7,7 @@
 
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/render/camera.h"
+#include "raygrid/render/render_settings.h"
 #include "raygrid/render/tone_map.h"
 #include "raygrid/scene/scene_desc.h"
 
@@ -30,6 +31,7 @@ struct ViewerOptions {
   ToneMapping tone;               // exposure and tone curve of what the window shows
   std::string recordPath;         // append the camera to this file on every C (a camera path)
   std::string playPath;           // show each camera of this path in turn, each to completion
+  TextureFilter textureFilter = TextureFilter::Bilinear;
 };
 
 // Runs until the window is closed, Esc is pressed or the script quits. Returns the process

@@ -80,6 +80,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   m_settings.spp = std::clamp(options.spp, 1, kMaxSpp);
   m_settings.seed = options.seed;
   m_settings.threads = options.threads;
+  m_settings.textureFilter = options.textureFilter;
   m_gridRes = m_world.grid().resolution();
   m_gridCells = m_world.grid().cellCount();
   m_gridSeconds = m_world.grid().buildSeconds();
