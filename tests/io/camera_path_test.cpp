@@ -90,6 +90,16 @@ TEST(CameraPath, RenderWritesEveryFrameAsItsCameraAloneWould) {
   ASSERT_EQ(run(base + "-o " + (d / "single.png").string()), 0);
   EXPECT_EQ(bytes((d / "f000.png").string()), bytes((d / "single.png").string()));
   EXPECT_NE(bytes((d / "f000.png").string()), bytes((d / "f001.png").string()));
+  // One progress report over both frames: its total is every frame's samples, reached once.
+  const std::string log = (d / "progress.txt").string();
+  ASSERT_EQ(std::system((std::string(RAYGRID_BINARY) + " render " + scene + " --res 24x16 --spp 2 --camera-path " +
+                         path + " -o " + (d / "g%d.png").string() + " 2> " + log)
+                            .c_str()),
+            0);
+  const std::string progress = bytes(log);
+  EXPECT_NE(progress.find("of 1536 samples"), std::string::npos) << progress;  // 2 x 24 x 16 x 2
+  EXPECT_EQ(progress.find("of 768 samples"), std::string::npos) << progress;
+  EXPECT_EQ(progress.find("100%"), progress.rfind("100%")) << progress;
   // Without a frame number in the name nothing is rendered.
   EXPECT_NE(run(base + "--camera-path " + path + " -o " + (d / "same.png").string()), 0);
   EXPECT_FALSE(fs::exists(d / "same.png"));
