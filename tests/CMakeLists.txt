@@ -18,3 +18,6 @@ target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)
 
 # The mesh tests convert the real meshes with assimp's own exporter.
 target_link_libraries(mesh_reader_test PRIVATE assimp::assimp)
+
+# The Embree oracle compares with Embree through the bench's own loops (cli/bench_trace.h).
+target_link_libraries(embree_oracle_test PRIVATE raygrid_bench_cli)

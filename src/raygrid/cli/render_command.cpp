@@ -13,16 +13,20 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "raygrid/cli/aov_output.h"
+#include "raygrid/cli/camera_options.h"
 #include "raygrid/cli/commands.h"
+#include "raygrid/cli/depth_preview.h"
 #include "raygrid/cli/progress_reporter.h"
-#include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
+#include "raygrid/cli/tone_options.h"
 #include "raygrid/io/camera_path.h"
 #include "raygrid/io/image_io.h"
+#include "raygrid/render/aov.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/render/renderer.h"
 #include "raygrid/render/tone_map.h"
-#include "raygrid/scene/default_light.h"
 
 namespace raygrid {
 
@@ -31,31 +35,54 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSigint(int) { g_interrupted = true; }
 
-int runRender(const RenderOptions& opt) {
-  using Clock = std::chrono::steady_clock;
-  // A camera path renders one numbered image per camera; its output names are checked first.
-  const bool sequence = !opt.cameraPath.empty();
-  checkOutputPath(sequence ? framePath(opt.output, 0) : opt.output);
-  const auto t0 = Clock::now();
-  SceneDesc desc = loadScene(opt.scene, LoadOptions{parseDialect(opt.dialect), opt.nffCones});
-  const auto t1 = Clock::now();
-  if (!opt.quiet) {
-    for (const auto& w : desc.warnings) fmt::print(stderr, "{}\n", w);
-    if (!desc.dialectNote.empty()) fmt::print(stderr, "{}\n", desc.dialectNote);
-  }
-  const std::vector<CameraDesc> path = sequence ? readCameraPath(opt.cameraPath, desc.dialect) : std::vector<CameraDesc>{};
-  const bool lit = opt.defaultLight && addDefaultLight(desc);
-  if (!opt.quiet && lit) fmt::print(stderr, "{}\n", defaultLightNote(desc.sourcePath));
-  if (!opt.quiet && desc.lights.empty())
-    fmt::print(stderr, "{}: warning: the scene has no lights: the image shows only emission, ambient and background\n",
-               desc.sourcePath);
-  World world = World::build(desc, opt.gridSettings());
-  const auto t2 = Clock::now();
+struct RenderOptions {
+  SceneOptions scene;
+  RenderSettings settings;  // width and height from --res or the scene
+  std::string resolution;   // empty: the scene's own, else 512x512
+  std::string output = "out.png";
+  std::string aov = "color";
+  double aovMax = 0;  // the count at the top of the cells/tests colour map; 0: the image's max
+  bool srgb = false;
+  bool stats = false;
+  bool quiet = false;
+  CameraOverrides camera;  // --look-from, --look-at, --up, --fov, --aperture, --focus-distance
+  ToneMapping tone;        // --exposure, --tonemap
+  std::string cameraPath;  // --camera-path: one frame per camera, output names numbered
+};
 
-  RenderSettings settings = opt.settings(desc);
+// Everything that can be refused without reading the scene is refused before reading it.
+void checkBeforeLoading(const RenderOptions& opt) {
+  // A camera path renders one numbered image per camera; the first one's name stands for all.
+  const std::string output = opt.cameraPath.empty() ? opt.output : framePath(opt.output, 0);
+  checkCanCreate(output, "output image");
+  checkOutputPath(output);
+  checkSceneOptions(opt.scene);
+  if (!opt.resolution.empty()) {
+    const Resolution r = parseResolution(opt.resolution);
+    checkFilmFits(r.width, r.height);
+  }
+}
+
+int runRender(RenderOptions opt) {
+  checkBeforeLoading(opt);
+  LoadedWorld loaded = loadWorld(opt.scene, opt.quiet ? nullptr : stderr);
+  const SceneDesc& desc = loaded.desc;
+  const World& world = loaded.world;
+
+  RenderSettings& settings = opt.settings;
+  const Resolution res =
+      opt.resolution.empty() ? Resolution{desc.imageWidth, desc.imageHeight} : parseResolution(opt.resolution);
+  if (res.width > 0 && res.height > 0) {
+    settings.width = res.width;
+    settings.height = res.height;
+  }
+  settings.aov = parseAov(opt.aov).value_or(Aov::Color);
   checkFilmFits(settings.width, settings.height);
   Renderer renderer(world, settings);
-  const std::vector<CameraDesc> cameras = sequence ? path : std::vector<CameraDesc>{sceneCamera(desc, world)};
+  const bool sequence = !opt.cameraPath.empty();
+  const std::vector<CameraDesc> cameras =
+      sequence ? readCameraPath(opt.cameraPath, desc.dialect)
+               : std::vector<CameraDesc>{sceneCamera(desc, world.bounds(), double(settings.width) / settings.height)};
 
   g_interrupted = false;
   auto previous = std::signal(SIGINT, onSigint);
@@ -92,24 +119,34 @@ int runRender(const RenderOptions& opt) {
     renderer.wait();
     done = renderer.progress();
     renderSeconds += renderer.stats().seconds;
-    Image image = renderer.snapshot();
-    if (opt.aov == "color" && isEightBitFormat(opt.output)) toneMapImage(image, opt.tone);
     written = sequence ? framePath(opt.output, int(frame)) : opt.output;
-    saveImage(image, written, ImageWriteOptions{opt.srgb});
+
+    Image image =
+        isSingleRayAov(settings.aov) ? aovOutputImage(renderer, written, opt.aovMax, stderr) : renderer.snapshot();
+    // Exposure and the tone curve are for the colour's 8-bit outputs only: the AOVs' values and
+    // views are shown as they are.
+    if (settings.aov == Aov::Color && isEightBitImagePath(written)) toneMapImage(image, opt.tone);
+    // The colour map's values and the depth mapping are meant to be shown as they are: no second
+    // encoding.
+    ImageWriteOptions write{opt.srgb && !isCountAov(settings.aov)};
+    if (settings.aov == Aov::Depth && isEightBitImagePath(written)) {
+      const DepthRange range = mapDepthForDisplay(image);
+      write.srgb = false;
+      if (!opt.quiet) fmt::print(stderr, "{}\n", depthMappingNote(written, range));
+    }
+    saveImage(image, written, write);
     if (!done.finished) break;
   }
   std::signal(SIGINT, previous);
-  const bool finished = done.finished;
   progress.finish(overall(done, cameras.size() - 1));
 
   if (opt.stats) {
     // The render time is the renderer's own (from the first pass to the last), not the polling
     // loop's, whose 50 ms steps would blur short renders.
-    StatsTimes times{std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-                     renderSeconds};
+    StatsTimes times{loaded.loadSeconds, loaded.buildSeconds, renderSeconds};
     printStats(stderr, desc, world, renderer, times);
   }
-  if (!finished) {
+  if (!done.finished) {
     fmt::print(stderr, "raygrid: interrupted: wrote the partial image {} ({} of {} samples)\n", written,
                done.samplesDone, done.samplesTotal);
     return 130;
@@ -125,13 +162,27 @@ int runRender(const RenderOptions& opt) {
 void registerRenderCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("render", "render a scene file to an image (.png, .ppm, .pfm, .exr)");
   auto opt = std::make_shared<RenderOptions>();
-  addRenderOptions(*cmd, *opt);
-  cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->default_val("out.png");
-  cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve, after --exposure and --tonemap (default: values as written)");
+  opt->scene.shading = true;
+  addSceneOptions(*cmd, opt->scene);
+  addResolutionOption(*cmd, opt->resolution, "default the scene's own, else 512x512");
+  addShadingOptions(*cmd, opt->settings);
+  addCameraOptions(*cmd, opt->camera);
+  addToneOptions(*cmd, opt->tone);
+  cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->capture_default_str();
+  cmd->add_flag("--srgb", opt->srgb,
+                "encode 8-bit output with the sRGB curve, after --exposure and --tonemap (default: values as written)");
   cmd->add_option("--aov", opt->aov,
-                  "what to write: color, or depth (distance along each pixel-centre ray, inf for a miss)")
-      ->check(CLI::IsMember({"color", "depth"}))
-      ->default_val("color");
+                  "what to write: color; or, from one ray through each pixel's centre, depth (distance to the "
+                  "first hit, inf for a miss; in .png and .ppm mapped from white at the nearest hit to grey at the "
+                  "farthest), cells (grid cells visited), tests (primitives tested), normal, albedo (diffuse times "
+                  "texture) or prim (primitive id as a colour). PNG and PPM show cells and tests through the "
+                  "viridis colour map; their min, max and mean go to stderr")
+      ->check(CLI::IsMember(std::vector<std::string>(aovNames().begin(), aovNames().end())))
+      ->capture_default_str();
+  cmd->add_option("--aov-max", opt->aovMax,
+                  "the count shown as the colour map's top for --aov cells or tests (default: the image's max), "
+                  "so that renders can share a scale")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--camera-path", opt->cameraPath,
                   "render one frame per '#camera' line of FILE (as the viewer's C key prints them) to -o's %04d")
       ->check(CLI::ExistingFile);

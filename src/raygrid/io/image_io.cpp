@@ -258,11 +258,6 @@ Image decodeImage(const std::vector<unsigned char>& bytes, const std::string& pa
   return image;
 }
 
-bool isEightBitFormat(const std::string& path) {
-  const std::string ext = lowerExtension(path);
-  return ext == ".png" || ext == ".ppm";
-}
-
 void checkOutputPath(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".ppm" && ext != ".pfm" && ext != ".exr")
@@ -270,6 +265,11 @@ void checkOutputPath(const std::string& path) {
   const auto folder = std::filesystem::path(path).parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))
     fail(path, "the folder '" + folder.string() + "' does not exist");
+}
+
+bool isEightBitImagePath(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".png" || ext == ".ppm";
 }
 
 void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options) {

@@ -36,13 +36,13 @@ struct ImageWriteOptions {
 // never clobbered by a failure. Throws std::runtime_error on an unknown extension or I/O error.
 void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options = {});
 
-// Whether saveImage writes path as 8 bits a channel (.png, .ppm), the outputs that are tone
-// mapped, rather than as linear floats (.pfm, .exr).
-bool isEightBitFormat(const std::string& path);
-
 // Throws what saveImage would throw for an unsupported extension or a missing folder, so that a
 // command can refuse a bad output path before spending time on a render.
 void checkOutputPath(const std::string& path);
+
+// True for the 8-bit formats (.png, .ppm), the outputs that are tone mapped, false for the float
+// ones (.pfm, .exr) and the rest.
+bool isEightBitImagePath(const std::string& path);
 
 // Reads a PFM written by saveImage (for tests and regression references).
 Image loadPfm(const std::string& path);

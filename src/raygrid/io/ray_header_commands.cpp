@@ -61,23 +61,14 @@ void RayFileParser::onCamera(const RayCommand& cmd) {
     return;
   }
   const Vec3 dir = vec(v, 3), up = vec(v, 6);
-  const double ha = v[9];
   if (lengthSquared(dir) == 0) fail(kw, "the view direction is zero");
   if (lengthSquared(up) == 0) fail(kw, "the up vector is zero");
   if (length(cross(normalize(dir), normalize(up))) < 1e-9) fail(kw, "the up vector is parallel to the view direction");
-  if (ha <= 0) fail(kw, fmt::format("the angle ha must be positive (radians), got {}", ha));
-  // Princeton files give the half angle, JHU/UVA files the full one.
-  const double half = m_dialect == Dialect::Princeton ? ha : 0.5 * ha;
-  if (half >= 0.5 * std::numbers::pi)
-    fail(kw, fmt::format("the angle ha = {} is too wide: the {} dialect reads it as the {} vertical angle, and "
-                         "angles are in radians",
-                         ha, m_dialect == Dialect::Princeton ? "princeton" : "jhu",
-                         m_dialect == Dialect::Princeton ? "half" : "full"));
+  if (v[9] <= 0) fail(kw, fmt::format("the angle ha must be positive (radians), got {}", v[9]));
   m_scene.hasCamera = true;
   m_scene.camera.eye = vec(v, 0);
   m_scene.camera.dir = normalize(dir);
   m_scene.camera.up = normalize(up);
-  m_scene.camera.halfAngle = half;
   if (v.size() == 12) {  // the thin-lens extension: lens radius and focus distance
     if (v[10] < 0) fail(kw, fmt::format("the lens radius must not be negative, got {}", v[10]));
     if (v[11] <= 0) fail(kw, fmt::format("the focus distance must be positive, got {}", v[11]));
@@ -85,6 +76,22 @@ void RayFileParser::onCamera(const RayCommand& cmd) {
     m_scene.camera.focusDistance = v[11];
   }
   m_cameraAt = locate(kw);
+  m_cameraCommand = &cmd;
+  // A guessed dialect may still be settled by an included file: the angle is read then.
+  if (!m_dialectGuessed) setCameraAngle(cmd);
+}
+
+void RayFileParser::setCameraAngle(const RayCommand& cmd) {
+  const RayToken& kw = keywordOf(cmd);
+  const double ha = number(arg(cmd, 9));
+  // Princeton files give the half angle, JHU/UVA files the full one.
+  const double half = m_dialect == Dialect::Princeton ? ha : 0.5 * ha;
+  if (half >= 0.5 * std::numbers::pi)
+    fail(kw, fmt::format("the angle ha = {} is too wide: the {} dialect reads it as the {} vertical angle, and "
+                         "angles are in radians",
+                         ha, m_dialect == Dialect::Princeton ? "princeton" : "jhu",
+                         m_dialect == Dialect::Princeton ? "half" : "full"));
+  m_scene.camera.halfAngle = half;
 }
 
 void RayFileParser::onBackground(const RayCommand& cmd) {
@@ -310,7 +317,7 @@ void RayFileParser::onRayFile(const RayCommand& cmd) {
   m_state.openFiles.push_back(canonical);
   m_state.openNames.push_back(path);
   m_state.includedFrom.push_back(locate(kw));
-  RayFileParser child(m_state, path, m_dialect, false);
+  RayFileParser child(m_state, path, m_dialectGuessed ? Dialect::Auto : m_dialect, false);
   child.parse();
   m_state.includedFrom.pop_back();
   m_state.openNames.pop_back();

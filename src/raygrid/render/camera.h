@@ -8,6 +8,7 @@
 #include "raygrid/math/random.h"
 #include "raygrid/math/ray.h"
 #include "raygrid/math/sampling.h"
+#include "raygrid/scene/framing_view.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -72,8 +73,12 @@ struct CameraOverrides {
 // view outside (0, 180) degrees or a negative aperture or focus distance.
 CameraDesc applyCameraOverrides(CameraDesc camera, const CameraOverrides& overrides, const Box& sceneBounds);
 
-// A camera that frames a box: looks along -z from in front of it, with the box filling the
-// vertical field of view (used when a scene has no #camera).
-CameraDesc frameBox(const Box& box, double halfAngle = 0.5);
+// view (its direction, up and angle) moved back from box's centre until the box's bounding
+// sphere fits the narrower of the two fields of view of an image width/height = aspect.
+CameraDesc frameBox(const Box& box, const CameraDesc& view = threeQuarterView(), double aspect = 1.0);
+
+// The scene's own camera, or the framing camera of a scene without one: framingView(scene)
+// fitted to bounds (the world's, planes left out).
+CameraDesc sceneCamera(const SceneDesc& scene, const Box& bounds, double aspect = 1.0);
 
 }  // namespace raygrid

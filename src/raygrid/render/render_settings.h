@@ -1,12 +1,16 @@
 // Everything that controls a render besides the scene and the camera.
-// Defaults are the seed's: 16 jittered samples per pixel, Gaussian weights, depth 5.
+// Defaults: 16 jittered samples per pixel, Gaussian weights, depth 5.
 #pragma once
 
 #include <cstdint>
 
 namespace raygrid {
 
-enum class Aov : std::uint8_t { Color, Depth };
+// What a render writes: the shaded colour, or one of the outputs of render/aov.h.
+enum class Aov : std::uint8_t { Color, Depth, Cells, Tests, Normal, Albedo, Prim };
+
+// The most samples per pixel a render or the viewer's ] key may ask for.
+constexpr int kMaxSpp = 1 << 20;
 
 // How textures are looked up: bilinear in the image as stored, or trilinear in its mip map over
 // the pixel's footprint (shader.cpp, docs/rendering.md "Textures").

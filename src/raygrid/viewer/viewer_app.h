@@ -26,6 +26,9 @@ struct SDL_KeyboardEvent;
 
 namespace raygrid {
 
+// loadInputScript, with every key name checked against SDL's (std::runtime_error "file:line").
+std::vector<ScriptEvent> loadViewerScript(const std::string& path);
+
 // 950, 12.3k, 4.56M, 1.20G: compact counts for the status line.
 std::string humanCountText(double v);
 
@@ -67,6 +70,9 @@ class ViewerApp {
   void showMessage(const std::string& text, double forMs = 3000);
   void viewChanged() { m_restartPending = true; }
   std::string gridText() const;
+  void cycleMap();  // M: colour, cells, tests, normal (viewer_maps.cpp)
+  // The film as shown: the colour, or the map's 8-bit view; sets m_mapLegend.
+  Image shownImage();
   void playNextCamera();
 
   ViewerOptions m_options;
@@ -101,6 +107,7 @@ class ViewerApp {
   double m_lastSamplesMs = 0;
   double m_lastStatusPrintMs = -1e9;
   std::string m_message;
+  std::string m_mapLegend;  // the counts' range while a count map is shown
   double m_messageUntilMs = 0;
   int m_saves = 0;
   GridResolution m_gridRes;
