@@ -21,7 +21,7 @@ else()
   target_include_directories(raygrid BEFORE PUBLIC ${PROJECT_SOURCE_DIR}/src/serial_tbb)
 endif()
 target_link_libraries(raygrid PUBLIC fmt::fmt Threads::Threads
-                      PRIVATE PkgConfig::STB PkgConfig::LZMA PNG::PNG tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+                      PRIVATE PkgConfig::STB PkgConfig::LZMA PNG::PNG tinyobjloader::tinyobjloader OpenEXR::OpenEXR assimp::assimp)
 
 # The Embree peer (peer/): Embree 3 holding a World's geometry, which `raygrid bench` times raygrid
 # against and the oracle tests compare with. Only they link it: the core library knows no Embree.

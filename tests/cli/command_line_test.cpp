@@ -56,7 +56,9 @@ TEST(CommandLine, RenderAndViewShareEveryShadingOption) {
   const std::string view = runRaygrid(dir, "view --help").out;
   for (const char* option : {"--spp", "--seed", "--threads", "--max-depth", "--light-radius", "--gloss",
                              "--shadow-rays", "--glossy-rays", "--dialect", "--lenient", "--nff-cones", "--grid",
-                             "--grid-lambda", "--grid-nested", "--grid-memory", "--no-default-light"}) {
+                             "--grid-lambda", "--grid-nested", "--grid-memory", "--no-default-light",
+                             "--texture-filter", "--look-from", "--look-at", "--up", "--fov", "--aperture",
+                             "--focus-distance", "--exposure", "--tonemap"}) {
     const std::string line = helpLine(render, option);
     EXPECT_FALSE(line.empty()) << "render lacks " << option;
     EXPECT_EQ(line, helpLine(view, option)) << option;
@@ -66,6 +68,7 @@ TEST(CommandLine, RenderAndViewShareEveryShadingOption) {
   EXPECT_NE(helpLine(render, "--max-depth").find("[0 - 255]"), std::string::npos) << helpLine(render, "--max-depth");
   // view --help names every format it reads.
   EXPECT_NE(view.find(".nff.xz"), std::string::npos) << view;
+  EXPECT_NE(view.find(".gltf"), std::string::npos) << view;
 }
 
 TEST(CommandLine, RenderAndViewRefuseTheSameOutOfRangeValues) {

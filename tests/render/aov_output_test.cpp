@@ -1,6 +1,6 @@
 // 'render --aov' end to end: counts in PFM as numbers, the same counts in PNG through the colour
 // map (its ends on the image's smallest and largest counts, or on --aov-max), their range on
-// stderr, and the same bytes for any thread count.
+// stderr, the same bytes for any thread count, and no exposure or tone curve on any of them.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -107,6 +107,23 @@ TEST(AovOutput, EveryAovWritesTheSameBytesForOneAndTwoThreads) {
       ASSERT_EQ(render(dir, aov, dir.path / ("one" + ext), "--threads 1", err), 0) << err;
       ASSERT_EQ(render(dir, aov, dir.path / ("two" + ext), "--threads 2", err), 0) << err;
       EXPECT_EQ(readFile(dir.path / ("one" + ext)), readFile(dir.path / ("two" + ext))) << aov << ext;
+    }
+  }
+}
+
+TEST(AovOutput, ExposureAndToneCurveLeaveEveryAovAsItIs) {
+  TempDir dir;
+  const std::string tone = "--exposure 2 --tonemap reinhard --spp 1";
+  std::string err;
+  // The options do change the colour's PNG, so an AOV that stays the same was spared them.
+  ASSERT_EQ(render(dir, "color", dir.path / "plain.png", "--spp 1", err), 0) << err;
+  ASSERT_EQ(render(dir, "color", dir.path / "toned.png", tone, err), 0) << err;
+  EXPECT_NE(readFile(dir.path / "plain.png"), readFile(dir.path / "toned.png"));
+  for (const std::string aov : {"cells", "tests", "normal", "albedo", "prim", "depth"}) {
+    for (const std::string ext : {".png", ".pfm"}) {
+      ASSERT_EQ(render(dir, aov, dir.path / ("plain" + ext), "--spp 1", err), 0) << err;
+      ASSERT_EQ(render(dir, aov, dir.path / ("toned" + ext), tone, err), 0) << err;
+      EXPECT_EQ(readFile(dir.path / ("plain" + ext)), readFile(dir.path / ("toned" + ext))) << aov << ext;
     }
   }
 }

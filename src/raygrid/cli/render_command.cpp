@@ -4,7 +4,6 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
-#include <iterator>
 #include <new>
 #include <stdexcept>
 #include <thread>
@@ -15,16 +14,20 @@
 #include <CLI/CLI.hpp>
 
 #include "raygrid/cli/aov_output.h"
+#include "raygrid/cli/camera_options.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/depth_preview.h"
 #include "raygrid/cli/progress_reporter.h"
 #include "raygrid/cli/render_across_ranks.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
+#include "raygrid/cli/tone_options.h"
+#include "raygrid/io/camera_path.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/render/aov.h"
 #include "raygrid/render/camera.h"
 #include "raygrid/render/renderer.h"
+#include "raygrid/render/tone_map.h"
 
 namespace raygrid {
 
@@ -36,7 +39,6 @@ std::atomic<int> g_interrupted{0};
 extern "C" void onInterrupt(int signal) { g_interrupted = signal; }
 constexpr int kInterruptSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
-
 int runRender(const RenderOptions& opt) {
   if (const int ranks = launchedRankCount(); ranks > 1) return renderAcrossRanks(opt, ranks);
   checkBeforeLoading(opt);
@@ -46,8 +48,10 @@ int runRender(const RenderOptions& opt) {
 
   const RenderSettings settings = renderSettingsFor(opt, desc);
   Renderer renderer(world, settings);
-  const Camera camera(sceneCamera(desc, world.bounds(), double(settings.width) / settings.height), settings.width,
-                      settings.height);
+  const bool sequence = !opt.cameraPath.empty();
+  const std::vector<CameraDesc> cameras =
+      sequence ? readCameraPath(opt.cameraPath, desc.dialect)
+               : std::vector<CameraDesc>{sceneCamera(desc, world.bounds(), double(settings.width) / settings.height)};
 
   g_interrupted = 0;
   void (*previous[std::size(kInterruptSignals)])(int);
@@ -56,47 +60,73 @@ int runRender(const RenderOptions& opt) {
   ProgressReporter progress(
       opt.quiet ? ProgressReporter::Mode::Silent
                 : (isatty(fileno(stderr)) ? ProgressReporter::Mode::Bar : ProgressReporter::Mode::Lines));
-  renderer.start(camera);
-  while (true) {
-    const RenderProgress p = renderer.progress();
-    progress.update(p);
-    if (p.finished) break;
-    if (g_interrupted != 0) {
-      renderer.stop();
-      break;
+  // One bar over every frame: each frame's progress is added to the frames already done.
+  auto overall = [&](RenderProgress p, std::size_t frame) {
+    const std::uint64_t perFrame = p.samplesTotal;
+    p.samplesDone += perFrame * frame;
+    p.samplesTotal = perFrame * cameras.size();
+    p.passesDone += p.passesTotal * int(frame);
+    p.passesTotal *= int(cameras.size());
+    p.finished = p.finished && frame + 1 == cameras.size();
+    return p;
+  };
+  RenderProgress done;
+  std::string written;
+  double renderSeconds = 0;
+  for (std::size_t frame = 0; frame < cameras.size(); ++frame) {
+    const Camera camera(applyCameraOverrides(cameras[frame], opt.camera, world.bounds()), settings.width,
+                        settings.height);
+    renderer.start(camera);
+    while (true) {
+      const RenderProgress p = renderer.progress();
+      progress.update(overall(p, frame));
+      if (p.finished) break;
+      if (g_interrupted != 0) {
+        renderer.stop();
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  renderer.wait();
-  for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i) std::signal(kInterruptSignals[i], previous[i]);
-  const RenderProgress done = renderer.progress();
-  progress.finish(done);
+    renderer.wait();
+    done = renderer.progress();
+    renderSeconds += renderer.stats().seconds;
+    written = sequence ? framePath(opt.output, int(frame)) : opt.output;
 
-  Image image = isSingleRayAov(settings.aov) ? aovOutputImage(renderer, opt.output, opt.aovMax, stderr)
-                                             : renderer.snapshot();
-  // The colour map's values and the depth mapping are meant to be shown as they are: no second
-  // encoding.
-  ImageWriteOptions write{opt.srgb && !isCountAov(settings.aov)};
-  if (settings.aov == Aov::Depth && isEightBitImagePath(opt.output)) {
-    const DepthRange range = mapDepthForDisplay(image);
-    write.srgb = false;
-    if (!opt.quiet) fmt::print(stderr, "{}\n", depthMappingNote(opt.output, range));
+    Image image =
+        isSingleRayAov(settings.aov) ? aovOutputImage(renderer, written, opt.aovMax, stderr) : renderer.snapshot();
+    // Exposure and the tone curve are for the colour's 8-bit outputs only: the AOVs' values and
+    // views are shown as they are.
+    if (settings.aov == Aov::Color && isEightBitImagePath(written)) toneMapImage(image, opt.tone);
+    // The colour map's values and the depth mapping are meant to be shown as they are: no second
+    // encoding.
+    ImageWriteOptions write{opt.srgb && !isCountAov(settings.aov)};
+    if (settings.aov == Aov::Depth && isEightBitImagePath(written)) {
+      const DepthRange range = mapDepthForDisplay(image);
+      write.srgb = false;
+      if (!opt.quiet) fmt::print(stderr, "{}\n", depthMappingNote(written, range));
+    }
+    saveImage(image, written, write);
+    if (!done.finished) break;
   }
-  saveImage(image, opt.output, write);
+  for (std::size_t i = 0; i < std::size(kInterruptSignals); ++i) std::signal(kInterruptSignals[i], previous[i]);
+  progress.finish(overall(done, cameras.size() - 1));
+
   if (opt.stats) {
     // The render time is the renderer's own (from the first pass to the last), not the polling
     // loop's, whose 50 ms steps would blur short renders.
-    StatsTimes times{loaded.loadSeconds, loaded.buildSeconds, renderer.stats().seconds};
+    StatsTimes times{loaded.loadSeconds, loaded.buildSeconds, renderSeconds};
     printStats(stderr, desc, world, renderer, times);
   }
   if (!done.finished) {
     const int signal = g_interrupted.load();
     const char* name = signal == SIGTERM ? "SIGTERM" : (signal == SIGHUP ? "SIGHUP" : "SIGINT");
-    fmt::print(stderr, "raygrid: interrupted by {}: wrote the partial image {} ({} of {} samples)\n", name, opt.output,
+    fmt::print(stderr, "raygrid: interrupted by {}: wrote the partial image {} ({} of {} samples)\n", name, written,
                done.samplesDone, done.samplesTotal);
     return 128 + (signal != 0 ? signal : SIGINT);
   }
-  if (!opt.quiet) fmt::print(stderr, "wrote {}\n", opt.output);
+  if (!opt.quiet)
+    fmt::print(stderr, "wrote {}{}\n", written,
+               sequence ? fmt::format(" (the last of {} frames)", cameras.size()) : std::string());
   return 0;
 }
 
@@ -109,8 +139,11 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
   addSceneOptions(*cmd, opt->scene);
   addResolutionOption(*cmd, opt->resolution, "default the scene's own, else 512x512");
   addShadingOptions(*cmd, opt->settings);
+  addCameraOptions(*cmd, opt->camera);
+  addToneOptions(*cmd, opt->tone);
   cmd->add_option("-o,--output", opt->output, "output image; the extension picks the format")->capture_default_str();
-  cmd->add_flag("--srgb", opt->srgb, "encode 8-bit output with the sRGB curve (default: values as written)");
+  cmd->add_flag("--srgb", opt->srgb,
+                "encode 8-bit output with the sRGB curve, after --exposure and --tonemap (default: values as written)");
   cmd->add_option("--aov", opt->aov,
                   "what to write: color; or, from one ray through each pixel's centre, depth (distance to the "
                   "first hit, inf for a miss; in .png and .ppm mapped from white at the nearest hit to grey at the "
@@ -123,6 +156,9 @@ void registerRenderCommand(CLI::App& app, int& exitCode) {
                   "the count shown as the colour map's top for --aov cells or tests (default: the image's max), "
                   "so that renders can share a scale")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--camera-path", opt->cameraPath,
+                  "render one frame per '#camera' line of FILE (as the viewer's C key prints them) to -o's %04d")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--stats", opt->stats, "print times, rays by kind, grid and memory statistics");
   cmd->add_flag("-q,--quiet", opt->quiet, "no progress or warnings on stderr");
   cmd->callback([opt, &exitCode] {

@@ -36,7 +36,9 @@ GridSettings SceneOptions::gridSettings() const {
 }
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt) {
-  cmd.add_option("scene", opt.path, "scene file (.ray, .nff, .nff.xz, .obj)")->required()->check(CLI::ExistingFile);
+  cmd.add_option("scene", opt.path, "scene file (.ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd.add_option("--dialect", opt.dialect, ".ray conventions: auto, princeton, or jhu (uva is the same as jhu)")
       ->check(CLI::IsMember({"auto", "princeton", "jhu", "uva"}))
       ->capture_default_str();
@@ -107,6 +109,13 @@ void addShadingOptions(CLI::App& cmd, RenderSettings& s) {
          "on: eye rays of 4x2 pixels and their shadow rays traced 8 at a time; off: one at a time (the same image)")
       ->check(CLI::IsMember({"on", "off"}))
       ->default_str(s.packets ? "on" : "off");
+  cmd.add_option_function<std::string>(
+         "--texture-filter",
+         [&s](const std::string& name) {
+           s.textureFilter = name == "trilinear" ? TextureFilter::Trilinear : TextureFilter::Bilinear;
+         },
+         "texture lookups: bilinear (unfiltered, the default) or trilinear (mip-mapped over the pixel's footprint)")
+      ->check(CLI::IsMember({"bilinear", "trilinear"}));
 }
 
 void addResolutionOption(CLI::App& cmd, std::string& resolution, const std::string& meaning) {

@@ -7,7 +7,9 @@
 
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/io/scene_loader.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/render/render_settings.h"
+#include "raygrid/render/tone_map.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace CLI {
@@ -46,6 +48,9 @@ struct RenderOptions {
   bool srgb = false;
   bool stats = false;
   bool quiet = false;
+  CameraOverrides camera;  // --look-from, --look-at, --up, --fov, --aperture, --focus-distance
+  ToneMapping tone;        // --exposure, --tonemap
+  std::string cameraPath;  // --camera-path: one frame per camera, output names numbered
 };
 
 // The scene argument, --dialect, --nff-cones, --lenient, the grid options, and for a subcommand
@@ -53,7 +58,7 @@ struct RenderOptions {
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
 
 // --spp, --seed, --threads, --max-depth, --light-radius, --gloss, --shadow-rays, --glossy-rays,
-// --packets, bound to the settings' own fields and defaulting to their initial values.
+// --packets, --texture-filter, bound to the settings' own fields and defaulting to their initial values.
 void addShadingOptions(CLI::App& cmd, RenderSettings& settings);
 
 // --res, bound to text parsed later by parseResolution (scene_setup.h).

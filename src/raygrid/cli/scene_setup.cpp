@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "raygrid/io/camera_path.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/aov.h"
@@ -118,8 +119,10 @@ LoadedWorld loadWorld(const SceneOptions& opt, std::FILE* messages, const std::f
 }
 
 void checkBeforeLoading(const RenderOptions& opt) {
-  checkCanCreate(opt.output, "output image");
-  checkOutputPath(opt.output);
+  // A camera path renders one numbered image per camera; the first one's name stands for all.
+  const std::string output = opt.cameraPath.empty() ? opt.output : framePath(opt.output, 0);
+  checkCanCreate(output, "output image");
+  checkOutputPath(output);
   checkSceneOptions(opt.scene);
   if (!opt.resolution.empty()) {
     const Resolution r = parseResolution(opt.resolution);

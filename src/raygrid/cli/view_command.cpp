@@ -7,9 +7,11 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "raygrid/cli/camera_options.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/render_options.h"
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/cli/tone_options.h"
 
 #ifdef RAYGRID_HAVE_VIEWER
 #include "raygrid/viewer/viewer.h"
@@ -27,6 +29,9 @@ struct ViewArgs {
   int refreshMs = 100;
   std::string script;
   std::string dumpDir;
+  CameraOverrides camera;            // --look-from, --look-at, --up, --fov, --aperture, --focus-distance
+  ToneMapping tone;                  // --exposure, --tonemap
+  std::string recordPath, playPath;  // --record, --play
 };
 
 int runView(ViewArgs a) {
@@ -39,6 +44,7 @@ int runView(ViewArgs a) {
     checkFilmFits(res.width, res.height);
     checkSceneOptions(a.scene);
     if (!a.dumpDir.empty()) checkCanCreateFolder(a.dumpDir, "--dump-frames");
+    if (!a.recordPath.empty()) checkCanCreate(a.recordPath, "--record");
   } catch (const std::exception& e) {
     fmt::print(stderr, "raygrid view: {}\n", e.what());
     return 1;
@@ -63,6 +69,10 @@ int runView(ViewArgs a) {
   o.refreshMs = a.refreshMs;
   o.scriptPath = a.script;
   o.dumpDir = a.dumpDir;
+  o.camera = a.camera;
+  o.tone = a.tone;
+  o.recordPath = a.recordPath;
+  o.playPath = a.playPath;
   try {
     o.grid = a.scene.gridSettings();
     LoadedWorld loaded = loadWorld(a.scene, stderr);
@@ -94,6 +104,12 @@ void registerViewCommand(CLI::App& app, int& exitCode) {
   addShadingOptions(*cmd, args->settings);
   cmd->add_option("--script", args->script, "replay timed input events from FILE (see docs/viewer.md)");
   cmd->add_option("--dump-frames", args->dumpDir, "write every displayed frame as PNG into DIR, with index.tsv");
+  addCameraOptions(*cmd, args->camera);
+  addToneOptions(*cmd, args->tone);
+  cmd->add_option("--record", args->recordPath,
+                  "append a '#camera' line to FILE on every C: a camera path for render --camera-path and --play");
+  cmd->add_option("--play", args->playPath, "show each camera of a camera path in turn, each once it is complete")
+      ->check(CLI::ExistingFile);
   cmd->callback([args, &exitCode] { exitCode = runView(*args); });
 }
 

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "raygrid/scene/image.h"
 #include "raygrid/scene/texture_image.h"
@@ -38,6 +39,11 @@ TextureImage loadTexture(const std::string& path, std::uint64_t& budgetLeft);
 // Takes bytes from budgetLeft, or throws std::runtime_error naming path when they are not left.
 void takeTextureBytes(std::uint64_t bytes, std::uint64_t& budgetLeft, const std::string& path);
 
+// The same for an image file's bytes already in memory (a texture embedded in a .glb); path
+// only names it in messages.
+TextureImage decodeTexture(const std::vector<unsigned char>& bytes, const std::string& path,
+                           std::uint64_t& budgetLeft);
+
 // The same image as linear Colors (no budget but kMaxImagePixels).
 Image loadImage(const std::string& path);
 
@@ -54,7 +60,8 @@ void saveImage(const Image& image, const std::string& path, const ImageWriteOpti
 // command can refuse a bad output path before spending time on a render.
 void checkOutputPath(const std::string& path);
 
-// True for the 8-bit formats (.png, .ppm), false for the float ones (.pfm, .exr) and the rest.
+// True for the 8-bit formats (.png, .ppm), the outputs that are tone mapped, false for the float
+// ones (.pfm, .exr) and the rest.
 bool isEightBitImagePath(const std::string& path);
 
 // Reads a PFM written by saveImage (for tests and regression references).

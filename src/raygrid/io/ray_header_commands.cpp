@@ -51,7 +51,8 @@ std::string materialName(std::string_view token) {
 
 void RayFileParser::onCamera(const RayCommand& cmd) {
   const auto& v = numbers(cmd);
-  expectCount(cmd, 10, "px py pz dx dy dz ux uy uz ha");
+  if (v.size() != 10 && v.size() != 12)
+    failCount(cmd, "10 numbers (px py pz dx dy dz ux uy uz ha), or 12 with a lens (... ha radius focus)");
   const RayToken& kw = keywordOf(cmd);
   if (!m_topLevel) {
     warn(kw, "ignored in an included file (only the top file's camera counts)");
@@ -70,6 +71,12 @@ void RayFileParser::onCamera(const RayCommand& cmd) {
   m_scene.camera.eye = vec(v, 0);
   m_scene.camera.dir = normalize(dir);
   m_scene.camera.up = normalize(up);
+  if (v.size() == 12) {  // the thin-lens extension: lens radius and focus distance
+    if (v[10] < 0) fail(kw, fmt::format("the lens radius must not be negative, got {}", v[10]));
+    if (v[11] <= 0) fail(kw, fmt::format("the focus distance must be positive, got {}", v[11]));
+    m_scene.camera.lensRadius = v[10];
+    m_scene.camera.focusDistance = v[11];
+  }
   m_cameraAt = locate(kw);
   // A guessed dialect may still be settled by an included file: the angle is read then. The
   // lexer keeps only the current command, so what that needs is kept here.
@@ -300,6 +307,7 @@ void RayFileParser::onVertex(const RayCommand& cmd) {
 }
 
 void RayFileParser::onRayFile(const RayCommand& cmd) {
+  if (cmd.argCount >= 1 && isMeshPath(arg(cmd, 0).text)) return onMeshFile(cmd);
   const RayToken& kw = keywordOf(cmd);
   const RayToken& name = singleWord(cmd, "path");
   const std::string path = resolvePath(name);

@@ -12,6 +12,10 @@ enum class Aov : std::uint8_t { Color, Depth, Cells, Tests, Normal, Albedo, Prim
 // The most samples per pixel a render or the viewer's ] key may ask for.
 constexpr int kMaxSpp = 1 << 20;
 
+// How textures are looked up: bilinear in the image as stored, or trilinear in its mip map over
+// the pixel's footprint (shader.cpp, docs/rendering.md "Textures").
+enum class TextureFilter : std::uint8_t { Bilinear, Trilinear };
+
 struct RenderSettings {
   int width = 512, height = 512;
   int spp = 16;  // samples per pixel
@@ -39,6 +43,7 @@ struct RenderSettings {
   // a time. Off by default: on the scenes measured it costs 0-12 % more instructions
   // (docs/performance.md, "Real time").
   bool packets = false;
+  TextureFilter textureFilter = TextureFilter::Bilinear;  // as the stored reference images were made
 };
 
 }  // namespace raygrid

@@ -167,7 +167,7 @@ void Renderer::runPasses() {
     RenderStats stats;
   };
   std::vector<WorkerStats> perWorker(static_cast<std::size_t>(workers));
-  const Shader shader(*m_world, m_settings);
+  const Shader shader(*m_world, m_settings, pixelFootprint(m_camera, spp));
   // Workers take tiles from a shared counter; a pass ends when all have joined, so every
   // pixel's sums are added in sample order whatever thread renders it: the image does not
   // depend on the thread count. Plain threads keep every synchronization visible to TSan.
@@ -332,7 +332,9 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
       offset = filter.offset(stratified2D(stratum, spp, eye.rng.uniform(0), eye.rng.uniform(1)));
     }
     fw = spp > 1 ? filter.weight(offset) : 1.0;
-    eye.ray = camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
+    eye.ray = camera.hasLens() ? camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y,
+                                            lensSample(eye.rng, std::uint32_t(s), spp, eye.pixelKey))
+                               : camera.ray(x + 0.5 + offset.x, y + 0.5 + offset.y);
     eye.weight = Color(fw);
     eye.kind = RayKind::Eye;
     return eye;

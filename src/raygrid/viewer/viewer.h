@@ -7,7 +7,9 @@
 
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/world.h"
+#include "raygrid/render/camera.h"
 #include "raygrid/render/render_settings.h"
+#include "raygrid/render/tone_map.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -20,6 +22,10 @@ struct ViewerOptions {
   GridSettings grid;              // the densities and memory limit the G key's rebuilds keep
   std::string scriptPath;         // timed input events to replay (see input_script.h)
   std::string dumpDir;            // write every displayed frame here (see frame_dump.h)
+  CameraOverrides camera;         // the command line's changes to the scene's camera
+  ToneMapping tone;               // exposure and tone curve of what the window shows
+  std::string recordPath;         // append the camera to this file on every C (a camera path)
+  std::string playPath;           // show each camera of this path in turn, each to completion
 };
 
 // The SDL video subsystem on a display that shows windows. open() refuses SDL's headless

@@ -9,6 +9,7 @@
 #include <SDL.h>
 #include <fmt/format.h>
 
+#include "raygrid/io/camera_path.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/render/camera.h"
 
@@ -77,7 +78,15 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   m_settings.width = std::max(m_settings.width, 1);
   m_settings.height = std::max(m_settings.height, 1);
   m_settings.spp = std::clamp(m_settings.spp, 1, kMaxSpp);
-  const CameraDesc home = sceneCamera(m_scene, bounds, double(m_settings.width) / m_settings.height);
+  if (!options.playPath.empty()) m_playback = readCameraPath(options.playPath, m_scene.dialect);
+  const CameraDesc start = !m_playback.empty()
+                               ? m_playback[m_played++]
+                               : sceneCamera(m_scene, bounds, double(m_settings.width) / m_settings.height);
+  const CameraDesc home = applyCameraOverrides(start, options.camera, bounds);
+  if (!options.recordPath.empty()) {
+    m_record.open(options.recordPath, std::ios::app);
+    if (!m_record) throw std::runtime_error(fmt::format("cannot open '{}' to record the camera path", options.recordPath));
+  }
   m_controller = CameraController(home, bounds);
   m_settings.previewPasses = true;  // a coarse picture first, of the colour or of the map
   m_gridRes = m_world.grid().resolution();
@@ -425,12 +434,23 @@ void ViewerApp::finishGridRebuild() {
   }
 }
 
-void ViewerApp::printCamera() const {
+void ViewerApp::playNextCamera() {
+  if (m_played >= m_playback.size()) return;
+  m_controller = CameraController(applyCameraOverrides(m_playback[m_played++], m_options.camera, m_world.bounds()),
+                                  m_world.bounds());
+  viewChanged();
+}
+
+void ViewerApp::printCamera() {
   const CameraDesc c = m_controller.camera();
   // The file's own convention, so that the line can be pasted back into the scene.
   const double ha = m_scene.dialect == Dialect::Jhu ? 2 * c.halfAngle : c.halfAngle;
-  fmt::print("#camera {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g}\n", c.eye.x, c.eye.y,
-             c.eye.z, c.dir.x, c.dir.y, c.dir.z, c.up.x, c.up.y, c.up.z, ha);
+  const std::string line =
+      fmt::format("#camera {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g} {:.6g} {:.6g}  {:.6g}{}\n", c.eye.x,
+                  c.eye.y, c.eye.z, c.dir.x, c.dir.y, c.dir.z, c.up.x, c.up.y, c.up.z, ha,
+                  c.lensRadius > 0 ? fmt::format("  {:.6g} {:.6g}", c.lensRadius, c.focusDistance) : std::string());
+  fmt::print("{}", line);
+  if (m_record.is_open()) m_record << line << std::flush;
   std::fflush(stdout);
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <fstream>
 #include <future>
 #include <memory>
 #include <string>
@@ -66,7 +67,7 @@ class ViewerApp {
   void finishGridRebuild();
   void changeSpp(bool more);
   void togglePause();
-  void printCamera() const;
+  void printCamera();
   void saveFilm();
   void showMessage(const std::string& text, double forMs = 3000);
   void viewChanged() { m_restartPending = true; }
@@ -74,6 +75,7 @@ class ViewerApp {
   void cycleMap();  // M: colour, cells, tests, normal (viewer_maps.cpp)
   // The picture kept in m_shown as shown: the colour, or the map's 8-bit view; sets m_mapLegend.
   Image shownImage();
+  void playNextCamera();
 
   ViewerOptions m_options;
   SceneDesc m_scene;
@@ -122,6 +124,9 @@ class ViewerApp {
   GridResolution m_rebuildTarget;
   int m_queuedGridSteps = 0;  // G (+1) and Shift-G (−1) pressed during a rebuild
   double m_firstCompleteMs = -1;
+  std::vector<CameraDesc> m_playback;  // --play: the path's cameras; m_played of them shown
+  std::size_t m_played = 0;
+  std::ofstream m_record;  // --record
   // Last: a pending rebuild is waited for before the world and renderer go away.
   std::future<RebuildResult> m_rebuild;
 };

@@ -1,7 +1,8 @@
-// ViewerApp's maps (M): the shaded colour, or the cells, tests or normal AOV drawn as
-// `render --aov` draws them in 8 bits, with the counts' legend in the status bar.
+// ViewerApp's maps (M): the shaded colour through --exposure and --tonemap, or the cells, tests or
+// normal AOV drawn as `render --aov` draws them in 8 bits, with the counts' legend in the status bar.
 #include "raygrid/render/aov.h"
 #include "raygrid/render/aov_heatmap.h"
+#include "raygrid/render/tone_map.h"
 #include "raygrid/viewer/viewer_app.h"
 
 namespace raygrid {
@@ -25,7 +26,12 @@ Image ViewerApp::shownImage() {
   const Image& film = m_shown;
   const Aov aov = m_shownAov;  // what the picture holds, which may be the previous view's
   m_mapLegend.clear();
-  if (!isSingleRayAov(aov)) return film;
+  if (!isSingleRayAov(aov)) {
+    // Exposure and the tone curve are the colour's: the maps are shown as render writes them.
+    Image shown = film;
+    toneMapImage(shown, m_options.tone);
+    return shown;
+  }
   double top = 0;
   if (isCountAov(aov)) {
     // A picture is whole (coarse blocks where no sample is yet): every pixel counts.
