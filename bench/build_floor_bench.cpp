@@ -116,9 +116,8 @@ std::size_t floorBuild(const FlatGrid& g, const Prims& tris) {
   std::unique_ptr<std::uint32_t[]> refs(new std::uint32_t[std::max<std::uint32_t>(total, 1)]);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tris.size(), 4096), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
-      forEachCell(g, tris.box(i), [&](std::size_t c) {
-        refs[count[c].fetch_add(1, std::memory_order_relaxed)] = std::uint32_t(i);
-      });
+      forEachCell(g, tris.box(i),
+                  [&](std::size_t c) { refs[count[c].fetch_add(1, std::memory_order_relaxed)] = std::uint32_t(i); });
   });
   return total;
 }
@@ -148,7 +147,8 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "usage: build_floor_bench [--repeat N] scene files...\n");
     return 2;
   }
-  fmt::print("wall clock, best of {}, fresh memory for every build; ns per primitive (triangles and spheres)\n", repeat);
+  fmt::print("wall clock, best of {}, fresh memory for every build; ns per primitive (triangles and spheres)\n",
+             repeat);
   fmt::print("{:<22} {:>10} {:>7} {:>11} {:>10} {:>9} {:>9} {:>9}\n", "scene", "primitives", "threads", "grid",
              "refs/prim", "read", "floor", "raygrid");
   for (const std::string& file : files) {

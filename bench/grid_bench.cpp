@@ -4,9 +4,9 @@
 // usage: grid_bench [--quick] [--size N] [--lambda a,b,c] [scene files...]
 //   no files: the generated scenes plus the default SPD scenes found beside the repository.
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -180,10 +180,14 @@ int run(int argc, char** argv) {
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--quick") quick = true;
-    else if (a == "--size" && i + 1 < argc) size = std::stoi(argv[++i]);
-    else if (a == "--lambda" && i + 1 < argc) lambdas = parseList(argv[++i]);
-    else files.push_back(a);
+    if (a == "--quick")
+      quick = true;
+    else if (a == "--size" && i + 1 < argc)
+      size = std::stoi(argv[++i]);
+    else if (a == "--lambda" && i + 1 < argc)
+      lambdas = parseList(argv[++i]);
+    else
+      files.push_back(a);
   }
   std::vector<BenchScene> scenes;
   if (files.empty()) {
@@ -211,15 +215,16 @@ int run(int argc, char** argv) {
     const auto rays = renderLikeRays(s, reference, size);
     fmt::print("\n## {}: {} triangles, {} spheres, {} rays; grid {}, {} outliers\n\n", s.name, s.triangles.size(),
                s.spheres.size(), rays.size(), reference.resolution().str(), reference.outliers().size());
-    fmt::print("| λ | resolution | build ms | MiB | Mrays/s | cells/ray | tests/ray |\n|---|---|---|---|---|---|---|\n");
+    fmt::print(
+        "| λ | resolution | build ms | MiB | Mrays/s | cells/ray | tests/ray |\n|---|---|---|---|---|---|---|\n");
     std::vector<Run> runs;
     const std::size_t gridPrims = s.triangles.size() + s.spheres.size() - reference.outliers().size();
     for (double lambda : lambdas) {
       const GridResolution res = autoResolution(reference.bounds(), gridPrims, lambda);
       runs.push_back(trace(s, rays, res, lambda));
       const Run& r = runs.back();
-      fmt::print("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {:.1f} | {:.1f} |\n", r.lambda, r.res.str(), r.buildMs, r.memMb,
-                 r.mrays, r.cellsPerRay, r.testsPerRay);
+      fmt::print("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {:.1f} | {:.1f} |\n", r.lambda, r.res.str(), r.buildMs,
+                 r.memMb, r.mrays, r.cellsPerRay, r.testsPerRay);
       std::fflush(stdout);
     }
     // Cost of a small render: the build plus a million rays of this mix.

@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
   fmt::print("machine: {} ({} hardware threads)\n", cpuModel(), std::thread::hardware_concurrency());
   fmt::print("scene: {} ({} triangles, {} spheres, {} planes, {} lights), grid {}\n", scene, desc.triangles.size(),
              desc.spheres.size(), desc.planes.size(), desc.lights.size(), world.grid().resolution().str());
-  fmt::print("image: {}x{}, {} spp, max depth 5; runs interleaved by thread count, {} repeats, best time kept\n", size, size,
-             spp, repeats);
+  fmt::print("image: {}x{}, {} spp, max depth 5; runs interleaved by thread count, {} repeats, best time kept\n", size,
+             size, spp, repeats);
 
   std::vector<double> best(threadCounts.size(), 1e300);
   std::vector<std::uint64_t> rays(threadCounts.size());
@@ -46,14 +46,17 @@ int main(int argc, char** argv) {
       renderer.render(cam);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const RenderStats st = renderer.stats();
-      fmt::print("run {} threads {}: {:.3f} s, {} rays ({} eye, {} shadow, {} reflection, {} refraction, {} glossy), {:.3f} Mrays/s\n",
-                 r + 1, threadCounts[i], secs, st.totalRays(), st.rays[0], st.rays[1], st.rays[2], st.rays[3], st.rays[4],
-                 double(st.totalRays()) / secs * 1e-6);
+      fmt::print(
+          "run {} threads {}: {:.3f} s, {} rays ({} eye, {} shadow, {} reflection, {} refraction, {} glossy), {:.3f} "
+          "Mrays/s\n",
+          r + 1, threadCounts[i], secs, st.totalRays(), st.rays[0], st.rays[1], st.rays[2], st.rays[3], st.rays[4],
+          double(st.totalRays()) / secs * 1e-6);
       best[i] = std::min(best[i], secs);
       rays[i] = st.totalRays();
     }
   for (std::size_t i = 0; i < threadCounts.size(); ++i)
-    fmt::print("best threads {}: {:.3f} s, {:.3f} Mrays/s\n", threadCounts[i], best[i], double(rays[i]) / best[i] * 1e-6);
+    fmt::print("best threads {}: {:.3f} s, {:.3f} Mrays/s\n", threadCounts[i], best[i],
+               double(rays[i]) / best[i] * 1e-6);
   fmt::print("speedup 2 threads over 1: {:.2f}x\n", best[0] / best[1]);
   return 0;
 }

@@ -48,8 +48,8 @@ TEST(BenchCommand, ReportsMachineSceneAndEveryRayKind) {
   const CommandResult r =
       run("bench " + kDefaultScene + " --res 40x30 --threads 1,2 --repeat 1 --json " + json.string());
   ASSERT_EQ(r.status, 0) << r.out;
-  for (const char* needle :
-       {"machine:", "nproc", "scene:", "image 40x30", "primary", "shadow", "secondary", "build:", "primary8", "shadow8"})
+  for (const char* needle : {"machine:", "nproc", "scene:", "image 40x30", "primary", "shadow", "secondary",
+                             "build:", "primary8", "shadow8"})
     EXPECT_NE(r.out.find(needle), std::string::npos) << needle << " missing from:\n" << r.out;
   const std::string j = slurp(json);
   for (const char* needle :

@@ -111,11 +111,10 @@ TEST(SpdReport, PutsTheBenchRowsInItsSectionAndPrintsTheirGeometricMeans) {
       geomean({a.at("primary8"), b.at("primary8")}), geomean({a.at("shadow8"), b.at("shadow8")}), a.at("primary8"),
       a.at("shadow8"));
   EXPECT_NE(out.find(packets + "\n" + defaults + "\n" + all + "\n"), std::string::npos) << "expected\n"
-                                                                                         << packets << "\n"
-                                                                                         << defaults << "\n"
-                                                                                         << all
-                                                                                         << "\nat the end of:\n"
-                                                                                         << out;
+                                                                                        << packets << "\n"
+                                                                                        << defaults << "\n"
+                                                                                        << all << "\nat the end of:\n"
+                                                                                        << out;
   EXPECT_NE(doc.find("| teapot_size6 | "), std::string::npos);
   EXPECT_NE(doc.find(fmt::format("({:.2f}) |", a.at("primary8"))), std::string::npos) << "no packet table:\n" << doc;
   EXPECT_EQ(out.substr(out.size() - all.size() - 1), all + "\n") << "the script's last line:\n" << out;

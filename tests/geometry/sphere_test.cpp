@@ -95,7 +95,7 @@ TEST(EllipsoidIntersect, HitsTheStretchedSurface) {
   EXPECT_DOUBLE_EQ(*tx, 8);  // semi-axis 2 along x
   const auto ty = shoot(e, Ray{{1, 12, 3}, {0, -1, 0}});
   ASSERT_TRUE(ty);
-  EXPECT_DOUBLE_EQ(*ty, 9.5);  // semi-axis 0.5 along y
+  EXPECT_DOUBLE_EQ(*ty, 9.5);                             // semi-axis 0.5 along y
   EXPECT_FALSE(shoot(e, Ray{{1, 2.6, 13}, {0, 0, -1}}));  // outside along y
   EXPECT_TRUE(shoot(e, Ray{{2.9, 2, 13}, {0, 0, -1}}));   // inside along x
 }

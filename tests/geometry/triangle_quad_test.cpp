@@ -36,8 +36,8 @@ TEST(GridTriangleQuad, AvxAnswersBitForBitAsTheScalarTest) {
     for (auto& tri : t) tri = testing::drawTriangle(d, r, int(d.uniform() * 8));
     const double tmax = d.uniform() < 0.2 ? std::numeric_limits<double>::infinity() : d.range(0.05, 3);
     double qt[4], qu[4], qv[4];
-    const int mask = intersectTriangleQuadAvx(quadOf(t), {{r.origin.x, r.origin.y, r.origin.z}, {r.dir.x, r.dir.y, r.dir.z}},
-                                              tmax, qt, qu, qv);
+    const int mask = intersectTriangleQuadAvx(
+        quadOf(t), {{r.origin.x, r.origin.y, r.origin.z}, {r.dir.x, r.dir.y, r.dir.z}}, tmax, qt, qu, qv);
     for (int k = 0; k < 4; ++k) {
       double st = 0, su = 0, sv = 0;
       const bool hit = intersectTriangle(t[k], r, 0, tmax, st, su, sv);

@@ -86,7 +86,7 @@ TEST(TriangleIntersect, AcceptsOnlyTheOpenInterval) {
   const Ray r{{0.5, 0.5, 2}, {0, 0, -1}};
   EXPECT_FALSE(shoot(kTri, r, 0, 2).hit);  // t == tmax
   EXPECT_TRUE(shoot(kTri, r, 0, std::nextafter(2.0, 3.0)).hit);
-  EXPECT_FALSE(shoot(kTri, r, 2, kInfinity).hit);  // t == tmin
+  EXPECT_FALSE(shoot(kTri, r, 2, kInfinity).hit);                  // t == tmin
   EXPECT_FALSE(shoot(kTri, Ray{{0.5, 0.5, -2}, {0, 0, -1}}).hit);  // behind the origin
   EXPECT_FALSE(shoot(kTri, Ray{{0.5, 0.5, 0}, {0, 0, -1}}).hit);   // t == 0
 }

@@ -53,8 +53,7 @@ class ImageIoTest : public ::testing::Test {
 Image testPattern(int w, int h) {
   Image image(w, h);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      image.at(x, y) = Color((x + 0.5) / w, (y + 0.5) / h, ((x * 7 + y * 3) % 11) / 10.0);
+    for (int x = 0; x < w; ++x) image.at(x, y) = Color((x + 0.5) / w, (y + 0.5) / h, ((x * 7 + y * 3) % 11) / 10.0);
   return image;
 }
 
@@ -241,8 +240,8 @@ TEST_F(ImageIoTest, LoadsGreyscalePngAsGrey) {
 }
 
 TEST_F(ImageIoTest, LoadsBinaryP6) {
-  writeBytes(file("q.ppm"), std::string("P6\n# made by hand\n2 2\n255\n") +
-                                std::string(reinterpret_cast<const char*>(kQuad), 12));
+  writeBytes(file("q.ppm"),
+             std::string("P6\n# made by hand\n2 2\n255\n") + std::string(reinterpret_cast<const char*>(kQuad), 12));
   expectQuad(loadImage(file("q.ppm")), 0);
 }
 

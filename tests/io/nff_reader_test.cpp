@@ -13,8 +13,8 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "raygrid/io/polygon_triangulation.h"
 #include "raygrid/io/scene_error.h"
@@ -37,8 +37,7 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(NffReader, ViewBlockGivesCameraAndResolution) {
-  const SceneDesc s = parse(
-      "v\nfrom 1 2 3\nat 1 2 0\nup 0 1 0\nangle 45\nhither 0.01\nresolution 640 480\n");
+  const SceneDesc s = parse("v\nfrom 1 2 3\nat 1 2 0\nup 0 1 0\nangle 45\nhither 0.01\nresolution 640 480\n");
   ASSERT_TRUE(s.hasCamera);
   EXPECT_EQ(s.camera.eye, Vec3(1, 2, 3));
   EXPECT_EQ(s.camera.dir, Vec3(0, 0, -1));
@@ -134,9 +133,10 @@ TEST(NffReader, CommentsAndLineBreaksCarryNoMeaning) {
 TEST(NffReader, ZeroSegmentsGivesExactOpenConesWithTheirMaterial) {
   NffReadOptions options;
   options.coneSegments = 0;
-  const SceneDesc s = readNffText("f 1 0 0 1 0 0 0 0\nc 1 2 3 0.5 4 5 6 0.25\nf 0 1 0 1 0 0 0 0\nc 0 0 0 1 0 0 1 0\n"
-                                  "c 0 0 0 1 0 0 0 1\n",  // zero height: skipped as the facets are
-                                  "cones.nff", options);
+  const SceneDesc s = readNffText(
+      "f 1 0 0 1 0 0 0 0\nc 1 2 3 0.5 4 5 6 0.25\nf 0 1 0 1 0 0 0 0\nc 0 0 0 1 0 0 1 0\n"
+      "c 0 0 0 1 0 0 0 1\n",  // zero height: skipped as the facets are
+      "cones.nff", options);
   EXPECT_TRUE(s.triangles.empty());
   ASSERT_EQ(s.cones.size(), 2u);
   EXPECT_EQ(s.cones[0].base, Vec3(1, 2, 3));
@@ -429,13 +429,13 @@ struct SpdCase {
 };
 
 const SpdCase kSpdSmall[] = {
-    {"balls_size3.nff", 820, 2, 0, 3},          {"balls_size4.nff", 7381, 2, 0, 3},
-    {"balls_size5.nff.xz", 66430, 2, 0, 3},     {"gears_size4.nff.xz", 0, 36610, 0, 5},
-    {"mount_size6.nff", 4, 8192, 0, 1},         {"rings_size7.nff", 4200, 2, 4200, 3},
-    {"tree_size11.nff", 4095, 2, 4095, 7},      {"teapot_size6.nff", 0, 2328, 0, 2},
-    {"teapot_size12.nff.xz", 0, 9408, 0, 2},    {"teapot_size25.nff.xz", 0, 41050, 0, 2},
-    {"teapot_size50.nff.xz", 0, 164600, 0, 2},  {"tetra_size6.nff", 0, 4096, 0, 1},
-    {"tetra_size7.nff", 0, 16384, 0, 1},        {"tetra_size8.nff.xz", 0, 65536, 0, 1},
+    {"balls_size3.nff", 820, 2, 0, 3},         {"balls_size4.nff", 7381, 2, 0, 3},
+    {"balls_size5.nff.xz", 66430, 2, 0, 3},    {"gears_size4.nff.xz", 0, 36610, 0, 5},
+    {"mount_size6.nff", 4, 8192, 0, 1},        {"rings_size7.nff", 4200, 2, 4200, 3},
+    {"tree_size11.nff", 4095, 2, 4095, 7},     {"teapot_size6.nff", 0, 2328, 0, 2},
+    {"teapot_size12.nff.xz", 0, 9408, 0, 2},   {"teapot_size25.nff.xz", 0, 41050, 0, 2},
+    {"teapot_size50.nff.xz", 0, 164600, 0, 2}, {"tetra_size6.nff", 0, 4096, 0, 1},
+    {"tetra_size7.nff", 0, 16384, 0, 1},       {"tetra_size8.nff.xz", 0, 65536, 0, 1},
 };
 const SpdCase kSpdLarge[] = {
     {"balls_size6.nff.xz", 597871, 2, 0, 3},

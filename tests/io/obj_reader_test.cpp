@@ -170,7 +170,8 @@ TEST_F(ObjReaderTest, NegativeIndicesAndNoMaterials) {
 
 TEST_F(ObjReaderTest, MissingMtlAndTextureAreWarnings) {
   write("t.mtl", "newmtl m\nKd 1 0 0\nmap_Kd nowhere.png\n");
-  const std::string path = write("t.obj", "mtllib t.mtl\nmtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+  const std::string path =
+      write("t.obj", "mtllib t.mtl\nmtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
   const SceneDesc s = readObjFile(path);
   ASSERT_EQ(s.triangles.size(), 1u);
   ASSERT_EQ(s.materials.size(), 1u);

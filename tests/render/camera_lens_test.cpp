@@ -132,9 +132,9 @@ TEST(ThinLens, TheRayCameraTakesALensAsTwoTrailingNumbers) {
   EXPECT_NE(raygrid::testing::readError(dir.write("b.ray", "#camera 0 0 5  0 0 -1  0 1 0  0.8  -0.1 4.5\n"))
                 .find("#camera: the lens radius must not be negative"),
             std::string::npos);
-  EXPECT_NE(
-      raygrid::testing::readError(dir.write("c.ray", "#camera 0 0 5  0 0 -1  0 1 0  0.8  0.1\n")).find("or 12 with a lens"),
-      std::string::npos);
+  EXPECT_NE(raygrid::testing::readError(dir.write("c.ray", "#camera 0 0 5  0 0 -1  0 1 0  0.8  0.1\n"))
+                .find("or 12 with a lens"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ TextureImage checker(int n) {
   std::vector<std::uint8_t> rgb(std::size_t(n) * std::size_t(n) * 3);
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x)
-      for (int c = 0; c < 3; ++c) rgb[(std::size_t(y) * std::size_t(n) + std::size_t(x)) * 3 + std::size_t(c)] = (x + y) % 2 == 0 ? 255 : 0;
+      for (int c = 0; c < 3; ++c)
+        rgb[(std::size_t(y) * std::size_t(n) + std::size_t(x)) * 3 + std::size_t(c)] = (x + y) % 2 == 0 ? 255 : 0;
   return TextureImage::fromBytes(n, n, std::move(rgb), 1.0 / 255.0);
 }
 

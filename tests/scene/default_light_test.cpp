@@ -52,7 +52,7 @@ TEST(DefaultLight, AddedOnlyToAScenesWithoutLights) {
   EXPECT_TRUE(addDefaultLight(unlit));
   ASSERT_EQ(unlit.lights.size(), 1u);
   EXPECT_GT(dot(unlit.lights[0].direction, Vec3(0, 0, 1)), 0.8);  // from the scene's own camera
-  EXPECT_FALSE(addDefaultLight(unlit));  // it has one now
+  EXPECT_FALSE(addDefaultLight(unlit));                           // it has one now
   EXPECT_EQ(unlit.lights.size(), 1u);
 
   SceneDesc lit;

@@ -37,7 +37,8 @@ TEST(DisplayByte, ClampsAndRoundsLikeThePngWriter) {
   ASSERT_EQ(back.width, ramp.width);
   for (int i = 0; i < ramp.width; ++i)
     for (int c = 0; c < 3; ++c)
-      ASSERT_EQ(int(std::lround(back.at(i, 0)[c] * 255)), toDisplayByte(ramp.at(i, 0)[c])) << "pixel " << i << " channel " << c;
+      ASSERT_EQ(int(std::lround(back.at(i, 0)[c] * 255)), toDisplayByte(ramp.at(i, 0)[c]))
+          << "pixel " << i << " channel " << c;
 }
 
 TEST(BitmapFont, LowerCaseIsUpperCaseAndUnknownIsAQuestionMark) {

@@ -24,8 +24,9 @@ TEST(InputScript, KeyIsAPressAndARelease) {
 }
 
 TEST(InputScript, ModifiersAndAliasesAreNormalised) {
-  const auto ev = parseInputScript("0 key shift+g\n1 key G\n2 key esc\n3 key plus\n4 key ctrl+s\n5 key Left\n6 keydown "
-                                   "minus\n7 keyup minus\n8 key ]\n");
+  const auto ev = parseInputScript(
+      "0 key shift+g\n1 key G\n2 key esc\n3 key plus\n4 key ctrl+s\n5 key Left\n6 keydown "
+      "minus\n7 keyup minus\n8 key ]\n");
   ASSERT_EQ(ev.size(), 16u);
   EXPECT_EQ(ev[0].key, "g");
   EXPECT_TRUE(ev[0].shift);
@@ -69,7 +70,8 @@ TEST(InputScript, TimedDragSpreadsItsMovesEvenly) {
 }
 
 TEST(InputScript, MoveWheelResizeQuit) {
-  const auto ev = parseInputScript("# a comment\n\n 10 move 3 4  # trailing\n20 wheel -2\n400 resize 256 128\n900 quit\n");
+  const auto ev =
+      parseInputScript("# a comment\n\n 10 move 3 4  # trailing\n20 wheel -2\n400 resize 256 128\n900 quit\n");
   ASSERT_EQ(ev.size(), 4u);
   EXPECT_EQ(ev[0].type, T::MouseMove);
   EXPECT_EQ(ev[0].line, 3);

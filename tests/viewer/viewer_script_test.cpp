@@ -22,7 +22,8 @@ struct ScriptRun {
 ScriptRun runScript(const TempDir& dir, const std::string& script, const std::string& extraArgs = "") {
   writeFile(dir.path / "flip.ray", kFlipScene);
   writeFile(dir.path / "input.txt", script);
-  const std::string cmd = "cd '" + dir.path.string() + "' && '" RAYGRID_BINARY
+  const std::string cmd = "cd '" + dir.path.string() +
+                          "' && '" RAYGRID_BINARY
                           "' view flip.ray --res 32x32 --scale 2 --spp 4 --script input.txt --dump-frames frames " +
                           extraArgs + " > out.txt 2> err.txt\n";
   writeFile(dir.path / "run.sh", cmd);
@@ -34,18 +35,19 @@ ScriptRun runScript(const TempDir& dir, const std::string& script, const std::st
   return r;
 }
 
-Image frameImage(const TempDir& dir, const FrameRecord& f) { return loadImage((dir.path / "frames" / f.file).string()); }
+Image frameImage(const TempDir& dir, const FrameRecord& f) {
+  return loadImage((dir.path / "frames" / f.file).string());
+}
 
 TEST(ViewerScript, MoveFlushesTheOldViewAndResizeChangesTheFilm) {
   if (!haveTool("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed";
   TempDir dir("viewer_script");
   const int dragMs = 500;
-  const ScriptRun r = runScript(dir,
-                                "300 key c\n" + std::to_string(dragMs) +
-                                    " drag left 0 10 64 10   # the whole width: half a turn\n"
-                                    "800 key c\n"
-                                    "900 resize 80 48\n"
-                                    "1300 quit\n");
+  const ScriptRun r = runScript(dir, "300 key c\n" + std::to_string(dragMs) +
+                                         " drag left 0 10 64 10   # the whole width: half a turn\n"
+                                         "800 key c\n"
+                                         "900 resize 80 48\n"
+                                         "1300 quit\n");
   ASSERT_EQ(r.status, 0) << r.err;
   ASSERT_FALSE(r.frames.empty()) << r.err;
 
@@ -123,8 +125,8 @@ TEST(ViewerScript, BadScriptIsRefusedWithItsLine) {
 TEST(ViewerScript, RecordWritesACameraPathThatPlayShowsInTurn) {
   if (!haveTool("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed";
   TempDir dir("viewer_record");
-  const ScriptRun recorded = runScript(dir, "300 key c\n500 drag left 0 10 64 10\n800 key c\n1000 quit\n",
-                                       "--record path.txt");
+  const ScriptRun recorded =
+      runScript(dir, "300 key c\n500 drag left 0 10 64 10\n800 key c\n1000 quit\n", "--record path.txt");
   ASSERT_EQ(recorded.status, 0) << recorded.err;
   const std::vector<CameraDesc> path = readCameraPath((dir.path / "path.txt").string(), Dialect::Jhu);
   ASSERT_EQ(path.size(), 2u);
@@ -152,7 +154,8 @@ TEST(ViewerScript, RecordWritesACameraPathThatPlayShowsInTurn) {
 TEST(ViewerScript, WithoutADisplayItSaysSoInOneLineAndFails) {
   TempDir dir("viewer_nodisplay");
   writeFile(dir.path / "flip.ray", kFlipScene);
-  const std::string cmd = "cd '" + dir.path.string() + "' && env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER timeout 20 '" RAYGRID_BINARY
+  const std::string cmd = "cd '" + dir.path.string() +
+                          "' && env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER timeout 20 '" RAYGRID_BINARY
                           "' view flip.ray > out.txt 2> err.txt";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));

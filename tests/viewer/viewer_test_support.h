@@ -94,8 +94,8 @@ inline std::vector<FrameRecord> readIndex(const fs::path& dir) {
     FrameRecord r;
     long samplesDone = 0, samplesTotal = 0;
     int finished = 0;
-    s >> r.frame >> r.file >> r.timeMs >> r.generation >> r.view >> samplesDone >> samplesTotal >> finished >> r.width >>
-        r.height;
+    s >> r.frame >> r.file >> r.timeMs >> r.generation >> r.view >> samplesDone >> samplesTotal >> finished >>
+        r.width >> r.height;
     r.finished = finished != 0;
     if (s) frames.push_back(r);
   }
@@ -111,10 +111,14 @@ struct ColourCount {
 inline ColourCount countColours(const Image& img) {
   ColourCount c;
   for (const Color& p : img.pixels) {
-    if (p.x > 0.5 && p.y < 0.1 && p.z < 0.1) ++c.red;
-    else if (p.y > 0.5 && p.x < 0.1 && p.z < 0.1) ++c.green;
-    else if (maxComponent(p) < 0.02) ++c.black;
-    else ++c.other;
+    if (p.x > 0.5 && p.y < 0.1 && p.z < 0.1)
+      ++c.red;
+    else if (p.y > 0.5 && p.x < 0.1 && p.z < 0.1)
+      ++c.green;
+    else if (maxComponent(p) < 0.02)
+      ++c.black;
+    else
+      ++c.other;
   }
   return c;
 }

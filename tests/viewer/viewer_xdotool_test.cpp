@@ -17,22 +17,24 @@ TEST(ViewerXdotool, DragTurnsTheViewAndEscQuitsCleanly) {
   writeFile(dir.path / "flip.ray", kFlipScene);
   // The drag is made of several motion events, as a hand makes it; they add up to the whole
   // window width (64 pixels), which is half a turn round the pivot.
-  const std::string script = "cd '" + dir.path.string() + "' || exit 99\n'" RAYGRID_BINARY
-                             "' view flip.ray --res 32x32 --scale 2 --spp 4 --dump-frames frames > out.txt 2> err.txt &\n"
-                             "pid=$!\n"
-                             "wid=$(timeout 15 xdotool search --sync --onlyvisible --name 'raygrid view' | head -1)\n"
-                             "[ -n \"$wid\" ] || { kill $pid; exit 98; }\n"
-                             "sleep 0.6\n"
-                             "xdotool mousemove --window $wid 0 10\n"
-                             "sleep 0.1\n"
-                             "xdotool mousedown 1\n"
-                             "for x in 16 32 48 64; do xdotool mousemove --window $wid $x 10; sleep 0.05; done\n"
-                             "xdotool mouseup 1\n"
-                             "sleep 0.6\n"
-                             "xdotool key --window $wid c\n"
-                             "sleep 0.2\n"
-                             "xdotool key --window $wid Escape 2>/dev/null\n"
-                             "wait $pid\n";
+  const std::string script =
+      "cd '" + dir.path.string() +
+      "' || exit 99\n'" RAYGRID_BINARY
+      "' view flip.ray --res 32x32 --scale 2 --spp 4 --dump-frames frames > out.txt 2> err.txt &\n"
+      "pid=$!\n"
+      "wid=$(timeout 15 xdotool search --sync --onlyvisible --name 'raygrid view' | head -1)\n"
+      "[ -n \"$wid\" ] || { kill $pid; exit 98; }\n"
+      "sleep 0.6\n"
+      "xdotool mousemove --window $wid 0 10\n"
+      "sleep 0.1\n"
+      "xdotool mousedown 1\n"
+      "for x in 16 32 48 64; do xdotool mousemove --window $wid $x 10; sleep 0.05; done\n"
+      "xdotool mouseup 1\n"
+      "sleep 0.6\n"
+      "xdotool key --window $wid c\n"
+      "sleep 0.2\n"
+      "xdotool key --window $wid Escape 2>/dev/null\n"
+      "wait $pid\n";
   writeFile(dir.path / "run.sh", script);
   const int status = runUnderXvfb(dir.path / "run.sh");
   const std::string err = readFile(dir.path / "err.txt");

@@ -9,12 +9,12 @@
 #include <span>
 #include <vector>
 
-#include "raygrid/scene/bulk_allocator.h"
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/plane.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"
+#include "raygrid/scene/bulk_allocator.h"
 #include "raygrid/scene/mip_map.h"
 #include "raygrid/scene/scene_desc.h"
 

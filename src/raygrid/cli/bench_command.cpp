@@ -15,11 +15,11 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/io/atomic_file.h"
 #include "raygrid/render/camera.h"
 
@@ -49,8 +49,8 @@ struct BenchOptions {
 // One measured line: a ray kind at a thread count, best of the repetitions for each peer.
 struct BenchRow {
   BenchRayKind kind = BenchRayKind::Primary;
-  bool packets = false;     // 8 consecutive rays per query, for both peers
-  bool embreeCoherent = false;  // packets: the context flag of Embree's faster run
+  bool packets = false;            // 8 consecutive rays per query, for both peers
+  bool embreeCoherent = false;     // packets: the context flag of Embree's faster run
   std::size_t packetMismatch = 0;  // packets: rays whose raygrid answer differs from its single-ray one
   std::size_t rays = 0;
   int threads = 1;
@@ -103,19 +103,16 @@ struct BenchReport {
 std::string packetNote(const BenchRow& row) {
   if (!row.packets) return "";
   std::string note = row.embreeSeconds > 0 ? (row.embreeCoherent ? "  coherent" : "  incoherent") : "";
-  if (row.packetMismatch)
-    note += fmt::format("  PACKETS DIFFER FROM SINGLE RAYS ON {} RAYS", row.packetMismatch);
+  if (row.packetMismatch) note += fmt::format("  PACKETS DIFFER FROM SINGLE RAYS ON {} RAYS", row.packetMismatch);
   return note;
 }
 
-std::string rowName(const BenchRow& row) {
-  return std::string(benchRayKindName(row.kind)) + (row.packets ? "8" : "");
-}
+std::string rowName(const BenchRow& row) { return std::string(benchRayKindName(row.kind)) + (row.packets ? "8" : ""); }
 
 void printReport(const BenchReport& r) {
   fmt::print("machine: {}, nproc {}\n", r.machine, r.nproc);
-  fmt::print("scene: {} ({} triangles, {} spheres, {} cones, {} planes), image {}x{}\n", r.scene, r.triangles, r.spheres, r.cones,
-             r.planes, r.width, r.height);
+  fmt::print("scene: {} ({} triangles, {} spheres, {} cones, {} planes), image {}x{}\n", r.scene, r.triangles,
+             r.spheres, r.cones, r.planes, r.width, r.height);
   fmt::print("{}\n", r.lightNote);
   fmt::print(
       "build: raygrid world {:.3f} s (TBB, up to {} threads; grid {} in {:.3f} s), {:.1f} MiB (grid {:.1f} MiB)\n",
@@ -155,12 +152,11 @@ void printReport(const BenchReport& r) {
                  mrays(row.rays, row.embreeSeconds),
                  row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, 100 * share,
                  fmt::format("{}/{}", row.judged.raygridWrong, row.judged.peerWrong), row.cellsPerRay, row.testsPerRay,
-                 share > kMaxDisagreement ? "  OVER 0.05 %: check before trusting these numbers" : "",
-                 packetNote(row));
+                 share > kMaxDisagreement ? "  OVER 0.05 %: check before trusting these numbers" : "", packetNote(row));
     else
-      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9} {:>13} {:>5.1f}/{:<5.1f}{}\n",
-                 rowName(row), row.rays, row.threads, mrays(row.rays, row.raygridSeconds), "-", "-", "-",
-                 "-", "-", row.cellsPerRay, row.testsPerRay, packetNote(row));
+      fmt::print("{:<10} {:>9} {:>7} {:>14.3f} {:>14} {:>16} {:>10} {:>9} {:>13} {:>5.1f}/{:<5.1f}{}\n", rowName(row),
+                 row.rays, row.threads, mrays(row.rays, row.raygridSeconds), "-", "-", "-", "-", "-", row.cellsPerRay,
+                 row.testsPerRay, packetNote(row));
   }
 }
 
@@ -169,9 +165,10 @@ void writeJson(const BenchReport& r, const std::string& path) {
   auto f = std::back_inserter(out);
   fmt::format_to(f, "{{\n  \"machine\": {}, \"nproc\": {}, \"date\": {},\n", jsonString(r.machine), r.nproc,
                  jsonString(r.when));
-  fmt::format_to(
-      f, "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"cones\": {}, \"planes\": {}, \"width\": {}, \"height\": {},\n",
-      jsonString(r.scene), r.triangles, r.spheres, r.cones, r.planes, r.width, r.height);
+  fmt::format_to(f,
+                 "  \"scene\": {}, \"triangles\": {}, \"spheres\": {}, \"cones\": {}, \"planes\": {}, \"width\": {}, "
+                 "\"height\": {},\n",
+                 jsonString(r.scene), r.triangles, r.spheres, r.cones, r.planes, r.width, r.height);
   fmt::format_to(f, "  \"grid\": {}, \"raygrid_build_s\": {:.6f}, \"grid_build_s\": {:.6f}, \"raygrid_bytes\": {},\n",
                  jsonString(r.gridRes), r.worldSeconds, r.gridSeconds, r.raygridBytes);
   fmt::format_to(f, "  \"raygrid_simd\": {},\n", jsonString(r.simd));
@@ -186,15 +183,15 @@ void writeJson(const BenchReport& r, const std::string& path) {
         "\"raygrid_mrays\": {:.4f}, \"embree_mrays\": {:.4f}, \"ratio\": {:.4f}, \"disagree\": {}, "
         "\"judged\": {}, \"raygrid_wrong\": {}, \"embree_wrong\": {}, \"cells_per_ray\": {:.3f}, "
         "\"tests_per_ray\": {:.3f}{}}}{}\n",
-        rowName(row), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds,
-        mrays(row.rays, row.raygridSeconds), mrays(row.rays, row.embreeSeconds),
-        row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0, row.disagree, row.judged.judged,
-        row.judged.raygridWrong, row.judged.peerWrong, row.cellsPerRay, row.testsPerRay,
-        row.packets ? fmt::format(", \"packet\": {}, \"packet_single_mismatch\": {}, \"embree_flag\": {}",
-                                  int(Grid::kPacketSize), row.packetMismatch,
-                                  row.embreeSeconds > 0 ? (row.embreeCoherent ? "\"coherent\"" : "\"incoherent\"")
-                                                        : "null")
-                    : std::string(),
+        rowName(row), row.rays, row.threads, row.raygridSeconds, row.embreeSeconds, mrays(row.rays, row.raygridSeconds),
+        mrays(row.rays, row.embreeSeconds), row.embreeSeconds > 0 ? row.raygridSeconds / row.embreeSeconds : 0.0,
+        row.disagree, row.judged.judged, row.judged.raygridWrong, row.judged.peerWrong, row.cellsPerRay,
+        row.testsPerRay,
+        row.packets
+            ? fmt::format(", \"packet\": {}, \"packet_single_mismatch\": {}, \"embree_flag\": {}",
+                          int(Grid::kPacketSize), row.packetMismatch,
+                          row.embreeSeconds > 0 ? (row.embreeCoherent ? "\"coherent\"" : "\"incoherent\"") : "null")
+            : std::string(),
         i + 1 < r.rows.size() ? "," : "");
   }
   fmt::format_to(f, "  ]\n}}\n");
@@ -353,8 +350,8 @@ int runBench(const BenchOptions& opt) {
               ray.dir.x, ray.dir.y, ray.dir.z, set->tmax[i]);
         }
       report.rows.push_back(row);
-      if (set->kind != BenchRayKind::Secondary) report.rows.push_back(packetRow(world, embreePtr, *set, threads,
-                                                                               report.repeat, ours));
+      if (set->kind != BenchRayKind::Secondary)
+        report.rows.push_back(packetRow(world, embreePtr, *set, threads, report.repeat, ours));
     }
   }
   printReport(report);

@@ -2,9 +2,9 @@
 // or on a TBB arena of n threads, writing every ray's result so that the peers can be compared.
 #pragma once
 
-#include "raygrid/peer/embree_scene.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/cli/bench_rays.h"
+#include "raygrid/peer/embree_scene.h"
 
 namespace raygrid {
 

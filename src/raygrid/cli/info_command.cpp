@@ -4,9 +4,9 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/cli/commands.h"
 #include "raygrid/cli/scene_setup.h"
+#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/render/camera.h"
 #include "raygrid/scene/default_light.h"
 
@@ -25,9 +25,10 @@ int runInfo(const SceneOptions& opt) {
   fmt::print("scene: {}\n", desc.sourcePath);
   std::size_t ellipsoids = 0;
   for (const auto& s : desc.spheres) ellipsoids += s.ellipsoid;
-  fmt::print("counts: {} triangles, {} spheres ({} ellipsoids), {} cones, {} planes, {} lights, {} materials, {} textures\n",
-             desc.triangles.size(), desc.spheres.size(), ellipsoids, desc.cones.size(), desc.planes.size(), desc.lights.size(),
-             desc.materials.size(), desc.textures.size());
+  fmt::print(
+      "counts: {} triangles, {} spheres ({} ellipsoids), {} cones, {} planes, {} lights, {} materials, {} textures\n",
+      desc.triangles.size(), desc.spheres.size(), ellipsoids, desc.cones.size(), desc.planes.size(), desc.lights.size(),
+      desc.materials.size(), desc.textures.size());
   const Box b = world.bounds();
   if (b.empty())
     fmt::print("bounds: empty (no triangles or spheres)\n");
@@ -57,7 +58,8 @@ int runInfo(const SceneOptions& opt) {
       o.nestedGrids, o.leafCells, o.leafRefs, o.leafCells ? double(o.leafRefs) / double(o.leafCells) : 0.0,
       o.maxRefsPerLeaf);
   fmt::print("blocks: {} blocks of four triangles (AVX) in the leaves of at least {} triangles, {:.2f} MiB{}\n",
-             o.leafBlocks, o.leafBlocks ? o.minTrianglesPerBlockedLeaf : 0, double(o.leafBlockBytes) / (1024.0 * 1024.0),
+             o.leafBlocks, o.leafBlocks ? o.minTrianglesPerBlockedLeaf : 0,
+             double(o.leafBlockBytes) / (1024.0 * 1024.0),
              quadTestAvailable() ? "" : " (none: no AVX, or RAYGRID_SIMD=sse2)");
   return 0;
 }

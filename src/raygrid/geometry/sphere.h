@@ -28,8 +28,8 @@ struct Sphere {
   void setCone(const Cone& c) {
     cone = true;
     ellipsoid = false;
-    const double packed[9] = {c.base.x, c.base.y, c.base.z, c.axis.x, c.axis.y, c.axis.z,
-                              c.height, c.baseRadius, c.apexRadius};
+    const double packed[9] = {c.base.x, c.base.y, c.base.z,     c.axis.x,    c.axis.y,
+                              c.axis.z, c.height, c.baseRadius, c.apexRadius};
     for (int i = 0; i < 9; ++i) inv[i / 3][i % 3] = packed[i];
     center = c.bounds().center();
     radius = c.maxRadius();

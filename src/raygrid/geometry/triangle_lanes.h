@@ -19,8 +19,8 @@ namespace raygrid {
 // same t, u, v. What it saves is the scalar test's early exits, whose branches a ray missing most
 // triangles cannot predict.
 template <class L, class V>
-inline int intersectTriangleLanes(V e1x, V e1y, V e1z, V e2x, V e2y, V e2z, V p0x, V p0y, V p0z, V ox, V oy, V oz,
-                                  V dx, V dy, V dz, V tmax, double* t, double* u, double* v) {
+inline int intersectTriangleLanes(V e1x, V e1y, V e1z, V e2x, V e2y, V e2z, V p0x, V p0y, V p0z, V ox, V oy, V oz, V dx,
+                                  V dy, V dz, V tmax, double* t, double* u, double* v) {
   // pvec = cross(dir, e2), as Vec3's cross writes it.
   const V px = L::sub(L::mul(dy, e2z), L::mul(dz, e2y));
   const V py = L::sub(L::mul(dz, e2x), L::mul(dx, e2z));
@@ -65,9 +65,9 @@ inline int intersectTriangleRayLanes(const double* tri, const double (&o)[3][8],
   for (int g = 0; g < 8 / W; ++g) {
     if (!(groups >> g & 1)) continue;
     const int k = W * g;
-    mask |= intersectTriangleLanes<L>(e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, L::load(o[0] + k),
-                                      L::load(o[1] + k), L::load(o[2] + k), L::load(d[0] + k), L::load(d[1] + k),
-                                      L::load(d[2] + k), L::load(tmax + k), t + k, u + k, v + k)
+    mask |= intersectTriangleLanes<L>(e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, L::load(o[0] + k), L::load(o[1] + k),
+                                      L::load(o[2] + k), L::load(d[0] + k), L::load(d[1] + k), L::load(d[2] + k),
+                                      L::load(tmax + k), t + k, u + k, v + k)
             << k;
   }
   return mask;

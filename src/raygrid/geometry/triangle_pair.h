@@ -4,9 +4,9 @@
 
 #include <emmintrin.h>
 
+#include "raygrid/geometry/triangle.h"
 #include "raygrid/geometry/triangle_lanes.h"
 #include "raygrid/geometry/triangle_rays.h"
-#include "raygrid/geometry/triangle.h"
 
 namespace raygrid {
 

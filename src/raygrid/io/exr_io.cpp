@@ -127,11 +127,11 @@ void checkExrHeaderSizes(const std::vector<unsigned char>& bytes, const std::str
     }
   };
   static const std::map<std::string, std::size_t> kFixed = {
-      {"box2i", 16},     {"box2f", 16},       {"v2i", 8},          {"v2f", 8},        {"v2d", 16},
-      {"v3i", 12},       {"v3f", 12},         {"v3d", 24},         {"float", 4},      {"int", 4},
-      {"double", 8},     {"compression", 1},  {"lineOrder", 1},    {"envmap", 1},     {"deepImageState", 1},
-      {"rational", 8},   {"timecode", 8},     {"keycode", 28},     {"tiledesc", 9},   {"chromaticities", 32},
-      {"m33f", 36},      {"m33d", 72},        {"m44f", 64},        {"m44d", 128}};
+      {"box2i", 16},   {"box2f", 16},      {"v2i", 8},       {"v2f", 8},      {"v2d", 16},
+      {"v3i", 12},     {"v3f", 12},        {"v3d", 24},      {"float", 4},    {"int", 4},
+      {"double", 8},   {"compression", 1}, {"lineOrder", 1}, {"envmap", 1},   {"deepImageState", 1},
+      {"rational", 8}, {"timecode", 8},    {"keycode", 28},  {"tiledesc", 9}, {"chromaticities", 32},
+      {"m33f", 36},    {"m33d", 72},       {"m44f", 64},     {"m44d", 128}};
   for (;;) {
     std::size_t attributes = 0;
     while (!name().empty()) {

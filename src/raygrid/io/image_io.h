@@ -16,9 +16,7 @@ namespace raygrid {
 // raygrid makes, few enough that a corrupt header cannot make a reader ask for more memory than
 // the machine has.
 constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
-constexpr bool imageSizeAllowed(std::int64_t w, std::int64_t h) {
-  return w > 0 && h > 0 && w <= kMaxImagePixels / h;
-}
+constexpr bool imageSizeAllowed(std::int64_t w, std::int64_t h) { return w > 0 && h > 0 && w <= kMaxImagePixels / h; }
 
 // What the textures of one scene may take together, in the precision they are kept in (3 bytes
 // a texel for 8-bit files, 6 for 16-bit, 12 for float).
@@ -41,8 +39,7 @@ void takeTextureBytes(std::uint64_t bytes, std::uint64_t& budgetLeft, const std:
 
 // The same for an image file's bytes already in memory (a texture embedded in a .glb); path
 // only names it in messages.
-TextureImage decodeTexture(const std::vector<unsigned char>& bytes, const std::string& path,
-                           std::uint64_t& budgetLeft);
+TextureImage decodeTexture(const std::vector<unsigned char>& bytes, const std::string& path, std::uint64_t& budgetLeft);
 
 // The same image as linear Colors (no budget but kMaxImagePixels).
 Image loadImage(const std::string& path);
@@ -52,8 +49,9 @@ struct ImageWriteOptions {
 };
 
 // Writes by the extension of path: .png (8-bit, clamped), .ppm (binary P6, 8-bit), .pfm and .exr
-// (linear 32-bit float, exact to float; EXR with lossless ZIP compression). Writes to a temporary file beside path and renames it, so an existing file is
-// never clobbered by a failure. Throws std::runtime_error on an unknown extension or I/O error.
+// (linear 32-bit float, exact to float; EXR with lossless ZIP compression). Writes to a temporary file beside path and
+// renames it, so an existing file is never clobbered by a failure. Throws std::runtime_error on an unknown extension or
+// I/O error.
 void saveImage(const Image& image, const std::string& path, const ImageWriteOptions& options = {});
 
 // Throws what saveImage would throw for an unsupported extension or a missing folder, so that a

@@ -80,7 +80,8 @@ class MaterialConverter {
         if (embedded->mHeight != 0)
           fail(m_path, "texture '" + name + "': uncompressed embedded textures are not supported");
         const auto* bytes = reinterpret_cast<const unsigned char*>(embedded->pcData);
-        tex.image = decodeTexture(std::vector<unsigned char>(bytes, bytes + embedded->mWidth), tex.path, m_textureBudget);
+        tex.image =
+            decodeTexture(std::vector<unsigned char>(bytes, bytes + embedded->mWidth), tex.path, m_textureBudget);
       } else {
         tex.path = (m_dir / name).lexically_normal().string();
         tex.image = loadTexture(tex.path, m_textureBudget);

@@ -310,25 +310,34 @@ class NffParser {
       const Token command = m_lex.next();
       const std::string_view c = command.text;
       if (c.empty()) break;
-      if (c == "p") readPolygon(false);
-      else if (c == "pp") readPolygon(true);
-      else if (c == "s") readSphere();
-      else if (c == "c") readCone(command);
-      else if (c == "f") readMaterial(command);
-      else if (c == "l") readLight();
-      else if (c == "b") m_scene.background = vec3("background colour");
-      else if (c == "v") readView();
+      if (c == "p")
+        readPolygon(false);
+      else if (c == "pp")
+        readPolygon(true);
+      else if (c == "s")
+        readSphere();
+      else if (c == "c")
+        readCone(command);
+      else if (c == "f")
+        readMaterial(command);
+      else if (c == "l")
+        readLight();
+      else if (c == "b")
+        m_scene.background = vec3("background colour");
+      else if (c == "v")
+        readView();
       else
         m_lex.error(command,
                     fmt::format("unknown NFF command '{}' (expected b, v, l, f, s, c, p or pp)", quotedToken(c)));
     }
     // The SPD writes lights without colour and means them to share a unit budget.
     const double share = 1.0 / std::sqrt(double(std::max<std::size_t>(1, m_scene.lights.size())));
-    for (const std::size_t i : m_uncolouredLights) m_scene.lights[i].diffuse = m_scene.lights[i].specular = Color(share);
+    for (const std::size_t i : m_uncolouredLights)
+      m_scene.lights[i].diffuse = m_scene.lights[i].specular = Color(share);
     if (m_degenerate > 0)
-      m_scene.warnings.push_back(formatLocated(SourceLocation{m_lex.fileName(), 0, 0}, "warning",
-                                               fmt::format("skipped {} degenerate polygon(s) or cone(s) with no area",
-                                                           m_degenerate)));
+      m_scene.warnings.push_back(
+          formatLocated(SourceLocation{m_lex.fileName(), 0, 0}, "warning",
+                        fmt::format("skipped {} degenerate polygon(s) or cone(s) with no area", m_degenerate)));
     return std::move(m_scene);
   }
 
@@ -370,7 +379,8 @@ class NffParser {
 
   Token keyword(std::string_view expected) {
     const Token t = m_lex.next();
-    if (t.text.empty()) m_lex.errorAtEnd(fmt::format("unexpected end of file: expected '{}' in the view block", expected));
+    if (t.text.empty())
+      m_lex.errorAtEnd(fmt::format("unexpected end of file: expected '{}' in the view block", expected));
     if (t.text != expected)
       m_lex.error(t,
                   fmt::format("expected '{}' in the view block (from, at, up, angle, hither, resolution), found '{}'",
@@ -474,8 +484,7 @@ class NffParser {
       // A polygon cut short usually runs into the next command; say so rather than complain
       // about a number.
       const int ch = m_lex.peekChar();
-      if (ch < 0)
-        m_lex.errorAtEnd(fmt::format("unexpected end of file: the polygon has {} of its {} vertices", i, n));
+      if (ch < 0) m_lex.errorAtEnd(fmt::format("unexpected end of file: the polygon has {} of its {} vertices", i, n));
       if (std::isalpha(ch))
         m_lex.error(m_lex.next(), fmt::format("polygon cut short: expected {} vertices, found {}", n, i));
       m_points.push_back(vec3("a polygon vertex coordinate"));

@@ -93,8 +93,7 @@ class TextureFinder {
 };
 
 // Converts the .mtl materials; textures are shared between materials that name the same file.
-void convertMaterials(const std::vector<tinyobj::material_t>& materials, const std::string& objPath,
-                      SceneDesc& scene) {
+void convertMaterials(const std::vector<tinyobj::material_t>& materials, const std::string& objPath, SceneDesc& scene) {
   TextureFinder finder(objPath);
   std::map<std::string, int> textureIndex;
   std::uint64_t budgetLeft = kTextureBudgetBytes;
@@ -273,11 +272,11 @@ class MeshConverter {
   VertexDesc vertex(const tinyobj::index_t& i, bool& hasUv) const {
     VertexDesc v;
     const auto& a = m_attrib;
-    v.position = Vec3(a.vertices[3 * i.vertex_index], a.vertices[3 * i.vertex_index + 1],
-                      a.vertices[3 * i.vertex_index + 2]);
+    v.position =
+        Vec3(a.vertices[3 * i.vertex_index], a.vertices[3 * i.vertex_index + 1], a.vertices[3 * i.vertex_index + 2]);
     if (i.normal_index >= 0)
-      v.normal = normalize(Vec3(a.normals[3 * i.normal_index], a.normals[3 * i.normal_index + 1],
-                                a.normals[3 * i.normal_index + 2]));
+      v.normal = normalize(
+          Vec3(a.normals[3 * i.normal_index], a.normals[3 * i.normal_index + 1], a.normals[3 * i.normal_index + 2]));
     if (i.texcoord_index >= 0)
       v.uv = Vec2{a.texcoords[2 * i.texcoord_index], a.texcoords[2 * i.texcoord_index + 1]};
     else
@@ -330,8 +329,8 @@ class MeshConverter {
     const auto [line, text] = faceLine(m_path, m_faceNumber, m_faces);
     throw SceneError(SourceLocation{m_path, line, 0},
                      "face corner " + std::to_string(corner + 1) + " refers to " + refers + ", but the file has " +
-                         std::to_string(count) + " " + whats + "; expected an index from 1 to " + std::to_string(count) +
-                         " (or from -1 back to -" + std::to_string(count) + ")",
+                         std::to_string(count) + " " + whats + "; expected an index from 1 to " +
+                         std::to_string(count) + " (or from -1 back to -" + std::to_string(count) + ")",
                      text);
   }
 
@@ -399,9 +398,9 @@ SceneDesc readObjText(std::string_view text, const std::string& path, const std:
   MeshConverter converter(attrib, path, faces, scene);
   for (const tinyobj::shape_t& shape : shapes) converter.convert(shape);
   if (converter.degenerateFaces() > 0)
-    scene.warnings.push_back(formatLocated(SourceLocation{path, 0, 0}, "warning",
-                                           std::to_string(converter.degenerateFaces()) +
-                                               " degenerate face(s) with no area skipped"));
+    scene.warnings.push_back(
+        formatLocated(SourceLocation{path, 0, 0}, "warning",
+                      std::to_string(converter.degenerateFaces()) + " degenerate face(s) with no area skipped"));
   return scene;
 }
 

@@ -95,8 +95,8 @@ std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> vertice
   auto isEar = [&](int a, int b, int c) {
     for (int j = next[c]; j != a; j = next[j]) {
       const Point2& q = p[j];
-      const bool onCorner = (q.x == p[a].x && q.y == p[a].y) || (q.x == p[b].x && q.y == p[b].y) ||
-                            (q.x == p[c].x && q.y == p[c].y);
+      const bool onCorner =
+          (q.x == p[a].x && q.y == p[a].y) || (q.x == p[b].x && q.y == p[b].y) || (q.x == p[c].x && q.y == p[c].y);
       if (!onCorner && insideTriangle(q, p[a], p[b], p[c])) return false;
     }
     return true;
@@ -124,8 +124,10 @@ std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> vertice
       int j = cur;
       do {
         const double sj = area2(p[prev[j]], p[j], p[next[j]]);
-        if (isStraight(prev[j], j, next[j], sj)) straight = j;
-        else if (sj > bestS) bestS = sj, best = j;
+        if (isStraight(prev[j], j, next[j], sj))
+          straight = j;
+        else if (sj > bestS)
+          bestS = sj, best = j;
         j = next[j];
       } while (j != cur);
       if (straight >= 0) {

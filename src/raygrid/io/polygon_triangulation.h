@@ -15,8 +15,8 @@ namespace raygrid {
 // with the polygon's (Newell) normal. A polygon of n distinct vertices gives n − 2 triangles of
 // non-zero area, also when some vertices lie on a straight line between their neighbours (those
 // are kept, so that no vertex ends up inside another triangle's edge). Repeated consecutive
-// vertices are merged first; a degenerate polygon (no area) gives no triangles. Self-intersecting input still terminates
-// and covers the polygon's outline as well as ear clipping can; the result is then unspecified.
+// vertices are merged first; a degenerate polygon (no area) gives no triangles. Self-intersecting input still
+// terminates and covers the polygon's outline as well as ear clipping can; the result is then unspecified.
 std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> vertices);
 
 // The polygon's (unnormalized) Newell normal: its length is twice the polygon's area.

@@ -36,14 +36,14 @@ struct RayReadState {
   // The first file of the tree whose #material showed its dialect, for a top file without one.
   std::optional<Dialect> shown;
   std::string shownNote;
-  SceneDesc* scene = nullptr;                          // materials, textures, lights, warnings go here
-  std::vector<std::string> openFiles;                  // canonical paths, outermost first: cycle check
-  std::vector<std::string> openNames;                  // the same files as named to the user
-  std::vector<SourceLocation> includedFrom;            // the #ray_file commands, outermost first
-  std::unordered_map<std::string, int> textureByPath;  // one load per image file
+  SceneDesc* scene = nullptr;                            // materials, textures, lights, warnings go here
+  std::vector<std::string> openFiles;                    // canonical paths, outermost first: cycle check
+  std::vector<std::string> openNames;                    // the same files as named to the user
+  std::vector<SourceLocation> includedFrom;              // the #ray_file commands, outermost first
+  std::unordered_map<std::string, int> textureByPath;    // one load per image file
   std::uint64_t textureBytesLeft = kTextureBudgetBytes;  // what every texture of the scene may still take
   std::size_t instancedBytes = 0;                        // of the copies #ray_file_instance made, in every file
-  std::unordered_set<std::string> warnedOnce;          // keys of warnings given once per scene
+  std::unordered_set<std::string> warnedOnce;            // keys of warnings given once per scene
 };
 
 // Whether a token is meant as a number (it may still be malformed): the first token that is not

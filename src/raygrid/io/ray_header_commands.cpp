@@ -93,8 +93,7 @@ void RayFileParser::setCameraAngle(const RayToken& kw, double ha) {
   if (half >= 0.5 * std::numbers::pi)
     fail(kw, fmt::format("{}the angle ha = {} is too wide: the {} dialect reads it as the {} vertical angle, and "
                          "angles are in radians",
-                         who,
-                         ha, m_dialect == Dialect::Princeton ? "princeton" : "jhu",
+                         who, ha, m_dialect == Dialect::Princeton ? "princeton" : "jhu",
                          m_dialect == Dialect::Princeton ? "half" : "full"));
   m_scene.camera.halfAngle = half;
 }

@@ -37,7 +37,8 @@ SceneDesc loadScene(const std::string& path, const LoadOptions& options) {
     throw std::runtime_error("cannot open scene '" + path + "': it is a directory");
 
   const std::string name = lower(std::filesystem::path(path).filename().string());
-  if (endsWith(name, ".nff") || endsWith(name, ".nff.xz")) return readNffFile(path, NffReadOptions{options.nffConeSegments});
+  if (endsWith(name, ".nff") || endsWith(name, ".nff.xz"))
+    return readNffFile(path, NffReadOptions{options.nffConeSegments});
   if (endsWith(name, ".obj")) return readObjFile(path);
   if (isMeshFile(name)) return readMeshFile(path);
   if (endsWith(name, ".ray")) {

@@ -9,8 +9,8 @@
 namespace raygrid {
 
 struct LoadOptions {
-  Dialect dialect = Dialect::Auto;  // .ray only: force the Princeton or JHU/UVA conventions
-  int nffConeSegments = kDefaultConeSegments;         // NFF only: facets per cone or cylinder; 0: exact open cones
+  Dialect dialect = Dialect::Auto;             // .ray only: force the Princeton or JHU/UVA conventions
+  int nffConeSegments = kDefaultConeSegments;  // NFF only: facets per cone or cylinder; 0: exact open cones
   bool lenient = false;  // .ray only: unknown commands are warnings, not errors (RayReadOptions::lenient)
 };
 

@@ -210,7 +210,8 @@ EmbreeScene::EmbreeScene(const World& world) : m_world(&world) {
   throwIfError(m_device, "rtcCommitScene");
   m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_layout.note = fmt::format(
-      "embree: {} triangles (float), {} spheres as {}, {} ellipsoids and open cones as user geometry (raygrid's double test), "
+      "embree: {} triangles (float), {} spheres as {}, {} ellipsoids and open cones as user geometry (raygrid's double "
+      "test), "
       "{} planes as user geometry (raygrid's test, bounds +-1e15)",
       m_layout.triangles, nativePoints ? m_layout.spheres : m_layout.ellipsoids,
       nativePoints ? "RTC_GEOMETRY_TYPE_SPHERE_POINT (float)" : "user geometry", nativePoints ? m_layout.ellipsoids : 0,

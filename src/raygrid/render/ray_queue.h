@@ -22,7 +22,7 @@ struct QueuedRay {
   std::uint32_t sample = 0;    // sample index within the pixel (stratum selection)
   std::uint8_t depth = 0;      // 0 for eye rays
   RayKind kind = RayKind::Eye;
-  std::uint16_t light = 0;     // shadow rays: the light they go to
+  std::uint16_t light = 0;        // shadow rays: the light they go to
   std::int8_t shadowAnswer = -1;  // shadow rays: a ShadowOcclusion found in a packet, -1 not yet
 };
 

@@ -213,8 +213,7 @@ void Renderer::runPasses() {
 
 void Renderer::notePicture() {
   if (m_firstPictureMs.load() >= 0) return;
-  m_firstPictureMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_frameStart).count();
+  m_firstPictureMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_frameStart).count();
 }
 
 void Renderer::renderPreviewTile(int tileIndex, int block, const Shader& shader, RenderStats& stats) {
@@ -262,8 +261,8 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
   m_samplesDone += std::uint64_t(sums.width) * sums.height * std::uint64_t(pass.endSample - pass.firstSample);
 }
 
-bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample,
-                              const Shader& shader, TileSums& sums, RenderStats& stats) const {
+bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample, const Shader& shader,
+                              TileSums& sums, RenderStats& stats) const {
   const Film& film = *m_film;
   const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
   const int y0 = (tileIndex / film.tilesX()) * Film::kTileSize;

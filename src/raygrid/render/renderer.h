@@ -28,8 +28,8 @@ struct RenderProgress {
   std::uint64_t raysTraced = 0;    // rays of every kind so far in this frame (live, per tile)
   int passesDone = 0;
   int passesTotal = 0;
-  bool finished = false;         // all passes complete (not set by cancellation)
-  int previewsDone = 0;          // coarse passes complete (RenderSettings::previewPasses)
+  bool finished = false;  // all passes complete (not set by cancellation)
+  int previewsDone = 0;   // coarse passes complete (RenderSettings::previewPasses)
   int previewsTotal = 0;
   double firstPictureMs = -1;    // from the restart to the first complete picture; -1 until then
   std::uint64_t generation = 0;  // increments on every restart

@@ -71,8 +71,7 @@ void CameraController::setForward(const Vec3& f) {
 
 void CameraController::look(double yawRadians, double pitchRadians) {
   const double sinElevation = std::clamp(dot(m_forward, m_worldUp), -1.0, 1.0);
-  const double elevation =
-      std::clamp(std::asin(sinElevation) + pitchRadians, -kMaxElevation, kMaxElevation);
+  const double elevation = std::clamp(std::asin(sinElevation) + pitchRadians, -kMaxElevation, kMaxElevation);
   Vec3 horizontal = m_forward - m_worldUp * sinElevation;
   // Looking straight along up (only possible from a scene camera): take right's horizon.
   horizontal = length(horizontal) > 1e-12 ? normalize(horizontal) : normalize(cross(m_worldUp, right()));

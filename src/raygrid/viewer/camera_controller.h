@@ -14,10 +14,10 @@ namespace raygrid {
 // operation ever rolls the horizon.
 class CameraController {
  public:
-  static constexpr double kSpeedFactor = 1.5;     // one +/− press
-  static constexpr double kLookStep = 0.05;       // radians per arrow-key press
-  static constexpr double kDollyFactor = 0.85;    // pivot distance multiplier per wheel notch
-  static constexpr double kMaxElevation = 1.5533; // 89°: forward never becomes parallel to up
+  static constexpr double kSpeedFactor = 1.5;      // one +/− press
+  static constexpr double kLookStep = 0.05;        // radians per arrow-key press
+  static constexpr double kDollyFactor = 0.85;     // pivot distance multiplier per wheel notch
+  static constexpr double kMaxElevation = 1.5533;  // 89°: forward never becomes parallel to up
 
   CameraController() = default;
   // home is the scene's camera; sceneBounds (triangles and spheres, may be empty) sizes the

@@ -26,8 +26,8 @@ void FrameDumper::write(const Image& shown, const FrameInfo& info) {
   saveImage(shown, (std::filesystem::path(m_dir) / name).string());
   const Vec3& e = info.camera.eye;
   const Vec3& d = info.camera.dir;
-  m_index << fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\n", m_count,
-                         name, info.timeMs, info.generation, info.view, info.samplesDone, info.samplesTotal,
+  m_index << fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\t{:.9g}\n",
+                         m_count, name, info.timeMs, info.generation, info.view, info.samplesDone, info.samplesTotal,
                          info.finished ? 1 : 0, shown.width, shown.height, e.x, e.y, e.z, d.x, d.y, d.z);
   // Flushed per frame so that a test reading the index after a crash still sees every frame.
   m_index.flush();

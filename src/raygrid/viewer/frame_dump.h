@@ -12,11 +12,11 @@
 namespace raygrid {
 
 struct FrameInfo {
-  int timeMs = 0;                  // since the first render was queued
-  std::uint64_t generation = 0;    // Renderer's restart count when the frame was taken
-  std::uint64_t view = 0;          // the viewer's own count of restarts (view, size, settings)
+  int timeMs = 0;                // since the first render was queued
+  std::uint64_t generation = 0;  // Renderer's restart count when the frame was taken
+  std::uint64_t view = 0;        // the viewer's own count of restarts (view, size, settings)
   std::uint64_t samplesDone = 0, samplesTotal = 0;
-  bool finished = false;           // the snapshot holds every pass of its generation
+  bool finished = false;  // the snapshot holds every pass of its generation
   CameraDesc camera;
 };
 

@@ -48,8 +48,7 @@ class LineParser {
     return value;
   }
 
-  void expectCount(const std::vector<std::string_view>& w, std::size_t lo, std::size_t hi,
-                   const char* usage) const {
+  void expectCount(const std::vector<std::string_view>& w, std::size_t lo, std::size_t hi, const char* usage) const {
     if (w.size() < lo || w.size() > hi) fail(fmt::format("usage: {}", usage));
   }
 
@@ -140,7 +139,8 @@ std::vector<ScriptEvent> parseInputScript(std::string_view text, const std::stri
     e.line = lineNo;
     e.timeMs = p.integer(w[0], "time in ms");
     if (e.timeMs < 0) p.fail("times cannot be negative");
-    if (e.timeMs < lastTime) p.fail(fmt::format("time {} ms is before the previous command's {} ms", e.timeMs, lastTime));
+    if (e.timeMs < lastTime)
+      p.fail(fmt::format("time {} ms is before the previous command's {} ms", e.timeMs, lastTime));
     lastTime = e.timeMs;
 
     const std::string cmd = lower(w[1]);

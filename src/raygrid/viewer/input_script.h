@@ -31,9 +31,9 @@ struct ScriptEvent {
   bool shift = false;  // key events: shift held
   bool ctrl = false;
   MouseButton button = MouseButton::None;  // mouse down/up; also the button held during moves
-  int x = 0, y = 0;    // mouse position in window pixels; resize: width, height
-  int wheel = 0;       // wheel notches
-  int line = 0;        // script line it came from, for messages
+  int x = 0, y = 0;                        // mouse position in window pixels; resize: width, height
+  int wheel = 0;                           // wheel notches
+  int line = 0;                            // script line it came from, for messages
 };
 
 // Drags are expanded into this many moves per 100 ms of their duration (at least one move),

@@ -17,7 +17,8 @@ constexpr int kOverlayPad = 3;  // font pixels around overlay text
 
 void putPixel(SDL_Surface* s, int x, int y, Uint32 p) {
   if (x < 0 || y < 0 || x >= s->w || y >= s->h) return;
-  auto* dst = static_cast<Uint8*>(s->pixels) + std::ptrdiff_t(y) * s->pitch + std::ptrdiff_t(x) * s->format->BytesPerPixel;
+  auto* dst =
+      static_cast<Uint8*>(s->pixels) + std::ptrdiff_t(y) * s->pitch + std::ptrdiff_t(x) * s->format->BytesPerPixel;
   SDL_memcpy(dst, &p, s->format->BytesPerPixel);
 }
 
@@ -42,8 +43,10 @@ void shade(SDL_Surface* s, int x0, int y0, int x1, int y1) {
 std::vector<std::string> wrapFields(const std::vector<std::string>& fields, std::size_t maxChars) {
   std::vector<std::string> lines;
   for (const std::string& f : fields) {
-    if (!lines.empty() && lines.back().size() + 2 + f.size() <= maxChars) lines.back() += "  " + f;
-    else lines.push_back(f);
+    if (!lines.empty() && lines.back().size() + 2 + f.size() <= maxChars)
+      lines.back() += "  " + f;
+    else
+      lines.push_back(f);
   }
   return lines;
 }
@@ -77,8 +80,8 @@ std::uint8_t toDisplayByte(double v) {
 }
 
 SdlWindow::SdlWindow(const std::string& title, int width, int height) : m_title(title) {
-  m_window = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED,
-                              std::max(width, 1), std::max(height, 1), SDL_WINDOW_RESIZABLE | SDL_WINDOW_SHOWN);
+  m_window = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, std::max(width, 1),
+                              std::max(height, 1), SDL_WINDOW_RESIZABLE | SDL_WINDOW_SHOWN);
   if (!m_window) throw std::runtime_error(std::string("cannot open a window: ") + SDL_GetError());
 }
 

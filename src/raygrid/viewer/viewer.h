@@ -15,17 +15,17 @@
 namespace raygrid {
 
 struct ViewerOptions {
-  std::string scenePath;          // names the saved films
-  RenderSettings render;          // the film's size and every shading option; the window is scale times larger
-  int scale = 4;                  // window pixels per film pixel (nearest neighbour)
-  int refreshMs = 100;            // screen refresh period, whatever the renderer is doing
-  GridSettings grid;              // the densities and memory limit the G key's rebuilds keep
-  std::string scriptPath;         // timed input events to replay (see input_script.h)
-  std::string dumpDir;            // write every displayed frame here (see frame_dump.h)
-  CameraOverrides camera;         // the command line's changes to the scene's camera
-  ToneMapping tone;               // exposure and tone curve of what the window shows
-  std::string recordPath;         // append the camera to this file on every C (a camera path)
-  std::string playPath;           // show each camera of this path in turn, each to completion
+  std::string scenePath;   // names the saved films
+  RenderSettings render;   // the film's size and every shading option; the window is scale times larger
+  int scale = 4;           // window pixels per film pixel (nearest neighbour)
+  int refreshMs = 100;     // screen refresh period, whatever the renderer is doing
+  GridSettings grid;       // the densities and memory limit the G key's rebuilds keep
+  std::string scriptPath;  // timed input events to replay (see input_script.h)
+  std::string dumpDir;     // write every displayed frame here (see frame_dump.h)
+  CameraOverrides camera;  // the command line's changes to the scene's camera
+  ToneMapping tone;        // exposure and tone curve of what the window shows
+  std::string recordPath;  // append the camera to this file on every C (a camera path)
+  std::string playPath;    // show each camera of this path in turn, each to completion
 };
 
 // The SDL video subsystem on a display that shows windows. open() refuses SDL's headless

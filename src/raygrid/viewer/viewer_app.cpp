@@ -26,18 +26,25 @@ constexpr double kPictureWaitMs = 100;  // per axis: about twice (or half) the c
 
 int sdlButtonMask(MouseButton b) {
   switch (b) {
-    case MouseButton::Left: return SDL_BUTTON_LMASK;
-    case MouseButton::Middle: return SDL_BUTTON_MMASK;
-    case MouseButton::Right: return SDL_BUTTON_RMASK;
-    default: return 0;
+    case MouseButton::Left:
+      return SDL_BUTTON_LMASK;
+    case MouseButton::Middle:
+      return SDL_BUTTON_MMASK;
+    case MouseButton::Right:
+      return SDL_BUTTON_RMASK;
+    default:
+      return 0;
   }
 }
 
 Uint8 sdlButton(MouseButton b) {
   switch (b) {
-    case MouseButton::Middle: return SDL_BUTTON_MIDDLE;
-    case MouseButton::Right: return SDL_BUTTON_RIGHT;
-    default: return SDL_BUTTON_LEFT;
+    case MouseButton::Middle:
+      return SDL_BUTTON_MIDDLE;
+    case MouseButton::Right:
+      return SDL_BUTTON_RIGHT;
+    default:
+      return SDL_BUTTON_LEFT;
   }
 }
 
@@ -85,7 +92,8 @@ ViewerApp::ViewerApp(const ViewerOptions& options, SceneDesc scene, World world)
   const CameraDesc home = applyCameraOverrides(start, options.camera, bounds);
   if (!options.recordPath.empty()) {
     m_record.open(options.recordPath, std::ios::app);
-    if (!m_record) throw std::runtime_error(fmt::format("cannot open '{}' to record the camera path", options.recordPath));
+    if (!m_record)
+      throw std::runtime_error(fmt::format("cannot open '{}' to record the camera path", options.recordPath));
   }
   m_controller = CameraController(home, bounds);
   m_settings.previewPasses = true;  // a coarse picture first, of the colour or of the map
@@ -222,14 +230,18 @@ void ViewerApp::pushScriptEvents() {
 
 void ViewerApp::dispatch(const SDL_Event& event) {
   switch (event.type) {
-    case SDL_QUIT: m_quit = true; break;
+    case SDL_QUIT:
+      m_quit = true;
+      break;
     case SDL_WINDOWEVENT:
       if (event.window.event == SDL_WINDOWEVENT_CLOSE) m_quit = true;
       if (event.window.event == SDL_WINDOWEVENT_SIZE_CHANGED || event.window.event == SDL_WINDOWEVENT_RESIZED)
         checkWindowSize();
       if (event.window.event == SDL_WINDOWEVENT_EXPOSED) m_nextRefreshMs = 0;  // redraw now
       break;
-    case SDL_KEYDOWN: onKey(event.key); break;
+    case SDL_KEYDOWN:
+      onKey(event.key);
+      break;
     case SDL_MOUSEBUTTONDOWN:
       if (event.button.button == SDL_BUTTON_LEFT || event.button.button == SDL_BUTTON_RIGHT ||
           event.button.button == SDL_BUTTON_MIDDLE)
@@ -254,7 +266,8 @@ void ViewerApp::dispatch(const SDL_Event& event) {
       }
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -271,20 +284,42 @@ void ViewerApp::onKey(const SDL_KeyboardEvent& key) {
   };
   const double step = CameraController::kLookStep;
   switch (key.keysym.sym) {
-    case SDLK_ESCAPE: m_quit = true; break;
-    case SDLK_w: fly(1, 0, 0); break;
-    case SDLK_s:
-      if (shift || ctrl) saveFilm();  // plain S belongs to flying backwards
-      else fly(-1, 0, 0);
+    case SDLK_ESCAPE:
+      m_quit = true;
       break;
-    case SDLK_a: fly(0, -1, 0); break;
-    case SDLK_d: fly(0, 1, 0); break;
-    case SDLK_e: fly(0, 0, 1); break;
-    case SDLK_q: fly(0, 0, -1); break;
-    case SDLK_LEFT: look(step, 0); break;
-    case SDLK_RIGHT: look(-step, 0); break;
-    case SDLK_UP: look(0, step); break;
-    case SDLK_DOWN: look(0, -step); break;
+    case SDLK_w:
+      fly(1, 0, 0);
+      break;
+    case SDLK_s:
+      if (shift || ctrl)
+        saveFilm();  // plain S belongs to flying backwards
+      else
+        fly(-1, 0, 0);
+      break;
+    case SDLK_a:
+      fly(0, -1, 0);
+      break;
+    case SDLK_d:
+      fly(0, 1, 0);
+      break;
+    case SDLK_e:
+      fly(0, 0, 1);
+      break;
+    case SDLK_q:
+      fly(0, 0, -1);
+      break;
+    case SDLK_LEFT:
+      look(step, 0);
+      break;
+    case SDLK_RIGHT:
+      look(-step, 0);
+      break;
+    case SDLK_UP:
+      look(0, step);
+      break;
+    case SDLK_DOWN:
+      look(0, -step);
+      break;
     case SDLK_PLUS:
     case SDLK_EQUALS:
     case SDLK_KP_PLUS:
@@ -304,9 +339,15 @@ void ViewerApp::onKey(const SDL_KeyboardEvent& key) {
       m_controller.frameAll(m_world.bounds(), double(m_settings.width) / m_settings.height);
       viewChanged();
       break;
-    case SDLK_g: startGridRebuild(!shift); break;
-    case SDLK_LEFTBRACKET: changeSpp(false); break;
-    case SDLK_RIGHTBRACKET: changeSpp(true); break;
+    case SDLK_g:
+      startGridRebuild(!shift);
+      break;
+    case SDLK_LEFTBRACKET:
+      changeSpp(false);
+      break;
+    case SDLK_RIGHTBRACKET:
+      changeSpp(true);
+      break;
     case SDLK_l:
       m_settings.softShadows = !m_settings.softShadows;
       showMessage(m_settings.softShadows ? "soft shadows on" : "soft shadows off");
@@ -317,17 +358,26 @@ void ViewerApp::onKey(const SDL_KeyboardEvent& key) {
       showMessage(m_settings.glossy ? "gloss on" : "gloss off");
       viewChanged();
       break;
-    case SDLK_m: cycleMap(); break;
-    case SDLK_p: togglePause(); break;
-    case SDLK_c: printCamera(); break;
-    case SDLK_i: m_showOverlay = !m_showOverlay; break;
+    case SDLK_m:
+      cycleMap();
+      break;
+    case SDLK_p:
+      togglePause();
+      break;
+    case SDLK_c:
+      printCamera();
+      break;
+    case SDLK_i:
+      m_showOverlay = !m_showOverlay;
+      break;
     case SDLK_h:
       m_showHelp = !m_showHelp;
       m_nextRefreshMs = 0;  // show or hide the box now, not at the next tick
       if (m_showHelp) fmt::print("{}", viewerHelpText());
       std::fflush(stdout);
       break;
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -420,9 +470,9 @@ void ViewerApp::finishGridRebuild() {
   m_gridCells = m_world.grid().cellCount();
   m_gridSeconds = r.seconds;
   m_renderer->setWorld(m_world);
-  const std::string text = r.ok ? fmt::format("grid {} = {} cells, built in {:.3f} s", m_gridRes.str(),
-                                              m_gridCells, r.seconds)
-                                : fmt::format("grid {} refused: {}", m_rebuildTarget.str(), r.message);
+  const std::string text =
+      r.ok ? fmt::format("grid {} = {} cells, built in {:.3f} s", m_gridRes.str(), m_gridCells, r.seconds)
+           : fmt::format("grid {} refused: {}", m_rebuildTarget.str(), r.message);
   fmt::print("{}\n", text);
   std::fflush(stdout);
   showMessage(text, 5000);
@@ -455,15 +505,14 @@ void ViewerApp::printCamera() {
 }
 
 void ViewerApp::saveFilm() {
-  const std::string stem = std::filesystem::path(m_scene.sourcePath.empty() ? m_options.scenePath : m_scene.sourcePath)
-                               .stem()
-                               .string();
+  const std::string stem =
+      std::filesystem::path(m_scene.sourcePath.empty() ? m_options.scenePath : m_scene.sourcePath).stem().string();
   const std::string path = fmt::format("{}-view-{:03}.png", stem.empty() ? "raygrid" : stem, ++m_saves);
   try {
     saveImage(shownImage(), path);  // as shown: the map too
     const RenderProgress p = m_renderer->progress();
-    const std::string text =
-        fmt::format("saved {} ({}x{}, {}/{} samples)", path, m_settings.width, m_settings.height, p.samplesDone, p.samplesTotal);
+    const std::string text = fmt::format("saved {} ({}x{}, {}/{} samples)", path, m_settings.width, m_settings.height,
+                                         p.samplesDone, p.samplesTotal);
     fmt::print("{}\n", text);
     showMessage(text);
   } catch (const std::exception& e) {

@@ -93,16 +93,16 @@ class ViewerApp {
   bool m_restartPending = false;
   bool m_paused = false;
   bool m_showHelp = false;
-  bool m_showOverlay = true;       // status bar drawn over the picture (I toggles)
-  int m_dragButton = 0;             // SDL button held for orbit/pan, 0 when none
+  bool m_showOverlay = true;  // status bar drawn over the picture (I toggles)
+  int m_dragButton = 0;       // SDL button held for orbit/pan, 0 when none
   int m_windowW = 0, m_windowH = 0;
   int m_scriptMouseX = 0, m_scriptMouseY = 0;
-  std::uint64_t m_view = 0;         // restarts issued by this viewer
+  std::uint64_t m_view = 0;  // restarts issued by this viewer
   std::uint64_t m_shownFinishedView = ~std::uint64_t(0);
-  Image m_shown;                      // the picture in the window, kept until a new one is whole
-  std::uint64_t m_shownView = 0;      // the view and renderer generation it belongs to
+  Image m_shown;                  // the picture in the window, kept until a new one is whole
+  std::uint64_t m_shownView = 0;  // the view and renderer generation it belongs to
   std::uint64_t m_shownGeneration = 0;
-  Aov m_shownAov = Aov::Color;        // what m_shown holds: the colour or a map's values
+  Aov m_shownAov = Aov::Color;  // what m_shown holds: the colour or a map's values
   double m_lastRestartMs = 0;
   double m_nextRefreshMs = 0;
   int m_refreshes = 0;

@@ -57,8 +57,7 @@ void ViewerApp::refresh() {
   }
   // Samples per second over the time since the view started or since the last measurement.
   if (t - m_lastSamplesMs >= 250 || progress.finished) {
-    if (progress.samplesDone >= m_lastSamples && t > m_lastSamplesMs && !progress.finished)
-    {
+    if (progress.samplesDone >= m_lastSamples && t > m_lastSamplesMs && !progress.finished) {
       m_samplesPerSecond = double(progress.samplesDone - m_lastSamples) / ((t - m_lastSamplesMs) / 1000.0);
       m_raysPerSecond = double(progress.raysTraced - m_lastRays) / ((t - m_lastSamplesMs) / 1000.0);
     }
@@ -100,8 +99,8 @@ std::vector<std::string> ViewerApp::statusFields(const RenderProgress& p) const 
   const char* state = p.finished ? "done" : (m_paused ? "paused" : (m_rebuilding ? "rebuilding" : "rendering"));
   std::vector<std::string> f{
       fmt::format("{}x{} {}", m_settings.width, m_settings.height, state),
-      fmt::format("{}/{} samples, pass {}/{}", humanCountText(double(p.samplesDone)), humanCountText(double(p.samplesTotal)),
-                  p.passesDone, p.passesTotal),
+      fmt::format("{}/{} samples, pass {}/{}", humanCountText(double(p.samplesDone)),
+                  humanCountText(double(p.samplesTotal)), p.passesDone, p.passesTotal),
       fmt::format("{} samples/s", humanCountText(m_samplesPerSecond)),
       fmt::format("{} rays/s", humanCountText(m_raysPerSecond)),
       gridText(),
@@ -115,19 +114,21 @@ std::vector<std::string> ViewerApp::statusFields(const RenderProgress& p) const 
 
 void ViewerApp::publishStatus(const RenderProgress& p, const std::vector<std::string>& fields) {
   if (m_showHelp) {
-    m_window->setTitle("raygrid view keys: L-drag orbit, R/M-drag pan, wheel dolly, WASDQE fly, arrows look, +/- speed, "
-                       "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, M maps, P pause, C camera, "
-                       "Shift-S save, I overlay, H help, Esc quit");
+    m_window->setTitle(
+        "raygrid view keys: L-drag orbit, R/M-drag pan, wheel dolly, WASDQE fly, arrows look, +/- speed, "
+        "R reset, F frame all, G/Shift-G grid, [ ] spp, L shadows, O gloss, M maps, P pause, C camera, "
+        "Shift-S save, I overlay, H help, Esc quit");
   } else {
     m_window->setTitle("raygrid view | " + joined(fields, " | "));
   }
   if (m_scripted) {
-    fmt::print("status t_ms={:.0f} view={} generation={} samples={}/{} passes={}/{} finished={} samples_per_s={:.0f} "
-               "rays_per_s={:.0f} grid={} cells={} fps={:.1f} spp={} previews={}/{} first_picture_ms={:.1f} "
-               "shown_view={}\n",
-               nowMs(), m_view, p.generation, p.samplesDone, p.samplesTotal, p.passesDone, p.passesTotal,
-               p.finished ? 1 : 0, m_samplesPerSecond, m_raysPerSecond, m_gridRes.str(), m_gridCells, framesPerSecond(),
-               m_settings.spp, p.previewsDone, p.previewsTotal, p.firstPictureMs, m_shownView);
+    fmt::print(
+        "status t_ms={:.0f} view={} generation={} samples={}/{} passes={}/{} finished={} samples_per_s={:.0f} "
+        "rays_per_s={:.0f} grid={} cells={} fps={:.1f} spp={} previews={}/{} first_picture_ms={:.1f} "
+        "shown_view={}\n",
+        nowMs(), m_view, p.generation, p.samplesDone, p.samplesTotal, p.passesDone, p.passesTotal, p.finished ? 1 : 0,
+        m_samplesPerSecond, m_raysPerSecond, m_gridRes.str(), m_gridCells, framesPerSecond(), m_settings.spp,
+        p.previewsDone, p.previewsTotal, p.firstPictureMs, m_shownView);
     std::fflush(stdout);
   }
 }

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "test_scenes.h"
 #include "raygrid/accel/grid/build_binner.h"
+#include "test_scenes.h"
 
 namespace raygrid {
 namespace {

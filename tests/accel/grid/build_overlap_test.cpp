@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "test_scenes.h"
 #include "raygrid/accel/grid/build_overlap.h"
+#include "test_scenes.h"
 
 namespace raygrid {
 namespace {
@@ -17,10 +17,10 @@ bool overlaps(const Vec3& a, const Vec3& b, const Vec3& c, const Box& box) {
 
 TEST(TriangleBoxOverlap, ClearCases) {
   const Box unit{{0, 0, 0}, {1, 1, 1}};
-  EXPECT_TRUE(overlaps({0.2, 0.2, 0.5}, {0.8, 0.2, 0.5}, {0.5, 0.8, 0.5}, unit));     // inside
-  EXPECT_TRUE(overlaps({-5, -5, 0.5}, {5, -5, 0.5}, {0, 5, 0.5}, unit));              // box inside triangle
-  EXPECT_TRUE(overlaps({0.5, 0.5, -1}, {0.5, 0.5, 2}, {3, 3, 0.5}, unit));            // piercing
-  EXPECT_FALSE(overlaps({0.2, 0.2, 1.5}, {0.8, 0.2, 1.5}, {0.5, 0.8, 1.5}, unit));    // above
+  EXPECT_TRUE(overlaps({0.2, 0.2, 0.5}, {0.8, 0.2, 0.5}, {0.5, 0.8, 0.5}, unit));   // inside
+  EXPECT_TRUE(overlaps({-5, -5, 0.5}, {5, -5, 0.5}, {0, 5, 0.5}, unit));            // box inside triangle
+  EXPECT_TRUE(overlaps({0.5, 0.5, -1}, {0.5, 0.5, 2}, {3, 3, 0.5}, unit));          // piercing
+  EXPECT_FALSE(overlaps({0.2, 0.2, 1.5}, {0.8, 0.2, 1.5}, {0.5, 0.8, 1.5}, unit));  // above
   // Bounding boxes overlap, but the triangle passes beside the box's corner: only the
   // triangle's normal or an edge axis separates them.
   EXPECT_FALSE(overlaps({2.6, -0.5, 0.5}, {-0.5, 2.6, 0.5}, {2.6, 2.6, 0.5}, unit));
@@ -30,9 +30,9 @@ TEST(TriangleBoxOverlap, ClearCases) {
 
 TEST(TriangleBoxOverlap, TouchingCountsAsOverlapping) {
   const Box unit{{0, 0, 0}, {1, 1, 1}};
-  EXPECT_TRUE(overlaps({1, 0.2, 0.2}, {2, 0.5, 0.2}, {1.5, 0.8, 0.8}, unit));  // one vertex on a face
-  EXPECT_TRUE(overlaps({0, 0, 1}, {1, 0, 1}, {0, 1, 1}, unit));                // lying in a face
-  EXPECT_TRUE(overlaps({3, 0, 0}, {0, 3, 0}, {0, 0, 3}, unit));  // the plane through a corner
+  EXPECT_TRUE(overlaps({1, 0.2, 0.2}, {2, 0.5, 0.2}, {1.5, 0.8, 0.8}, unit));        // one vertex on a face
+  EXPECT_TRUE(overlaps({0, 0, 1}, {1, 0, 1}, {0, 1, 1}, unit));                      // lying in a face
+  EXPECT_TRUE(overlaps({3, 0, 0}, {0, 3, 0}, {0, 0, 3}, unit));                      // the plane through a corner
   EXPECT_TRUE(overlaps({2.5, -0.5, 0.5}, {-0.5, 2.5, 0.5}, {2.6, 2.6, 0.5}, unit));  // an edge through a corner
 }
 
@@ -101,7 +101,8 @@ TEST(TriangleBoxOverlap, SkippingEdgeAxesForAVertexInsideChangesNoAnswer) {
     for (int k = 0; k < 3; ++k) {
       const double side = d.uniform() < 0.5 ? -1 : 1;
       const double t = d.uniform();
-      const double at = t < 0.3 ? 1 - std::pow(10.0, -d.range(0, 15)) : (t < 0.6 ? 1 + std::pow(10.0, -d.range(0, 15)) : d.range(0, 1.2));
+      const double at = t < 0.3 ? 1 - std::pow(10.0, -d.range(0, 15))
+                                : (t < 0.6 ? 1 + std::pow(10.0, -d.range(0, 15)) : d.range(0, 1.2));
       a[k] = centre[k] + side * half[k] * at;
     }
     const double size = scale * std::pow(10.0, -d.range(0, 3));
@@ -113,9 +114,9 @@ TEST(TriangleBoxOverlap, SkippingEdgeAxesForAVertexInsideChangesNoAnswer) {
     const bool full = satOnEveryAxis(a, b, c, centre, half);
     ASSERT_EQ(triangleOverlapsBoxSat(a, b, c, centre, half), full) << i;
     skipped += edgeAxesCannotSeparate(v, f, half);
-    separatedByAnEdge += !full && std::abs(dot(cross(f[0], f[1]), v[0])) <=
-                                      half.x * std::abs(cross(f[0], f[1]).x) + half.y * std::abs(cross(f[0], f[1]).y) +
-                                          half.z * std::abs(cross(f[0], f[1]).z);
+    separatedByAnEdge += !full && std::abs(dot(cross(f[0], f[1]), v[0])) <= half.x * std::abs(cross(f[0], f[1]).x) +
+                                                                                half.y * std::abs(cross(f[0], f[1]).y) +
+                                                                                half.z * std::abs(cross(f[0], f[1]).z);
   }
   EXPECT_GT(skipped, 20000);           // the shortcut is taken
   EXPECT_GT(separatedByAnEdge, 2000);  // and the edge axes it skips do separate elsewhere

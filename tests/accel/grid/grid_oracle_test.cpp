@@ -6,9 +6,9 @@
 
 #include <fmt/format.h>
 
-#include "test_scenes.h"
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/world.h"
+#include "test_scenes.h"
 
 namespace raygrid {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <filesystem>
 
-#include "test_scenes.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/camera.h"
+#include "test_scenes.h"
 
 namespace raygrid {
 namespace {

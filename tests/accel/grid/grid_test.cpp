@@ -9,14 +9,14 @@
 #include <stdexcept>
 #include <utility>
 
-#include "test_scenes.h"
-#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/build_binner.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
+#include "raygrid/accel/grid/build_nested.h"
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/leaf_blocks.h"
 #include "raygrid/accel/grid/leaf_pairs.h"
-#include "raygrid/accel/grid/build_nested.h"
 #include "raygrid/accel/world.h"
+#include "test_scenes.h"
 
 namespace raygrid {
 namespace {
@@ -199,7 +199,8 @@ TEST(GridMemory, FillsTheSameCellsWhenTheCountPassCannotLogThem) {
   EXPECT_EQ(binnedTwice.occupancy().totalRefs, logged.occupancy().totalRefs);
   for (int z = 0; z < res.nz; ++z)
     for (int y = 0; y < res.ny; ++y)
-      for (int x = 0; x < res.nx; ++x) ASSERT_EQ(binnedTwice.cell(x, y, z), logged.cell(x, y, z)) << x << " " << y << " " << z;
+      for (int x = 0; x < res.nx; ++x)
+        ASSERT_EQ(binnedTwice.cell(x, y, z), logged.cell(x, y, z)) << x << " " << y << " " << z;
 }
 
 TEST(GridMemory, AutoLowersItsResolutionInsteadOfRefusing) {
@@ -520,7 +521,7 @@ TEST(GridLeafLevel, LeavesAreTheExactCellsInKeyOrderPaddedToPairs) {
   for (std::uint32_t i = 0; i < scene.spheres.size(); ++i) refs.push_back(gridref::kSphereBit | i);
   offsets.push_back(std::uint32_t(refs.size()));
   const Binner top(bounds, res);
-  const TopBinning in{scene.triangles, scene.spheres, res,         bounds.lo, bounds.size(),
+  const TopBinning in{scene.triangles,         scene.spheres,   res,     bounds.lo, bounds.size(),
                       Vec3(1) / bounds.size(), top.magnitude(), offsets, refs};
   for (const bool nest : {true, false}) {
     SCOPED_TRACE(nest ? "nested" : "flat");
@@ -611,7 +612,8 @@ TEST(GridLeafLevel, BlocksPlannedBeforeTheLayoutAreThoseAddedAfter) {
       EXPECT_GT(plain->nestedGrids, 0u);
       EXPECT_LT(plain->nestedGrids, plain->top.size() - 4);  // and unsplit cells
     }
-    const std::size_t used = twoLevelMemoryBytes(plain->top.size(), plain->leafOffsets.size() - 1, plain->leafRefs.size());
+    const std::size_t used =
+        twoLevelMemoryBytes(plain->top.size(), plain->leafOffsets.size() - 1, plain->leafRefs.size());
     // All the crowded leaves' blocks; then room for a third of their bytes.
     std::size_t room = std::size_t(1) << 30, allBlocked = 0;
     for (int pass = 0; pass < 2; ++pass) {
@@ -635,8 +637,8 @@ TEST(GridLeafLevel, BlocksPlannedBeforeTheLayoutAreThoseAddedAfter) {
       EXPECT_TRUE(std::equal(planned->leafRefs.begin(), planned->leafRefs.end(), after->leafRefs.begin(),
                              after->leafRefs.end()));
       ASSERT_EQ(planned->blocks.quads.size(), added.quads.size());
-      EXPECT_EQ(std::memcmp(planned->blocks.quads.data(), added.quads.data(), added.quads.size() * sizeof(TriangleQuad)),
-                0);
+      EXPECT_EQ(
+          std::memcmp(planned->blocks.quads.data(), added.quads.data(), added.quads.size() * sizeof(TriangleQuad)), 0);
       room = (added.quads.size() * sizeof(TriangleQuad) + 2 * sizeof(std::uint32_t) * added.blockedLeaves) / 3;
     }
   }
@@ -709,10 +711,12 @@ TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCell
             if (ahead) d = std::min(d, k);
           }
           ASSERT_EQ(grid.emptyDistance(x, y, z, octant), d) << x << "," << y << "," << z << " octant " << octant;
-          if (d == 255) ++unbounded;
-          else largest = std::max(largest, d);
+          if (d == 255)
+            ++unbounded;
+          else
+            largest = std::max(largest, d);
         }
-    EXPECT_GE(largest, 5) << octant;  // the scene exercised long distances, not only neighbours
+    EXPECT_GE(largest, 5) << octant;    // the scene exercised long distances, not only neighbours
     EXPECT_GT(unbounded, 0) << octant;  // and cells with nothing ahead at all
   }
 }

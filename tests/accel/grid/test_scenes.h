@@ -54,8 +54,8 @@ inline GeneratedScene randomTriangles(int n, double size, std::uint64_t seed) {
   const Box unit{{0, 0, 0}, {1, 1, 1}};
   for (int i = 0; i < n; ++i) {
     const Vec3 c = d.inBox(unit);
-    s.triangles.push_back(Triangle::fromVertices(c + d.direction() * size, c + d.direction() * size,
-                                                 c + d.direction() * size));
+    s.triangles.push_back(
+        Triangle::fromVertices(c + d.direction() * size, c + d.direction() * size, c + d.direction() * size));
   }
   return s;
 }
@@ -169,14 +169,22 @@ inline Triangle drawTriangle(Draw& d, const Ray& r, int kind) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const Vec3 onRay = r.origin + r.dir * d.range(-0.5, 3);
   switch (kind) {
-    case 0: return Triangle::fromVertices(a, b, c);
-    case 1: return Triangle::fromVertices(onRay, b, c);               // the ray through a vertex
-    case 2: return Triangle::fromVertices(onRay - (b - onRay), b, c);  // through the edge's midpoint
-    case 3: return Triangle::fromVertices(a, b, b);                   // a segment
-    case 4: return Triangle::fromVertices(a, a, a);                   // a point
-    case 5: return Triangle{a, b - a, {inf, 0, 1}};
-    case 6: return Triangle{a, {nan, 1, 0}, c - a};
-    default: return Triangle::fromVertices(a, a + r.dir, c);          // the ray's direction in its plane
+    case 0:
+      return Triangle::fromVertices(a, b, c);
+    case 1:
+      return Triangle::fromVertices(onRay, b, c);  // the ray through a vertex
+    case 2:
+      return Triangle::fromVertices(onRay - (b - onRay), b, c);  // through the edge's midpoint
+    case 3:
+      return Triangle::fromVertices(a, b, b);  // a segment
+    case 4:
+      return Triangle::fromVertices(a, a, a);  // a point
+    case 5:
+      return Triangle{a, b - a, {inf, 0, 1}};
+    case 6:
+      return Triangle{a, {nan, 1, 0}, c - a};
+    default:
+      return Triangle::fromVertices(a, a + r.dir, c);  // the ray's direction in its plane
   }
 }
 
@@ -204,8 +212,7 @@ struct TestRay {
 // Render-like and adversarial rays for a grid over `bounds` (the cushioned grid box) with
 // resolution cells (nx, ny, nz): from outside towards the scene, from inside, axis-parallel,
 // on cell boundaries, from the grid's faces, and with tmax ending inside the grid.
-inline std::vector<TestRay> adversarialRays(const Box& bounds, int nx, int ny, int nz, int count,
-                                            std::uint64_t seed) {
+inline std::vector<TestRay> adversarialRays(const Box& bounds, int nx, int ny, int nz, int count, std::uint64_t seed) {
   std::vector<TestRay> rays;
   Draw d(seed);
   const Vec3 size = bounds.size(), c = bounds.center();

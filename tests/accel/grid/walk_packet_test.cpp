@@ -10,14 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "test_scenes.h"
 #include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/world.h"
 #include "raygrid/geometry/triangle_pair.h"
 #include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/geometry/triangle_rays.h"
-#include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/camera.h"
+#include "test_scenes.h"
 
 namespace raygrid {
 namespace {

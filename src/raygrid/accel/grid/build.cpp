@@ -17,12 +17,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
-#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/build_binner.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
 #include "raygrid/accel/grid/build_distances.h"
-#include "raygrid/accel/grid/leaf_blocks.h"
 #include "raygrid/accel/grid/build_nested.h"
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/leaf_blocks.h"
 
 namespace raygrid {
 
@@ -33,7 +33,7 @@ std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0
 // kNoCell: in the grid, but in no cell (a non-finite primitive), so not in the count pass's log.
 constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2, kNoCell = 3;
 constexpr std::uint32_t kLastCell = 0x80000000u;  // in the log: the last cell of its primitive
-constexpr std::size_t kPrimGrain = 2048;  // primitives per task: small scenes stay on one thread
+constexpr std::size_t kPrimGrain = 2048;          // primitives per task: small scenes stay on one thread
 
 double surfaceArea(const Box& b) {
   const Vec3 s = b.size();

@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/build_overlap.h"
+#include "raygrid/accel/grid/grid.h"
 
 namespace raygrid {
 

@@ -4,8 +4,8 @@
 
 #include <cstddef>
 
-#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/build_nested.h"
+#include "raygrid/accel/grid/grid.h"
 
 namespace raygrid {
 
@@ -20,9 +20,7 @@ CellBoxFrame cellBoxFrame(const Vec3& cellSize, double magnitude);
 // The binner's margin (build_binner.h) for any primitive inside the grid: a millionth of a cell
 // plus 1e-11 of the coordinates' magnitude, which bounds every in-grid primitive's own. A cell's
 // box is the union of its primitives' bounding boxes grown by it.
-inline Vec3 cellBoxMargin(const Vec3& cellSize, double magnitude) {
-  return cellSize * 1e-6 + Vec3(1e-11 * magnitude);
-}
+inline Vec3 cellBoxMargin(const Vec3& cellSize, double magnitude) { return cellSize * 1e-6 + Vec3(1e-11 * magnitude); }
 
 // Sets tc.box for top cell c of `in` from `box`, the union of its primitives' grown boxes:
 // clipped to the frame, rounded outwards to the steps.

@@ -236,10 +236,10 @@ class TriangleBoxSieve {
     for (int k = 0; k < 4; k += 2) {
       const __m128d t =
           _mm_add_pd(_mm_mul_pd(_mm_load_pd(lanes.cu + k), cu), _mm_mul_pd(_mm_load_pd(lanes.cw + k), cw));
-      out = _mm_or_pd(out, _mm_or_pd(_mm_cmplt_pd(t, _mm_load_pd(lanes.lo0 + k)),
-                                     _mm_cmpgt_pd(t, _mm_load_pd(lanes.hi1 + k))));
-      in = _mm_and_pd(in, _mm_and_pd(_mm_cmpgt_pd(t, _mm_load_pd(lanes.lo1 + k)),
-                                     _mm_cmplt_pd(t, _mm_load_pd(lanes.hi0 + k))));
+      out = _mm_or_pd(
+          out, _mm_or_pd(_mm_cmplt_pd(t, _mm_load_pd(lanes.lo0 + k)), _mm_cmpgt_pd(t, _mm_load_pd(lanes.hi1 + k))));
+      in = _mm_and_pd(
+          in, _mm_and_pd(_mm_cmpgt_pd(t, _mm_load_pd(lanes.lo1 + k)), _mm_cmplt_pd(t, _mm_load_pd(lanes.hi0 + k))));
     }
   }
   // Whether no axis unit(J) × edge surely separates; clears `sure` unless each surely meets.

@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
-#include "raygrid/scene/bulk_allocator.h"
-#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"
+#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/math/box.h"
+#include "raygrid/scene/bulk_allocator.h"
 
 namespace raygrid {
 
@@ -188,8 +188,8 @@ class Grid {
   BulkVector<GridTopCell> m_top;            // per top cell
   BulkVector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
   BulkVector<std::uint32_t> m_leafRefs;
-  BulkVector<TriangleQuad> m_quads;         // blocks of four triangles of the crowded leaves
-  std::size_t m_blockedLeaves = 0;          // leaves with blocks: two words each in m_leafRefs
+  BulkVector<TriangleQuad> m_quads;  // blocks of four triangles of the crowded leaves
+  std::size_t m_blockedLeaves = 0;   // leaves with blocks: two words each in m_leafRefs
   std::uint32_t m_minBlockedLeafTriangles = 0;
 
   std::size_t m_nestedGrids = 0;

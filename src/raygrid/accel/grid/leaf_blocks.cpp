@@ -141,15 +141,13 @@ LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::ui
   BulkVector<std::uint32_t> offsets(leafOffsets.begin(), leafOffsets.end());
   BulkVector<std::uint32_t> refs(leafRefs.size() + 2 * out.blockedLeaves);
   layOutLeafBlocks(tris, out, offsets, refs);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, kLeafGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t l = range.begin(); l != range.end(); ++l) {
-                        const std::uint32_t to = (offsets[l] & gridleaf::kOffsetMask) +
-                                                 (offsets[l] & gridleaf::kBlocked ? 2 : 0);
-                        std::copy(leafRefs.begin() + leafOffsets[l], leafRefs.begin() + leafOffsets[l + 1],
-                                  refs.begin() + to);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, leaves, kLeafGrain), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t l = range.begin(); l != range.end(); ++l) {
+          const std::uint32_t to = (offsets[l] & gridleaf::kOffsetMask) + (offsets[l] & gridleaf::kBlocked ? 2 : 0);
+          std::copy(leafRefs.begin() + leafOffsets[l], leafRefs.begin() + leafOffsets[l + 1], refs.begin() + to);
+        }
+      });
   fillLeafBlocks(triangles, offsets, refs, out);
   leafOffsets = std::move(offsets);
   leafRefs = std::move(refs);

@@ -7,9 +7,9 @@
 #include <span>
 #include <vector>
 
-#include "raygrid/scene/bulk_allocator.h"
-#include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/geometry/triangle.h"
+#include "raygrid/geometry/triangle_quad.h"
+#include "raygrid/scene/bulk_allocator.h"
 
 namespace raygrid {
 

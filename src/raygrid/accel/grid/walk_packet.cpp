@@ -8,10 +8,10 @@
 #include <new>
 #include <type_traits>
 
-#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/build_distances.h"
-#include "raygrid/geometry/triangle_rays.h"
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/walk_visitors.h"
+#include "raygrid/geometry/triangle_rays.h"
 
 namespace raygrid {
 
