@@ -20,6 +20,11 @@ option(RAYGRID_TBB "Build the World and grid in parallel with oneTBB" ON)
 option(RAYGRID_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, with -fsanitize=fuzzer-no-link)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# CI builds with warnings as errors (tools/setup.sh under CI=true), so none can land.
+option(RAYGRID_WERROR "Treat compiler warnings as errors" OFF)
+if(RAYGRID_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(RAYGRID_TSAN)
   add_compile_options(-fsanitize=thread -g)
   add_link_options(-fsanitize=thread)

@@ -10,5 +10,8 @@ packages=(cmake g++ make pkg-config libfmt-dev libcli11-dev libstb-dev libtinyob
 packages+=(libopenmpi-dev openmpi-bin)
 tools/apt-install.sh setup "${packages[@]}"
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# CI (CI=true) builds with warnings as errors.
+werror=OFF
+[ "${CI:-}" = true ] && werror=ON
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DRAYGRID_WERROR="$werror" >/dev/null
 cmake --build build -j"$(nproc)"

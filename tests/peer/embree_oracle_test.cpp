@@ -10,17 +10,17 @@
 #include <fmt/format.h>
 
 #include "../accel/grid/test_scenes.h"
-#include "raygrid/peer/embree_scene.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/cli/bench_rays.h"
 #include "raygrid/cli/bench_trace.h"
 #include "raygrid/io/scene_loader.h"
+#include "raygrid/peer/embree_scene.h"
 #include "raygrid/render/camera.h"
 
 namespace raygrid {
 namespace {
 
-constexpr double kMinAgreement = 0.9995;
+[[maybe_unused]] constexpr double kMinAgreement = 0.9995;
 
 SceneDesc toDesc(const testing::GeneratedScene& g) {
   SceneDesc desc;
