@@ -13,4 +13,9 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_retur
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
 cd "$build"
-ctest --output-on-failure -j"$(nproc)" --timeout 900 -E '^bench\.' "$@"
+# Open MPI's components are dlopen'ed and closed again at MPI_Finalize, leaking what they
+# allocated; their frames are then unknown modules that no suppression can name. The tests that
+# launch ranks run with every ASan and UBSan check but the leak check.
+ranks='^RenderAcrossRanks\.'
+ctest --output-on-failure -j"$(nproc)" --timeout 900 -E "^bench\.|$ranks" "$@"
+ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} ctest --output-on-failure -j"$(nproc)" --timeout 900 -R "$ranks" "$@"
