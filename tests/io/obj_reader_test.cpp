@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -235,6 +236,61 @@ TEST_F(ObjReaderTest, MissingFileNamesIt) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("absent.obj"), std::string::npos);
   }
+}
+
+// The public meshes come as .obj.xz: liblzma in process gives the reader the same text, so the
+// same triangles, materials and error locations.
+TEST_F(ObjReaderTest, XzCompressedObjReadsAsThePlainFile) {
+  const std::string obj = write("quad.obj",
+                                "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                                "usemtl red\nf 1/1 2/2 3/3 4/4\n");
+  write("quad.mtl", "newmtl red\nKd 0.8 0.1 0.1\n");
+  ASSERT_EQ(std::system(("xz -k -f '" + obj + "'").c_str()), 0);
+  const SceneDesc plain = loadScene(obj);
+  const SceneDesc packed = loadScene(obj + ".xz");
+  ASSERT_EQ(packed.triangles.size(), 2u);
+  ASSERT_EQ(packed.triangles.size(), plain.triangles.size());
+  for (std::size_t i = 0; i < plain.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(packed.triangles[i].v[k].position, plain.triangles[i].v[k].position);
+      EXPECT_EQ(packed.triangles[i].v[k].uv, plain.triangles[i].v[k].uv);
+    }
+  ASSERT_EQ(packed.materials.size(), plain.materials.size());
+  EXPECT_EQ(packed.materials.back().diffuse, plain.materials.back().diffuse);
+  EXPECT_EQ(packed.materials.back().name, "red");
+
+  const std::string bad = write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n");
+  ASSERT_EQ(std::system(("xz -f '" + bad + "'").c_str()), 0);
+  try {
+    loadScene(bad + ".xz");
+    FAIL() << "expected an error";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.where().line, 5) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.obj.xz"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ObjReaderTest, CorruptXzIsAnErrorNamingTheFile) {
+  const std::string path = write("broken.obj.xz",
+                                 "\xfd"
+                                 "7zXZ this is not an archive");
+  try {
+    loadScene(path);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.obj.xz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("liblzma"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ObjReaderRealMeshes, PublicXzMeshesLoadAsPublished) {
+  const fs::path meshes = fs::path(RAYGRID_SHARED_SCENES) / "meshes";
+  if (!fs::exists(meshes)) GTEST_SKIP() << meshes << " is absent";
+  // Triangle counts as the meshes' README gives them.
+  const SceneDesc spot = loadScene((meshes / "spot" / "spot_triangulated.obj.xz").string());
+  EXPECT_EQ(spot.triangles.size(), 5856u);
+  for (const TriangleDesc& t : spot.triangles) ASSERT_TRUE(t.hasUv);
+  EXPECT_EQ(loadScene((meshes / "stanford-bunny.obj.xz").string()).triangles.size(), 69451u);
 }
 
 }  // namespace

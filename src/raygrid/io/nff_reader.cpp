@@ -19,9 +19,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include <lzma.h>
-#include <unistd.h>
-
+#include "raygrid/io/byte_source.h"
 #include "raygrid/io/file_access.h"
 #include "raygrid/io/polygon_triangulation.h"
 #include "raygrid/io/scene_error.h"
@@ -32,121 +30,6 @@ namespace {
 constexpr std::size_t kChunkBytes = std::size_t(1) << 20;
 // No NFF word or number comes near this; a longer token is an error before it fills memory.
 constexpr std::size_t kMaxTokenBytes = 4096;
-
-// Where the lexer's bytes come from: a regular file, or an .xz archive decompressed in process.
-class ByteSource {
- public:
-  virtual ~ByteSource() = default;
-  // Fills up to n bytes; 0 at the end of input. Throws std::runtime_error on a read or decode error.
-  virtual std::size_t read(char* out, std::size_t n) = 0;
-};
-
-class FileSource : public ByteSource {
- public:
-  FileSource(RegularFile& file, const std::string& path) : m_file(file), m_path(path) {}
-  std::size_t read(char* out, std::size_t n) override {
-    for (;;) {
-      const ssize_t got = ::read(m_file.fd(), out, n);
-      if (got >= 0) return std::size_t(got);
-      if (errno != EINTR) throw std::runtime_error("scene '" + m_path + "': read error: " + std::strerror(errno));
-    }
-  }
-
- private:
-  RegularFile& m_file;
-  const std::string& m_path;
-};
-
-const char* lzmaMessage(lzma_ret r) {
-  switch (r) {
-    case LZMA_MEM_ERROR:
-      return "out of memory";
-    case LZMA_MEMLIMIT_ERROR:
-      return "memory limit reached";
-    case LZMA_FORMAT_ERROR:
-      return "not in the .xz format";
-    case LZMA_OPTIONS_ERROR:
-      return "unsupported compression options";
-    case LZMA_DATA_ERROR:
-      return "corrupt data";
-    case LZMA_BUF_ERROR:
-      return "the archive is truncated";
-    default:
-      return "decoder error";
-  }
-}
-
-// liblzma in process: the archive's compressed bytes are read in chunks and decoded into the
-// lexer's buffer as it asks for them.
-class XzSource : public ByteSource {
- public:
-  XzSource(RegularFile& file, const std::string& path) : m_file(file), m_path(path), m_in(kChunkBytes) {
-    const lzma_ret r = lzma_stream_decoder(&m_stream, UINT64_MAX, LZMA_CONCATENATED);
-    if (r != LZMA_OK) fail(r);
-  }
-  ~XzSource() override { lzma_end(&m_stream); }
-
-  std::size_t read(char* out, std::size_t n) override {
-    if (m_done) return 0;
-    m_stream.next_out = reinterpret_cast<std::uint8_t*>(out);
-    m_stream.avail_out = n;
-    while (m_stream.avail_out == n) {
-      if (m_stream.avail_in == 0 && !m_inputEnded) {
-        FileSource raw(m_file, m_path);
-        const std::size_t got = raw.read(reinterpret_cast<char*>(m_in.data()), m_in.size());
-        m_stream.next_in = m_in.data();
-        m_stream.avail_in = got;
-        m_inputEnded = got == 0;
-      }
-      const lzma_ret r = lzma_code(&m_stream, m_inputEnded ? LZMA_FINISH : LZMA_RUN);
-      if (r == LZMA_STREAM_END) {
-        m_done = true;
-        break;
-      }
-      if (r != LZMA_OK) fail(r);
-    }
-    return n - m_stream.avail_out;
-  }
-
- private:
-  [[noreturn]] void fail(lzma_ret r) const {
-    throw std::runtime_error(fmt::format("cannot decompress scene '{}': liblzma: {}", m_path, lzmaMessage(r)));
-  }
-
-  RegularFile& m_file;
-  const std::string& m_path;
-  lzma_stream m_stream = LZMA_STREAM_INIT;
-  std::vector<std::uint8_t> m_in;
-  bool m_inputEnded = false, m_done = false;
-};
-
-// The uncompressed size from the last stream's index, or 0 if it cannot be read: only a hint for
-// reserving memory. Leaves the file's offset at the start.
-std::uint64_t xzUncompressedSize(const RegularFile& file) {
-  std::uint8_t footer[LZMA_STREAM_HEADER_SIZE];
-  std::uint64_t end = file.size();
-  // Stream padding: zero bytes in fours after the last stream.
-  for (;;) {
-    if (end < 2 * LZMA_STREAM_HEADER_SIZE) return 0;
-    if (::pread(file.fd(), footer, sizeof footer, off_t(end - sizeof footer)) != ssize_t(sizeof footer)) return 0;
-    if (footer[sizeof footer - 1] != 0) break;
-    end -= 4;
-  }
-  lzma_stream_flags flags;
-  if (lzma_stream_footer_decode(&flags, footer) != LZMA_OK) return 0;
-  if (flags.backward_size > end - 2 * LZMA_STREAM_HEADER_SIZE || flags.backward_size > (std::uint64_t(1) << 30))
-    return 0;
-  std::vector<std::uint8_t> index(flags.backward_size);
-  const off_t at = off_t(end - LZMA_STREAM_HEADER_SIZE - flags.backward_size);
-  if (::pread(file.fd(), index.data(), index.size(), at) != ssize_t(index.size())) return 0;
-  lzma_index* decoded = nullptr;
-  std::uint64_t memlimit = std::uint64_t(1) << 30;
-  std::size_t pos = 0;
-  if (lzma_index_buffer_decode(&decoded, &memlimit, nullptr, index.data(), &pos, index.size()) != LZMA_OK) return 0;
-  const std::uint64_t size = lzma_index_uncompressed_size(decoded);
-  lzma_index_end(decoded, nullptr);
-  return size;
-}
 
 // Whitespace-separated tokens with '#' comments to the end of the line. Line breaks carry no
 // meaning (the original NFF puts a cone's numbers on two lines, the SPD on one). Input comes
@@ -569,12 +452,6 @@ class NffParser {
   bool m_exactCones = false;                             // coneSegments 0: ConeDescs, no facets
 };
 
-bool endsWith(const std::string& s, std::string_view suffix) {
-  if (s.size() < suffix.size()) return false;
-  return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                    [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); });
-}
-
 }  // namespace
 
 SceneDesc readNffText(std::string_view text, const std::string& fileName, const NffReadOptions& options) {
@@ -584,14 +461,9 @@ SceneDesc readNffText(std::string_view text, const std::string& fileName, const 
 
 SceneDesc readNffFile(const std::string& path, const NffReadOptions& options) {
   RegularFile file(path, "scene");
-  const bool xz = endsWith(path, ".xz");
-  std::unique_ptr<ByteSource> source;
-  if (xz)
-    source = std::make_unique<XzSource>(file, path);
-  else
-    source = std::make_unique<FileSource>(file, path);
+  const std::unique_ptr<ByteSource> source = openByteSource(file, path);
   NffLexer lexer(*source, path);
-  lexer.setTotalBytes(xz ? xzUncompressedSize(file) : file.size());
+  lexer.setTotalBytes(isXzName(path) ? xzUncompressedSize(file) : file.size());
   try {
     return NffParser(lexer, options).run();
   } catch (const std::bad_alloc&) {

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "raygrid/io/byte_source.h"
 #include "raygrid/io/file_access.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/io/polygon_triangulation.h"
@@ -150,8 +151,9 @@ void convertMaterials(const std::vector<tinyobj::material_t>& materials, const s
 // The line of the k-th face (0-based) as tinyobjloader counts them: its 'f' lines of three or
 // more corners, in file order, which is the order of its shapes' faces. 0 when the count does
 // not come out as tinyobjloader's (the error is then located by the file alone). With its text.
-std::pair<int, std::string> faceLine(const std::string& path, std::size_t face, std::size_t faces) {
-  std::ifstream in(path);
+// Scans the text that was parsed, not the file: an .obj.xz holds it compressed.
+std::pair<int, std::string> faceLine(std::string_view body, std::size_t face, std::size_t faces) {
+  std::istringstream in{std::string(body)};
   std::size_t seen = 0;
   int line = 0;
   std::pair<int, std::string> found{0, ""};
@@ -251,8 +253,9 @@ void checkCoordinates(std::string_view text, const std::string& path) {
 
 class MeshConverter {
  public:
-  MeshConverter(const tinyobj::attrib_t& attrib, const std::string& path, std::size_t faces, SceneDesc& scene)
-      : m_attrib(attrib), m_path(path), m_faces(faces), m_scene(scene) {}
+  MeshConverter(const tinyobj::attrib_t& attrib, const std::string& path, std::string_view body, std::size_t faces,
+                SceneDesc& scene)
+      : m_attrib(attrib), m_path(path), m_body(body), m_faces(faces), m_scene(scene) {}
 
   void convert(const tinyobj::shape_t& shape) {
     const tinyobj::mesh_t& mesh = shape.mesh;
@@ -326,7 +329,7 @@ class MeshConverter {
     if (index >= 0 && std::size_t(index) < count) return;
     const std::string refers = index >= 0 ? std::string(what) + " " + std::to_string(index + 1)
                                           : std::string("a ") + what + " before the first";
-    const auto [line, text] = faceLine(m_path, m_faceNumber, m_faces);
+    const auto [line, text] = faceLine(m_body, m_faceNumber, m_faces);
     throw SceneError(SourceLocation{m_path, line, 0},
                      "face corner " + std::to_string(corner + 1) + " refers to " + refers + ", but the file has " +
                          std::to_string(count) + " " + whats + "; expected an index from 1 to " +
@@ -336,7 +339,8 @@ class MeshConverter {
 
   const tinyobj::attrib_t& m_attrib;
   std::string m_path;
-  std::size_t m_faces;  // in all shapes
+  std::string_view m_body;  // the text parsed, for locating a face
+  std::size_t m_faces;      // in all shapes
   std::size_t m_faceNumber = 0;
   SceneDesc& m_scene;
   std::vector<VertexDesc> m_face;
@@ -349,7 +353,7 @@ class MeshConverter {
 SceneDesc readObjFile(const std::string& path) {
   std::string text;
   try {
-    text = readRegularFile(path, "scene");
+    text = readSceneBytes(path, "scene");
   } catch (const std::bad_alloc&) {
     throw SceneError(SourceLocation{path, 0, 0}, "out of memory reading the file");
   }
@@ -395,7 +399,7 @@ SceneDesc readObjText(std::string_view text, const std::string& path, const std:
   convertMaterials(objMaterials, path, scene);
   std::size_t faces = 0;
   for (const tinyobj::shape_t& shape : shapes) faces += shape.mesh.num_face_vertices.size();
-  MeshConverter converter(attrib, path, faces, scene);
+  MeshConverter converter(attrib, path, body, faces, scene);
   for (const tinyobj::shape_t& shape : shapes) converter.convert(shape);
   if (converter.degenerateFaces() > 0)
     scene.warnings.push_back(

@@ -9,7 +9,8 @@
 
 namespace raygrid {
 
-// Reads path and the .mtl files it names (looked up in the .obj's folder). OBJ has no camera
+// Reads path (decompressed by liblzma when it ends in .xz, as the public meshes come) and the
+// .mtl files it names (looked up in the .obj's folder). OBJ has no camera
 // or lights: the result has hasCamera = false and no lights, so the front end frames the box.
 // Throws SceneError (located at the line tinyobjloader names, when it names one) for malformed
 // input (non-finite numbers, binary data included) and std::runtime_error when the file cannot

@@ -1,4 +1,4 @@
-// #ray_file with a mesh: `#ray_file mesh.ply [m]` reads an OBJ, PLY, glTF or STL mesh as a
+// #ray_file with a mesh: `#ray_file mesh.ply [m]` reads an OBJ (or .obj.xz), PLY, glTF or STL mesh as a
 // sub-scene that #ray_file_instance places. Part of RayFileParser (ray_file_parser.h).
 #include <fmt/format.h>
 
@@ -15,9 +15,9 @@ namespace raygrid {
 
 bool RayFileParser::isMeshPath(std::string_view name) {
   if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
-  std::string ext = std::filesystem::path(std::string(name)).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext == ".obj" || isMeshFile(std::string(name));
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return lower.ends_with(".obj") || lower.ends_with(".obj.xz") || isMeshFile(lower);
 }
 
 void RayFileParser::onMeshFile(const RayCommand& cmd) {

@@ -14,7 +14,7 @@
 namespace raygrid {
 namespace {
 
-constexpr std::string_view kSupported = ".ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl";
+constexpr std::string_view kSupported = ".ray, .nff, .nff.xz, .obj, .obj.xz, .ply, .gltf, .glb, .stl";
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -39,7 +39,7 @@ SceneDesc loadScene(const std::string& path, const LoadOptions& options) {
   const std::string name = lower(std::filesystem::path(path).filename().string());
   if (endsWith(name, ".nff") || endsWith(name, ".nff.xz"))
     return readNffFile(path, NffReadOptions{options.nffConeSegments});
-  if (endsWith(name, ".obj")) return readObjFile(path);
+  if (endsWith(name, ".obj") || endsWith(name, ".obj.xz")) return readObjFile(path);
   if (isMeshFile(name)) return readMeshFile(path);
   if (endsWith(name, ".ray")) {
     RayReadOptions rayOptions;
