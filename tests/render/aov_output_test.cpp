@@ -40,12 +40,13 @@ std::string readFile(const fs::path& p) {
   return ss.str();
 }
 
-// Renders the default scene's `aov` into `out`; returns the exit status, stderr in `err`.
-int render(const TempDir& dir, const std::string& aov, const fs::path& out, const std::string& extra,
-           std::string& err) {
+// Renders the default scene's `aov` into `out` (with -q unless told otherwise); returns the exit
+// status, stderr in `err`.
+int render(const TempDir& dir, const std::string& aov, const fs::path& out, const std::string& extra, std::string& err,
+           bool quiet = true) {
   const fs::path errPath = dir.path / "stderr.txt";
   const std::string cmd = std::string("'") + RAYGRID_BINARY + "' render '" + kScene + "' --res 64x48 --aov " + aov +
-                          " -q " + extra + " -o '" + out.string() + "' 2> '" + errPath.string() + "'";
+                          (quiet ? " -q " : " ") + extra + " -o '" + out.string() + "' 2> '" + errPath.string() + "'";
   const int status = std::system(cmd.c_str());
   err = readFile(errPath);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -63,12 +64,16 @@ TEST(AovOutput, PngShowsThePfmsCountsThroughTheColourMapWithTheirRangeOnStderr) 
   TempDir dir;
   for (const std::string aov : {"cells", "tests"}) {
     std::string err;
-    ASSERT_EQ(render(dir, aov, dir.path / "counts.pfm", "", err), 0) << err;
+    ASSERT_EQ(render(dir, aov, dir.path / "counts.pfm", "", err, false), 0) << err;
     const Image counts = loadPfm((dir.path / "counts.pfm").string());
     const AovRange range = aovRange(counts);
     ASSERT_GT(range.max, range.min);
     for (const Color& c : counts.pixels) ASSERT_EQ(c.x, std::floor(c.x)) << "counts are whole numbers";
-    EXPECT_EQ(err, aovLegendText(aov == "cells" ? Aov::Cells : Aov::Tests, range, range.max) + "\n");
+    const std::string legend = aovLegendText(aov == "cells" ? Aov::Cells : Aov::Tests, range, range.max) + "\n";
+    EXPECT_NE(err.find("\n" + legend), std::string::npos) << err;
+    // -q: nothing at all on stderr, the legend included.
+    ASSERT_EQ(render(dir, aov, dir.path / "counts.pfm", "", err), 0) << err;
+    EXPECT_EQ(err, "");
 
     ASSERT_EQ(render(dir, aov, dir.path / "counts.png", "", err), 0) << err;
     const Image png = loadImage((dir.path / "counts.png").string());

@@ -16,7 +16,7 @@ Image aovOutputImage(const Renderer& renderer, const std::string& outputPath, do
     const Image weights = renderer.film().weights();
     const AovRange range = aovRange(values, &weights);
     top = heatmapTop(range, top);
-    fmt::print(log, "{}\n", aovLegendText(aov, range, top));
+    if (log) fmt::print(log, "{}\n", aovLegendText(aov, range, top));
   }
   if (!isEightBitImagePath(outputPath)) return values;
   return aovDisplayImage(values, aov, top);

@@ -10,7 +10,8 @@
 namespace raygrid {
 
 // The image to save at outputPath for the renderer's finished AOV render. For cells and tests it
-// prints aovLegendText's line on `log`; top is --aov-max (0: the image's max).
+// prints aovLegendText's line on `log` (nothing when it is null: --quiet); top is --aov-max (0: the
+// image's max).
 Image aovOutputImage(const Renderer& renderer, const std::string& outputPath, double top, std::FILE* log);
 
 }  // namespace raygrid

@@ -22,6 +22,7 @@
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/cli/stats_report.h"
 #include "raygrid/cli/tone_options.h"
+#include "raygrid/distributed/rank_group.h"
 #include "raygrid/io/camera_path.h"
 #include "raygrid/io/image_io.h"
 #include "raygrid/render/aov.h"
@@ -92,8 +93,9 @@ int runRender(const RenderOptions& opt) {
     renderSeconds += renderer.stats().seconds;
     written = sequence ? framePath(opt.output, int(frame)) : opt.output;
 
-    Image image =
-        isSingleRayAov(settings.aov) ? aovOutputImage(renderer, written, opt.aovMax, stderr) : renderer.snapshot();
+    Image image = isSingleRayAov(settings.aov)
+                      ? aovOutputImage(renderer, written, opt.aovMax, opt.quiet ? nullptr : stderr)
+                      : renderer.snapshot();
     // Exposure and the tone curve are for the colour's 8-bit outputs only: the AOVs' values and
     // views are shown as they are.
     if (settings.aov == Aov::Color && isEightBitImagePath(written)) toneMapImage(image, opt.tone);
@@ -134,6 +136,10 @@ int runRender(const RenderOptions& opt) {
 
 void registerRenderCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("render", "render a scene file to an image (.png, .ppm, .pfm, .exr)");
+  cmd->footer(RankGroup::builtIn()
+                  ? "Across processes or machines: `mpirun -n N raygrid render ...` (or srun) renders one image "
+                    "with every rank, the same bytes as one process; rank 0 writes it (docs/distributed.md)."
+                  : "This raygrid is built without MPI: `mpirun -n N` with N > 1 is refused (docs/distributed.md).");
   auto opt = std::make_shared<RenderOptions>();
   opt->scene.shading = true;
   addSceneOptions(*cmd, opt->scene);

@@ -6,6 +6,7 @@
 
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/io/file_access.h"
+#include "raygrid/io/scene_loader.h"
 
 namespace raygrid {
 
@@ -36,7 +37,7 @@ GridSettings SceneOptions::gridSettings() const {
 }
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt) {
-  cmd.add_option("scene", opt.path, "scene file (.ray, .nff, .nff.xz, .obj, .ply, .gltf, .glb, .stl)")
+  cmd.add_option("scene", opt.path, "scene file (" + std::string(kSceneExtensions) + ")")
       ->required()
       ->check(CLI::ExistingFile);
   cmd.add_option("--dialect", opt.dialect, ".ray conventions: auto, princeton, or jhu (uva is the same as jhu)")

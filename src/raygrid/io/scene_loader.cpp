@@ -14,8 +14,6 @@
 namespace raygrid {
 namespace {
 
-constexpr std::string_view kSupported = ".ray, .nff, .nff.xz, .obj, .obj.xz, .ply, .gltf, .glb, .stl";
-
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return s;
@@ -49,7 +47,7 @@ SceneDesc loadScene(const std::string& path, const LoadOptions& options) {
   }
   const std::string ext = std::filesystem::path(name).extension().string();
   throw std::runtime_error("cannot read scene '" + path + "': unknown extension '" + ext +
-                           "' (supported: " + std::string(kSupported) + ")");
+                           "' (supported: " + std::string(kSceneExtensions) + ")");
 }
 
 }  // namespace raygrid

@@ -1,8 +1,9 @@
 // Loads any supported scene file into a SceneDesc, choosing the reader by extension: .ray, .nff
-// and .nff.xz, .obj, .ply, .gltf, .glb, .stl. Throws SceneError (located) or std::runtime_error.
+// and .nff.xz, .obj and .obj.xz, .ply, .gltf, .glb, .stl. Throws SceneError (located) or std::runtime_error.
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "raygrid/scene/scene_desc.h"
 
@@ -13,6 +14,9 @@ struct LoadOptions {
   int nffConeSegments = kDefaultConeSegments;  // NFF only: facets per cone or cylinder; 0: exact open cones
   bool lenient = false;  // .ray only: unknown commands are warnings, not errors (RayReadOptions::lenient)
 };
+
+// The extensions loadScene reads, as the help and its own error list them.
+inline constexpr std::string_view kSceneExtensions = ".ray, .nff, .nff.xz, .obj, .obj.xz, .ply, .gltf, .glb, .stl";
 
 SceneDesc loadScene(const std::string& path, const LoadOptions& options = {});
 
