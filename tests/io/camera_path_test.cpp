@@ -106,4 +106,25 @@ TEST(CameraPath, RenderWritesEveryFrameAsItsCameraAloneWould) {
   fs::remove_all(d);
 }
 
+// --stats over a camera path counts every frame's rays, not the last frame's alone.
+TEST(CameraPath, StatsSumTheRaysOfEveryFrame) {
+  const fs::path d = scratch() / "stats";
+  fs::create_directories(d);
+  const std::string scene = std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";
+  const std::string path = write(d / "path.txt",
+                                 "#camera 0.2 3.5 11  0 -0.25 -1  0 1 0  0.6\n"
+                                 "#camera 4 3 9  -0.4 -0.25 -1  0 1 0  0.6\n"
+                                 "#camera 0.2 3.5 11  0 -0.25 -1  0 1 0  0.6\n");
+  const std::string log = (d / "stats.txt").string();
+  ASSERT_EQ(
+      std::system((std::string(RAYGRID_BINARY) + " render " + scene + " --res 24x16 --spp 2 -q --stats --camera-path " +
+                   path + " -o " + (d / "f%d.png").string() + " 2> " + log)
+                      .c_str()),
+      0);
+  const std::string stats = bytes(log);
+  EXPECT_NE(stats.find("summed over the 3 frames"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("rays eye 2304 "), std::string::npos) << stats;  // 3 x 24 x 16 x 2
+  fs::remove_all(d);
+}
+
 }  // namespace

@@ -73,7 +73,8 @@ int runRender(const RenderOptions& opt) {
   };
   RenderProgress done;
   std::string written;
-  double renderSeconds = 0;
+  RenderStats totals;  // over every frame of a camera path
+  std::size_t framesRendered = 0;
   for (std::size_t frame = 0; frame < cameras.size(); ++frame) {
     const Camera camera(applyCameraOverrides(cameras[frame], opt.camera, world.bounds()), settings.width,
                         settings.height);
@@ -90,7 +91,9 @@ int runRender(const RenderOptions& opt) {
     }
     renderer.wait();
     done = renderer.progress();
-    renderSeconds += renderer.stats().seconds;
+    totals += renderer.stats();
+    totals.seconds += renderer.stats().seconds;
+    ++framesRendered;
     written = sequence ? framePath(opt.output, int(frame)) : opt.output;
 
     Image image = isSingleRayAov(settings.aov)
@@ -116,8 +119,9 @@ int runRender(const RenderOptions& opt) {
   if (opt.stats) {
     // The render time is the renderer's own (from the first pass to the last), not the polling
     // loop's, whose 50 ms steps would blur short renders.
-    StatsTimes times{loaded.loadSeconds, loaded.buildSeconds, renderSeconds};
-    printStats(stderr, desc, world, renderer, times);
+    StatsTimes times{loaded.loadSeconds, loaded.buildSeconds, totals.seconds};
+    if (sequence) fmt::print(stderr, "stats: rays and time summed over the {} frames rendered\n", framesRendered);
+    printStats(stderr, desc, world, totals, renderer.settings(), times);
   }
   if (!done.finished) {
     const int signal = g_interrupted.load();
