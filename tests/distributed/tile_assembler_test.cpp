@@ -46,6 +46,23 @@ std::vector<Renderer::TileSums> renderUnits(const TestFrame& f, const WorkPlan& 
 
 }  // namespace
 
+// A single-ray AOV is one sample a pixel whatever --spp says: one pass of work units, as the
+// renderer itself plans it.
+TEST(TileAssembler, SingleRayAovsArePlannedAsOnePass) {
+  RenderSettings settings;
+  settings.width = 53;
+  settings.height = 40;
+  settings.spp = 16;
+  for (const Aov aov : {Aov::Depth, Aov::Cells, Aov::Tests, Aov::Normal, Aov::Albedo, Aov::Prim}) {
+    settings.aov = aov;
+    EXPECT_EQ(WorkPlan(settings).passCount(), 1) << int(aov);
+    EXPECT_EQ(Renderer::samplesPerPixel(settings), 1) << int(aov);
+  }
+  settings.aov = Aov::Color;
+  EXPECT_EQ(WorkPlan(settings).passCount(), 5);
+  EXPECT_EQ(Renderer::samplesPerPixel(settings), 16);
+}
+
 TEST(TileAssembler, AnyArrivalOrderGivesTheFilmOfOneProcess) {
   const TestFrame f;
   Renderer single(f.world, f.settings);

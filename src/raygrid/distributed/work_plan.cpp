@@ -12,7 +12,7 @@ WorkPlan::WorkPlan(const RenderSettings& settings)
       m_height(settings.height),
       m_tilesX((settings.width + Film::kTileSize - 1) / Film::kTileSize),
       m_tiles(m_tilesX * ((settings.height + Film::kTileSize - 1) / Film::kTileSize)),
-      m_bounds(Renderer::passBoundaries(settings.aov == Aov::Depth ? 1 : std::max(1, settings.spp))) {}
+      m_bounds(Renderer::passBoundaries(Renderer::samplesPerPixel(settings))) {}
 
 WorkUnit WorkPlan::unit(int index) const {
   const int pass = index / m_tiles;

@@ -119,10 +119,14 @@ void Renderer::joinWorker() {
   if (m_worker.joinable()) m_worker.join();
 }
 
+int Renderer::samplesPerPixel(const RenderSettings& settings) {
+  return isSingleRayAov(settings.aov) ? 1 : std::max(1, settings.spp);
+}
+
 RenderProgress Renderer::progress() const {
   RenderProgress p;
   p.samplesDone = m_samplesDone.load();
-  const int spp = isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp);
+  const int spp = samplesPerPixel(m_settings);
   p.samplesTotal = std::uint64_t(m_film->width()) * m_film->height() * std::uint64_t(spp);
   p.raysTraced = m_raysTraced.load();
   p.passesDone = m_passesDone.load();
@@ -155,7 +159,7 @@ void Renderer::resetProgress() {
 
 void Renderer::runPasses() {
   const auto t0 = std::chrono::steady_clock::now();
-  const int spp = isSingleRayAov(m_settings.aov) ? 1 : std::max(1, m_settings.spp);
+  const int spp = samplesPerPixel(m_settings);
   const std::vector<int> bounds = passBoundaries(spp);
   const int tiles = m_film->tileCount();
   const int workers =

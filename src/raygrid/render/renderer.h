@@ -89,6 +89,8 @@ class Renderer {
                       TileSums& sums, RenderStats& stats) const;
   // The first sample of every pass and, last, spp: {0, 1, 2, 4, 8, …, spp}.
   static std::vector<int> passBoundaries(int spp);
+  // The samples a pixel gets: spp for colour, one for the single-ray AOVs (depth, counts, normal…).
+  static int samplesPerPixel(const RenderSettings& settings);
 
  private:
   struct Pass {
