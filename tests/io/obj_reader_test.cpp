@@ -193,6 +193,22 @@ TEST_F(ObjReaderTest, TexturesResolveAgainstAnMtlInASubfolder) {
   EXPECT_EQ(s.textures[0].image.at(0, 0), Color(0, 1, 0));
 }
 
+// A scene that includes meshes shares one texture budget with them: the reader takes the texels
+// from the budget it is given, and refuses a texture that does not fit in what is left.
+TEST_F(ObjReaderTest, TexturesTakeTheirTexelsFromTheBudgetGiven) {
+  saveImage(Image(8, 8, Color(0, 1, 0)), (m_dir / "green.ppm").string());
+  write("m.mtl", "newmtl m\nKd 1 1 1\nmap_Kd green.ppm\n");
+  const std::string path = write("s.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+  std::uint64_t budget = 1 << 20;
+  const SceneDesc s = readObjFile(path, &budget);
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_LT(budget, std::uint64_t(1) << 20);
+  EXPECT_GE(budget, (std::uint64_t(1) << 20) - 8 * 8 * 16);
+  std::uint64_t small = 8;
+  EXPECT_THROW(readObjFile(path, &small), std::runtime_error);
+  EXPECT_EQ(small, 8u);
+}
+
 TEST_F(ObjReaderTest, BadFaceIndexIsLocated) {
   const std::string path = write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 0\n");
   try {

@@ -36,8 +36,8 @@ Color color(const aiColor3D& c) { return Color(c.r, c.g, c.b); }
 // raygrid's Phong terms: base colour as diffuse, no mirror (as OBJ's illum 2), emission as is.
 class MaterialConverter {
  public:
-  MaterialConverter(const aiScene& ai, const std::string& path, SceneDesc& scene)
-      : m_ai(ai), m_path(path), m_dir(fs::path(path).parent_path()), m_scene(scene) {}
+  MaterialConverter(const aiScene& ai, const std::string& path, SceneDesc& scene, std::uint64_t& textureBudget)
+      : m_ai(ai), m_path(path), m_dir(fs::path(path).parent_path()), m_scene(scene), m_textureBudget(textureBudget) {}
 
   void convertAll() {
     for (unsigned i = 0; i < m_ai.mNumMaterials; ++i) m_scene.materials.push_back(convert(*m_ai.mMaterials[i]));
@@ -102,7 +102,7 @@ class MaterialConverter {
   fs::path m_dir;
   SceneDesc& m_scene;
   std::map<std::string, int> m_textures;
-  std::uint64_t m_textureBudget = kTextureBudgetBytes;  // the mesh's textures together
+  std::uint64_t& m_textureBudget;  // what the textures may still take
 };
 
 VertexDesc vertexOf(const aiMesh& mesh, unsigned i) {
@@ -133,7 +133,7 @@ bool isMeshFile(const std::string& path) {
   return ext == ".ply" || ext == ".gltf" || ext == ".glb" || ext == ".stl";
 }
 
-SceneDesc readMeshFile(const std::string& path) {
+SceneDesc readMeshFile(const std::string& path, std::uint64_t* textureBudgetLeft) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw std::runtime_error("cannot open scene '" + path + "': no such file");
   const bool ply = lowerExtension(path) == ".ply";
@@ -158,7 +158,8 @@ SceneDesc readMeshFile(const std::string& path) {
 
   SceneDesc scene;
   scene.sourcePath = path;
-  MaterialConverter(*ai, path, scene).convertAll();
+  std::uint64_t ownBudget = kTextureBudgetBytes;
+  MaterialConverter(*ai, path, scene, textureBudgetLeft ? *textureBudgetLeft : ownBudget).convertAll();
   auto materialOf = [&](const aiMesh& mesh) {
     return mesh.mMaterialIndex < scene.materials.size() ? int(mesh.mMaterialIndex) : -1;
   };

@@ -2,6 +2,7 @@
 // glTF 2.0 (.gltf with its buffers, .glb) and STL. See docs/formats.md.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "raygrid/scene/scene_desc.h"
@@ -15,6 +16,8 @@ bool isMeshFile(const std::string& path);
 // the textures those name (files beside the mesh, or images embedded in a .glb). Meshes have no
 // camera or lights. Throws SceneError naming the file (and the line, for ASCII PLY index
 // lists) for malformed input or a missing file.
-SceneDesc readMeshFile(const std::string& path);
+// Textures take their texels from *textureBudgetLeft when given (a scene's budget shared by
+// every file it includes), else from a budget of their own (kTextureBudgetBytes).
+SceneDesc readMeshFile(const std::string& path, std::uint64_t* textureBudgetLeft = nullptr);
 
 }  // namespace raygrid

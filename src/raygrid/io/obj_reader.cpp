@@ -94,10 +94,10 @@ class TextureFinder {
 };
 
 // Converts the .mtl materials; textures are shared between materials that name the same file.
-void convertMaterials(const std::vector<tinyobj::material_t>& materials, const std::string& objPath, SceneDesc& scene) {
+void convertMaterials(const std::vector<tinyobj::material_t>& materials, const std::string& objPath, SceneDesc& scene,
+                      std::uint64_t& budgetLeft) {
   TextureFinder finder(objPath);
   std::map<std::string, int> textureIndex;
-  std::uint64_t budgetLeft = kTextureBudgetBytes;
   for (const tinyobj::material_t& src : materials) {
     MaterialDesc m;
     m.name = src.name;
@@ -350,17 +350,18 @@ class MeshConverter {
 
 }  // namespace
 
-SceneDesc readObjFile(const std::string& path) {
+SceneDesc readObjFile(const std::string& path, std::uint64_t* textureBudgetLeft) {
   std::string text;
   try {
     text = readSceneBytes(path, "scene");
   } catch (const std::bad_alloc&) {
     throw SceneError(SourceLocation{path, 0, 0}, "out of memory reading the file");
   }
-  return readObjText(text, path);
+  return readObjText(text, path, nullptr, textureBudgetLeft);
 }
 
-SceneDesc readObjText(std::string_view text, const std::string& path, const std::string* materialLibrary) {
+SceneDesc readObjText(std::string_view text, const std::string& path, const std::string* materialLibrary,
+                      std::uint64_t* textureBudgetLeft) {
   if (text.substr(0, 4096).find('\0') != std::string_view::npos)
     throw SceneError(SourceLocation{path, 0, 0}, "binary data, not an OBJ mesh (an OBJ file is text)");
   // A UTF-8 byte-order mark would glue itself to the first line's keyword, which tinyobjloader
@@ -396,7 +397,8 @@ SceneDesc readObjText(std::string_view text, const std::string& path, const std:
   for (const std::string& w : nonEmptyLines(warn + err))
     scene.warnings.push_back(formatLocated(SourceLocation{path, lineNumberIn(w), 0}, "warning", quotedLine(w)));
 
-  convertMaterials(objMaterials, path, scene);
+  std::uint64_t ownBudget = kTextureBudgetBytes;
+  convertMaterials(objMaterials, path, scene, textureBudgetLeft ? *textureBudgetLeft : ownBudget);
   std::size_t faces = 0;
   for (const tinyobj::shape_t& shape : shapes) faces += shape.mesh.num_face_vertices.size();
   MeshConverter converter(attrib, path, body, faces, scene);

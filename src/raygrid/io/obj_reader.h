@@ -2,6 +2,7 @@
 // split by ear clipping, textures (map_Kd) loaded beside the .mtl. See docs/formats.md.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -17,10 +18,13 @@ namespace raygrid {
 // be opened. A missing .mtl or texture is a warning: the faces keep the default material or go
 // untextured; one that exists but cannot be read (not a regular file, outside the readable
 // folders, corrupt) is an error.
-SceneDesc readObjFile(const std::string& path);
+// Textures take their texels from *textureBudgetLeft when given (a scene's budget shared by
+// every file it includes), else from a budget of their own (kTextureBudgetBytes).
+SceneDesc readObjFile(const std::string& path, std::uint64_t* textureBudgetLeft = nullptr);
 
 // The same for text held in memory, read as if it were the file at path. materialLibrary, when
 // given, is the text every mtllib line reads instead of a file (for fuzzing).
-SceneDesc readObjText(std::string_view text, const std::string& path, const std::string* materialLibrary = nullptr);
+SceneDesc readObjText(std::string_view text, const std::string& path, const std::string* materialLibrary = nullptr,
+                      std::uint64_t* textureBudgetLeft = nullptr);
 
 }  // namespace raygrid

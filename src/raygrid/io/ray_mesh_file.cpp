@@ -42,7 +42,9 @@ void RayFileParser::onMeshFile(const RayCommand& cmd) {
 
   SceneDesc mesh;
   try {
-    mesh = isMeshFile(path) ? readMeshFile(path) : readObjFile(path);
+    // The scene's texture budget is the meshes' too: including many meshes does not multiply it.
+    mesh =
+        isMeshFile(path) ? readMeshFile(path, &m_state.textureBytesLeft) : readObjFile(path, &m_state.textureBytesLeft);
   } catch (const std::runtime_error& e) {
     // The mesh's own message names the mesh file; this says which scene asked for it.
     throw std::runtime_error(fmt::format("{}\n{}", e.what(), formatLocated(locate(kw), "note", "included from here")));
