@@ -115,9 +115,25 @@ struct EmbreeUserStore {
   std::vector<UserGeometry> geometries;
 };
 
+std::string EmbreeKernels::name() const {
+  return native16 ? "AVX-512" : native8 ? "AVX/AVX2" : native4 ? "SSE" : "scalar";
+}
+
 bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
-  static_cast<EmbreeScene*>(self)->m_bytes.fetch_add(std::int64_t(bytes), std::memory_order_relaxed);
+  auto* scene = static_cast<EmbreeScene*>(self);
+  const std::int64_t now = scene->m_bytes.fetch_add(std::int64_t(bytes), std::memory_order_relaxed) + bytes;
+  std::int64_t peak = scene->m_peak.load(std::memory_order_relaxed);
+  while (now > peak && !scene->m_peak.compare_exchange_weak(peak, now, std::memory_order_relaxed)) {
+  }
   return true;
+}
+
+EmbreeKernels EmbreeScene::kernels() const {
+  EmbreeKernels k;
+  k.native4 = rtcGetDeviceProperty(m_device, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED) != 0;
+  k.native8 = rtcGetDeviceProperty(m_device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) != 0;
+  k.native16 = rtcGetDeviceProperty(m_device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0;
+  return k;
 }
 
 unsigned EmbreeScene::attach(RTCGeometry g, PrimKind kind, std::vector<std::uint32_t> index) {
@@ -130,12 +146,30 @@ unsigned EmbreeScene::attach(RTCGeometry g, PrimKind kind, std::vector<std::uint
   return id;
 }
 
-EmbreeScene::EmbreeScene(const World& world) : m_world(&world) {
+EmbreeScene::EmbreeScene(const World& world, const std::string& isa)
+    : m_world(&world), m_isa(isa.empty() ? "default" : isa) {
   const auto start = std::chrono::steady_clock::now();
-  m_device = rtcNewDevice(nullptr);
+  const std::string config = isa.empty() ? "" : "isa=" + isa;
+  m_device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!m_device)
-    throw std::runtime_error(fmt::format("embree: rtcNewDevice failed (error {})", int(rtcGetDeviceError(nullptr))));
+    throw std::runtime_error(
+        fmt::format("embree: rtcNewDevice(\"{}\") failed (error {})", config, int(rtcGetDeviceError(nullptr))));
   rtcSetDeviceMemoryMonitorFunction(m_device, &EmbreeScene::memoryMonitor, this);
+  buildScene();
+  m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double EmbreeScene::rebuild() {
+  rtcReleaseScene(m_scene);
+  m_scene = nullptr;
+  buildScene();
+  return m_commitSeconds;
+}
+
+void EmbreeScene::buildScene() {
+  const World& world = *m_world;
+  m_maps.clear();
+  m_layout = EmbreeLayout{};
   m_scene = rtcNewScene(m_device);
   throwIfError(m_device, "rtcNewScene");
 
@@ -206,9 +240,10 @@ EmbreeScene::EmbreeScene(const World& world) : m_world(&world) {
     addUser(PrimKind::Plane, std::move(index));
   }
 
+  const auto commitStart = std::chrono::steady_clock::now();
   rtcCommitScene(m_scene);
+  m_commitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - commitStart).count();
   throwIfError(m_device, "rtcCommitScene");
-  m_buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_layout.note = fmt::format(
       "embree: {} triangles (float), {} spheres as {}, {} ellipsoids and open cones as user geometry (raygrid's double "
       "test), "

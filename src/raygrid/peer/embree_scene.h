@@ -34,13 +34,23 @@ struct EmbreeLayout {
   std::string note;            // one line for the bench report
 };
 
+// What rtcGetDeviceProperty says of a device's kernels: the ray packet widths it runs natively.
+// Embree reports no ISA by name; 16-wide packets are compiled only for AVX-512, 8-wide for AVX
+// and AVX2, 4-wide for SSE.
+struct EmbreeKernels {
+  bool native4 = false, native8 = false, native16 = false;
+  std::string name() const;  // "AVX-512", "AVX/AVX2", "SSE" or "scalar"
+};
+
 // Non-copyable owner of one RTCDevice and one committed RTCScene. Queries are const and
 // thread-safe (Embree's contract for committed scenes). The World must outlive this object:
 // user geometry for ellipsoids and planes reads the World's arrays.
 class EmbreeScene {
  public:
-  // Builds and commits the scene; throws std::runtime_error with Embree's message on failure.
-  explicit EmbreeScene(const World& world);
+  // Builds and commits the scene on a device made with `isa` as its config ("avx2" gives
+  // "isa=avx2"; empty lets Embree pick the widest ISA the processor has); throws
+  // std::runtime_error with Embree's message on failure.
+  explicit EmbreeScene(const World& world, const std::string& isa = "");
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -56,10 +66,20 @@ class EmbreeScene {
   Hit decode(const RTCRayHit& rh) const;
 
   const EmbreeLayout& layout() const { return m_layout; }
+  // "default" or the isa asked for, and what the device then runs.
+  const std::string& isa() const { return m_isa; }
+  EmbreeKernels kernels() const;
+  // Wall time of the first build: device, geometry buffers and rtcCommitScene.
   double buildSeconds() const { return m_buildSeconds; }
+  // Wall time of the last rtcCommitScene alone (Embree's own threads, every core).
+  double commitSeconds() const { return m_commitSeconds; }
+  // Builds the scene anew (a new RTCScene, the old one released first) and returns the time of
+  // its rtcCommitScene, so that the commit can be timed more than once.
+  double rebuild();
   // Bytes Embree reported through its memory monitor after the commit (BVH plus its copies
-  // of the geometry buffers).
+  // of the geometry buffers), and the most it held at any moment of any build.
   std::size_t memoryBytes() const { return std::size_t(std::max<std::int64_t>(0, m_bytes.load())); }
+  std::size_t peakMemoryBytes() const { return std::size_t(std::max<std::int64_t>(0, m_peak.load())); }
 
   static bool memoryMonitor(void* self, ssize_t bytes, bool post);
 
@@ -71,6 +91,7 @@ class EmbreeScene {
   };
 
   unsigned attach(RTCGeometry g, PrimKind kind, std::vector<std::uint32_t> index);
+  void buildScene();
 
   const World* m_world = nullptr;
   RTCDevice m_device = nullptr;
@@ -78,8 +99,9 @@ class EmbreeScene {
   std::vector<GeometryMap> m_maps;  // indexed by geomID
   std::unique_ptr<EmbreeUserStore> m_user;
   EmbreeLayout m_layout;
-  double m_buildSeconds = 0;
-  std::atomic<std::int64_t> m_bytes{0};
+  std::string m_isa;
+  double m_buildSeconds = 0, m_commitSeconds = 0;
+  std::atomic<std::int64_t> m_bytes{0}, m_peak{0};
 };
 
 // Fills an RTCRayHit from a raygrid ray (converted to float) for rtcIntersect1 / rtcOccluded1.
@@ -104,9 +126,10 @@ inline RTCRayHit toEmbreeRay(const Ray& r, double tmax, double tnear) {
   return rh;
 }
 
-// Puts a raygrid ray into lane k of an 8-ray packet for rtcIntersect8 / rtcOccluded8, as
-// toEmbreeRay fills a single one.
-inline void setEmbreeLane(RTCRayHit8& rh, int k, const Ray& r, double tmax, double tnear) {
+// Puts a raygrid ray into lane k of an 8- or 16-ray packet (RTCRayHit8, RTCRayHit16) for
+// rtcIntersect8/16 and rtcOccluded8/16, as toEmbreeRay fills a single one.
+template <class RayHitN>
+void setEmbreeLane(RayHitN& rh, int k, const Ray& r, double tmax, double tnear) {
   const RTCRayHit one = toEmbreeRay(r, tmax, tnear);
   rh.ray.org_x[k] = one.ray.org_x;
   rh.ray.org_y[k] = one.ray.org_y;
