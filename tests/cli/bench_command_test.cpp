@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,8 +49,9 @@ TEST(BenchCommand, ReportsMachineSceneAndEveryRayKind) {
   const CommandResult r =
       run("bench " + kDefaultScene + " --res 40x30 --threads 1,2 --repeat 1 --json " + json.string());
   ASSERT_EQ(r.status, 0) << r.out;
-  for (const char* needle : {"machine:", "nproc", "scene:", "image 40x30", "primary", "shadow", "secondary",
-                             "build:", "primary8", "shadow8"})
+  for (const char* needle : {"machine:", "cores", "load average", "threads: 1,2", "repeats: best of 1",
+                             "scene:", "image 40x30", "rays: primary 1200, shadow", "primary", "shadow", "secondary",
+                             "build:", "primary8", "shadow8", "primary16", "shadow16", "two 8-ray packets"})
     EXPECT_NE(r.out.find(needle), std::string::npos) << needle << " missing from:\n" << r.out;
   const std::string j = slurp(json);
   for (const char* needle :
@@ -61,10 +63,51 @@ TEST(BenchCommand, ReportsMachineSceneAndEveryRayKind) {
   fs::remove(json);
 }
 
+// Every count in s of `"key": N`.
+std::vector<long> numbersOf(const std::string& s, const std::string& key) {
+  std::vector<long> out;
+  const std::string needle = "\"" + key + "\": ";
+  for (auto at = s.find(needle); at != std::string::npos; at = s.find(needle, at + 1))
+    out.push_back(std::stol(s.substr(at + needle.size())));
+  return out;
+}
+
+TEST(BenchCommand, TimesBothPeersTheSameNumberOfRunsUnderEmbreesFasterIsa) {
+  const fs::path json = fs::temp_directory_path() / ("raygrid_bench_runs_" + std::to_string(getpid()) + ".json");
+  const CommandResult r = run("bench " + kDefaultScene + " --res 32x24 --threads 1 --repeat 2 --json " + json.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string j = slurp(json);
+  fs::remove(json);
+  if (j.find("\"peer\": null") != std::string::npos) GTEST_SKIP() << "built without Embree";
+  for (const char* needle : {"embree ISAs: default (", "build ratio:", "memory ratio:", "rtcIntersect16"})
+    EXPECT_NE(r.out.find(needle), std::string::npos) << needle << " missing from:\n" << r.out;
+  const auto ours = numbersOf(j, "raygrid_runs"), theirs = numbersOf(j, "embree_runs");
+  ASSERT_EQ(ours.size(), 7u) << j;  // primary, 8, 16, shadow, 8, 16, secondary
+  ASSERT_EQ(theirs.size(), ours.size()) << j;
+  std::size_t timedByEmbree = 0;
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    EXPECT_EQ(ours[i], 2) << "line " << i << ":\n" << j;
+    if (theirs[i]) {
+      EXPECT_EQ(theirs[i], ours[i]) << "line " << i << ":\n" << j;
+    }
+    timedByEmbree += theirs[i] != 0;
+  }
+  EXPECT_GE(timedByEmbree, 5u) << j;                           // the 16-wide lines need Embree's AVX-512 kernels
+  EXPECT_EQ(numbersOf(j, "runs"), std::vector<long>{2}) << j;  // the builds
+  EXPECT_GT(numbersOf(j, "embree_peak_bytes").at(0), 0) << j;
+  EXPECT_NE(j.find("\"block\": \"4x4\""), std::string::npos) << j;
+  // With two ISAs, the line names the one it was timed under and the trial that chose it.
+  if (j.find("\"avx2 (") != std::string::npos) {
+    EXPECT_NE(j.find("\"embree_trials\": \"default "), std::string::npos) << j;
+    EXPECT_NE(j.find("avx2 "), std::string::npos) << j;
+  }
+}
+
 TEST(BenchCommand, RunsWithoutThePeer) {
   const CommandResult r = run("bench " + kDefaultScene + " --res 24 --threads 1 --repeat 1 --peer none");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("peer: none"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("primary16"), std::string::npos) << r.out;
 }
 
 TEST(BenchCommand, RefusesAJsonFileInAMissingFolderBeforeTracing) {

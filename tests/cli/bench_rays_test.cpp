@@ -1,15 +1,18 @@
-// The bench's scene and ray preparation: float geometry and rays really are float (bit for bit,
-// checked without a float conversion the compiler could fold), triangle corners are relabelled
-// without changing the triangle, and disagreements are judged against the brute force.
+// The bench's scene and ray preparation: primary rays are the renderer's camera rays, float
+// geometry and the other rays really are float (bit for bit, checked without a float conversion
+// the compiler could fold), packets are pixel blocks, triangle corners are relabelled without
+// changing the triangle, and disagreements are judged against the brute force.
 #include <gtest/gtest.h>
 
 #include <bit>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "raygrid/accel/world.h"
 #include "raygrid/cli/bench_rays.h"
+#include "raygrid/render/camera.h"
 
 namespace raygrid {
 namespace {
@@ -48,7 +51,7 @@ SceneDesc tenthsScene() {
   return desc;
 }
 
-TEST(BenchRays, RoundedGeometryAndEveryRayAreExactlyFloat) {
+TEST(BenchRays, PrimaryRaysAreTheCamerasAndTheOthersExactlyFloat) {
   SceneDesc desc = tenthsScene();
   roundGeometryToFloat(desc);
   for (const TriangleDesc& t : desc.triangles)
@@ -63,11 +66,70 @@ TEST(BenchRays, RoundedGeometryAndEveryRayAreExactlyFloat) {
   const BenchRays rays = makeBenchRays(world, camera, 64, 48, 1);
   ASSERT_GT(rays.secondary.size(), 500u);
   ASSERT_EQ(rays.shadow.size(), rays.secondary.size());
-  for (const BenchRaySet* set : {&rays.primary, &rays.shadow, &rays.secondary}) {
+  // The renderer's own rays, bit for bit: the peer rounds them to float where they enter it.
+  const Camera renderer(camera, 64, 48);
+  ASSERT_EQ(rays.primary.size(), 64u * 48u);
+  std::size_t differ = 0, offFloat = 0;
+  for (std::size_t i = 0; i < rays.primary.size(); ++i) {
+    const Ray r = renderer.pixelCentreRay(int(i % 64), int(i / 64));
+    const Ray& b = rays.primary.rays[i];
+    differ += std::bit_cast<std::uint64_t>(r.origin.x) != std::bit_cast<std::uint64_t>(b.origin.x) ||
+              std::bit_cast<std::uint64_t>(r.origin.y) != std::bit_cast<std::uint64_t>(b.origin.y) ||
+              std::bit_cast<std::uint64_t>(r.origin.z) != std::bit_cast<std::uint64_t>(b.origin.z) ||
+              std::bit_cast<std::uint64_t>(r.dir.x) != std::bit_cast<std::uint64_t>(b.dir.x) ||
+              std::bit_cast<std::uint64_t>(r.dir.y) != std::bit_cast<std::uint64_t>(b.dir.y) ||
+              std::bit_cast<std::uint64_t>(r.dir.z) != std::bit_cast<std::uint64_t>(b.dir.z);
+    offFloat += !isFloat(b.dir);
+    EXPECT_EQ(rays.primary.pixel[i], i);
+  }
+  EXPECT_EQ(differ, 0u) << "primary rays are not the renderer's";
+  EXPECT_GT(offFloat, rays.primary.size() / 2) << "primary rays were rounded to float";
+  // Shadow and secondary rays keep their pixel, in pixel order.
+  for (std::size_t i = 1; i < rays.secondary.size(); ++i)
+    ASSERT_LT(rays.secondary.pixel[i - 1], rays.secondary.pixel[i]);
+  for (const BenchRaySet* set : {&rays.shadow, &rays.secondary}) {
     std::size_t notFloat = 0;
     for (const Ray& r : set->rays) notFloat += !isFloat(r.origin) || !isFloat(r.dir);
     EXPECT_EQ(notFloat, 0u) << benchRayKindName(set->kind) << " rays";
   }
+}
+
+TEST(BenchRays, PacketsArePixelBlocksOfTheSetsRays) {
+  // A 6x3 image; the set has rays for the pixels of one diagonal-ish pattern only.
+  BenchRaySet set;
+  set.kind = BenchRayKind::Shadow;
+  const std::uint32_t pixels[] = {0, 5, 7, 8, 13};
+  for (std::uint32_t p : pixels) {
+    set.rays.push_back(Ray{{double(p), 0, 0}, {0, 0, 1}});
+    set.tmax.push_back(1.0 + p);
+    set.pixel.push_back(p);
+  }
+  const std::uint32_t no = BenchPackets::kNoRay;
+  // 4x2 blocks: (0..3, 0..1), (4..5 + 2 outside, 0..1), (0..3, 2), (4..5, 2): the last is empty.
+  const BenchPackets p8 = makeBenchPackets(set, 6, 3, 4, 2);
+  ASSERT_EQ(p8.lanes(), 8u);
+  ASSERT_EQ(p8.packets(), 3u);
+  const std::vector<std::uint32_t> expected = {
+      0,  no, no, no, no, 2,  3,  no,  // pixels 0..3, then 6..9
+      no, 1,  no, no, no, no, no, no,  // pixels 4, 5 and two outside, then 10, 11 and two outside
+      no, 4,  no, no, no, no, no, no,  // pixels 12..15, then a row outside
+  };
+  EXPECT_EQ(p8.index, expected);
+  EXPECT_EQ(p8.mask(0, 0, 8), 0b01100001u);
+  EXPECT_EQ(p8.mask(1, 0, 8), 0b10u);
+  for (std::size_t k = 0; k < p8.index.size(); ++k) {
+    const std::size_t source =
+        p8.index[k] != no ? p8.index[k] : p8.index[k / 8 * 8 + std::size_t(std::countr_zero(p8.mask(k / 8, 0, 8)))];
+    EXPECT_EQ(p8.rays[k].origin.x, set.rays[source].origin.x) << "lane " << k;
+    EXPECT_EQ(p8.tmax[k], set.tmax[source]) << "lane " << k;
+  }
+  // 4x4 blocks: two, their halves the 4x2 blocks above.
+  const BenchPackets p16 = makeBenchPackets(set, 6, 3, 4, 4);
+  ASSERT_EQ(p16.packets(), 2u);
+  EXPECT_EQ(p16.mask(0, 0, 8), p8.mask(0, 0, 8));
+  EXPECT_EQ(p16.mask(0, 8, 8), p8.mask(2, 0, 8));
+  EXPECT_EQ(p16.mask(1, 0, 8), p8.mask(1, 0, 8));
+  EXPECT_EQ(p16.mask(1, 8, 8), 0u);
 }
 
 double sineAt(const TriangleDesc& t, int k) {

@@ -140,6 +140,69 @@ TEST(EmbreeOracle, EmbreeReportsWorldIndicesAndKinds) {
   EXPECT_GE(double(samePrim), kMinAgreement * compared);
 }
 
+TEST(EmbreePeer, Avx2DeviceIsAnotherKernelSetWhereTheDefaultIsAvx512) {
+  const World world = World::build(toDesc(testing::randomTriangles(300, 0.05, 3)));
+  const EmbreeScene defaults(world);
+  EXPECT_EQ(defaults.isa(), "default");
+  if (!defaults.kernels().native16) GTEST_SKIP() << "Embree's default kernels here are " << defaults.kernels().name();
+  const EmbreeScene avx2(world, "avx2");
+  EXPECT_EQ(avx2.isa(), "avx2");
+  EXPECT_TRUE(avx2.kernels().native8);
+  EXPECT_FALSE(avx2.kernels().native16) << "isa=avx2 still runs AVX-512 kernels";
+}
+
+TEST(EmbreePeer, RebuildTimesTheCommitAndTheMemoryPeakCoversTheScene) {
+  SceneDesc desc = toDesc(testing::randomTriangles(3000, 0.04, 12));
+  roundGeometryToFloat(desc);
+  const World world = World::build(desc);
+  EmbreeScene embree(world);
+  const std::size_t after = embree.memoryBytes();
+  // The float vertex buffer alone is 36 bytes a triangle; the BVH comes on top.
+  EXPECT_GT(after, 36u * 3000u);
+  EXPECT_GE(embree.peakMemoryBytes(), after);
+  const BenchRaySet set = randomRays(world, 4000, 9);
+  BenchResults before, again;
+  (void)traceEmbree(embree, set, 1, before);
+  EXPECT_GT(embree.rebuild(), 0.0);
+  EXPECT_GT(embree.commitSeconds(), 0.0);
+  // The old scene is released first: memory does not pile up over rebuilds.
+  EXPECT_LT(embree.memoryBytes(), after + after / 2);
+  EXPECT_LT(embree.peakMemoryBytes(), 2 * after + after / 2);
+  (void)traceEmbree(embree, set, 1, again);
+  EXPECT_EQ(countDisagreements(before, again, 0), 0u);
+}
+
+TEST(EmbreePeer, PacketsOfBothWidthsAnswerAsSingleRays) {
+  SceneDesc desc = toDesc(testing::denseMesh(30, 0));
+  LightDesc light;
+  light.kind = LightKind::Point;
+  light.position = {10, 20, 15};
+  desc.lights.push_back(light);
+  roundGeometryToFloat(desc);
+  const World world = World::build(desc);
+  const EmbreeScene embree(world);
+  const BenchRays rays = makeBenchRays(world, frameBox(world.bounds()), 48, 40, 3);
+  ASSERT_GT(rays.shadow.size(), 200u);
+  for (const BenchRaySet* set : {&rays.primary, &rays.shadow}) {
+    BenchResults single, ours;
+    (void)traceEmbree(embree, *set, 1, single);
+    (void)traceRaygrid(world, *set, 1, ours);
+    for (int lanes : {8, 16}) {
+      if (lanes == 16 && !embree.kernels().native16) continue;
+      const BenchPackets packets = makeBenchPackets(*set, 48, 40, 4, lanes / 4);
+      for (bool coherent : {true, false}) {
+        BenchResults theirs;
+        (void)traceEmbreePackets(embree, *set, packets, 1, coherent, theirs);
+        EXPECT_LE(countDisagreements(single, theirs), set->size() / 2000)
+            << benchRayKindName(set->kind) << " " << lanes << (coherent ? " coherent" : " incoherent");
+      }
+      BenchResults packed;
+      (void)traceRaygridPackets(world, *set, packets, 1, packed);
+      EXPECT_EQ(countDisagreements(ours, packed, 0), 0u) << benchRayKindName(set->kind) << " raygrid " << lanes;
+    }
+  }
+}
+
 #endif  // RAYGRID_HAVE_EMBREE
 
 TEST(EmbreeOracle, SmallScenesMatchBruteForceExactly) {

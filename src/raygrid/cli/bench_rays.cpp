@@ -30,7 +30,6 @@ double roundToFloat(double x) {
   return f;
 }
 Vec3 toFloat(const Vec3& v) { return {roundToFloat(v.x), roundToFloat(v.y), roundToFloat(v.z)}; }
-Ray toFloat(const Ray& r) { return {toFloat(r.origin), toFloat(r.dir)}; }
 
 // The offset origin for a ray leaving sp in direction d, rounded to float.
 Vec3 leave(const SurfacePoint& sp, const Vec3& d) {
@@ -69,6 +68,7 @@ LightTarget firstLight(const World& world, std::string& note) {
 // pixels that miss stay empty and are squeezed out afterwards, which keeps pixel order.
 struct PixelRays {
   bool hit = false, shadow = false;
+  std::uint32_t pixel = 0;
   Ray shadowRay, secondaryRay;
   double shadowTmax = 0;
 };
@@ -101,12 +101,13 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
       tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
           const int x = int(i % std::size_t(width)), y = int(i / std::size_t(width));
-          const Ray eye = toFloat(camera.pixelCentreRay(x, y));
+          const Ray eye = camera.pixelCentreRay(x, y);
           out.primary.rays[i] = eye;
           const auto hit = world.intersect(eye, kInfinity);
           if (!hit) continue;
           PixelRays& pr = perPixel[i];
           pr.hit = true;
+          pr.pixel = std::uint32_t(i);
           const SurfacePoint sp = world.surface(eye, *hit);
           const Vec3 facing = dot(sp.ng, eye.dir) > 0 ? -sp.ng : sp.ng;
           if (light.present) {
@@ -126,15 +127,53 @@ BenchRays makeBenchRays(const World& world, const CameraDesc& cameraDesc, int wi
         }
       });
   out.primary.tmax.assign(pixels, kInfinity);
+  out.primary.pixel.resize(pixels);
+  for (std::size_t i = 0; i < pixels; ++i) out.primary.pixel[i] = std::uint32_t(i);
   for (const PixelRays& pr : perPixel) {
     if (!pr.hit) continue;
     if (pr.shadow) {
       out.shadow.rays.push_back(pr.shadowRay);
       out.shadow.tmax.push_back(pr.shadowTmax);
+      out.shadow.pixel.push_back(pr.pixel);
     }
     out.secondary.rays.push_back(pr.secondaryRay);
     out.secondary.tmax.push_back(kInfinity);
+    out.secondary.pixel.push_back(pr.pixel);
   }
+  return out;
+}
+
+unsigned BenchPackets::mask(std::size_t p, std::size_t first, std::size_t count) const {
+  unsigned m = 0;
+  for (std::size_t k = 0; k < count; ++k) m |= unsigned(index[p * lanes() + first + k] != kNoRay) << k;
+  return m;
+}
+
+BenchPackets makeBenchPackets(const BenchRaySet& set, int width, int height, int blockWidth, int blockHeight) {
+  BenchPackets out;
+  out.blockWidth = blockWidth;
+  out.blockHeight = blockHeight;
+  const std::size_t pixels = std::size_t(width) * std::size_t(height);
+  std::vector<std::uint32_t> rayOfPixel(pixels, BenchPackets::kNoRay);
+  for (std::size_t i = 0; i < set.size(); ++i) rayOfPixel[set.pixel[i]] = std::uint32_t(i);
+  std::vector<std::uint32_t> lanes;
+  for (int by = 0; by < height; by += blockHeight)
+    for (int bx = 0; bx < width; bx += blockWidth) {
+      lanes.clear();
+      for (int y = by; y < by + blockHeight; ++y)
+        for (int x = bx; x < bx + blockWidth; ++x)
+          lanes.push_back(x < width && y < height ? rayOfPixel[std::size_t(y) * std::size_t(width) + std::size_t(x)]
+                                                  : BenchPackets::kNoRay);
+      const auto first =
+          std::find_if(lanes.begin(), lanes.end(), [](std::uint32_t i) { return i != BenchPackets::kNoRay; });
+      if (first == lanes.end()) continue;
+      for (std::uint32_t i : lanes) {
+        out.index.push_back(i);
+        const std::uint32_t source = i != BenchPackets::kNoRay ? i : *first;
+        out.rays.push_back(set.rays[source]);
+        out.tmax.push_back(set.tmax[source]);
+      }
+    }
   return out;
 }
 
@@ -213,6 +252,13 @@ std::string cpuModel() {
       }
     }
   return "unknown CPU";
+}
+
+std::string loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  if (!(in >> a >> b >> c)) return "unknown";
+  return a + ", " + b + ", " + c;
 }
 
 int hardwareThreads() { return int(std::max(1u, std::thread::hardware_concurrency())); }

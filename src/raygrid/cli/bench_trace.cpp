@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <stdexcept>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -21,9 +22,10 @@ double threadCpuSeconds() {
 }
 
 // Runs body(begin, end) over [0, n) and times it as TraceTiming describes. Blocks of 256 rays
-// keep neighbouring (coherent) rays on one thread, as a tiled renderer would.
+// (or of 256 rays' packets) keep neighbouring (coherent) rays on one thread, as a tiled
+// renderer would.
 template <class Body>
-TraceTiming timed(std::size_t n, int threads, Body&& body) {
+TraceTiming timed(std::size_t n, int threads, Body&& body, std::size_t grain = 256) {
   TraceTiming timing;
   if (threads <= 1) {
     timing.cpuTime = true;
@@ -35,7 +37,7 @@ TraceTiming timed(std::size_t n, int threads, Body&& body) {
   tbb::task_arena arena(threads);
   const auto t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
                       [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
   });
   timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -61,42 +63,57 @@ TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads
   });
 }
 
-TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, int threads, BenchResults& results) {
-  results.assign(set.size(), kInfinity);
-  const Ray* rays = set.rays.data();
-  const double* tmax = set.tmax.data();
-  double* out = results.data();
-  constexpr std::size_t kN = Grid::kPacketSize;
-  if (set.kind == BenchRayKind::Shadow)
-    return timed(set.size(), threads, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; i += kN) {
-        const std::size_t count = std::min(kN, e - i);
-        const unsigned hit = world.occluded8(rays + i, tmax + i, (1u << count) - 1);
-        for (std::size_t k = 0; k < count; ++k) out[i + k] = hit >> k & 1 ? 1.0 : kInfinity;
-      }
-    });
-  return timed(set.size(), threads, [&](std::size_t b, std::size_t e) {
-    Hit hits[kN];
-    for (std::size_t i = b; i < e; i += kN) {
-      const std::size_t count = std::min(kN, e - i);
-      const unsigned found = world.intersect8(rays + i, tmax + i, (1u << count) - 1, hits);
-      for (std::size_t k = 0; k < count; ++k) out[i + k] = found >> k & 1 ? hits[k].t : kInfinity;
-    }
-  });
+namespace {
+
+// Packet p's lanes [first, first + 8) through the 8-ray kernel, into out in the set's order.
+void raygridOctet(const World& world, bool shadow, const BenchPackets& packets, std::size_t p, std::size_t first,
+                  double* out, TraversalStats* stats) {
+  const unsigned valid = packets.mask(p, first, Grid::kPacketSize);
+  if (!valid) return;
+  const std::size_t base = p * packets.lanes() + first;
+  const Ray* rays = packets.rays.data() + base;
+  const double* tmax = packets.tmax.data() + base;
+  const std::uint32_t* index = packets.index.data() + base;
+  if (shadow) {
+    const unsigned hit = world.occluded8(rays, tmax, valid, stats);
+    for (std::size_t k = 0; k < Grid::kPacketSize; ++k)
+      if (valid >> k & 1) out[index[k]] = hit >> k & 1 ? 1.0 : kInfinity;
+    return;
+  }
+  Hit hits[Grid::kPacketSize];
+  const unsigned found = world.intersect8(rays, tmax, valid, hits, stats);
+  for (std::size_t k = 0; k < Grid::kPacketSize; ++k)
+    if (valid >> k & 1) out[index[k]] = found >> k & 1 ? hits[k].t : kInfinity;
 }
 
-TraversalStats countRaygrid(const World& world, const BenchRaySet& set, bool packets) {
+}  // namespace
+
+TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, const BenchPackets& packets, int threads,
+                                BenchResults& results) {
+  results.assign(set.size(), kInfinity);
+  double* out = results.data();
+  const bool shadow = set.kind == BenchRayKind::Shadow;
+  const std::size_t lanes = packets.lanes();
+  return timed(
+      packets.packets(), threads,
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p)
+          for (std::size_t first = 0; first < lanes; first += Grid::kPacketSize)
+            raygridOctet(world, shadow, packets, p, first, out, nullptr);
+      },
+      256 / lanes);
+}
+
+TraversalStats countRaygrid(const World& world, const BenchRaySet& set, const BenchPackets* packets) {
   TraversalStats stats;
-  constexpr std::size_t kN = Grid::kPacketSize;
-  Hit hits[kN];
-  for (std::size_t i = 0; packets && i < set.size(); i += kN) {
-    const unsigned valid = (1u << std::min(kN, set.size() - i)) - 1;
-    if (set.kind == BenchRayKind::Shadow)
-      (void)world.occluded8(&set.rays[i], &set.tmax[i], valid, &stats);
-    else
-      (void)world.intersect8(&set.rays[i], &set.tmax[i], valid, hits, &stats);
+  if (packets) {
+    BenchResults ignored(set.size());
+    for (std::size_t p = 0; p < packets->packets(); ++p)
+      for (std::size_t first = 0; first < packets->lanes(); first += Grid::kPacketSize)
+        raygridOctet(world, set.kind == BenchRayKind::Shadow, *packets, p, first, ignored.data(), &stats);
+    return stats;
   }
-  for (std::size_t i = 0; !packets && i < set.size(); ++i) {
+  for (std::size_t i = 0; i < set.size(); ++i) {
     if (set.kind == BenchRayKind::Shadow)
       (void)world.occluded(set.rays[i], set.tmax[i], &stats);
     else
@@ -133,37 +150,59 @@ TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int th
   });
 }
 
-TraceTiming traceEmbreePackets(const EmbreeScene& scene, const BenchRaySet& set, int threads, bool coherent,
-                               BenchResults& results) {
+namespace {
+
+template <class RayHitN, std::size_t kN>
+TraceTiming embreePackets(const EmbreeScene& scene, const BenchRaySet& set, const BenchPackets& packets, int threads,
+                          bool coherent, BenchResults& results) {
   results.assign(set.size(), kInfinity);
-  const Ray* rays = set.rays.data();
-  const double* tmax = set.tmax.data();
   double* out = results.data();
   const RTCScene handle = scene.handle();
-  constexpr std::size_t kN = 8;
   const bool shadow = set.kind == BenchRayKind::Shadow;
-  return timed(set.size(), threads, [&](std::size_t b, std::size_t e) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    alignas(32) int valid[kN];
-    RTCRayHit8 rh;
-    for (std::size_t i = b; i < e; i += kN) {
-      const std::size_t count = std::min(kN, e - i);
-      for (std::size_t k = 0; k < kN; ++k) {
-        valid[k] = k < count ? -1 : 0;
-        if (k < count) setEmbreeLane(rh, int(k), rays[i + k], tmax[i + k], 0);
-      }
-      if (shadow) {
-        rtcOccluded8(valid, handle, &context, &rh.ray);
-        for (std::size_t k = 0; k < count; ++k) out[i + k] = rh.ray.tfar[k] < 0 ? 1.0 : kInfinity;
-      } else {
-        rtcIntersect8(valid, handle, &context, &rh);
-        for (std::size_t k = 0; k < count; ++k)
-          out[i + k] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ? double(rh.ray.tfar[k]) : kInfinity;
-      }
-    }
-  });
+  return timed(
+      packets.packets(), threads,
+      [&](std::size_t b, std::size_t e) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        alignas(64) int valid[kN];
+        RayHitN rh;
+        for (std::size_t p = b; p < e; ++p) {
+          const std::uint32_t* index = packets.index.data() + p * kN;
+          const Ray* rays = packets.rays.data() + p * kN;
+          const double* tmax = packets.tmax.data() + p * kN;
+          for (std::size_t k = 0; k < kN; ++k) {
+            valid[k] = index[k] != BenchPackets::kNoRay ? -1 : 0;
+            if (valid[k]) setEmbreeLane(rh, int(k), rays[k], tmax[k], 0);
+          }
+          if (shadow) {
+            if constexpr (kN == 8)
+              rtcOccluded8(valid, handle, &context, &rh.ray);
+            else
+              rtcOccluded16(valid, handle, &context, &rh.ray);
+            for (std::size_t k = 0; k < kN; ++k)
+              if (valid[k]) out[index[k]] = rh.ray.tfar[k] < 0 ? 1.0 : kInfinity;
+          } else {
+            if constexpr (kN == 8)
+              rtcIntersect8(valid, handle, &context, &rh);
+            else
+              rtcIntersect16(valid, handle, &context, &rh);
+            for (std::size_t k = 0; k < kN; ++k)
+              if (valid[k])
+                out[index[k]] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ? double(rh.ray.tfar[k]) : kInfinity;
+          }
+        }
+      },
+      256 / kN);
+}
+
+}  // namespace
+
+TraceTiming traceEmbreePackets(const EmbreeScene& scene, const BenchRaySet& set, const BenchPackets& packets,
+                               int threads, bool coherent, BenchResults& results) {
+  if (packets.lanes() == 16) return embreePackets<RTCRayHit16, 16>(scene, set, packets, threads, coherent, results);
+  if (packets.lanes() != 8) throw std::invalid_argument("bench: Embree packets are 8 or 16 rays");
+  return embreePackets<RTCRayHit8, 8>(scene, set, packets, threads, coherent, results);
 }
 #endif
 

@@ -18,22 +18,25 @@ struct TraceTiming {
 // threads: 1 traces on the calling thread; n > 1 uses a TBB arena of n threads.
 TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads, BenchResults& results);
 
-// The same rays in packets of eight consecutive ones (the sets are in pixel order), through
-// World::intersect8 / occluded8; the last packet may be partial.
-TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, int threads, BenchResults& results);
+// The set's rays in the packets of `packets`, through World::intersect8 / occluded8; a 16-lane
+// packet (4×4 block) goes as two 8-ray packets, its upper and its lower 4×2 half, since the grid
+// has no wider kernel. results are in the set's order.
+TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, const BenchPackets& packets, int threads,
+                                BenchResults& results);
 
 // Untimed: what the grid did for this set (cells visited and primitives tested), one thread, ray
-// by ray or in the packets of traceRaygridPackets.
-TraversalStats countRaygrid(const World& world, const BenchRaySet& set, bool packets = false);
+// by ray, or in `packets` as traceRaygridPackets sends them.
+TraversalStats countRaygrid(const World& world, const BenchRaySet& set, const BenchPackets* packets = nullptr);
 
 #ifdef RAYGRID_HAVE_EMBREE
 // rtcIntersect1 / rtcOccluded1 per ray, the ray converted to float in the loop (a few
 // nanoseconds against the traversal, and what an application would do).
 TraceTiming traceEmbree(const EmbreeScene& scene, const BenchRaySet& set, int threads, BenchResults& results);
-// rtcIntersect8 / rtcOccluded8 on the packets traceRaygridPackets makes, with the context flag
-// RTC_INTERSECT_CONTEXT_FLAG_COHERENT or _INCOHERENT (Embree's default).
-TraceTiming traceEmbreePackets(const EmbreeScene& scene, const BenchRaySet& set, int threads, bool coherent,
-                               BenchResults& results);
+// rtcIntersect8 / rtcOccluded8 (8 lanes) or rtcIntersect16 / rtcOccluded16 (16 lanes) on the
+// packets traceRaygridPackets traces, with the context flag RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+// or _INCOHERENT (Embree's default).
+TraceTiming traceEmbreePackets(const EmbreeScene& scene, const BenchRaySet& set, const BenchPackets& packets,
+                               int threads, bool coherent, BenchResults& results);
 #endif
 
 }  // namespace raygrid
