@@ -4,7 +4,8 @@
 #
 # usage: spd_report.py bench  RESULTS_DIR PERFORMANCE_MD PLOT_PNG RES REPEAT
 #        spd_report.py povray RESULTS_TSV PERFORMANCE_MD
-# Each mode rewrites only its own section, between <!-- NAME:begin --> and <!-- NAME:end -->.
+# Each mode rewrites only its own sections, between <!-- NAME:begin --> and <!-- NAME:end -->:
+# bench writes spd-bench (the ray tables) and spd-build (build and memory against Embree).
 # PLOT_PNG "-" leaves the plot out (gnuplot is then not needed); its data file goes to RESULTS_DIR.
 import datetime
 import glob
@@ -61,6 +62,48 @@ def row_of(result, kind, threads):
     return None
 
 
+KINDS = ("primary", "shadow", "secondary")
+PACKET_LINES = ("primary8", "shadow8", "primary16", "shadow16")
+
+
+def load_range(runs):
+    """The 1-minute load averages the runs started at, as 'lo–hi'."""
+    loads = []
+    for d in runs:
+        try:
+            loads.append(float(d.get("load_average", "").split(",")[0]))
+        except ValueError:
+            pass
+    if not loads:
+        return "not recorded"
+    lo, hi = min(loads), max(loads)
+    return f"{lo:.2f}" if lo == hi else f"{lo:.2f}–{hi:.2f}"
+
+
+def ratio_cell(r):
+    if r is None:
+        return "-"
+    if not r.get("embree_s"):
+        return f"{r['raygrid_mrays']:.2f} / - (-)"
+    return f"{r['raygrid_mrays']:.2f} / {r['embree_mrays']:.2f} ({r['ratio']:.2f})"
+
+
+def geo_of(runs, kinds, threads):
+    """Geometric means of the time ratio per kind: (over all runs, over the default sizes, count of those)."""
+    every = {k: [] for k in kinds}
+    defaults = {k: [] for k in kinds}
+    for d in runs:
+        for k in kinds:
+            r = row_of(d, k, threads)
+            if r is None or not r.get("embree_s"):
+                continue
+            every[k].append(r["ratio"])
+            if d["name"] in DEFAULT_SIZES:
+                defaults[k].append(r["ratio"])
+    count = sum(1 for d in runs if d["name"] in DEFAULT_SIZES)
+    return ({k: geomean(v) for k, v in every.items()}, {k: geomean(v) for k, v in defaults.items()}, count)
+
+
 def bench(results_dir, md, png, res, repeat):
     runs = []
     for path in glob.glob(os.path.join(results_dir, "*.json")):
@@ -72,74 +115,71 @@ def bench(results_dir, md, png, res, repeat):
         sys.exit("spd_report: no results in " + results_dir)
     runs.sort(key=lambda d: scene_key(d["name"]))
     thread_counts = sorted({r["threads"] for d in runs for r in d["results"]})
-    machine = f"{runs[0]['machine']}, nproc {runs[0]['nproc']}"
+    machine = f"{runs[0]['machine']}, {runs[0]['nproc']} cores"
     date = min(d["date"] for d in runs)
+    isas = sorted({isa for d in runs for isa in d.get("embree_isas", [])})
     lines = [
         "## SPD: raygrid against Embree 3 (`tools/spd-bench.sh`)",
         "",
-        f"Machine: {machine}. Run: {date}. {res}x{res} primary rays (pixel centres), one shadow ray to the "
-        f"first light and one cosine secondary ray per primary hit; best of {repeat} interleaved repetitions; "
-        "1 thread = thread CPU time, more threads = wall time. Embree 3.13 (Debian), default build quality, "
-        "`rtcIntersect1`/`rtcOccluded1` (packets: below each table). Ratio = raygrid time / Embree time (lower is better; < 1 means raygrid "
-        "is faster). `disagree` = largest share of rays, over the three kinds, on which the two differ (hit vs miss "
-        "or t beyond 1e-4 relative); after the slash, the largest share on which raygrid differs from the double "
-        "brute force by the same rule (judged on up to 2000 disagreeing rays per kind). Geometry and rays are "
-        "rounded to float for both peers, so both trace the same scene. " + simd_note(runs),
+        f"Machine: {machine}; 1-minute load average {load_range(runs)} at the start of each scene. Run: {date}. "
+        f"{res}x{res} primary rays from the renderer's camera (pixel centres; double for raygrid, rounded once to "
+        "float by Embree), one shadow ray to the first light and one cosine secondary ray per primary hit (exact in "
+        f"float for both). Best of {repeat} runs for each peer, interleaved; Embree timed under the faster of its "
+        "configurations (ISAs: " + (", ".join(f"`{i}`" for i in isas) or "none") + "; for packets also the two "
+        "context flags), chosen by one trial run of each and named per line; 1 thread = thread CPU time, more "
+        "threads = wall time. Embree 3.13 (Debian), default build quality, `rtcIntersect1`/`rtcOccluded1`. Ratio "
+        "= raygrid time / Embree time (lower is better; < 1 means raygrid is faster). `disagree` = largest share of "
+        "rays, over the three kinds, on which the two differ (hit vs miss or t beyond 1e-4 relative); after the "
+        "slash, the largest share on which raygrid differs from the double brute force by the same rule (judged on "
+        "up to 2000 disagreeing rays per kind). Geometry is rounded to float for both peers. " + simd_note(runs),
         "",
     ]
-    geo, default_geo, packet_geo = {}, {}, {}
+    geo, packet_geo = {}, {}
     for threads in thread_counts:
         lines += [
             f"### {threads} thread{'s' if threads > 1 else ''}",
             "",
-            "| scene | primitives | grid | build s rg / em | MiB rg / em | primary Mrays/s rg / em (ratio) "
-            "| shadow Mrays/s rg / em (ratio) | secondary Mrays/s rg / em (ratio) | disagree |",
-            "|---|---|---|---|---|---|---|---|---|",
+            "| scene | primitives | grid | primary Mrays/s rg / em (ratio) | shadow Mrays/s rg / em (ratio) "
+            "| secondary Mrays/s rg / em (ratio) | Embree ISA primary / shadow / secondary | disagree |",
+            "|---|---|---|---|---|---|---|---|",
         ]
-        ratios = {"primary": [], "shadow": [], "secondary": []}
-        default_ratios = {"primary": [], "shadow": [], "secondary": []}
         for d in runs:
-            cells, worst, worst_raygrid = [], 0.0, 0.0
-            for kind in ("primary", "shadow", "secondary"):
+            cells, isa, worst, worst_raygrid = [], [], 0.0, 0.0
+            for kind in KINDS:
                 r = row_of(d, kind, threads)
-                if r is None:
-                    cells.append("-")
-                    continue
-                ratios[kind].append(r["ratio"])
-                if d["name"] in DEFAULT_SIZES:
-                    default_ratios[kind].append(r["ratio"])
-                worst = max(worst, r["disagree"] / r["rays"] if r["rays"] else 0)
-                worst_raygrid = max(worst_raygrid, r.get("raygrid_wrong", 0) / r["rays"] if r["rays"] else 0)
-                cells.append(f"{r['raygrid_mrays']:.2f} / {r['embree_mrays']:.2f} ({r['ratio']:.2f})")
+                cells.append(ratio_cell(r))
+                isa.append((r or {}).get("embree_config") or "-")
+                if r and r["rays"]:
+                    worst = max(worst, r["disagree"] / r["rays"])
+                    worst_raygrid = max(worst_raygrid, r.get("raygrid_wrong", 0) / r["rays"])
             prims = d["triangles"] + d["spheres"] + d["planes"]
-            lines.append(
-                f"| {d['name']} | {prims:,} | {d['grid']} | {d['raygrid_build_s']:.2f} / {d['embree_build_s']:.2f} "
-                f"| {d['raygrid_bytes'] / 2**20:.1f} / {d['embree_bytes'] / 2**20:.1f} | " + " | ".join(cells)
-                + f" | {100 * worst:.3f} % / {100 * worst_raygrid:.3f} % |"
-            )
-        geo[threads] = {k: geomean(v) for k, v in ratios.items()}
-        default_geo[threads] = ({k: geomean(v) for k, v in default_ratios.items()}, len(default_ratios["primary"]))
-        g = geo[threads]
-        dg, dn = default_geo[threads]
+            name = f"**{d['name']}**" if d["name"] in DEFAULT_SIZES else d["name"]
+            lines.append(f"| {name} | {prims:,} | {d['grid']} | " + " | ".join(cells) + f" | {' / '.join(isa)} "
+                         f"| {100 * worst:.3f} % / {100 * worst_raygrid:.3f} % |")
+        g, dg, dn = geo[threads] = geo_of(runs, KINDS, threads)
         lines += ["", f"Geometric mean of the time ratio raygrid/Embree, {threads} thread(s), all {len(runs)} files: "
-                  f"primary {g['primary']:.2f}, shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}; "
-                  f"the {dn} default-size scenes: primary {dg['primary']:.2f}, shadow {dg['shadow']:.2f}, "
-                  f"secondary {dg['secondary']:.2f}.", ""]
+                  f"primary {g['primary']:.2f}, shadow {g['shadow']:.2f}, secondary {g['secondary']:.2f}"
+                  + (f"; the {dn} default-size scenes: primary {dg['primary']:.2f}, shadow {dg['shadow']:.2f}, "
+                     f"secondary {dg['secondary']:.2f}" if dn and dn < len(runs) else "") + ".", ""]
         packet_lines, packet_geo[threads] = packet_table(runs, threads)
         lines += packet_lines
     lines += ["![Mrays/s against primitive count, 1 thread](images/spd-mrays.png)", ""]
     replace_section(md, "spd-bench", "\n".join(lines))
+    build_geo = build_table(runs, md, date)
     if png != "-":
         plot(runs, png, res, results_dir)
-    g = geo.get(1) or geo[thread_counts[0]]
-    dg, dn = default_geo.get(1) or default_geo[thread_counts[0]]
-    pg = packet_geo.get(1) or packet_geo[thread_counts[0]]
-    if pg:
-        (pa, pn), (pd, pdn) = pg
-        print(f"packets of 8 (1 thread): geomean time ratio raygrid/embree, all {pn} files: primary "
-              f"{pa['primary']:.2f}, shadow {pa['shadow']:.2f}" + (
-                  f"; default-size scenes ({pdn}): primary {pd['primary']:.2f}, shadow {pd['shadow']:.2f}"
-                  if pdn else ""))
+    one = 1 if 1 in geo else thread_counts[0]
+    g, dg, dn = geo[one]
+    if packet_geo.get(one):
+        pa, pd, pdn = packet_geo[one]
+        for lanes in (8, 16):
+            print(f"packets of {lanes} (1 thread): geomean time ratio raygrid/embree, all {len(runs)} files: primary "
+                  f"{pa[f'primary{lanes}']:.2f}, shadow {pa[f'shadow{lanes}']:.2f}" + (
+                      f"; default-size scenes ({pdn}): primary {pd[f'primary{lanes}']:.2f}, "
+                      f"shadow {pd[f'shadow{lanes}']:.2f}" if pdn else ""))
+    if build_geo:
+        print(f"build and memory: geomean ratio raygrid/embree, all {len(runs)} files: build {build_geo[0]:.2f}, "
+              f"memory {build_geo[1]:.2f}")
     if dn:
         print(f"default-size scenes ({dn}): geomean time ratio raygrid/embree (1 thread): primary "
               f"{dg['primary']:.2f}, shadow {dg['shadow']:.2f}, secondary {dg['secondary']:.2f}")
@@ -148,47 +188,69 @@ def bench(results_dir, md, png, res, repeat):
 
 
 def packet_table(runs, threads):
-    """The packet lines (primary8, shadow8) beside the single-ray ones, and their geometric means
-    ((all, count), (default sizes, count)); ([], None) when the runs have no packet lines."""
+    """The packet lines beside the single-ray ones, and their geometric means (as geo_of gives
+    them); ([], None) when the runs have no packet lines."""
     if not any(row_of(d, "primary8", threads) for d in runs):
         return [], None
-    flags = sorted({r.get("embree_flag") for d in runs for r in d["results"] if r.get("packet") and r.get("embree_flag")})
     lines = [
-        f"Packets, {threads} thread{'s' if threads > 1 else ''}: 8 consecutive rays of each set per call (the sets are "
-        "in pixel order), raygrid `World::intersect8`/`occluded8` against Embree `rtcIntersect8`/`rtcOccluded8`, "
-        "Embree timed with both context flags and the faster one counted (flags that won: "
-        + (", ".join(f"`{f}`" for f in flags) or "none") + "). Mrays/s: raygrid packets / raygrid single / Embree "
-        "packets / Embree single; ratio = raygrid packets / Embree packets, in time.",
+        f"Packets, {threads} thread{'s' if threads > 1 else ''}: 4×2 pixel blocks, raygrid `World::intersect8`/"
+        "`occluded8` against Embree `rtcIntersect8`/`rtcOccluded8`, and 4×4 blocks against `rtcIntersect16`/"
+        "`rtcOccluded16` (Embree's AVX-512 kernels; raygrid sends each 4×4 block as two 8-ray packets, having no "
+        "16-wide kernel). Mrays/s rg / em (time ratio); the Embree configuration each line was timed under.",
         "",
-        "| scene | primary Mrays/s rg8 / rg1 / em8 / em1 (ratio) | shadow Mrays/s rg8 / rg1 / em8 / em1 (ratio) "
-        "| Embree flag primary / shadow | packets = single rays |",
-        "|---|---|---|---|---|",
+        "| scene | primary 4×2 | shadow 4×2 | primary 4×4 | shadow 4×4 | Embree primary 4×2 / shadow 4×2 / "
+        "primary 4×4 / shadow 4×4 | packets = single rays |",
+        "|---|---|---|---|---|---|---|",
     ]
-    ratios = {"primary": [], "shadow": []}
-    default_ratios = {"primary": [], "shadow": []}
     for d in runs:
-        cells, flag, same = [], [], True
-        for kind in ("primary", "shadow"):
-            p, one = row_of(d, kind + "8", threads), row_of(d, kind, threads)
-            if p is None or one is None:
-                cells.append("-")
-                flag.append("-")
-                continue
-            ratios[kind].append(p["ratio"])
-            if d["name"] in DEFAULT_SIZES:
-                default_ratios[kind].append(p["ratio"])
-            same = same and p.get("packet_single_mismatch", 0) == 0
-            cells.append(f"{p['raygrid_mrays']:.2f} / {one['raygrid_mrays']:.2f} / {p['embree_mrays']:.2f} / "
-                         f"{one['embree_mrays']:.2f} ({p['ratio']:.2f})")
-            flag.append(p.get("embree_flag") or "-")
-        lines.append(f"| {d['name']} | " + " | ".join(cells) + f" | {' / '.join(flag)} | {'yes' if same else 'NO'} |")
-    all_geo = {k: geomean(v) for k, v in ratios.items()}
-    default_geo = {k: geomean(v) for k, v in default_ratios.items()}
-    lines += ["", f"Geometric mean of the packets' time ratio raygrid/Embree, {threads} thread(s), all "
-              f"{len(ratios['primary'])} files: primary {all_geo['primary']:.2f}, shadow {all_geo['shadow']:.2f}; "
-              f"the {len(default_ratios['primary'])} default-size scenes: primary {default_geo['primary']:.2f}, "
-              f"shadow {default_geo['shadow']:.2f}.", ""]
-    return lines, ((all_geo, len(ratios["primary"])), (default_geo, len(default_ratios["primary"])))
+        cells, config, same = [], [], True
+        for kind in PACKET_LINES:
+            p = row_of(d, kind, threads)
+            cells.append(ratio_cell(p))
+            config.append((p or {}).get("embree_config") or "-")
+            same = same and (p is None or p.get("packet_single_mismatch", 0) == 0)
+        name = f"**{d['name']}**" if d["name"] in DEFAULT_SIZES else d["name"]
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {' / '.join(config)} | {'yes' if same else 'NO'} |")
+    every, defaults, dn = geo_of(runs, PACKET_LINES, threads)
+    text = ", ".join(f"{k} {every[k]:.2f}" for k in PACKET_LINES)
+    if dn and dn < len(runs):
+        text += f"; the {dn} default-size scenes: " + ", ".join(f"{k} {defaults[k]:.2f}" for k in PACKET_LINES)
+    lines += ["", f"Geometric mean of the packets' time ratio raygrid/Embree, {threads} thread(s), all {len(runs)} "
+              f"files: {text}.", ""]
+    return lines, (every, defaults, dn)
+
+
+def build_table(runs, md, date):
+    """The build and memory ratios into their own section; their geometric means, or None."""
+    built = [d for d in runs if d.get("build") and d["build"].get("embree_commit_s")]
+    if not built:
+        return None
+    lines = [
+        f"Builds against Embree (`tools/spd-bench.sh`, {date}): raygrid's grid build (`World::rebuildGrid`) against "
+        "Embree's `rtcCommitScene`, both on every core, best of the bench's runs for each, Embree under the faster "
+        "ISA by a trial; memory: `World::geometryBytes()` + the grid's `memoryBytes()` against the peak of Embree's "
+        "memory monitor (its BVH and its copies of the geometry), under the ISA that held least. Targets: build "
+        "ratio ≤ 1.5, memory ratio ≤ 1.",
+        "",
+        "| scene | primitives | raygrid grid s | Embree commit s (ISA) | build ratio | raygrid MiB | Embree peak MiB "
+        "(ISA) | memory ratio |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    builds, memories = [], []
+    for d in built:
+        b = d["build"]
+        builds.append(b["ratio"])
+        memories.append(b["memory_ratio"])
+        prims = d["triangles"] + d["spheres"] + d["planes"]
+        name = f"**{d['name']}**" if d["name"] in DEFAULT_SIZES else d["name"]
+        lines.append(f"| {name} | {prims:,} | {b['raygrid_grid_s']:.4f} | {b['embree_commit_s']:.4f} "
+                     f"({b['embree_config']}) | {b['ratio']:.2f} | {b['raygrid_bytes'] / 2**20:.1f} "
+                     f"| {b['embree_peak_bytes'] / 2**20:.1f} ({b['memory_config']}) | {b['memory_ratio']:.2f} |")
+    bg, mg = geomean(builds), geomean(memories)
+    lines += ["", f"Geometric mean over {len(built)} files: build ratio {bg:.2f} (largest {max(builds):.2f}), memory "
+              f"ratio {mg:.2f} (largest {max(memories):.2f}).", ""]
+    replace_section(md, "spd-build", "\n".join(lines))
+    return bg, mg
 
 
 def plot(runs, png, res, data_dir):

@@ -1,6 +1,6 @@
 // tools/spd-bench.sh's last step end to end: real `raygrid bench --json` files in, and
-// bench/spd_report.py must put their rows into the document's own section (leaving the rest of
-// it alone) and print the geometric means of the ratios those files hold.
+// bench/spd_report.py must put their rows into the document's own sections (leaving the rest of
+// it alone) and print the geometric means of the ratios those files hold, builds included.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,12 +36,19 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// The 1-thread ratio of each ray kind in a bench JSON file (primary8 and shadow8: the packets).
+// The 1-thread ratio of each ray kind in a bench JSON file (primary8, shadow8, primary16 and
+// shadow16: the packets), and the build's "build" and "memory" ratios.
 std::map<std::string, double> oneThreadRatios(const std::string& json) {
   std::map<std::string, double> ratios;
   const std::regex row("\"kind\": \"(\\w+)\", \"rays\": \\d+, \"threads\": (\\d+),[^}]*\"ratio\": ([0-9.]+)");
   for (auto it = std::sregex_iterator(json.begin(), json.end(), row); it != std::sregex_iterator(); ++it)
     if ((*it)[2] == "1") ratios[(*it)[1]] = std::stod((*it)[3]);
+  std::smatch m;
+  if (std::regex_search(json, m,
+                        std::regex("\"build\": \\{[^}]*\"ratio\": ([0-9.]+)[^}]*\"memory_ratio\": ([0-9.]+)"))) {
+    ratios["build"] = std::stod(m[1]);
+    ratios["memory"] = std::stod(m[2]);
+  }
   return ratios;
 }
 
@@ -75,8 +82,8 @@ TEST(SpdReport, PutsTheBenchRowsInItsSectionAndPrintsTheirGeometricMeans) {
   const std::string tetra = slurp(dir / "results" / "tetra_size7.json");
   if (teapot.find("\"peer\": null") != std::string::npos) GTEST_SKIP() << "raygrid was built without Embree";
   const auto a = oneThreadRatios(teapot), b = oneThreadRatios(tetra);
-  ASSERT_EQ(a.size(), 5u) << teapot;
-  ASSERT_EQ(b.size(), 5u) << tetra;
+  ASSERT_EQ(a.size(), 9u) << teapot;
+  ASSERT_EQ(b.size(), 9u) << tetra;
 
   const fs::path md = dir / "performance.md";
   {
@@ -97,7 +104,7 @@ TEST(SpdReport, PutsTheBenchRowsInItsSectionAndPrintsTheirGeometricMeans) {
   EXPECT_EQ(doc.find("<!-- spd-bench:begin -->"), doc.rfind("<!-- spd-bench:begin -->")) << "two sections:\n" << doc;
   EXPECT_LT(doc.find("kept before"), doc.find("<!-- spd-bench:begin -->")) << doc;
   EXPECT_GT(doc.find("kept after"), doc.find("<!-- spd-bench:end -->")) << doc;
-  EXPECT_LT(doc.find("| teapot_size6 |"), doc.find("| tetra_size7 |")) << doc;  // by family, then size
+  EXPECT_LT(doc.find("| **teapot_size6** |"), doc.find("| tetra_size7 |")) << doc;  // by family, then size
   EXPECT_NE(doc.find(fmt::format("({:.2f})", a.at("primary"))), std::string::npos) << doc;
 
   const std::string out = slurp(printed);
@@ -105,18 +112,26 @@ TEST(SpdReport, PutsTheBenchRowsInItsSectionAndPrintsTheirGeometricMeans) {
       line("", geomean({a.at("primary"), b.at("primary")}), geomean({a.at("shadow"), b.at("shadow")}),
            geomean({a.at("secondary"), b.at("secondary")}));
   const std::string defaults = line("default-size scenes (1): ", a.at("primary"), a.at("shadow"), a.at("secondary"));
-  const std::string packets = fmt::format(
-      "packets of 8 (1 thread): geomean time ratio raygrid/embree, all 2 files: primary {:.2f}, shadow {:.2f}; "
-      "default-size scenes (1): primary {:.2f}, shadow {:.2f}",
-      geomean({a.at("primary8"), b.at("primary8")}), geomean({a.at("shadow8"), b.at("shadow8")}), a.at("primary8"),
-      a.at("shadow8"));
+  std::string packets;
+  for (const std::string lanes : {"8", "16"})
+    packets += fmt::format(
+        "packets of {} (1 thread): geomean time ratio raygrid/embree, all 2 files: primary {:.2f}, shadow {:.2f}; "
+        "default-size scenes (1): primary {:.2f}, shadow {:.2f}\n",
+        lanes, geomean({a.at("primary" + lanes), b.at("primary" + lanes)}),
+        geomean({a.at("shadow" + lanes), b.at("shadow" + lanes)}), a.at("primary" + lanes), a.at("shadow" + lanes));
+  packets += fmt::format("build and memory: geomean ratio raygrid/embree, all 2 files: build {:.2f}, memory {:.2f}",
+                         geomean({a.at("build"), b.at("build")}), geomean({a.at("memory"), b.at("memory")}));
   EXPECT_NE(out.find(packets + "\n" + defaults + "\n" + all + "\n"), std::string::npos) << "expected\n"
                                                                                         << packets << "\n"
                                                                                         << defaults << "\n"
                                                                                         << all << "\nat the end of:\n"
                                                                                         << out;
-  EXPECT_NE(doc.find("| teapot_size6 | "), std::string::npos);
+  EXPECT_NE(doc.find("| **teapot_size6** | "), std::string::npos);
   EXPECT_NE(doc.find(fmt::format("({:.2f}) |", a.at("primary8"))), std::string::npos) << "no packet table:\n" << doc;
+  EXPECT_NE(doc.find(fmt::format("({:.2f}) |", a.at("shadow16"))), std::string::npos) << "no 4x4 packets:\n" << doc;
+  // The build table goes to a section of its own.
+  EXPECT_GT(doc.find("<!-- spd-build:begin -->"), doc.find("<!-- spd-bench:end -->")) << doc;
+  EXPECT_NE(doc.find(fmt::format("| {:.2f} |", b.at("build"))), std::string::npos) << "no build table:\n" << doc;
   EXPECT_EQ(out.substr(out.size() - all.size() - 1), all + "\n") << "the script's last line:\n" << out;
   if (plot) {
     const std::string image = slurp(png);

@@ -201,8 +201,8 @@ std::string rowName(const BenchRow& row) {
 void printReport(const BenchReport& r) {
   fmt::print("machine: {}, {} cores (hardware threads), load average {} (1, 5, 15 min, at the start)\n", r.machine,
              r.nproc, r.load);
-  fmt::print("threads: {}; repeats: best of {} runs for each peer (Embree: of the configuration its trial chose)\n",
-             r.threads, r.repeat);
+  fmt::print("threads: {}; repeats: best of {} runs{}\n", r.threads, r.repeat,
+             r.havePeer ? " for each peer (Embree: of the configuration its trial chose)" : "");
   fmt::print("scene: {} ({} triangles, {} spheres, {} cones, {} planes), image {}x{}\n", r.scene, r.triangles,
              r.spheres, r.cones, r.planes, r.width, r.height);
   fmt::print("rays: primary {}, shadow {}, secondary {}\n", r.primaryRays, r.shadowRays, r.secondaryRays);
