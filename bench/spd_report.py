@@ -178,8 +178,9 @@ def bench(results_dir, md, png, res, repeat):
                       f"; default-size scenes ({pdn}): primary {pd[f'primary{lanes}']:.2f}, "
                       f"shadow {pd[f'shadow{lanes}']:.2f}" if pdn else ""))
     if build_geo:
-        print(f"build and memory: geomean ratio raygrid/embree, all {len(runs)} files: build {build_geo[0]:.2f}, "
-              f"memory {build_geo[1]:.2f}")
+        bg, mg, dbg, dmg, dn = build_geo
+        print(f"build and memory: geomean ratio raygrid/embree, all {len(runs)} files: build {bg:.2f}, "
+              f"memory {mg:.2f}" + (f"; default-size scenes ({dn}): build {dbg:.2f}, memory {dmg:.2f}" if dn else ""))
     if dn:
         print(f"default-size scenes ({dn}): geomean time ratio raygrid/embree (1 thread): primary "
               f"{dg['primary']:.2f}, shadow {dg['shadow']:.2f}, secondary {dg['secondary']:.2f}")
@@ -220,6 +221,12 @@ def packet_table(runs, threads):
     return lines, (every, defaults, dn)
 
 
+def ms(seconds):
+    """Milliseconds to three significant digits, without an exponent."""
+    x = 1e3 * seconds
+    return f"{x:,.0f}" if x >= 100 else f"{x:.3g}"
+
+
 def build_table(runs, md, date):
     """The build and memory ratios into their own section; their geometric means, or None."""
     built = [d for d in runs if d.get("build") and d["build"].get("embree_commit_s")]
@@ -232,25 +239,31 @@ def build_table(runs, md, date):
         "memory monitor (its BVH and its copies of the geometry), under the ISA that held least. Targets: build "
         "ratio ≤ 1.5, memory ratio ≤ 1.",
         "",
-        "| scene | primitives | raygrid grid s | Embree commit s (ISA) | build ratio | raygrid MiB | Embree peak MiB "
+        "| scene | primitives | raygrid grid ms | Embree commit ms (ISA) | build ratio | raygrid MiB | Embree peak MiB "
         "(ISA) | memory ratio |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    builds, memories = [], []
+    builds, memories, default_builds, default_memories = [], [], [], []
     for d in built:
         b = d["build"]
         builds.append(b["ratio"])
         memories.append(b["memory_ratio"])
+        if d["name"] in DEFAULT_SIZES:
+            default_builds.append(b["ratio"])
+            default_memories.append(b["memory_ratio"])
         prims = d["triangles"] + d["spheres"] + d["planes"]
         name = f"**{d['name']}**" if d["name"] in DEFAULT_SIZES else d["name"]
-        lines.append(f"| {name} | {prims:,} | {b['raygrid_grid_s']:.4f} | {b['embree_commit_s']:.4f} "
+        lines.append(f"| {name} | {prims:,} | {ms(b['raygrid_grid_s'])} | {ms(b['embree_commit_s'])} "
                      f"({b['embree_config']}) | {b['ratio']:.2f} | {b['raygrid_bytes'] / 2**20:.1f} "
                      f"| {b['embree_peak_bytes'] / 2**20:.1f} ({b['memory_config']}) | {b['memory_ratio']:.2f} |")
     bg, mg = geomean(builds), geomean(memories)
+    dbg, dmg, dn = geomean(default_builds), geomean(default_memories), len(default_builds)
     lines += ["", f"Geometric mean over {len(built)} files: build ratio {bg:.2f} (largest {max(builds):.2f}), memory "
-              f"ratio {mg:.2f} (largest {max(memories):.2f}).", ""]
+              f"ratio {mg:.2f} (largest {max(memories):.2f})" + (
+                  f"; the {dn} default-size scenes: build {dbg:.2f} (largest {max(default_builds):.2f}), memory "
+                  f"{dmg:.2f} (largest {max(default_memories):.2f})" if dn and dn < len(built) else "") + ".", ""]
     replace_section(md, "spd-build", "\n".join(lines))
-    return bg, mg
+    return bg, mg, dbg, dmg, dn
 
 
 def plot(runs, png, res, data_dir):

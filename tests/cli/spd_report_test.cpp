@@ -119,8 +119,11 @@ TEST(SpdReport, PutsTheBenchRowsInItsSectionAndPrintsTheirGeometricMeans) {
         "default-size scenes (1): primary {:.2f}, shadow {:.2f}\n",
         lanes, geomean({a.at("primary" + lanes), b.at("primary" + lanes)}),
         geomean({a.at("shadow" + lanes), b.at("shadow" + lanes)}), a.at("primary" + lanes), a.at("shadow" + lanes));
-  packets += fmt::format("build and memory: geomean ratio raygrid/embree, all 2 files: build {:.2f}, memory {:.2f}",
-                         geomean({a.at("build"), b.at("build")}), geomean({a.at("memory"), b.at("memory")}));
+  packets += fmt::format(
+      "build and memory: geomean ratio raygrid/embree, all 2 files: build {:.2f}, memory {:.2f}; default-size scenes "
+      "(1): build {:.2f}, memory {:.2f}",
+      geomean({a.at("build"), b.at("build")}), geomean({a.at("memory"), b.at("memory")}), a.at("build"),
+      a.at("memory"));
   EXPECT_NE(out.find(packets + "\n" + defaults + "\n" + all + "\n"), std::string::npos) << "expected\n"
                                                                                         << packets << "\n"
                                                                                         << defaults << "\n"

@@ -56,6 +56,13 @@ bool runsNatively(const EmbreeScene* e, int lanes) {
   return lanes == 16 ? k.native16 : lanes == 8 ? k.native8 : true;
 }
 std::size_t peakBytesOf(const EmbreeScene* e) { return e->peakMemoryBytes(); }
+bool processorHasAvx2() {
+#if defined(__x86_64__) || defined(__i386__)
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
 #else
 std::string isaOf(const EmbreeScene*) { return ""; }
 bool runsNatively(const EmbreeScene*, int) { return false; }
@@ -433,7 +440,7 @@ int runBench(const BenchOptions& opt) {
     report.embreeIsas.push_back("default (" + defaults.name() + " kernels)");
     if (!defaults.native16) {
       report.isaNote = "isa=avx2 not timed: the default kernels are not AVX-512";
-    } else if (!__builtin_cpu_supports("avx2")) {
+    } else if (!processorHasAvx2()) {
       report.isaNote = "isa=avx2 not timed: the processor has no AVX2";
     } else {
       auto avx2 = std::make_unique<EmbreeScene>(world, "avx2");
