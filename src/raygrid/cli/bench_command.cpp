@@ -301,8 +301,6 @@ void writeJson(const BenchReport& r, const std::string& path) {
                  b.raygridSeconds, b.embreeSeconds, jsonString(b.embreeConfig), jsonString(b.embreeTrials), b.runs,
                  ratio(b.raygridSeconds, b.embreeSeconds), b.raygridBytes, b.embreePeakBytes,
                  jsonString(b.memoryConfig), ratio(double(b.raygridBytes), double(b.embreePeakBytes)));
-  // Kept for the older readers of these files: Embree's build and memory as the bench reports them.
-  fmt::format_to(f, "  \"embree_build_s\": {:.6f}, \"embree_bytes\": {},\n", b.embreeSeconds, b.embreePeakBytes);
   fmt::format_to(f, "  \"results\": [\n");
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const BenchRow& row = r.rows[i];
