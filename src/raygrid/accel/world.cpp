@@ -234,40 +234,72 @@ bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats
   return false;
 }
 
-unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
-                           TraversalStats* stats) const {
-  valid &= (1u << Grid::kPacketSize) - 1;
+namespace {
+
+// A packet of `width` rays through the grid's query `grid`, then the planes, as intersect8 and
+// intersect16 answer it.
+template <class GridQuery>
+unsigned packetWithPlanes(std::span<const Plane> planes, int width, const Ray* rays, const double* tmax, unsigned valid,
+                          Hit* hits, TraversalStats* stats, GridQuery&& grid) {
+  valid &= (1u << width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
-  unsigned found = m_grid.intersect8(rays, tmax, valid, hits, stats);
-  if (m_planes.empty()) return found;
+  unsigned found = grid(valid);
+  if (planes.empty()) return found;
   for (unsigned m = valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);
     double limit = found >> k & 1 ? hits[k].t : tmax[k], t;
-    for (std::uint32_t i = 0; i < m_planes.size(); ++i)
-      if (intersectPlane(m_planes[i], rays[k], 0, limit, t)) {
+    for (std::uint32_t i = 0; i < planes.size(); ++i)
+      if (intersectPlane(planes[i], rays[k], 0, limit, t)) {
         limit = t;
         hits[k] = Hit{t, {PrimKind::Plane, i}, 0, 0};
         found |= 1u << k;
       }
   }
-  if (stats) stats->primTests += m_planes.size() * unsigned(std::popcount(valid));
+  if (stats) stats->primTests += planes.size() * unsigned(std::popcount(valid));
   return found;
 }
 
-unsigned World::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
-  valid &= (1u << Grid::kPacketSize) - 1;
+// The shadow form: the planes first, then the grid's query for the rays they leave.
+template <class GridQuery>
+unsigned occludedWithPlanes(std::span<const Plane> planes, int width, const Ray* rays, const double* tmax,
+                            unsigned valid, TraversalStats* stats, GridQuery&& grid) {
+  valid &= (1u << width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
   unsigned byPlane = 0;
   double t;
-  for (unsigned m = m_planes.empty() ? 0 : valid; m; m &= m - 1) {
+  for (unsigned m = planes.empty() ? 0 : valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);
-    for (const auto& p : m_planes)
+    for (const auto& p : planes)
       if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
         byPlane |= 1u << k;
         break;
       }
   }
-  return byPlane | m_grid.occluded8(rays, tmax, valid & ~byPlane, stats);
+  return byPlane | grid(valid & ~byPlane);
+}
+
+}  // namespace
+
+unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
+                           TraversalStats* stats) const {
+  return packetWithPlanes(m_planes, Grid::kPacketSize, rays, tmax, valid, hits, stats,
+                          [&](unsigned v) { return m_grid.intersect8(rays, tmax, v, hits, stats); });
+}
+
+unsigned World::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
+  return occludedWithPlanes(m_planes, Grid::kPacketSize, rays, tmax, valid, stats,
+                            [&](unsigned v) { return m_grid.occluded8(rays, tmax, v, stats); });
+}
+
+unsigned World::intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
+                            TraversalStats* stats) const {
+  return packetWithPlanes(m_planes, Grid::kWidePacketSize, rays, tmax, valid, hits, stats,
+                          [&](unsigned v) { return m_grid.intersect16(rays, tmax, v, hits, stats); });
+}
+
+unsigned World::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
+  return occludedWithPlanes(m_planes, Grid::kWidePacketSize, rays, tmax, valid, stats,
+                            [&](unsigned v) { return m_grid.occluded16(rays, tmax, v, stats); });
 }
 
 std::optional<Hit> World::intersectBruteForce(const Ray& r, double tmax) const {

@@ -80,6 +80,10 @@ class World {
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
                       TraversalStats* stats = nullptr) const;
   unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats = nullptr) const;
+  // The same for up to Grid::kWidePacketSize rays (a 4×4 block of pixels).
+  unsigned intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
+                       TraversalStats* stats = nullptr) const;
+  unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats = nullptr) const;
   // Independent oracle: every primitive tested, no acceleration.
   [[nodiscard]] std::optional<Hit> intersectBruteForce(const Ray& r, double tmax) const;
 

@@ -39,7 +39,8 @@ inline int intersectTriangleLanes(V e1x, V e1y, V e1z, V e2x, V e2y, V e2z, V p0
   const V zero = L::zero(), one = L::set1(1.0);
   // The scalar test's conditions: det != 0 and finite; !(u < 0 || u > 1); !(v < 0 || u + v > 1);
   // 0 < t < tmax. The "not less" forms keep NaN behaving as in the scalar code.
-  V ok = L::andMask(L::neq(det, zero), L::lt(L::abs(det), L::set1(__builtin_inf())));
+  // A vector of lanes or a bit mask, as L's comparisons give.
+  auto ok = L::andMask(L::neq(det, zero), L::lt(L::abs(det), L::set1(__builtin_inf())));
   ok = L::andMask(ok, L::andMask(L::nlt(uu, zero), L::ngt(uu, one)));
   ok = L::andMask(ok, L::andMask(L::nlt(vv, zero), L::ngt(L::add(uu, vv), one)));
   ok = L::andMask(ok, L::andMask(L::gt(tt, zero), L::lt(tt, tmax)));

@@ -128,6 +128,10 @@ class Grid {
   static constexpr int kPacketSize = 8;
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
   unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
+  // The same for up to kWidePacketSize rays (a 4×4 block of pixels).
+  static constexpr int kWidePacketSize = 16;
+  unsigned intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
+  unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
 
   GridResolution resolution() const { return m_res; }
   Box bounds() const { return m_bounds; }
@@ -167,6 +171,10 @@ class Grid {
   Leaves leafView() const { return {m_leafOffsets.data(), m_leafRefs.data(), m_quads.data()}; }
   template <class Visitor>
   void walk(const Ray& r, double tmax, Visitor& visit) const;
+  // The frustum kernel's query (walk_frustum.h) over `width` rays, hits[k] written where found;
+  // false when it cannot take the packet (then nothing is written).
+  bool frustumPacket(bool any, int width, const Ray* rays, const double* tmax, unsigned todo, Hit* hits,
+                     unsigned& found, TraversalStats* stats) const;
   std::size_t topIndex(int x, int y, int z) const {
     return (std::size_t(z) * m_res.ny + std::size_t(y)) * m_res.nx + std::size_t(x);
   }

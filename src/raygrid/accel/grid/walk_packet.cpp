@@ -5,11 +5,15 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
 #include <new>
 #include <type_traits>
 
 #include "raygrid/accel/grid/build_distances.h"
 #include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/grid/walk_frustum.h"
 #include "raygrid/accel/grid/walk_visitors.h"
 #include "raygrid/geometry/triangle_rays.h"
 
@@ -557,11 +561,111 @@ unsigned packetQuery(const PacketGrid& g, const Grid::Leaves& leaves, const Sphe
   return result;
 }
 
+// The frustum kernel (walk_frustum.h) where the processor has AVX-512, unless the environment
+// variable RAYGRID_PACKETS is "lanes": then the walk above, which is what processors without it
+// run. Read once, at the first packet query.
+bool frustumKernel() {
+  static const bool on = [] {
+    const char* forced = std::getenv("RAYGRID_PACKETS");
+    return frustum::available() && !(forced && std::strcmp(forced, "lanes") == 0);
+  }();
+  return on;
+}
+
+static_assert(sizeof(frustum::TopCell) == sizeof(GridTopCell) &&
+                  offsetof(frustum::TopCell, n) == offsetof(GridTopCell, n) &&
+                  offsetof(frustum::TopCell, box) == offsetof(GridTopCell, box),
+              "the frustum kernel reads top cells as GridTopCell lays them out");
+static_assert(gridref::kSphereBit == 0x80000000u && gridref::kMultiCellBit == 0x40000000u &&
+                  gridref::kIndexMask == 0x3fffffffu && gridleaf::kBlocked == 0x80000000u &&
+                  gridleaf::kOffsetMask == 0x7fffffffu,
+              "the frustum kernel repeats the reference and leaf bits");
+
+struct SphereLanes {
+  const Sphere* spheres;
+  const Ray* rays;
+};
+bool sphereLane(const void* context, std::uint32_t index, int k, double limit, double& t) {
+  const auto& c = *static_cast<const SphereLanes*>(context);
+  return intersectSphere(c.spheres[index], c.rays[k], 0, limit, t);
+}
+
+// Rays 0–7 and 8–15 of a wide packet as two packets of eight: what intersect16 and occluded16 do
+// where the frustum kernel does not take the packet.
+template <class Query>
+unsigned inHalves(unsigned valid, Query&& query) {
+  return query(0, valid & 0xffu) | query(8, valid >> 8 & 0xffu) << 8;
+}
+
 }  // namespace
+
+bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tmax, unsigned todo, Hit* hits,
+                         unsigned& found, TraversalStats* stats) const {
+  if (!frustumKernel()) return false;
+  const SphereLanes spheres{m_spheres.data(), rays};
+  const frustum::View g{{m_bounds.lo.x, m_bounds.lo.y, m_bounds.lo.z},
+                        {m_bounds.hi.x, m_bounds.hi.y, m_bounds.hi.z},
+                        {m_cellSize.x, m_cellSize.y, m_cellSize.z},
+                        {m_invCellSize.x, m_invCellSize.y, m_invCellSize.z},
+                        {m_res.nx, m_res.ny, m_res.nz},
+                        m_topRefs == 0,
+                        m_distance.data(),
+                        cellCount(),
+                        reinterpret_cast<const frustum::TopCell*>(m_top.data()),
+                        m_leafOffsets.data(),
+                        m_leafRefs.data(),
+                        m_outliers.data(),
+                        m_outliers.size(),
+                        &m_triangles.data()->p0.x,
+                        {m_boxFrameGrowth.x, m_boxFrameGrowth.y, m_boxFrameGrowth.z},
+                        {m_boxStep.x, m_boxStep.y, m_boxStep.z},
+                        sphereLane,
+                        &spheres};
+  frustum::Rays lanes;
+  lanes.todo = todo;
+  const int first = std::countr_zero(todo);
+  for (int k = 0; k < width; ++k) {
+    const int j = todo >> k & 1 ? k : first;
+    const Ray& r = rays[j];
+    lanes.o[0][k] = r.origin.x;
+    lanes.o[1][k] = r.origin.y;
+    lanes.o[2][k] = r.origin.z;
+    lanes.d[0][k] = r.dir.x;
+    lanes.d[1][k] = r.dir.y;
+    lanes.d[2][k] = r.dir.z;
+    lanes.tmax[k] = tmax[j];
+  }
+  for (int k = width; k < frustum::kMaxRays; ++k) {
+    for (int x = 0; x < 3; ++x) {
+      lanes.o[x][k] = lanes.o[x][first];
+      lanes.d[x][k] = lanes.d[x][first];
+    }
+    lanes.tmax[k] = lanes.tmax[first];
+  }
+  frustum::Answers out;
+  if (!(any ? frustum::occluded(g, width, lanes, out) : frustum::intersect(g, width, lanes, out))) return false;
+  found = out.found;
+  if (!any)
+    for (unsigned m = found; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      const std::uint32_t ref = out.ref[k];
+      hits[k] = Hit{out.t[k],
+                    {ref & gridref::kSphereBit ? PrimKind::Sphere : PrimKind::Triangle, ref & gridref::kIndexMask},
+                    out.u[k],
+                    out.v[k]};
+    }
+  if (stats) {
+    stats->cellsVisited += out.cells;
+    stats->primTests += out.tests;
+  }
+  return true;
+}
 
 unsigned Grid::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const {
   const unsigned todo = validRays(rays, tmax, valid);
   if (!todo) return 0;
+  unsigned found = 0;
+  if (frustumPacket(false, kPacketSize, rays, tmax, todo, hits, found, stats)) return found;
   const PacketGrid g = packetGrid(m_bounds, m_cellSize, m_invCellSize, m_res, m_distance.data(), m_top.data(),
                                   m_triangles.data(), m_boxFrameGrowth, m_boxStep, rays[std::countr_zero(todo)].dir);
   return packetQuery<NearestVisitor>(
@@ -580,11 +684,30 @@ unsigned Grid::intersect8(const Ray* rays, const double* tmax, unsigned valid, H
 unsigned Grid::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
   const unsigned todo = validRays(rays, tmax, valid);
   if (!todo) return 0;
+  unsigned found = 0;
+  if (frustumPacket(true, kPacketSize, rays, tmax, todo, nullptr, found, stats)) return found;
   const PacketGrid g = packetGrid(m_bounds, m_cellSize, m_invCellSize, m_res, m_distance.data(), m_top.data(),
                                   m_triangles.data(), m_boxFrameGrowth, m_boxStep, rays[std::countr_zero(todo)].dir);
   return packetQuery<AnyVisitor>(
       g, leafView(), m_spheres.data(), m_outliers, m_topRefs == 0, rays, tmax, todo, stats,
       [&](int k) { return occluded(rays[k], tmax[k], stats); }, [](int, const AnyVisitor& v) { return v.hit; });
+}
+
+unsigned Grid::intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
+                           TraversalStats* stats) const {
+  const unsigned todo = validRays(rays, tmax, valid & 0xffu) | validRays(rays + 8, tmax + 8, valid >> 8 & 0xffu) << 8;
+  if (!todo) return 0;
+  unsigned found = 0;
+  if (frustumPacket(false, kWidePacketSize, rays, tmax, todo, hits, found, stats)) return found;
+  return inHalves(todo, [&](int k, unsigned v) { return intersect8(rays + k, tmax + k, v, hits + k, stats); });
+}
+
+unsigned Grid::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
+  const unsigned todo = validRays(rays, tmax, valid & 0xffu) | validRays(rays + 8, tmax + 8, valid >> 8 & 0xffu) << 8;
+  if (!todo) return 0;
+  unsigned found = 0;
+  if (frustumPacket(true, kWidePacketSize, rays, tmax, todo, nullptr, found, stats)) return found;
+  return inHalves(todo, [&](int k, unsigned v) { return occluded8(rays + k, tmax + k, v, stats); });
 }
 
 }  // namespace raygrid
