@@ -128,7 +128,8 @@ std::vector<Answer> singleAnswers(const World& world, const PacketRays& p, bool 
 }
 
 // The packet queries over every packet of p, answers into out (when given).
-void packetPass(const World& world, const PacketRays& p, bool shadow, std::vector<Answer>* out) {
+void packetPass(const World& world, const PacketRays& p, bool shadow, std::vector<Answer>* out,
+                TraversalStats* stats = nullptr) {
   Hit hits[16];
   const std::size_t w = std::size_t(p.width);
   for (std::size_t q = 0; q < p.valid.size(); ++q) {
@@ -136,15 +137,18 @@ void packetPass(const World& world, const PacketRays& p, bool shadow, std::vecto
     const double* tmax = &p.tmax[q * w];
     unsigned found;
     if (w == 8)
-      found = shadow ? world.occluded8(rays, tmax, p.valid[q]) : world.intersect8(rays, tmax, p.valid[q], hits);
+      found = shadow ? world.occluded8(rays, tmax, p.valid[q], stats)
+                     : world.intersect8(rays, tmax, p.valid[q], hits, stats);
     else
-      found = shadow ? world.occluded16(rays, tmax, p.valid[q]) : world.intersect16(rays, tmax, p.valid[q], hits);
+      found = shadow ? world.occluded16(rays, tmax, p.valid[q], stats)
+                     : world.intersect16(rays, tmax, p.valid[q], hits, stats);
     if (!out) continue;
     for (unsigned m = p.valid[q]; m; m &= m - 1) {
       const int k = std::countr_zero(m);
       Answer& a = (*out)[q * w + std::size_t(k)];
       a = {};
-      if (found >> k & 1) a = shadow ? Answer{1, 0, 0} : Answer{hits[k].t, std::uint32_t(hits[k].prim.kind), hits[k].prim.index};
+      if (found >> k & 1)
+        a = shadow ? Answer{1, 0, 0} : Answer{hits[k].t, std::uint32_t(hits[k].prim.kind), hits[k].prim.index};
     }
   }
 }
@@ -236,11 +240,17 @@ int run(int argc, char** argv) {
         for (auto& b : blocks) b = shadowBlocks(world, b, light);
       double mrays[5] = {0, 0, 0, 0, 0};
       const std::vector<Answer> single = singleAnswers(world, blocks[0], shadow);
-      mrays[0] = double(blocks[0].count) / bestOf(repeat, [&] { (void)singleAnswers(world, blocks[0], shadow); }) * 1e-6;
+      mrays[0] =
+          double(blocks[0].count) / bestOf(repeat, [&] { (void)singleAnswers(world, blocks[0], shadow); }) * 1e-6;
       for (int b = 0; b < 2; ++b) {
         const std::vector<Answer> reference = b == 0 ? single : singleAnswers(world, blocks[b], shadow);
         std::vector<Answer> answers(reference.size());
-        packetPass(world, blocks[b], shadow, &answers);
+        TraversalStats stats;
+        packetPass(world, blocks[b], shadow, &answers, &stats);
+        if (std::getenv("PACKET_BENCH_STATS"))
+          std::printf("  %d-ray: %.1f cells, %.1f tests per ray\n", blocks[b].width,
+                      double(stats.cellsVisited) / double(blocks[b].count),
+                      double(stats.primTests) / double(blocks[b].count));
         std::size_t differ = 0;
         for (std::size_t i = 0; i < answers.size(); ++i) differ += !(answers[i] == reference[i]);
         if (differ) {

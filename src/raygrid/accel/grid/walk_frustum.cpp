@@ -83,6 +83,12 @@ struct Packet {
   alignas(64) double stop[N];   // the best t, tmax while there is none: the ray is done past it
   alignas(64) double t[N], u[N], v[N];
   std::uint32_t ref[N];
+  // The per-packet mailbox: the rays that have tested each of the last multi-cell triangles met
+  // (direct mapped by the reference's low bits). Testing a ray against a triangle again cannot
+  // change its answer (its limit only fell since), so those rays skip it.
+  static constexpr int kMailSlots = 64;
+  std::uint32_t mailRef[kMailSlots];
+  unsigned mailRays[kMailSlots];
   unsigned found = 0, alive = 0;
   std::uint64_t cells = 0, tests = 0;
 };
@@ -104,21 +110,33 @@ struct Walk {
       if (ref & kSphereBit) break;
       if (ref == previous) continue;
       previous = ref;
+      unsigned rays = mask;
+      if (ref & kMultiCellBit) {
+        const int slot = int(ref & (Packet<N>::kMailSlots - 1));
+        if (p.mailRef[slot] == ref) {
+          rays &= ~p.mailRays[slot];
+          if (!rays) continue;
+          p.mailRays[slot] |= rays;
+        } else {
+          p.mailRef[slot] = ref;
+          p.mailRays[slot] = rays;
+        }
+      }
       const double* tri = g.triangles + std::size_t(ref & kIndexMask) * 9;
       const V p0x = set(tri[0]), p0y = set(tri[1]), p0z = set(tri[2]);
       const V e1x = set(tri[3]), e1y = set(tri[4]), e1z = set(tri[5]);
       const V e2x = set(tri[6]), e2y = set(tri[7]), e2z = set(tri[8]);
       for (int b = 0; b < Packet<N>::kBlocks; ++b) {
-        const unsigned mb = mask >> (8 * b) & 0xffu;
+        const unsigned mb = rays >> (8 * b) & 0xffu;
         if (!mb) continue;
         const int k0 = 8 * b;
         p.tests += std::uint64_t(count(mb));
         alignas(64) double ht[8], hu[8], hv[8];
-        unsigned hit = unsigned(intersectTriangleLanes<Lanes512>(
-                           e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, ld(p.o[0] + k0), ld(p.o[1] + k0),
-                           ld(p.o[2] + k0), ld(p.d[0] + k0), ld(p.d[1] + k0), ld(p.d[2] + k0), ld(p.limit + k0), ht,
-                           hu, hv)) &
-                       mb;
+        unsigned hit =
+            unsigned(intersectTriangleLanes<Lanes512>(e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, ld(p.o[0] + k0),
+                                                      ld(p.o[1] + k0), ld(p.o[2] + k0), ld(p.d[0] + k0),
+                                                      ld(p.d[1] + k0), ld(p.d[2] + k0), ld(p.limit + k0), ht, hu, hv)) &
+            mb;
         if (!hit) continue;
         if constexpr (kAny) {
           p.found |= hit << k0;
@@ -186,8 +204,7 @@ struct Walk {
       return mask & p.found;
     } else {
       unsigned done = 0;
-      for (int b = 0; b < Packet<N>::kBlocks; ++b)
-        done |= le(ld(p.stop + 8 * b), ld(tout + 8 * b)) << (8 * b);
+      for (int b = 0; b < Packet<N>::kBlocks; ++b) done |= le(ld(p.stop + 8 * b), ld(tout + 8 * b)) << (8 * b);
       return mask & done;
     }
   }
@@ -308,14 +325,20 @@ struct Walk {
                         ++p.cells;
                         if ((g.leafOffsets[leafIndex] & kOffsetMask) == (g.leafOffsets[leafIndex + 1] & kOffsetMask))
                           continue;
-                        // The rays of the slice that cross the cell's lateral extent.
+                        // The rays of the slice that cross the cell's lateral extent, grown by
+                        // a 1024th of a cell on each side: these bounds are not the single
+                        // walk's arithmetic (which never clips laterally), and a ray with no
+                        // component across a face, put in this cell by cellOf, must stay in it
+                        // whatever their rounding. Testing a ray that misses the cell changes
+                        // nothing.
                         unsigned in = 0;
+                        const double growB = l.cs[b] * 0x1p-10, growC = l.cs[c] * 0x1p-10;
                         const double bLo = l.lo[b] + jb * l.cs[b], cLo = l.lo[c] + jc * l.cs[c];
                         for (int q = 0; q < Packet<N>::kBlocks; ++q) {
                           const int k0 = 8 * q;
                           V t0 = ld(tin + k0), t1 = ld(tout + k0);
-                          clipSlab(b, bLo, bLo + l.cs[b], k0, t0, t1);
-                          clipSlab(c, cLo, cLo + l.cs[c], k0, t0, t1);
+                          clipSlab(b, bLo - growB, bLo + l.cs[b] + growB, k0, t0, t1);
+                          clipSlab(c, cLo - growC, cLo + l.cs[c] + growC, k0, t0, t1);
                           in |= le(t0, t1) << k0;
                         }
                         in &= left;
@@ -345,85 +368,87 @@ struct Walk {
   // meets tested against the rays that meet the box, over their part of the slice; an empty
   // rectangle at distance d ≥ 2 leaps the rays to where they leave the empty box it spans.
   void top(const std::uint8_t* distance) {
-    const Level l{{g.lo[0], g.lo[1], g.lo[2]}, {g.cs[0], g.cs[1], g.cs[2]}, {g.ics[0], g.ics[1], g.ics[2]},
+    const Level l{{g.lo[0], g.lo[1], g.lo[2]},
+                  {g.cs[0], g.cs[1], g.cs[2]},
+                  {g.ics[0], g.ics[1], g.ics[2]},
                   {g.n[0], g.n[1], g.n[2]}};
     const int b = lat[0], c = lat[1];
     const std::ptrdiff_t stride[3] = {1, g.n[0], std::ptrdiff_t(g.n[0]) * g.n[1]};
-    p.alive = slices(
-        l, p.base[a], p.delta[a], p.tcur, p.tend, p.alive,
-        [&](int s, int rb0, int rb1, int rc0, int rc1, const double* span, unsigned present, const double* tin,
-            const double* tout, bool& leapt) -> unsigned {
-          unsigned left = present;
-          int dmin = 255;
-          for (int jc = rc0; jc <= rc1; ++jc)
-            for (int jb = rb0; jb <= rb1; ++jb) {
-              int idx[3];
-              idx[a] = s;
-              idx[b] = jb;
-              idx[c] = jc;
-              const std::ptrdiff_t cell = s * stride[a] + jb * stride[b] + jc * stride[c];
-              ++p.cells;
-              const int d = distance[cell];
-              dmin = imin(dmin, d);
-              if (d != 0) continue;
-              const TopCell tc = g.cells[cell];
-              double cellLo[3], boxLo[3], boxHi[3];
-              for (int x = 0; x < 3; ++x) {
-                cellLo[x] = g.lo[x] + idx[x] * g.cs[x];
-                const double frameLo = cellLo[x] - g.frameGrowth[x];
-                boxLo[x] = frameLo + tc.box[x] * g.boxStep[x];
-                boxHi[x] = frameLo + tc.box[3 + x] * g.boxStep[x];
-              }
-              // The whole frustum's part of the slice beside the box: no ray meets it.
-              if (boxHi[b] < span[0] || boxLo[b] > span[1] || boxHi[c] < span[2] || boxLo[c] > span[3]) continue;
-              alignas(64) double c0[N], c1[N];
-              unsigned in = 0;
-              for (int q = 0; q < Packet<N>::kBlocks; ++q) {
-                const int k0 = 8 * q;
-                V t0 = ld(tin + k0), t1 = ld(tout + k0);
-                for (int x = 0; x < 3; ++x) clipSlab(x, boxLo[x], boxHi[x], k0, t0, t1);
-                _mm512_store_pd(c0 + k0, t0);
-                _mm512_store_pd(c1 + k0, t1);
-                in |= le(t0, t1) << k0;
-              }
-              in &= left;
-              if (!in) continue;
-              if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1)
-                (void)leaf(tc.firstLeaf, in);
-              else
-                (void)nested(tc, cellLo, in, c0, c1);
-              // A nearest-hit ray goes on through the slice's other cells, which it may cross
-              // before this one; an occluded one is done.
-              if constexpr (kAny) {
-                left &= ~p.found;
-                if (!left) return 0;
-              }
-            }
-          if (dmin >= 2) {
-            // Every cell of the rectangle is empty, and so is the box from it to dmin − 1 cells
-            // further along each axis in the rays' directions: each ray leaps to where it leaves
-            // that box (the single walk's leap, from the rectangle rather than the ray's cell).
-            const int fa = sign[a] > 0 ? s + dmin : s - dmin + 1;
-            const int fb = sign[b] > 0 ? rb1 + dmin : rb0 - dmin + 1;
-            const int fc = sign[c] > 0 ? rc1 + dmin : rc0 - dmin + 1;
-            for (int q = 0; q < Packet<N>::kBlocks; ++q) {
-              const int k0 = 8 * q;
-              const unsigned mq = present >> k0 & 0xffu;
-              if (!mq) continue;
-              const V la = _mm512_add_pd(ld(p.base[a] + k0), _mm512_mul_pd(set(fa), ld(p.delta[a] + k0)));
-              const V lb = _mm512_add_pd(ld(p.base[b] + k0), _mm512_mul_pd(set(fb), ld(p.delta[b] + k0)));
-              const V lc = _mm512_add_pd(ld(p.base[c] + k0), _mm512_mul_pd(set(fc), ld(p.delta[c] + k0)));
-              const V leap = keepLess(keepLess(la, lb), lc);
-              const __mmask8 forward = __mmask8(_mm512_cmp_pd_mask(leap, ld(tin + k0), _CMP_GT_OQ) & mq);
-              if (!forward) continue;
-              leapt = true;
-              _mm512_mask_store_pd(p.tcur + k0, forward, leap);
-              // A ray whose leap reaches its end is done.
-              left &= ~(unsigned(_mm512_cmp_pd_mask(leap, ld(p.tend + k0), _CMP_GE_OQ) & forward) << k0);
-            }
-          }
-          return left;
-        });
+    p.alive = slices(l, p.base[a], p.delta[a], p.tcur, p.tend, p.alive,
+                     [&](int s, int rb0, int rb1, int rc0, int rc1, const double* span, unsigned present,
+                         const double* tin, const double* tout, bool& leapt) -> unsigned {
+                       unsigned left = present;
+                       int dmin = 255;
+                       for (int jc = rc0; jc <= rc1; ++jc)
+                         for (int jb = rb0; jb <= rb1; ++jb) {
+                           int idx[3];
+                           idx[a] = s;
+                           idx[b] = jb;
+                           idx[c] = jc;
+                           const std::ptrdiff_t cell = s * stride[a] + jb * stride[b] + jc * stride[c];
+                           ++p.cells;
+                           const int d = distance[cell];
+                           dmin = imin(dmin, d);
+                           if (d != 0) continue;
+                           const TopCell tc = g.cells[cell];
+                           double cellLo[3], boxLo[3], boxHi[3];
+                           for (int x = 0; x < 3; ++x) {
+                             cellLo[x] = g.lo[x] + idx[x] * g.cs[x];
+                             const double frameLo = cellLo[x] - g.frameGrowth[x];
+                             boxLo[x] = frameLo + tc.box[x] * g.boxStep[x];
+                             boxHi[x] = frameLo + tc.box[3 + x] * g.boxStep[x];
+                           }
+                           // The whole frustum's part of the slice beside the box: no ray meets it.
+                           if (boxHi[b] < span[0] || boxLo[b] > span[1] || boxHi[c] < span[2] || boxLo[c] > span[3])
+                             continue;
+                           alignas(64) double c0[N], c1[N];
+                           unsigned in = 0;
+                           for (int q = 0; q < Packet<N>::kBlocks; ++q) {
+                             const int k0 = 8 * q;
+                             V t0 = ld(tin + k0), t1 = ld(tout + k0);
+                             for (int x = 0; x < 3; ++x) clipSlab(x, boxLo[x], boxHi[x], k0, t0, t1);
+                             _mm512_store_pd(c0 + k0, t0);
+                             _mm512_store_pd(c1 + k0, t1);
+                             in |= le(t0, t1) << k0;
+                           }
+                           in &= left;
+                           if (!in) continue;
+                           if (tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1)
+                             (void)leaf(tc.firstLeaf, in);
+                           else
+                             (void)nested(tc, cellLo, in, c0, c1);
+                           // A nearest-hit ray goes on through the slice's other cells, which it may cross
+                           // before this one; an occluded one is done.
+                           if constexpr (kAny) {
+                             left &= ~p.found;
+                             if (!left) return 0;
+                           }
+                         }
+                       if (dmin >= 2) {
+                         // Every cell of the rectangle is empty, and so is the box from it to dmin − 1 cells
+                         // further along each axis in the rays' directions: each ray leaps to where it leaves
+                         // that box (the single walk's leap, from the rectangle rather than the ray's cell).
+                         const int fa = sign[a] > 0 ? s + dmin : s - dmin + 1;
+                         const int fb = sign[b] > 0 ? rb1 + dmin : rb0 - dmin + 1;
+                         const int fc = sign[c] > 0 ? rc1 + dmin : rc0 - dmin + 1;
+                         for (int q = 0; q < Packet<N>::kBlocks; ++q) {
+                           const int k0 = 8 * q;
+                           const unsigned mq = present >> k0 & 0xffu;
+                           if (!mq) continue;
+                           const V la = _mm512_add_pd(ld(p.base[a] + k0), _mm512_mul_pd(set(fa), ld(p.delta[a] + k0)));
+                           const V lb = _mm512_add_pd(ld(p.base[b] + k0), _mm512_mul_pd(set(fb), ld(p.delta[b] + k0)));
+                           const V lc = _mm512_add_pd(ld(p.base[c] + k0), _mm512_mul_pd(set(fc), ld(p.delta[c] + k0)));
+                           const V leap = keepLess(keepLess(la, lb), lc);
+                           const __mmask8 forward = __mmask8(_mm512_cmp_pd_mask(leap, ld(tin + k0), _CMP_GT_OQ) & mq);
+                           if (!forward) continue;
+                           leapt = true;
+                           _mm512_mask_store_pd(p.tcur + k0, forward, leap);
+                           // A ray whose leap reaches its end is done.
+                           left &= ~(unsigned(_mm512_cmp_pd_mask(leap, ld(p.tend + k0), _CMP_GE_OQ) & forward) << k0);
+                         }
+                       }
+                       return left;
+                     });
   }
 
   // The plan, then the outliers and the walk. False (nothing done) for a packet that cannot be
@@ -492,6 +517,7 @@ struct Walk {
     p.alive &= todo;
     // The outliers first, as the single queries test them, for every ray (they lie outside the
     // grid box).
+    for (int i = 0; i < Packet<N>::kMailSlots; ++i) p.mailRef[i] = kSphereBit;  // no triangle's
     unsigned open = todo;
     if (g.outlierCount) open = testRefs(g.outliers, std::uint32_t(g.outlierCount), todo);
     p.alive &= open;
@@ -525,8 +551,7 @@ bool query(const View& g, const Rays& rays, Answers& out) {
 bool available() {
   // libgcc's check covers the operating system's saving of the AVX-512 registers (XCR0) too.
   __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512vl");
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
 }
 
 bool intersect(const View& g, int width, const Rays& rays, Answers& out) {

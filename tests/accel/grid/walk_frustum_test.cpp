@@ -1,0 +1,287 @@
+// The frustum kernel's packets of 8 and 16 rays (Grid::intersect8/16, occluded8/16) against the
+// same rays one by one, bit for bit: camera blocks, converging shadow rays, rays along cell faces
+// and edges, rays through triangles' vertices and edges, staggered starts, packets whose rays
+// cross into other octants (the fallback) and partial masks, on generated scenes (flat, nested,
+// split everywhere, outliers, spheres) and SPD scenes; then the lanes kernel, still selectable.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "raygrid/accel/grid/grid.h"
+#include "raygrid/accel/world.h"
+#include "raygrid/geometry/ray_offset.h"
+#include "raygrid/io/scene_loader.h"
+#include "raygrid/render/camera.h"
+#include "test_scenes.h"
+
+namespace raygrid {
+namespace {
+
+using testing::Draw;
+using testing::GeneratedScene;
+
+bool sameHit(const std::optional<Hit>& a, bool found, const Hit& b) {
+  if (a.has_value() != found) return false;
+  return !a || (a->prim == b.prim && a->t == b.t && a->u == b.u && a->v == b.v);
+}
+
+struct Packet {
+  std::vector<Ray> rays;
+  std::vector<double> tmax;
+};
+
+// Packets of `width` rays in the shapes renderers make, and worse. Boundaries of the top level's
+// cells (n of them per axis over `bounds`) are where rounding could lose a hit.
+std::vector<Packet> hostilePackets(const GeneratedScene& scene, const Box& bounds, const int n[3], int width, int count,
+                                   std::uint64_t seed) {
+  Draw d(seed);
+  const Vec3 size = bounds.size(), c = bounds.center();
+  const double radius = length(size) * 2, extent = length(size);
+  auto boundary = [&](int a) { return bounds.lo[a] + int(d.uniform() * (n[a] + 1)) * (size[a] / n[a]); };
+  std::vector<Packet> packets;
+  for (int i = 0; i < count; ++i) {
+    const int kind = i % 9;
+    const double spread = extent * (d.uniform() < 0.5 ? 1e-3 : 3e-2);
+    const Vec3 eye = c + d.direction() * radius, target = d.inBox(bounds), light = c + d.direction() * radius;
+    const Vec3 patch = d.inBox(bounds);
+    const int axis = int(d.uniform() * 3), side = (axis + 1) % 3;
+    const double face = boundary(side), edge = boundary((axis + 2) % 3);
+    const Vec3 toward = normalize(target - eye);
+    Packet p;
+    for (int k = 0; k < width; ++k) {
+      const double fx = (k % 4) * spread, fy = (k / 4) * spread;
+      Ray r;
+      double tmax = kInfinity;
+      switch (kind) {
+        case 0:  // a camera's 4×2 or 4×4 block of pixels
+          r = {eye, normalize(target + Vec3{fx, fy, fx - fy} - eye)};
+          break;
+        case 1:  // shadow rays from a patch of surface, converging on a light
+          r = {patch + Vec3{fx, fy, fx * fy}, light - (patch + Vec3{fx, fy, fx * fy})};
+          tmax = 1;
+          break;
+        case 2: {  // in the plane of a cell face (no component across it), some on a cell edge too
+          r = {patch + Vec3{fx, fy, fx + fy}, toward};
+          r.origin[side] = face;
+          r.dir[side] = k % 2 ? 0.0 : -0.0;
+          if (k % 3 == 0) {
+            r.origin[(axis + 2) % 3] = edge;
+            r.dir[(axis + 2) % 3] = 0;
+          }
+          break;
+        }
+        case 3: {  // through triangles' vertices and the middles of their edges
+          const Triangle& t = scene.triangles[std::size_t(d.uniform() * double(scene.triangles.size()))];
+          const Vec3 at = k % 3 == 0 ? t.vertex(k % 3) : (t.vertex(k % 3) + t.vertex((k + 1) % 3)) * 0.5;
+          r = {eye + Vec3{fx, fy, 0}, at - (eye + Vec3{fx, fy, 0})};
+          break;
+        }
+        case 4:  // from far outside along a cell face, axis-parallel
+          r.origin = patch + Vec3{fx, fy, fx};
+          r.origin[side] = face;
+          r.origin[axis] = bounds.lo[axis] - size[axis];
+          r.dir = Vec3(0.0);
+          r.dir[axis] = 1;
+          break;
+        case 5:  // staggered: one direction, origins cells apart along it, tmax cut short
+          r = {patch + toward * (k * extent * 0.02), toward};
+          tmax = k % 2 ? kInfinity : d.uniform() * extent * 0.5;
+          break;
+        case 6:  // coherent but for one ray crossing into another octant: the fallback
+          r = {eye, normalize(target + Vec3{fx, fy, 0} - eye)};
+          if (k == width - 1) r.dir = -r.dir;
+          break;
+        case 7:  // a camera's, unnormalized, of different lengths
+          r = {eye, (target + Vec3{fx, fy, fx} - eye) * d.range(1e-3, 1e3)};
+          break;
+        default:  // diverging from one point into every octant
+          r = {patch, d.direction()};
+          break;
+      }
+      p.rays.push_back(r);
+      p.tmax.push_back(tmax);
+    }
+    packets.push_back(std::move(p));
+  }
+  return packets;
+}
+
+unsigned intersectN(const Grid& g, int width, const Ray* r, const double* tmax, unsigned valid, Hit* hits,
+                    TraversalStats* stats) {
+  return width == 8 ? g.intersect8(r, tmax, valid, hits, stats) : g.intersect16(r, tmax, valid, hits, stats);
+}
+unsigned occludedN(const Grid& g, int width, const Ray* r, const double* tmax, unsigned valid, TraversalStats* stats) {
+  return width == 8 ? g.occluded8(r, tmax, valid, stats) : g.occluded16(r, tmax, valid, stats);
+}
+
+// Every packet against its rays one by one, full mask and a random part of it; returns how many
+// were walked together (their counters differ from their rays' own).
+int expectAsSingleRays(const Grid& grid, const std::vector<Packet>& packets, int width, const std::string& what) {
+  Draw d(3);
+  int together = 0, hits = 0;
+  const unsigned full = (1u << width) - 1;
+  for (std::size_t i = 0; i < packets.size(); ++i) {
+    const Packet& p = packets[i];
+    for (const unsigned valid : {full, unsigned(d.uniform() * double(full + 1))}) {
+      Hit got[16];
+      TraversalStats packet, single;
+      const unsigned found = intersectN(grid, width, p.rays.data(), p.tmax.data(), valid, got, &packet);
+      const unsigned occluded = occludedN(grid, width, p.rays.data(), p.tmax.data(), valid, nullptr);
+      for (int k = 0; k < width; ++k) {
+        if (!(valid >> k & 1)) {
+          EXPECT_FALSE((found | occluded) >> k & 1) << what << ": an invalid lane answered";
+          continue;
+        }
+        const auto expected = grid.intersect(p.rays[std::size_t(k)], p.tmax[std::size_t(k)], &single);
+        hits += expected.has_value();
+        const bool same = sameHit(expected, found >> k & 1, got[k]);
+        const bool sameOcclusion =
+            grid.occluded(p.rays[std::size_t(k)], p.tmax[std::size_t(k)], nullptr) == ((occluded >> k & 1) != 0);
+        EXPECT_TRUE(same) << what << ": packet " << i << " (kind " << i % 9 << ") ray " << k << " mask " << valid;
+        EXPECT_TRUE(sameOcclusion) << what << ": packet " << i << " (kind " << i % 9 << ") ray " << k;
+        if (!same || !sameOcclusion) return together;
+      }
+      together += packet.cellsVisited != single.cellsVisited;
+    }
+  }
+  EXPECT_GT(hits, 0) << what;
+  return together;
+}
+
+void expectSceneAsSingleRays(const GeneratedScene& scene, int packets) {
+  for (const GridResolution& res : {GridResolution{}, GridResolution{7, 3, 11}, GridResolution{32, 32, 32}})
+    for (const double nested : {kNestedLambda, 0.0, 8.0}) {
+      GridSettings settings{res};
+      settings.nestedLambda = nested;
+      if (nested == 8.0) settings.nestThreshold = 0;  // every occupied cell split, finely
+      Grid grid;
+      grid.build(scene.triangles, scene.spheres, settings);
+      const GridResolution r = grid.resolution();
+      const int n[3] = {r.nx, r.ny, r.nz};
+      for (const int width : {8, 16}) {
+        const std::string what = scene.name + " at " + r.str() + ", nested λ " + std::to_string(nested) + ", " +
+                                 std::to_string(width) + " rays";
+        const int together =
+            expectAsSingleRays(grid, hostilePackets(scene, grid.bounds(), n, width, packets, 7), width, what);
+        EXPECT_GT(together, packets / 10) << what << ": the packets were hardly ever walked together";
+      }
+    }
+}
+
+TEST(GridFrustum, RandomTrianglesAnswerAsSingleRays) {
+  expectSceneAsSingleRays(testing::randomTriangles(3000, 0.03, 3), 270);
+}
+TEST(GridFrustum, DenseMeshAnswersAsSingleRays) { expectSceneAsSingleRays(testing::denseMesh(40, 0), 270); }
+TEST(GridFrustum, TeapotInStadiumAnswersAsSingleRays) {
+  expectSceneAsSingleRays(testing::teapotInStadium(30, 100), 270);
+}
+TEST(GridFrustum, SpheresAnswerAsSingleRays) {
+  GeneratedScene scene = testing::randomSpheres(800, 0.05, 4);
+  const GeneratedScene mesh = testing::denseMesh(12, 0);
+  scene.triangles = mesh.triangles;  // the vertex-aimed packets need triangles
+  expectSceneAsSingleRays(scene, 270);
+}
+TEST(GridFrustum, AwkwardMixAnswersAsSingleRays) { expectSceneAsSingleRays(testing::awkwardMix(6), 270); }
+
+// The lanes kernel (the one processors without AVX-512 run), chosen at the first packet query of
+// the process; each test runs in a process of its own under ctest.
+TEST(GridFrustum, LanesKernelStillAnswersAsSingleRays) {
+  ::setenv("RAYGRID_PACKETS", "lanes", 1);
+  expectSceneAsSingleRays(testing::denseMesh(30, 0), 135);
+  ::unsetenv("RAYGRID_PACKETS");
+}
+
+TEST(GridFrustum, WorldWithPlanesAnswersAsSingleRays) {
+  const SceneDesc desc = testing::meshSpheresAndPlanes();
+  const World world = World::build(desc);
+  const GridResolution r = world.grid().resolution();
+  const int n[3] = {r.nx, r.ny, r.nz};
+  GeneratedScene scene;
+  scene.triangles.assign(world.triangles().begin(), world.triangles().end());
+  int planeHits = 0;
+  for (const int width : {8, 16})
+    for (const Packet& p : hostilePackets(scene, world.grid().bounds(), n, width, 180, 21)) {
+      const unsigned valid = width == 8 ? 0xb7u : 0xd7b5u;
+      Hit got[16];
+      const unsigned found = width == 8 ? world.intersect8(p.rays.data(), p.tmax.data(), valid, got)
+                                        : world.intersect16(p.rays.data(), p.tmax.data(), valid, got);
+      const unsigned occluded = width == 8 ? world.occluded8(p.rays.data(), p.tmax.data(), valid)
+                                           : world.occluded16(p.rays.data(), p.tmax.data(), valid);
+      for (int k = 0; k < width; ++k) {
+        if (!(valid >> k & 1)) continue;
+        const auto expected = world.intersect(p.rays[std::size_t(k)], p.tmax[std::size_t(k)]);
+        planeHits += expected && expected->prim.kind == PrimKind::Plane;
+        ASSERT_TRUE(sameHit(expected, found >> k & 1, got[k])) << width << " rays, ray " << k;
+        ASSERT_EQ(world.occluded(p.rays[std::size_t(k)], p.tmax[std::size_t(k)]), (occluded >> k & 1) != 0);
+      }
+    }
+  EXPECT_GT(planeHits, 0) << "some rays must end on a plane";
+}
+
+// SPD scenes as packet_bench traces them: 4×2 and 4×4 blocks of camera rays, and the shadow rays
+// from their hits to the first light.
+void expectSpdBlocksAsSingleRays(const char* file, int size) {
+  const std::filesystem::path path = std::filesystem::path(RAYGRID_SHARED_SCENES) / "spd" / file;
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+  const SceneDesc desc = loadScene(path.string());
+  const World world = World::build(desc);
+  const Camera cam(desc.hasCamera ? desc.camera : frameBox(world.bounds()), size, size);
+  const Vec3 light = desc.lights.empty() ? cam.desc().eye : desc.lights[0].position;
+  std::size_t mismatches = 0, hits = 0, shadowed = 0;
+  for (const int bh : {2, 4}) {
+    const int width = 4 * bh;
+    for (int by = 0; by < size; by += bh)
+      for (int bx = 0; bx < size; bx += 4) {
+        Ray eye[16], shadow[16];
+        double eyeTmax[16], shadowTmax[16];
+        unsigned valid = 0, shadowValid = 0;
+        for (int k = 0; k < width; ++k) {
+          eye[k] = cam.pixelCentreRay(std::min(bx + k % 4, size - 1), std::min(by + k / 4, size - 1));
+          eyeTmax[k] = kInfinity;
+          shadow[k] = eye[k];
+          shadowTmax[k] = 1;
+          valid |= unsigned(bx + k % 4 < size && by + k / 4 < size) << k;
+          const auto h = valid >> k & 1 ? world.intersect(eye[k], kInfinity) : std::nullopt;
+          if (!h) continue;
+          const SurfacePoint sp = world.surface(eye[k], *h);
+          const Vec3 ng = dot(sp.ng, eye[k].dir) > 0 ? -sp.ng : sp.ng;
+          const Vec3 o = offsetRayOrigin(sp.p, ng, light - sp.p, sp.offsetScale);
+          shadow[k] = {o, light - o};
+          shadowValid |= 1u << k;
+        }
+        Hit got[16];
+        const unsigned found =
+            width == 8 ? world.intersect8(eye, eyeTmax, valid, got) : world.intersect16(eye, eyeTmax, valid, got);
+        const unsigned occluded = width == 8 ? world.occluded8(shadow, shadowTmax, shadowValid)
+                                             : world.occluded16(shadow, shadowTmax, shadowValid);
+        for (int k = 0; k < width; ++k) {
+          if (valid >> k & 1) {
+            const auto expected = world.intersect(eye[k], kInfinity);
+            hits += expected.has_value();
+            mismatches += !sameHit(expected, found >> k & 1, got[k]);
+          }
+          if (shadowValid >> k & 1) {
+            const bool expected = world.occluded(shadow[k], 1);
+            shadowed += expected;
+            mismatches += expected != ((occluded >> k & 1) != 0);
+          }
+        }
+      }
+  }
+  EXPECT_EQ(mismatches, 0u) << file;
+  EXPECT_GT(hits, std::size_t(size * size) / 10) << file;
+  EXPECT_GT(shadowed, 0u) << file;
+}
+
+TEST(GridFrustumSpd, TetraBlocksAnswerAsSingleRays) { expectSpdBlocksAsSingleRays("tetra_size6.nff", 128); }
+TEST(GridFrustumSpd, TeapotBlocksAnswerAsSingleRays) { expectSpdBlocksAsSingleRays("teapot_size6.nff", 128); }
+TEST(GridFrustumSpd, MountainBlocksAnswerAsSingleRays) { expectSpdBlocksAsSingleRays("mount_size6.nff", 96); }
+TEST(GridFrustumSpd, BallsBlocksAnswerAsSingleRays) { expectSpdBlocksAsSingleRays("balls_size3.nff", 96); }
+TEST(GridFrustumSpd, TreeBlocksAnswerAsSingleRays) { expectSpdBlocksAsSingleRays("tree_size11.nff", 64); }
+TEST(GridFrustumSpd, RingsBlocksAnswerAsSingleRays) { expectSpdBlocksAsSingleRays("rings_size7.nff", 48); }
+
+}  // namespace
+}  // namespace raygrid
