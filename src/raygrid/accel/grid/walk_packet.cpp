@@ -562,12 +562,12 @@ unsigned packetQuery(const PacketGrid& g, const Grid::Leaves& leaves, const Sphe
 }
 
 // The frustum kernel (walk_frustum.h) where the processor has AVX-512, unless the environment
-// variable RAYGRID_PACKETS is "lanes": then the walk above, which is what processors without it
-// run. Read once, at the first packet query.
+// variable RAYGRID_PACKETS is "lanes" or RAYGRID_SIMD is "sse2" (the baseline): then the walk
+// above, which is what processors without it run. Read once, at the first packet query.
 bool frustumKernel() {
   static const bool on = [] {
     const char* forced = std::getenv("RAYGRID_PACKETS");
-    return frustum::available() && !(forced && std::strcmp(forced, "lanes") == 0);
+    return frustum::available() && packetLanesAvx() && !(forced && std::strcmp(forced, "lanes") == 0);
   }();
   return on;
 }
