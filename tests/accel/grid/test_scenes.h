@@ -301,4 +301,10 @@ inline std::optional<Hit> bruteForce(std::span<const Triangle> tris, std::span<c
   return best;
 }
 
+// Whether a packet's answer for a ray (found, and the hit when found) is the single query's, bit for bit.
+inline bool sameHit(const std::optional<Hit>& a, bool found, const Hit& b) {
+  if (a.has_value() != found) return false;
+  return !a || (a->prim == b.prim && a->t == b.t && a->u == b.u && a->v == b.v);
+}
+
 }  // namespace raygrid::testing

@@ -22,11 +22,7 @@ namespace {
 
 using testing::Draw;
 using testing::GeneratedScene;
-
-bool sameHit(const std::optional<Hit>& a, bool found, const Hit& b) {
-  if (a.has_value() != found) return false;
-  return !a || (a->prim == b.prim && a->t == b.t && a->u == b.u && a->v == b.v);
-}
+using testing::sameHit;
 
 struct Packet {
   std::vector<Ray> rays;

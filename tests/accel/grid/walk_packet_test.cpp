@@ -23,13 +23,9 @@ namespace raygrid {
 namespace {
 
 using testing::Draw;
+using testing::sameHit;
 using testing::TestRay;
 constexpr int kN = Grid::kPacketSize;
-
-bool sameHit(const std::optional<Hit>& a, bool found, const Hit& b) {
-  if (a.has_value() != found) return false;
-  return !a || (a->prim == b.prim && a->t == b.t && a->u == b.u && a->v == b.v);
-}
 
 RayLanes8 lanesOf(const Ray (&r)[kN]) {
   RayLanes8 l;
