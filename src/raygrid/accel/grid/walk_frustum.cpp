@@ -209,20 +209,38 @@ struct Walk {
     }
   }
 
-  // The slice of level `l` along axis a holding ray k at t by the faces base + j·delta: the
-  // cell of the point, moved by one where rounding put the point across a face; as a rank
-  // (the slices in walking order).
-  int rankAt(const Level& l, double base, double delta, int k, double t) const {
+  // The first slice (as a rank: the slices in walking order) of level `l` holding any ray of
+  // mask at t[k], by the faces faceBase[k] + j·faceDelta[k]: each ray's cell of the point, moved
+  // by one where rounding put the point across a face; n when mask is empty. Every lane at once:
+  // the integer-valued doubles round as the ints would.
+  int firstRank(const Level& l, const double* faceBase, const double* faceDelta, const double* t, unsigned mask) const {
     const int n = l.n[a], sa = sign[a];
-    int s = cellOf(p.o[a][k] + p.d[a][k] * t, l.lo[a], l.ics[a], n);
-    const double entry = s == (sa > 0 ? 0 : n - 1) ? -kInf : base + double(sa > 0 ? s : s + 1) * delta;
-    const double exit = s == (sa > 0 ? n - 1 : 0) ? kInf : base + double(sa > 0 ? s + 1 : s) * delta;
-    if (t < entry)
-      s -= sa;
-    else if (t > exit)
-      s += sa;
-    s = imax(0, imin(n - 1, s));
-    return sa > 0 ? s : n - 1 - s;
+    const V last = set(double(n - 1)), step = set(double(sa));
+    V least = set(double(n));
+    for (int q = 0; q < Packet<N>::kBlocks; ++q) {
+      const int k0 = 8 * q;
+      const __mmask8 mq = __mmask8(mask >> k0);
+      if (!mq) continue;
+      const V tq = ld(t + k0), fb = ld(faceBase + k0), fd = ld(faceDelta + k0);
+      const V x = _mm512_add_pd(ld(p.o[a] + k0), _mm512_mul_pd(ld(p.d[a] + k0), tq));
+      V c = _mm512_mul_pd(_mm512_sub_pd(x, set(l.lo[a])), set(l.ics[a]));
+      c = _mm512_min_pd(_mm512_max_pd(c, _mm512_setzero_pd()), last);
+      V sd = _mm512_roundscale_pd(c, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+      const V one = set(1.0);
+      const V faceIn = sa > 0 ? sd : _mm512_add_pd(sd, one), faceOut = sa > 0 ? _mm512_add_pd(sd, one) : sd;
+      const __mmask8 openIn = _mm512_cmp_pd_mask(sd, sa > 0 ? _mm512_setzero_pd() : last, _CMP_EQ_OQ);
+      const __mmask8 openOut = _mm512_cmp_pd_mask(sd, sa > 0 ? last : _mm512_setzero_pd(), _CMP_EQ_OQ);
+      const V entry = _mm512_mask_blend_pd(openIn, _mm512_add_pd(fb, _mm512_mul_pd(faceIn, fd)), set(-kInf));
+      const V exit = _mm512_mask_blend_pd(openOut, _mm512_add_pd(fb, _mm512_mul_pd(faceOut, fd)), set(kInf));
+      const __mmask8 before = _mm512_cmp_pd_mask(tq, entry, _CMP_LT_OQ);
+      const __mmask8 after = __mmask8(_mm512_cmp_pd_mask(tq, exit, _CMP_GT_OQ) & ~before);
+      sd = _mm512_mask_sub_pd(sd, before, sd, step);
+      sd = _mm512_mask_add_pd(sd, after, sd, step);
+      sd = _mm512_min_pd(_mm512_max_pd(sd, _mm512_setzero_pd()), last);
+      const V rank = sa > 0 ? sd : _mm512_sub_pd(last, sd);
+      least = _mm512_mask_min_pd(least, mq, least, rank);
+    }
+    return int(_mm512_reduce_min_pd(least));
   }
 
   // The slices of level `l`, lanes of mask from lo[k] to hi[k] (faces of axis a at
@@ -237,11 +255,7 @@ struct Walk {
   unsigned slices(const Level& l, const double* faceBase, const double* faceDelta, double* lo, const double* hi,
                   unsigned mask, Cells&& cells) {
     const int n = l.n[a], sa = sign[a];
-    int r = n;
-    for (unsigned m = mask; m; m &= m - 1) {
-      const int k = lowest(m);
-      r = imin(r, rankAt(l, faceBase[k], faceDelta[k], k, lo[k]));
-    }
+    int r = firstRank(l, faceBase, faceDelta, lo, mask);
     const int b = lat[0], c = lat[1];
     while (mask && r < n) {
       const int s = sa > 0 ? r : n - 1 - r;
@@ -286,12 +300,7 @@ struct Walk {
         ++r;
         continue;
       }
-      int next = n;
-      for (unsigned m = mask; m; m &= m - 1) {
-        const int k = lowest(m);
-        next = imin(next, rankAt(l, faceBase[k], faceDelta[k], k, lo[k]));
-      }
-      r = imax(r + 1, next);
+      r = imax(r + 1, firstRank(l, faceBase, faceDelta, lo, mask));
     }
     return mask;
   }
