@@ -1,6 +1,8 @@
-// Packets of up to eight coherent rays walked through the grid together: the top level slice by
-// slice along the packet's dominant axis (Wald et al., "Ray Tracing Animated Scenes using Coherent
-// Grid Traversal", 2006), each cell's triangles tested against the packet's rays in SIMD lanes.
+// Packets of 8 and 16 coherent rays: the choice of kernel (the frustum kernel of walk_frustum.h
+// where the processor has AVX-512), and the lanes kernel: up to eight rays walked through the top
+// level together, slice by slice along the packet's dominant axis (Wald et al., "Ray Tracing
+// Animated Scenes using Coherent Grid Traversal", 2006), each cell's triangles tested against the
+// packet's rays in SSE2 or AVX lanes.
 #include <emmintrin.h>
 
 #include <algorithm>
