@@ -196,8 +196,7 @@ def packet_table(runs, threads):
     lines = [
         f"Packets, {threads} thread{'s' if threads > 1 else ''}: 4×2 pixel blocks, raygrid `World::intersect8`/"
         "`occluded8` against Embree `rtcIntersect8`/`rtcOccluded8`, and 4×4 blocks against `rtcIntersect16`/"
-        "`rtcOccluded16` (Embree's AVX-512 kernels; raygrid sends each 4×4 block as two 8-ray packets, having no "
-        "16-wide kernel). Mrays/s rg / em (time ratio); the Embree configuration each line was timed under.",
+        "`rtcOccluded16` (Embree's AVX-512 kernels; raygrid `World::intersect16`/`occluded16`). Mrays/s rg / em (time ratio); the Embree configuration each line was timed under.",
         "",
         "| scene | primary 4×2 | shadow 4×2 | primary 4×4 | shadow 4×4 | Embree primary 4×2 / shadow 4×2 / "
         "primary 4×4 / shadow 4×4 | packets = single rays |",

@@ -51,7 +51,7 @@ TEST(BenchCommand, ReportsMachineSceneAndEveryRayKind) {
   ASSERT_EQ(r.status, 0) << r.out;
   for (const char* needle : {"machine:", "cores", "load average", "threads: 1,2", "repeats: best of 1",
                              "scene:", "image 40x30", "rays: primary 1200, shadow", "primary", "shadow", "secondary",
-                             "build:", "primary8", "shadow8", "primary16", "shadow16", "two 8-ray packets"})
+                             "build:", "primary8", "shadow8", "primary16", "shadow16", "World::intersect16/occluded16"})
     EXPECT_NE(r.out.find(needle), std::string::npos) << needle << " missing from:\n" << r.out;
   const std::string j = slurp(json);
   for (const char* needle :

@@ -196,7 +196,6 @@ std::string rowNote(const BenchRow& row) {
   std::string note = row.embreeSeconds > 0    ? "  " + row.embreeConfig
                      : row.embreeNote.empty() ? ""
                                               : "  " + row.embreeNote;
-  if (row.lanes == 16) note += "  (raygrid: two 8-ray packets)";
   if (row.packetMismatch) note += fmt::format("  PACKETS DIFFER FROM SINGLE RAYS ON {} RAYS", row.packetMismatch);
   return note;
 }
@@ -249,7 +248,7 @@ void printReport(const BenchReport& r) {
   fmt::print("timing: 1 thread = thread CPU time, more = wall time; peers interleaved\n");
   fmt::print(
       "packets: primary8/shadow8 = 4x2 pixel blocks, raygrid World::intersect8/occluded8{}; primary16/shadow16 = 4x4 "
-      "blocks, raygrid as two 8-ray packets (no 16-wide kernel){}\n",
+      "blocks, raygrid World::intersect16/occluded16{}\n",
       r.havePeer ? " against rtcIntersect8/rtcOccluded8" : "",
       r.havePeer ? " against rtcIntersect16/rtcOccluded16 (devices with native 16-wide kernels only)" : "");
   fmt::print(

@@ -65,25 +65,37 @@ TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads
 
 namespace {
 
-// Packet p's lanes [first, first + 8) through the 8-ray kernel, into out in the set's order.
-void raygridOctet(const World& world, bool shadow, const BenchPackets& packets, std::size_t p, std::size_t first,
-                  double* out, TraversalStats* stats) {
-  const unsigned valid = packets.mask(p, first, Grid::kPacketSize);
+// Packet p's lanes [first, first + width) through the kernel of that width (8 or 16 rays), into
+// out in the set's order.
+void raygridLanes(const World& world, bool shadow, const BenchPackets& packets, std::size_t p, std::size_t first,
+                  std::size_t width, double* out, TraversalStats* stats) {
+  const unsigned valid = packets.mask(p, first, width);
   if (!valid) return;
   const std::size_t base = p * packets.lanes() + first;
   const Ray* rays = packets.rays.data() + base;
   const double* tmax = packets.tmax.data() + base;
   const std::uint32_t* index = packets.index.data() + base;
+  const bool wide = width == 16;
   if (shadow) {
-    const unsigned hit = world.occluded8(rays, tmax, valid, stats);
-    for (std::size_t k = 0; k < Grid::kPacketSize; ++k)
+    const unsigned hit = wide ? world.occluded16(rays, tmax, valid, stats) : world.occluded8(rays, tmax, valid, stats);
+    for (std::size_t k = 0; k < width; ++k)
       if (valid >> k & 1) out[index[k]] = hit >> k & 1 ? 1.0 : kInfinity;
     return;
   }
-  Hit hits[Grid::kPacketSize];
-  const unsigned found = world.intersect8(rays, tmax, valid, hits, stats);
-  for (std::size_t k = 0; k < Grid::kPacketSize; ++k)
+  Hit hits[16];
+  const unsigned found =
+      wide ? world.intersect16(rays, tmax, valid, hits, stats) : world.intersect8(rays, tmax, valid, hits, stats);
+  for (std::size_t k = 0; k < width; ++k)
     if (valid >> k & 1) out[index[k]] = found >> k & 1 ? hits[k].t : kInfinity;
+}
+
+// A packet of the bench: 8 lanes through the 8-ray calls, 16 (4x4 blocks) through the 16-ray
+// calls.
+void raygridPacket(const World& world, bool shadow, const BenchPackets& packets, std::size_t p, double* out,
+                   TraversalStats* stats) {
+  const std::size_t width = packets.lanes() == 16 ? 16 : Grid::kPacketSize;
+  for (std::size_t first = 0; first < packets.lanes(); first += width)
+    raygridLanes(world, shadow, packets, p, first, width, out, stats);
 }
 
 }  // namespace
@@ -97,9 +109,7 @@ TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, cons
   return timed(
       packets.packets(), threads,
       [&](std::size_t b, std::size_t e) {
-        for (std::size_t p = b; p < e; ++p)
-          for (std::size_t first = 0; first < lanes; first += Grid::kPacketSize)
-            raygridOctet(world, shadow, packets, p, first, out, nullptr);
+        for (std::size_t p = b; p < e; ++p) raygridPacket(world, shadow, packets, p, out, nullptr);
       },
       256 / lanes);
 }
@@ -109,8 +119,7 @@ TraversalStats countRaygrid(const World& world, const BenchRaySet& set, const Be
   if (packets) {
     BenchResults ignored(set.size());
     for (std::size_t p = 0; p < packets->packets(); ++p)
-      for (std::size_t first = 0; first < packets->lanes(); first += Grid::kPacketSize)
-        raygridOctet(world, set.kind == BenchRayKind::Shadow, *packets, p, first, ignored.data(), &stats);
+      raygridPacket(world, set.kind == BenchRayKind::Shadow, *packets, p, ignored.data(), &stats);
     return stats;
   }
   for (std::size_t i = 0; i < set.size(); ++i) {

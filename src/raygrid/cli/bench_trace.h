@@ -18,9 +18,9 @@ struct TraceTiming {
 // threads: 1 traces on the calling thread; n > 1 uses a TBB arena of n threads.
 TraceTiming traceRaygrid(const World& world, const BenchRaySet& set, int threads, BenchResults& results);
 
-// The set's rays in the packets of `packets`, through World::intersect8 / occluded8; a 16-lane
-// packet (4×4 block) goes as two 8-ray packets, its upper and its lower 4×2 half, since the grid
-// has no wider kernel. results are in the set's order.
+// The set's rays in the packets of `packets`: 8-lane packets (4×2 blocks) through
+// World::intersect8 / occluded8, 16-lane ones (4×4 blocks) through intersect16 / occluded16 (the
+// frustum kernel on AVX-512, else two 8-ray packets). results are in the set's order.
 TraceTiming traceRaygridPackets(const World& world, const BenchRaySet& set, const BenchPackets& packets, int threads,
                                 BenchResults& results);
 
