@@ -2,9 +2,11 @@
 // run it, timed over repeats (best kept), with the rays traced and a hash of the image bytes, so
 // that two settings (threads, shadow walk, packets) can be compared for speed and sameness.
 // Usage: realtime_bench [SCENE] [--res N] [--spp N] [--threads N] [--repeats N] [--aov depth]
-//                       [--shadows anyhit|nearest] [--packets on|off] [--previews]
+//                       [--shadows anyhit|nearest] [--packets on|off] [--previews] [--save FILE]
 // --previews: instead of whole frames, the time from a restart (a move of the camera) to the
 // first coarse picture (RenderProgress::firstPictureMs), as in the viewer, best and median.
+// --save: the last frame's image to FILE (.pfm keeps the film's values to float), to compare two
+// builds pixel by pixel (bench/image_diff.py).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,6 +21,7 @@
 
 #include "machine_info.h"
 #include "raygrid/accel/world.h"
+#include "raygrid/io/image_io.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/renderer.h"
 #include "raygrid/scene/default_light.h"
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
   s.threads = 1;
   int repeats = 3;
   bool previews = false;
+  std::string save;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] {
@@ -75,6 +79,8 @@ int main(int argc, char** argv) {
       s.packets = next() != "off";
     else if (a == "--previews")
       previews = true;
+    else if (a == "--save")
+      save = next();
     else if (a.rfind("--", 0) == 0) {
       fmt::print(stderr, "realtime_bench: unknown option {}\n", a);
       return 2;
@@ -130,6 +136,8 @@ int main(int argc, char** argv) {
   // With one thread the calling thread renders everything: its CPU time is the render's, free
   // of what other processes on a shared machine take (the bench's own single-thread measure).
   if (s.threads == 1) fmt::print("best frame thread cpu: {:.2f} ms\n", bestCpu);
-  fmt::print("image hash: {:016x}\n", imageHash(renderer.snapshot()));
+  const Image image = renderer.snapshot();
+  fmt::print("image hash: {:016x}\n", imageHash(image));
+  if (!save.empty()) saveImage(image, save);
   return 0;
 }

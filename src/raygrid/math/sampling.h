@@ -45,12 +45,47 @@ inline Vec3 sampleSphereUniform(double u1, double u2) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
+// (cos 2πu, sin 2πu) for u in [0, 1) without a libm call: the quarter turn nearest u is taken
+// exactly (u − q/4 is exact by Sterbenz), the rest, within ±π/4, by its Taylor series to the 16th
+// power (truncation below 5·10⁻¹⁷). Within 8·10⁻¹⁶ of libm's cos and sin of 2π·u, whose own
+// argument 2π·u is rounded first (an error of up to 9·10⁻¹⁶).
+inline Vec2 sinCos2Pi(double u) {
+  // 1/(2k+1)! and 1/(2k)! with alternating signs, highest power first (Horner's scheme).
+  constexpr double kSin[] = {-1.0 / 1307674368000, 1.0 / 6227020800, -1.0 / 39916800, 1.0 / 362880,
+                             -1.0 / 5040,          1.0 / 120,        -1.0 / 6,        1};
+  constexpr double kCos[] = {1.0 / 20922789888000,
+                             -1.0 / 87178291200,
+                             1.0 / 479001600,
+                             -1.0 / 3628800,
+                             1.0 / 40320,
+                             -1.0 / 720,
+                             1.0 / 24,
+                             -0.5,
+                             1};
+  const int q = int(u * 4 + 0.5);
+  const double x = (u - 0.25 * q) * (2 * std::numbers::pi), x2 = x * x;
+  double s = 0, c = 0;
+  for (const double k : kSin) s = s * x2 + k;
+  for (const double k : kCos) c = c * x2 + k;
+  s *= x;
+  switch (q & 3) {
+    case 0:
+      return {c, s};
+    case 1:
+      return {-s, c};
+    case 2:
+      return {-c, -s};
+    default:
+      return {s, -c};
+  }
+}
+
 // Uniform direction in the cone of half-angle with cosine cosMax around +z.
 inline Vec3 sampleConeUniform(double u1, double u2, double cosMax) {
   const double cosT = (1 - u1) + u1 * cosMax;
   const double sinT = std::sqrt(std::max(0.0, 1 - cosT * cosT));
-  const double phi = 2 * std::numbers::pi * u2;
-  return {sinT * std::cos(phi), sinT * std::sin(phi), cosT};
+  const Vec2 cs = sinCos2Pi(u2);
+  return {sinT * cs.x, sinT * cs.y, cosT};
 }
 
 // Cosine-weighted direction on the hemisphere around +z.

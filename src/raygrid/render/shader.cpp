@@ -38,8 +38,7 @@ Shader::Shader(const World& world, const RenderSettings& settings, const PixelFo
     m_ambient += l.ambient;
     double r = settings.lightRadius >= 0 ? settings.lightRadius : l.radius;
     if (!settings.softShadows || l.kind == LightKind::Directional) r = 0;
-    m_lightRadius.push_back(r);
-    m_cosCutoff.push_back(std::cos(l.spotCutoff));
+    m_lights.push_back(PreparedLight::make(l, r));
   }
   for (const auto& m : world.materials()) {
     double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
@@ -158,10 +157,15 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
   const auto spp = std::uint32_t(std::max(1, m_settings.spp));
   const auto& lights = m_world.lights();
   const int shadowRays = std::max(1, m_settings.shadowRaysPerLight);
+  const bool specular = maxChannel(m.specular) > 0;
   for (std::size_t k = 0; k < lights.size(); ++k) {
+    // What does not depend on the sample first: a light outside its spot cone or below the
+    // horizon of every sample gets no shadow ray, and no random numbers are drawn for it.
+    const LightView view = viewLight(m_lights[k], sp.p);
+    if (!view.valid || view.below(n)) continue;
     for (int j = 0; j < shadowRays; ++j) {
       Vec2 u{0.5, 0.5};
-      if (m_lightRadius[k] > 0) {
+      if (view.sinAlpha > 0) {
         // Strata over the pixel's samples (and this light's shadow rays), in a per-pixel order.
         const std::uint32_t n = spp * std::uint32_t(shadowRays);
         const std::uint32_t stratum = permuteIndex(r.sample * std::uint32_t(shadowRays) + std::uint32_t(j), n,
@@ -169,14 +173,16 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
         const std::uint32_t dim = kDimLight + 2 * std::uint32_t(k * shadowRays + j);
         u = stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
       }
-      const LightSample ls = sampleLight(lights[k], sp.p, m_lightRadius[k], u, m_cosCutoff[k]);
-      if (!ls.valid) continue;
+      const LightSample ls = sampleLight(m_lights[k], view, u);
       const double ndotl = dot(n, ls.dir);
       if (ndotl <= 0) continue;
       Color c = m.diffuse * ls.diffuse * ndotl;
-      const double rv = dot(reflect(-ls.dir, n), v);
-      if (rv > 0 && maxChannel(m.specular) > 0) c += m.specular * ls.specular * shadingPower(rv, m.shininess);
-      c = w * c / double(shadowRays);
+      if (specular) {
+        const double rv = dot(reflect(-ls.dir, n), v);
+        if (rv > 0) c += m.specular * ls.specular * shadingPower(rv, m.shininess);
+      }
+      c = w * c;
+      if (shadowRays > 1) c = c / double(shadowRays);  // dividing by one would change nothing
       if (maxChannel(c) <= 0) continue;
       QueuedRay s = r;
       s.kind = RayKind::Shadow;

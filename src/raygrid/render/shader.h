@@ -6,6 +6,7 @@
 
 #include "raygrid/accel/world.h"
 #include "raygrid/render/camera.h"
+#include "raygrid/render/light_sample.h"
 #include "raygrid/render/ray_queue.h"
 #include "raygrid/render/render_settings.h"
 
@@ -34,10 +35,9 @@ class Shader {
   const World& m_world;
   RenderSettings m_settings;
   PixelFootprint m_footprint;
-  Color m_ambient;                    // scene ambient plus every light's own ambient term
-  std::vector<double> m_lightRadius;  // per light, overrides and the soft-shadow switch applied
-  std::vector<double> m_cosCutoff;    // per light, cos of its spot cut-off angle
-  std::vector<double> m_gloss;        // per material, likewise
+  Color m_ambient;                      // scene ambient plus every light's own ambient term
+  std::vector<PreparedLight> m_lights;  // per light, overrides and the soft-shadow switch applied
+  std::vector<double> m_gloss;          // per material, likewise
 };
 
 }  // namespace raygrid
