@@ -54,3 +54,34 @@ TEST(SurfaceUv, UntexturedSpheresAndPlanesSkipTheirCoordinatesOnlyWhenAsked) {
     EXPECT_EQ(lazy.ng.z, always.ng.z);
   }
 }
+
+TEST(SurfaceUv, UntexturedTrianglesSkipTheirTextureScaleOnlyWhenAsked) {
+  SceneDesc desc;
+  MaterialDesc plain, textured;
+  textured.texture = 0;
+  desc.materials = {plain, textured};
+  TextureDesc tex;
+  tex.image = TextureImage::fromBytes(2, 2, std::vector<std::uint8_t>(12, 0), 1.0 / 255.0);
+  desc.textures.push_back(tex);
+  for (int i = 0; i < 2; ++i) {
+    TriangleDesc t;
+    t.material = i;
+    t.hasUv = true;
+    const double x = 5.0 * i;
+    t.v[0].position = {x - 1, -1, 0}, t.v[1].position = {x + 1, -1, 0}, t.v[2].position = {x, 1, 0};
+    t.v[0].uv = {0, 0}, t.v[1].uv = {1, 0}, t.v[2].uv = {0.5, 1};
+    desc.triangles.push_back(t);
+  }
+  const World world = World::build(desc);
+  for (int i = 0; i < 2; ++i) {
+    const Ray r{{5.0 * i, 0.1, 5}, {0, 0, -1}};
+    const auto h = world.intersect(r, kInfinity);
+    ASSERT_TRUE(h);
+    const SurfacePoint always = world.surface(r, *h);
+    const SurfacePoint lazy = world.surface(r, *h, World::SurfaceUv::WhenTextured);
+    EXPECT_NEAR(always.uvPerUnit, 0.5, 1e-15);  // texture area 1/2 over world area 2
+    EXPECT_EQ(lazy.uvPerUnit, i == 1 ? always.uvPerUnit : 0.0);
+    EXPECT_EQ(lazy.uv.x, always.uv.x);
+    EXPECT_EQ(lazy.offsetScale, always.offsetScale);
+  }
+}

@@ -30,6 +30,21 @@ bool isPositiveZero(const Vec2& v) {
   return std::bit_cast<std::uint64_t>(v.x) == 0 && std::bit_cast<std::uint64_t>(v.y) == 0;
 }
 
+// What World::surface gives every point of a sphere or cone alike, found once at the build.
+SphereShading sphereShading(const Sphere& s) {
+  SphereShading sh;
+  const Box box = s.bounds();
+  sh.offsetScale = maxAbs(s.center) + box.size().x;
+  // Latitude runs over half a circumference: 1/(pi r) per unit, r the larger half-extent.
+  sh.uvPerUnit = 2 / (3.14159265358979323846 * std::max(maxComponent(box.size()), 1e-300));
+  if (s.cone) {
+    const Cone c = s.coneSide();
+    // The magnitude of its defining data (ray_offset.h): rim centres plus the larger radius.
+    sh.offsetScale = std::max(maxAbs(c.base), maxAbs(c.base + c.axis * c.height)) + c.maxRadius();
+  }
+  return sh;
+}
+
 }  // namespace
 
 World World::build(const SceneDesc& desc, const GridSettings& settings) {
@@ -52,6 +67,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   w.m_triangleUvs.resize(nt);
   w.m_spheres.resize(ns);
   w.m_sphereMaterial.resize(ns);
+  w.m_sphereShading.resize(ns);
   struct Found {
     Box bounds;
     bool normals = false, uvs = false;
@@ -106,6 +122,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
             s.setCone(Cone::fromEnds(cd.base, cd.baseRadius, cd.apex, cd.apexRadius));
             w.m_spheres[i] = s;
             w.m_sphereMaterial[i] = resolveMaterial(cd.material, defaultIndex);
+            w.m_sphereShading[i] = sphereShading(s);
             box.extend(s.bounds());
             continue;
           }
@@ -135,6 +152,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
           }
           w.m_spheres[i] = s;
           w.m_sphereMaterial[i] = resolveMaterial(sd.material, defaultIndex);
+          w.m_sphereShading[i] = sphereShading(s);
           box.extend(s.bounds());
         }
         return box;
@@ -314,13 +332,15 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       static constexpr std::array<Vec2, 3> kNoUv{};
       const std::array<Vec2, 3>& uv = sh.uvs ? m_triangleUvs[h.prim.index] : kNoUv;
       sp.uv = uv[0] * w + uv[1] * h.u + uv[2] * h.v;
+      sp.hasUv = sh.hasUv;
+      sp.material = sh.material;
+      sp.offsetScale = sh.offsetScale;
+      // Only a texture lookup reads it (two square roots): left 0 where there is none.
+      if (uvs == SurfaceUv::WhenTextured && !textured(sp.material)) break;
       // The square root of the triangle's area in texture space over its area in world space.
       const Vec2 a{uv[1].x - uv[0].x, uv[1].y - uv[0].y}, b{uv[2].x - uv[0].x, uv[2].y - uv[0].y};
       const double worldArea = length(cross(tri.e1, tri.e2));
       sp.uvPerUnit = worldArea > 0 ? std::sqrt(std::abs(a.x * b.y - a.y * b.x) / worldArea) : 0;
-      sp.hasUv = sh.hasUv;
-      sp.material = sh.material;
-      sp.offsetScale = sh.offsetScale;
       break;
     }
     case PrimKind::Sphere: {
@@ -330,14 +350,11 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       sp.ns = sp.ng;
       sp.material = m_sphereMaterial[h.prim.index];
       sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
-      sp.offsetScale = maxAbs(s.center) + s.bounds().size().x;
-      // Latitude runs over half a circumference: 1/(pi r) per unit, r the larger half-extent.
-      sp.uvPerUnit = 2 / (3.14159265358979323846 * std::max(maxComponent(s.bounds().size()), 1e-300));
+      sp.offsetScale = m_sphereShading[h.prim.index].offsetScale;
+      sp.uvPerUnit = m_sphereShading[h.prim.index].uvPerUnit;
       if (s.cone) {
-        const Cone c = s.coneSide();
-        // The magnitude of its defining data (ray_offset.h): rim centres plus the larger radius.
-        sp.offsetScale = std::max(maxAbs(c.base), maxAbs(c.base + c.axis * c.height)) + c.maxRadius();
         if (!sp.hasUv) break;
+        const Cone c = s.coneSide();
         // (angle around the axis, height along it), both in [0, 1].
         const Vec3 q = sp.p - c.base;
         const double z = dot(q, c.axis);
@@ -379,7 +396,8 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
 std::size_t World::geometryBytes() const {
   return m_triangles.size() * (sizeof(Triangle) + sizeof(TriangleShading)) +
          m_triangleNormals.size() * sizeof(m_triangleNormals[0]) + m_triangleUvs.size() * sizeof(m_triangleUvs[0]) +
-         m_spheres.size() * (sizeof(Sphere) + sizeof(int)) + m_planes.size() * (sizeof(Plane) + sizeof(int));
+         m_spheres.size() * (sizeof(Sphere) + sizeof(int) + sizeof(SphereShading)) +
+         m_planes.size() * (sizeof(Plane) + sizeof(int));
 }
 
 }  // namespace raygrid

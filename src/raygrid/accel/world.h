@@ -43,6 +43,12 @@ struct TriangleShading {
   bool uvs = false;      // World's coordinate array holds this triangle's; otherwise all +0
 };
 
+// Per sphere or cone, what shading needs that is the same at every point of it.
+struct SphereShading {
+  double offsetScale = 0;  // SurfacePoint::offsetScale
+  double uvPerUnit = 0;    // SurfacePoint::uvPerUnit
+};
+
 // What a shadow ray meets on (0, tmax), for lights behind glass: Clear (nothing), Opaque (only
 // surfaces that do not transmit, so the light is blocked), or Transmissive (at least one surface
 // that transmits, perhaps opaque ones too: the caller walks the hits nearest first to attenuate).
@@ -84,7 +90,8 @@ class World {
   [[nodiscard]] std::optional<Hit> intersectBruteForce(const Ray& r, double tmax) const;
 
   // WhenTextured leaves a sphere's, cone's or plane's coordinates out (hasUv false) unless its
-  // material has a texture: they cost an atan2 and an asin, and nothing else reads them.
+  // material has a texture: they cost an atan2 and an asin, and nothing else reads them; likewise
+  // a triangle's uvPerUnit (0 then).
   enum class SurfaceUv : std::uint8_t { Always, WhenTextured };
   SurfacePoint surface(const Ray& r, const Hit& h, SurfaceUv uvs = SurfaceUv::Always) const;
 
@@ -119,6 +126,7 @@ class World {
   Bulk<std::array<Vec2, 3>> m_triangleUvs;
   Bulk<Sphere> m_spheres;
   Bulk<int> m_sphereMaterial;
+  Bulk<SphereShading> m_sphereShading;
   std::vector<Plane> m_planes;
   std::vector<int> m_planeMaterial;
   std::vector<MaterialDesc> m_materials;  // the scene's, then the default material last
