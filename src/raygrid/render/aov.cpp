@@ -40,6 +40,11 @@ Color primitiveColour(PrimRef prim) {
 
 Color aovSample(const World& world, const Ray& ray, Aov aov, RenderStats& stats) {
   ++stats.rays[int(RayKind::Eye)];
+  if (aov == Aov::Depth) {
+    // Counted straight into the render's counters: no copy of its own to read.
+    const auto hit = world.intersect(ray, kInfinity, &stats.traversal);
+    return Color(hit ? hit->t : kInfinity);
+  }
   TraversalStats counted;
   const auto hit = world.intersect(ray, kInfinity, &counted);
   stats.traversal += counted;
@@ -48,8 +53,6 @@ Color aovSample(const World& world, const Ray& ray, Aov aov, RenderStats& stats)
       return Color(double(counted.cellsVisited));
     case Aov::Tests:
       return Color(double(counted.primTests));
-    case Aov::Depth:
-      return Color(hit ? hit->t : kInfinity);
     default:
       break;
   }

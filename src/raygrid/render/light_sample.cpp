@@ -18,7 +18,8 @@ constexpr double kBelowSlack = 1e-9;
 
 double attenuation(const LightDesc& light, double d) {
   const double denom = light.constantAtten + light.linearAtten * d + light.quadraticAtten * d * d;
-  return denom > 0 ? 1.0 / denom : 1.0;
+  // Most lights have no falloff: no division for them (1/1 is 1 exactly).
+  return denom == 1 ? 1.0 : denom > 0 ? 1.0 / denom : 1.0;
 }
 
 PreparedLight PreparedLight::make(const LightDesc& light, double radius) {
