@@ -279,6 +279,10 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
     const Aov aov = m_settings.aov;
     for (int ly = 0; ly < h; ++ly) {
       if (cancelled()) return false;
+      // The row's rays first, in a loop of their own: their square roots and divisions then
+      // overlap instead of each waiting behind the previous pixel's walk.
+      Ray row[Film::kTileSize];
+      for (int lx = 0; lx < w; ++lx) row[lx] = camera.pixelCentreRay(x0 + lx, y0 + ly);
       int lx = 0;
       if (aov == Aov::Depth && m_settings.packets) {
         // Eight neighbours of a row at a time (the counts of cells and tests stay ray by ray).
@@ -288,7 +292,7 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
           Hit hits[Grid::kPacketSize];
           const int n = std::min(Grid::kPacketSize, w - lx);
           for (int k = 0; k < n; ++k) {
-            rays[k] = camera.pixelCentreRay(x0 + lx + k, y0 + ly);
+            rays[k] = row[lx + k];
             tmax[k] = kInfinity;
           }
           const unsigned hit = m_world->intersect8(rays, tmax, (1u << n) - 1, hits, &stats.traversal);
@@ -303,7 +307,7 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
         }
       }
       for (; lx < w; ++lx) {
-        const Color value = aovSample(*m_world, camera.pixelCentreRay(x0 + lx, y0 + ly), aov, stats);
+        const Color value = aovSample(*m_world, row[lx], aov, stats);
         for (int s = 0; s < samples; ++s) {
           colour[ly * w + lx] += value;
           weight[ly * w + lx] += 1;
