@@ -2,7 +2,12 @@
 // intensity it carries. A light with a radius is a sphere sampled over its subtended cone.
 #pragma once
 
+#include <cmath>
+
+#include "raygrid/math/ray.h"
+#include "raygrid/math/sampling.h"
 #include "raygrid/math/vec3.h"
+#include "raygrid/render/shading_power.h"
 #include "raygrid/scene/scene_desc.h"
 
 namespace raygrid {
@@ -39,19 +44,86 @@ struct LightSample {
   Color diffuse, specular;  // light colour × attenuation × spot factor × area weight
 };
 
-LightView viewLight(const PreparedLight& light, const Vec3& p);
+// Inline, as they are called for every light at every hit: the view then stays in registers.
+
+// Slack of LightView::below over the cone's exact horizon: far above the rounding of a sampled
+// direction (a few 10⁻¹⁶), far below any cone that lights anything.
+inline constexpr double kLightBelowSlack = 1e-9;
+
+// colour / (ca + la·d + qa·d²); a non-positive denominator (a malformed light) means no falloff.
+inline double attenuation(const LightDesc& light, double d) {
+  const double denom = light.constantAtten + light.linearAtten * d + light.quadraticAtten * d * d;
+  // Most lights have no falloff: no division for them (1/1 is 1 exactly).
+  return denom == 1 ? 1.0 : denom > 0 ? 1.0 / denom : 1.0;
+}
+
+inline bool LightView::below(const Vec3& n) const {
+  const double c = dot(n, w);
+  return sinAlpha > 0 ? c < -sinAlpha - kLightBelowSlack : c <= 0;
+}
+
+// The light seen from p; not valid where it gives p nothing whatever the sample.
+inline LightView viewLight(const PreparedLight& l, const Vec3& p) {
+  const LightDesc& light = *l.light;
+  LightView v;
+  if (light.kind == LightKind::Directional) {
+    v.w = l.axis;
+    v.distance = kInfinity;
+    v.valid = true;
+    return v;
+  }
+  v.toCentre = light.position - p;
+  const double d = length(v.toCentre);
+  if (d == 0) return v;
+  v.distance = d;
+  v.w = v.toCentre / d;
+  double factor = attenuation(light, d);
+  if (light.kind == LightKind::Spot) {
+    const double cosTheta = dot(-v.w, l.axis);
+    if (cosTheta < l.cosCutoff) return v;
+    factor *= light.spotDropoff == 0 ? 1.0 : shadingPower(std::max(0.0, cosTheta), light.spotDropoff);
+  }
+  if (l.radius > 0 && d > l.radius) {
+    v.sinAlpha = l.radius / d;
+    v.cosAlpha = std::sqrt(std::max(0.0, 1 - v.sinAlpha * v.sinAlpha));
+    factor *= 2.0 / (1.0 + v.cosAlpha);
+  }
+  v.factor = factor;
+  v.valid = true;
+  return v;
+}
 
 // u: two uniform numbers in [0,1) (stratified by the caller), read only for a sphere light.
-// view: viewLight's answer for the same point, valid.
+// v: viewLight's answer for the same point, valid.
 //
 // A sphere light keeps the colour and attenuation of its centre and spreads its direction over
 // the cone it subtends, uniformly in solid angle, with the weight 2/(1 + cos α). That weight
 // makes the mean of max(0, n·l) over the cone equal to cos θ of the centre whenever the sphere
 // is above the horizon, which is the exact irradiance of a uniform sphere — so a sphere light
 // and a point light of the same colour light an unoccluded surface identically.
-LightSample sampleLight(const PreparedLight& light, const LightView& view, Vec2 u);
-
-// colour / (ca + la·d + qa·d²); a non-positive denominator (a malformed light) means no falloff.
-double attenuation(const LightDesc& light, double d);
+inline LightSample sampleLight(const PreparedLight& l, const LightView& v, Vec2 u) {
+  const LightDesc& light = *l.light;
+  LightSample s;
+  if (light.kind == LightKind::Directional) {
+    s.dir = v.w;
+    s.distance = kInfinity;
+    s.diffuse = light.diffuse;
+    s.specular = light.specular;
+    return s;
+  }
+  if (v.sinAlpha > 0) {
+    s.dir = Frame::fromZ(v.w).toWorld(sampleConeUniform(u.x, u.y, v.cosAlpha));
+    // Distance to the near side of the sphere along dir.
+    const double tca = dot(v.toCentre, s.dir);
+    const double d2 = v.distance * v.distance - tca * tca;
+    s.distance = tca - std::sqrt(std::max(0.0, l.radius * l.radius - d2));
+  } else {
+    s.dir = v.w;
+    s.distance = v.distance;
+  }
+  s.diffuse = light.diffuse * v.factor;
+  s.specular = light.specular * v.factor;
+  return s;
+}
 
 }  // namespace raygrid
