@@ -27,7 +27,10 @@ TEST(ShadingPower, OtherExponentsArePowItself) {
     for (double x : {0.1, 0.5, 0.999}) EXPECT_EQ(shadingPower(x, e), std::pow(x, e));
 }
 
-TEST(SurfaceUv, UntexturedSpheresAndPlanesSkipTheirCoordinatesOnlyWhenAsked) {
+namespace {
+
+// Material 0 plain, material 1 with a 2×2 texture.
+SceneDesc plainAndTextured() {
   SceneDesc desc;
   MaterialDesc plain, textured;
   textured.texture = 0;
@@ -35,15 +38,29 @@ TEST(SurfaceUv, UntexturedSpheresAndPlanesSkipTheirCoordinatesOnlyWhenAsked) {
   TextureDesc tex;
   tex.image = TextureImage::fromBytes(2, 2, std::vector<std::uint8_t>(12, 0), 1.0 / 255.0);
   desc.textures.push_back(tex);
+  return desc;
+}
+
+// The surface point of r's nearest hit, with every texture coordinate and only when textured.
+struct BothWays {
+  SurfacePoint always, lazy;
+};
+BothWays surfaceBothWays(const World& world, const Ray& r) {
+  const auto h = world.intersect(r, kInfinity);
+  EXPECT_TRUE(h);
+  if (!h) return {};
+  return {world.surface(r, *h), world.surface(r, *h, World::SurfaceUv::WhenTextured)};
+}
+
+}  // namespace
+
+TEST(SurfaceUv, UntexturedSpheresAndPlanesSkipTheirCoordinatesOnlyWhenAsked) {
+  SceneDesc desc = plainAndTextured();
   desc.spheres.push_back(SphereDesc{{0, 0, 0}, 1, 0, false, {}});
   desc.spheres.push_back(SphereDesc{{5, 0, 0}, 1, 1, false, {}});
   const World world = World::build(desc);
   for (int i = 0; i < 2; ++i) {
-    const Ray r{{5.0 * i, 0.3, 5}, {0, 0, -1}};
-    const auto h = world.intersect(r, kInfinity);
-    ASSERT_TRUE(h);
-    const SurfacePoint always = world.surface(r, *h);
-    const SurfacePoint lazy = world.surface(r, *h, World::SurfaceUv::WhenTextured);
+    const auto [always, lazy] = surfaceBothWays(world, Ray{{5.0 * i, 0.3, 5}, {0, 0, -1}});
     EXPECT_TRUE(always.hasUv);
     EXPECT_EQ(lazy.hasUv, i == 1);
     if (i == 1) {
@@ -56,13 +73,7 @@ TEST(SurfaceUv, UntexturedSpheresAndPlanesSkipTheirCoordinatesOnlyWhenAsked) {
 }
 
 TEST(SurfaceUv, UntexturedTrianglesSkipTheirTextureScaleOnlyWhenAsked) {
-  SceneDesc desc;
-  MaterialDesc plain, textured;
-  textured.texture = 0;
-  desc.materials = {plain, textured};
-  TextureDesc tex;
-  tex.image = TextureImage::fromBytes(2, 2, std::vector<std::uint8_t>(12, 0), 1.0 / 255.0);
-  desc.textures.push_back(tex);
+  SceneDesc desc = plainAndTextured();
   for (int i = 0; i < 2; ++i) {
     TriangleDesc t;
     t.material = i;
@@ -74,11 +85,7 @@ TEST(SurfaceUv, UntexturedTrianglesSkipTheirTextureScaleOnlyWhenAsked) {
   }
   const World world = World::build(desc);
   for (int i = 0; i < 2; ++i) {
-    const Ray r{{5.0 * i, 0.1, 5}, {0, 0, -1}};
-    const auto h = world.intersect(r, kInfinity);
-    ASSERT_TRUE(h);
-    const SurfacePoint always = world.surface(r, *h);
-    const SurfacePoint lazy = world.surface(r, *h, World::SurfaceUv::WhenTextured);
+    const auto [always, lazy] = surfaceBothWays(world, Ray{{5.0 * i, 0.1, 5}, {0, 0, -1}});
     EXPECT_NEAR(always.uvPerUnit, 0.5, 1e-15);  // texture area 1/2 over world area 2
     EXPECT_EQ(lazy.uvPerUnit, i == 1 ? always.uvPerUnit : 0.0);
     EXPECT_EQ(lazy.uv.x, always.uv.x);
