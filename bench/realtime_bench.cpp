@@ -2,7 +2,7 @@
 // run it, timed over repeats (best kept), with the rays traced and a hash of the image bytes, so
 // that two settings (threads, shadow walk, packets) can be compared for speed and sameness.
 // Usage: realtime_bench [SCENE] [--res N] [--spp N] [--threads N] [--repeats N] [--aov depth]
-//                       [--shadows anyhit|nearest] [--packets on|off] [--previews] [--save FILE]
+//                       [--shadows anyhit|nearest] [--packets auto|on|off] [--previews] [--save FILE]
 // --previews: instead of whole frames, the time from a restart (a move of the camera) to the
 // first coarse picture (RenderProgress::firstPictureMs), as in the viewer, best and median.
 // --save: the last frame's image to FILE (.pfm keeps the film's values to float), to compare two
@@ -49,6 +49,7 @@ std::uint64_t imageHash(const Image& img) {
 int main(int argc, char** argv) {
   std::string scene = std::string(RAYGRID_SOURCE_DIR) + "/scenes/default.ray";
   RenderSettings s;
+  s.packets = Grid::frustumPackets();  // as the command line's --packets auto
   s.spp = 1;
   s.threads = 1;
   int repeats = 3;
@@ -75,8 +76,10 @@ int main(int argc, char** argv) {
       s.aov = next() == "depth" ? Aov::Depth : Aov::Color;
     else if (a == "--shadows")
       s.anyHitShadows = next() != "nearest";
-    else if (a == "--packets")
-      s.packets = next() != "off";
+    else if (a == "--packets") {
+      const std::string v = next();
+      s.packets = v == "auto" ? Grid::frustumPackets() : v != "off";
+    }
     else if (a == "--previews")
       previews = true;
     else if (a == "--save")

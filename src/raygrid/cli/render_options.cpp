@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "raygrid/accel/grid/grid.h"
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/io/file_access.h"
 #include "raygrid/io/scene_loader.h"
@@ -105,11 +106,15 @@ void addShadingOptions(CLI::App& cmd, RenderSettings& s) {
   cmd.add_option("--glossy-rays", s.glossyRaysPerHit, "glossy reflection rays per sample and hit")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxRaysPerHit));
+  // auto: where packets pay, that is where the frustum kernel runs.
+  s.packets = Grid::frustumPackets();
   cmd.add_option_function<std::string>(
-         "--packets", [&s](const std::string& v) { s.packets = v == "on"; },
-         "on: eye rays of 4x2 pixels and their shadow rays traced 8 at a time; off: one at a time (the same image)")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->default_str(s.packets ? "on" : "off");
+         "--packets", [&s](const std::string& v) { s.packets = v == "auto" ? Grid::frustumPackets() : v == "on"; },
+         fmt::format("on: eye rays of 4x4 pixels traced 16 at a time and their shadow rays 8 at a time; off: one at "
+                     "a time (the same image); auto: on where the frustum kernel runs (AVX-512), here {}",
+                     Grid::frustumPackets() ? "on" : "off"))
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->default_str("auto");
   cmd.add_option_function<std::string>(
          "--texture-filter",
          [&s](const std::string& name) {

@@ -24,6 +24,11 @@ std::vector<int> Renderer::passBoundaries(int spp) {
 
 namespace {
 
+// Packets are square blocks of pixels, one ray each: 4×4 fill Grid::kWidePacketSize lanes and
+// divide Film::kTileSize, so a tile holds whole blocks but at its clipped edges.
+constexpr int kPacketSide = 4;
+static_assert(kPacketSide * kPacketSide == Grid::kWidePacketSize && Film::kTileSize % kPacketSide == 0);
+
 // Block sizes of the coarse passes, coarsest first; each divides Film::kTileSize.
 constexpr int kPreviewBlocks[] = {8, 4, 2};
 static_assert(Film::kTileSize % 8 == 0);
@@ -281,42 +286,42 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
   if (isSingleRayAov(m_settings.aov)) {
     // One pixel-centre ray each, nothing to sample or shade: no random stream, no queue.
     const Aov aov = m_settings.aov;
+    auto add = [&](int local, const Color& value) {
+      for (int s = 0; s < samples; ++s) {
+        colour[local] += value;
+        weight[local] += 1;
+      }
+    };
+    if (aov == Aov::Depth && m_settings.packets) {
+      // 4×4 blocks through the 16-ray kernel (the counts of cells and tests stay ray by ray).
+      for (int by = 0; by < h; by += kPacketSide) {
+        if (cancelled()) return false;
+        for (int bx = 0; bx < w; bx += kPacketSide) {
+          Ray rays[Grid::kWidePacketSize];
+          double tmax[Grid::kWidePacketSize];
+          int local[Grid::kWidePacketSize];
+          int n = 0;
+          for (int ly = by; ly < std::min(h, by + kPacketSide); ++ly)
+            for (int lx = bx; lx < std::min(w, bx + kPacketSide); ++lx) {
+              rays[n] = camera.pixelCentreRay(x0 + lx, y0 + ly);
+              tmax[n] = kInfinity;
+              local[n++] = ly * w + lx;
+            }
+          Hit hits[Grid::kWidePacketSize];
+          const unsigned hit = m_world->intersect16(rays, tmax, (1u << n) - 1, hits, &stats.traversal);
+          stats.rays[int(RayKind::Eye)] += std::uint64_t(n);
+          for (int k = 0; k < n; ++k) add(local[k], Color(hit >> k & 1 ? hits[k].t : kInfinity));
+        }
+      }
+      return !cancelled();
+    }
     for (int ly = 0; ly < h; ++ly) {
       if (cancelled()) return false;
       // The row's rays first, in a loop of their own: their square roots and divisions then
       // overlap instead of each waiting behind the previous pixel's walk.
       Ray row[Film::kTileSize];
       for (int lx = 0; lx < w; ++lx) row[lx] = camera.pixelCentreRay(x0 + lx, y0 + ly);
-      int lx = 0;
-      if (aov == Aov::Depth && m_settings.packets) {
-        // Eight neighbours of a row at a time (the counts of cells and tests stay ray by ray).
-        for (; lx < w; lx += Grid::kPacketSize) {
-          Ray rays[Grid::kPacketSize];
-          double tmax[Grid::kPacketSize];
-          Hit hits[Grid::kPacketSize];
-          const int n = std::min(Grid::kPacketSize, w - lx);
-          for (int k = 0; k < n; ++k) {
-            rays[k] = row[lx + k];
-            tmax[k] = kInfinity;
-          }
-          const unsigned hit = m_world->intersect8(rays, tmax, (1u << n) - 1, hits, &stats.traversal);
-          stats.rays[int(RayKind::Eye)] += std::uint64_t(n);
-          for (int k = 0; k < n; ++k) {
-            const Color depth(hit >> k & 1 ? hits[k].t : kInfinity);
-            for (int s = 0; s < samples; ++s) {
-              colour[ly * w + lx + k] += depth;
-              weight[ly * w + lx + k] += 1;
-            }
-          }
-        }
-      }
-      for (; lx < w; ++lx) {
-        const Color value = aovSample(*m_world, row[lx], aov, stats);
-        for (int s = 0; s < samples; ++s) {
-          colour[ly * w + lx] += value;
-          weight[ly * w + lx] += 1;
-        }
-      }
+      for (int lx = 0; lx < w; ++lx) add(ly * w + lx, aovSample(*m_world, row[lx], aov, stats));
     }
     return !cancelled();
   }
@@ -359,30 +364,30 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
   };
 
   if (m_settings.packets) {
-    // Sample by sample, 4×2 pixels at a time: their eye rays in one packet, then the shadow
-    // rays of their hits toward each light in packets, then each pixel's tree as without
+    // Sample by sample, 4×4 pixels at a time: their eye rays in one packet, then the shadow
+    // rays of their hits toward each light in packets of 8, then each pixel's tree as without
     // packets. A pixel's sums are added in the same order, so the image is the same bytes.
-    constexpr int kPacketW = 4, kPacketH = 2;
-    static_assert(kPacketW * kPacketH == Grid::kPacketSize);
-    RayQueue queues[Grid::kPacketSize];
+    constexpr int kLanes = Grid::kWidePacketSize;
+    static_assert(kPacketSide * kPacketSide == kLanes);
+    RayQueue queues[kLanes];
     for (int s = firstSample; s < endSample; ++s) {
-      for (int by = 0; by < h; by += kPacketH) {
-        for (int bx = 0; bx < w; bx += kPacketW) {
+      for (int by = 0; by < h; by += kPacketSide) {
+        for (int bx = 0; bx < w; bx += kPacketSide) {
           if (cancelled()) return false;
-          QueuedRay eyes[Grid::kPacketSize];
-          Ray rays[Grid::kPacketSize];
-          double fw[Grid::kPacketSize], tmax[Grid::kPacketSize];
+          QueuedRay eyes[kLanes];
+          Ray rays[kLanes];
+          double fw[kLanes], tmax[kLanes];
           int lanes = 0;
-          for (int ly = by; ly < std::min(h, by + kPacketH); ++ly)
-            for (int lx = bx; lx < std::min(w, bx + kPacketW); ++lx) {
+          for (int ly = by; ly < std::min(h, by + kPacketSide); ++ly)
+            for (int lx = bx; lx < std::min(w, bx + kPacketSide); ++lx) {
               eyes[lanes] = eyeRay(lx, ly, s, fw[lanes]);
               rays[lanes] = eyes[lanes].ray;
               tmax[lanes] = kInfinity;
               ++lanes;
             }
-          Hit hits[Grid::kPacketSize];
-          const unsigned hit = m_world->intersect8(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
-          Color sums[Grid::kPacketSize];
+          Hit hits[kLanes];
+          const unsigned hit = m_world->intersect16(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
+          Color sums[kLanes];
           for (int k = 0; k < lanes; ++k)
             shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
                                  m_settings.minWeight * fw[k], stats);

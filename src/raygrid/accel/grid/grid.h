@@ -132,6 +132,9 @@ class Grid {
   static constexpr int kWidePacketSize = 16;
   unsigned intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
   unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
+  // Whether packets go through the frustum kernel on this processor (AVX-512, and not turned off
+  // by RAYGRID_PACKETS=lanes or RAYGRID_SIMD=sse2): where packets beat single rays.
+  static bool frustumPackets();
 
   GridResolution resolution() const { return m_res; }
   Box bounds() const { return m_bounds; }

@@ -574,6 +574,12 @@ bool frustumKernel() {
   return on;
 }
 
+}  // namespace
+
+bool Grid::frustumPackets() { return frustumKernel(); }
+
+namespace {
+
 static_assert(sizeof(frustum::TopCell) == sizeof(GridTopCell) &&
                   offsetof(frustum::TopCell, n) == offsetof(GridTopCell, n) &&
                   offsetof(frustum::TopCell, box) == offsetof(GridTopCell, box),
