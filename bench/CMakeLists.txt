@@ -5,6 +5,10 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE raygrid_cli_lib)
   target_compile_definitions(${name} PRIVATE RAYGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The build's peer: Embree's rtcCommitScene on the same primitives, when Embree is there.
+if(TARGET raygrid_embree_peer)
+  target_link_libraries(build_peer_bench PRIVATE raygrid_embree_peer)
+endif()
 
 # The floor bench checks its own flat grid against its read pass (a mismatch exits 1).
 add_test(NAME bench.build_floor_smoke COMMAND build_floor_bench --repeat 1 ${PROJECT_SOURCE_DIR}/scenes/default.ray)
