@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -14,10 +15,12 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include "raygrid/accel/grid/build_binner.h"
+#include "raygrid/accel/grid/build_cell_log.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
 #include "raygrid/accel/grid/build_distances.h"
 #include "raygrid/accel/grid/build_nested.h"
@@ -266,24 +269,25 @@ std::pair<std::size_t, std::size_t> chunkRange(std::size_t j, std::size_t prims)
 // What the count pass leaves the fill pass.
 struct ReferenceCount {
   std::size_t total = 0, multiCell = 0;  // references; primitives in more than one cell
-  // Per chunk, its primitives' cells, the last of each marked kLastCell; with replay false, the
-  // fill pass bins again and reads none of it.
-  std::vector<std::vector<std::uint32_t>> log;
+  // Per chunk, its primitives' cells, the last of each marked kLastCell, as stretches of the
+  // arenas' blocks; with replay false, the fill pass bins again and reads none of it.
+  std::vector<std::vector<std::span<const std::uint32_t>>> log;
+  std::unique_ptr<tbb::enumerable_thread_specific<CellLogArena>> arenas =
+      std::make_unique<tbb::enumerable_thread_specific<CellLogArena>>();
   bool replay = false;
 };
 
 // The count pass: per-cell counts into `counts` (cells + 1 zeros on entry), which primitives span
 // several cells (only those need the traversal's mailbox) or none (role), and each primitive's
 // cells logged, so that the fill pass replays the log instead of binning again: the overlap tests
-// are most of either pass. Each chunk of primitives logs into a vector of its own, as long as it
+// are most of either pass. Each chunk of primitives logs into its thread's arena, as long as it
 // is: sizing shared stretches in advance would take a pass of its own over every primitive's box
 // (docs/grid.md, "Build: levers tried"). When the log and the references together pass the
 // references' share of the memory limit (huge boxes at a fine resolution), or the grid has more
 // than 2^31 cells (bit 31 is the marker), the fill pass bins again instead. Refuses references
 // past the memory limit.
-ReferenceCount countReferences(const Primitives& prims, const Binner& binner, GridResolution res,
-                               std::size_t memoryLimit, std::vector<std::uint8_t>& role,
-                               BulkVector<std::uint32_t>& counts) {
+void countReferences(const Primitives& prims, const Binner& binner, GridResolution res, std::size_t memoryLimit,
+                     std::vector<std::uint8_t>& role, BulkVector<std::uint32_t>& counts, ReferenceCount& out) {
   const std::size_t cells = counts.size() - 1;
   std::atomic<std::size_t> total{0}, multi{0};
   const std::size_t refLimit = std::min<std::size_t>(
@@ -292,21 +296,19 @@ ReferenceCount countReferences(const Primitives& prims, const Binner& binner, Gr
   // The log holds an entry per reference, so it fits beside them while twice the references
   // counted so far do; that sum only grows, so a chunk that gives up knows the whole log
   // would not have fit either.
-  ReferenceCount out;
-  std::vector<std::vector<std::uint32_t>>& log = out.log;
-  log.resize(chunks);
+  out.log.resize(chunks);
   std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
     std::size_t localTotal = 0, localMulti = 0;
     bool logThis = logging.load(std::memory_order_relaxed);
-    std::vector<std::uint32_t>& chunkLog = log[j];
-    if (logThis) chunkLog.reserve(2 * kPrimGrain);
+    CellLogArena& chunkLog = out.arenas->local();
+    if (logThis) chunkLog.begin(out.log[j]);
     for (auto [i, end] = chunkRange(j, role.size()); i != end; ++i) {
       if (role[i] == kOutlier) continue;
       std::size_t n = 0;
       auto count = [&](std::size_t c) {
         std::atomic_ref<std::uint32_t>(counts[c]).fetch_add(1, std::memory_order_relaxed);
-        if (logThis) chunkLog.push_back(std::uint32_t(c));
+        if (logThis) chunkLog.push(std::uint32_t(c));
         ++n;
       };
       prims.bin(binner, i, count);
@@ -326,9 +328,10 @@ ReferenceCount countReferences(const Primitives& prims, const Binner& binner, Gr
       if (logThis && 2 * sofar > refLimit) {
         logThis = false;
         logging.store(false, std::memory_order_relaxed);
-        std::vector<std::uint32_t>().swap(chunkLog);
+        chunkLog.end();
       }
     }
+    if (logThis) chunkLog.end();
     total += localTotal;
     multi += localMulti;
     if (!logThis) logging.store(false, std::memory_order_relaxed);
@@ -336,8 +339,10 @@ ReferenceCount countReferences(const Primitives& prims, const Binner& binner, Gr
   out.total = total;
   out.multiCell = multi;
   out.replay = logging.load() && 2 * total <= refLimit;
-  if (!out.replay) std::vector<std::vector<std::uint32_t>>(chunks).swap(log);
-  return out;
+  if (!out.replay) {
+    out.log.clear();
+    out.arenas.reset();
+  }
 }
 
 // Per-cell counts become each cell's end, and the last entry the total: the fill pass decrements
@@ -357,9 +362,10 @@ BulkVector<std::uint32_t> fillReferences(const Primitives& prims, const Binner& 
   BulkVector<std::uint32_t> refs;
   refs.resize(counted.total);
   const bool replay = counted.replay;
-  const std::vector<std::vector<std::uint32_t>>& log = counted.log;
   tbb::parallel_for(std::size_t(0), chunkCount(role.size()), [&](std::size_t j) {
-    std::size_t at = 0;
+    std::span<const std::span<const std::uint32_t>> stretches;
+    if (replay) stretches = counted.log[j];
+    CellLogReader log(stretches);
     for (auto [i, end] = chunkRange(j, role.size()); i != end; ++i) {
       if (role[i] == kOutlier || role[i] == kNoCell) continue;
       const std::uint32_t ref = prims.ref(i, role[i] == kMultiCell ? gridref::kMultiCellBit : 0);
@@ -369,14 +375,15 @@ BulkVector<std::uint32_t> fillReferences(const Primitives& prims, const Binner& 
       if (replay) {
         std::uint32_t entry;
         do {
-          entry = log[j][at++];
+          entry = log.next();
           put(entry & ~kLastCell);
         } while (!(entry & kLastCell));
       } else
         prims.bin(binner, i, put);
     }
   });
-  std::vector<std::vector<std::uint32_t>>().swap(counted.log);
+  counted.log.clear();
+  counted.arenas.reset();
   return refs;
 }
 
@@ -440,7 +447,8 @@ GridLevels binLevels(const Primitives& prims, const Box& bounds, GridResolution 
   const Binner binner(bounds, res);
   BulkVector<std::uint32_t> offsets;
   offsets.assign(cells + 1, 0);
-  ReferenceCount counted = countReferences(prims, binner, res, settings.memoryLimitBytes, role, offsets);
+  ReferenceCount counted;
+  countReferences(prims, binner, res, settings.memoryLimitBytes, role, offsets, counted);
   countsToCellEnds(offsets);
   BulkVector<std::uint32_t> refs = fillReferences(prims, binner, role, counted, offsets);
   sortCellReferences(offsets, refs);
