@@ -18,6 +18,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/parallel_scan.h>
 
 #include "raygrid/accel/grid/build_binner.h"
 #include "raygrid/accel/grid/build_cell_log.h"
@@ -37,6 +38,7 @@ std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0
 constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2, kNoCell = 3;
 constexpr std::uint32_t kLastCell = 0x80000000u;  // in the log: the last cell of its primitive
 constexpr std::size_t kPrimGrain = 2048;          // primitives per task: small scenes stay on one thread
+constexpr std::size_t kCellGrain = 1 << 16;       // cells per task of the passes over the cells
 
 double surfaceArea(const Box& b) {
   const Vec3 s = b.size();
@@ -346,12 +348,21 @@ void countReferences(const Primitives& prims, const Binner& binner, GridResoluti
 }
 
 // Per-cell counts become each cell's end, and the last entry the total: the fill pass decrements
-// them, which leaves every cell's start in place.
+// them, which leaves every cell's start in place. A parallel prefix sum (the count pass has
+// checked that the total fits in 32 bits).
 void countsToCellEnds(BulkVector<std::uint32_t>& offsets) {
   const std::size_t cells = offsets.size() - 1;
-  std::uint32_t running = 0;
-  for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
-  offsets[cells] = running;
+  const std::uint32_t total = tbb::parallel_scan(
+      tbb::blocked_range<std::size_t>(0, cells, kCellGrain), std::uint32_t(0),
+      [&](const tbb::blocked_range<std::size_t>& range, std::uint32_t running, bool final) {
+        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+          running += offsets[c];
+          if (final) offsets[c] = running;
+        }
+        return running;
+      },
+      [](std::uint32_t x, std::uint32_t y) { return x + y; });
+  offsets[cells] = total;
 }
 
 // The fill pass: every primitive's reference into each of its cells, from the count pass's log
@@ -397,18 +408,24 @@ void sortCellReferences(const BulkVector<std::uint32_t>& offsets, BulkVector<std
                     });
 }
 
-// The octant distance fields (build_distances.h) over the cells that hold references.
-BulkVector<std::uint8_t> topDistances(GridResolution res, const BulkVector<std::uint32_t>& offsets) {
+// The octant distance fields (build_distances.h) over the cells that hold references; `most`
+// gets the most references a cell holds, in the same parallel pass.
+BulkVector<std::uint8_t> topDistances(GridResolution res, const BulkVector<std::uint32_t>& offsets,
+                                      std::size_t& most) {
   const std::size_t cells = offsets.size() - 1;
   BulkVector<std::uint8_t> occupied(cells);
-  for (std::size_t c = 0; c < cells; ++c) occupied[c] = offsets[c + 1] > offsets[c];
+  most = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, cells, kCellGrain), std::size_t(0),
+      [&](const tbb::blocked_range<std::size_t>& range, std::size_t m) {
+        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+          const std::uint32_t n = offsets[c + 1] - offsets[c];
+          occupied[c] = n > 0;
+          m = std::max<std::size_t>(m, n);
+        }
+        return m;
+      },
+      [](std::size_t x, std::size_t y) { return std::max(x, y); });
   return octantDistances(res, occupied);
-}
-
-std::size_t mostCellReferences(const BulkVector<std::uint32_t>& offsets) {
-  std::size_t most = 0;
-  for (std::size_t c = 0; c + 1 < offsets.size(); ++c) most = std::max<std::size_t>(most, offsets[c + 1] - offsets[c]);
-  return most;
 }
 
 // The leaves: nested grids if asked for; a flat grid when they would not fit in the memory
@@ -453,10 +470,9 @@ GridLevels binLevels(const Primitives& prims, const Box& bounds, GridResolution 
   BulkVector<std::uint32_t> refs = fillReferences(prims, binner, role, counted, offsets);
   sortCellReferences(offsets, refs);
   GridLevels out;
-  out.distance = topDistances(res, offsets);
+  out.distance = topDistances(res, offsets, out.maxTopRefs);
   out.multiCell = counted.multiCell;
   out.topRefs = refs.size();
-  out.maxTopRefs = mostCellReferences(offsets);
   const TopBinning binning{prims.triangles, prims.spheres,      res,     bounds.lo, cell.size,
                            cell.inverse,    binner.magnitude(), offsets, refs};
   out.leaves = buildLeaves(binning, settings);

@@ -13,6 +13,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_scan.h>
 
 #include "raygrid/accel/grid/build_binner.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
@@ -23,6 +25,7 @@ namespace raygrid {
 namespace {
 
 constexpr std::size_t kMaxNestedGrowth = 16;
+constexpr std::size_t kCellGrain = 1 << 16;  // top cells or leaves per task of the passes over them
 
 std::size_t cellCount(const TopBinning& in) { return in.offsets.size() - 1; }
 std::size_t refCount(const TopBinning& in, std::size_t c) { return in.offsets[c + 1] - in.offsets[c]; }
@@ -257,11 +260,21 @@ class LeafLevelBuilder {
                       });
   }
 
+  // In cell order: the reduction joins each range's list to the one before it.
   void findCrowdedCells() {
     if (!m_nest) return;
-    const std::size_t cells = m_cells, threshold = m_settings.nestThreshold;
-    for (std::size_t c = 0; c < cells; ++c)
-      if (refCount(m_in, c) > threshold) m_crowded.push_back(std::uint32_t(c));
+    const std::size_t threshold = m_settings.nestThreshold;
+    m_crowded = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, m_cells, kCellGrain), std::vector<std::uint32_t>(),
+        [&](const tbb::blocked_range<std::size_t>& range, std::vector<std::uint32_t> found) {
+          for (std::size_t c = range.begin(); c != range.end(); ++c)
+            if (refCount(m_in, c) > threshold) found.push_back(std::uint32_t(c));
+          return found;
+        },
+        [](std::vector<std::uint32_t> x, const std::vector<std::uint32_t>& y) {
+          x.insert(x.end(), y.begin(), y.end());
+          return x;
+        });
   }
 
   // The crowded cells are binned before the leaves are numbered: a cell's resolution is known
@@ -318,20 +331,26 @@ class LeafLevelBuilder {
     return true;
   }
 
-  // Each top cell's first leaf: the leaves, numbered cell after cell. Throws past 2^32.
+  // Each top cell's first leaf: the leaves, numbered cell after cell (a parallel prefix sum).
+  // Throws past 2^32.
   std::size_t numberLeaves() {
     BulkVector<GridTopCell>& top = m_out.top;
-    const std::size_t cells = m_cells;
-    std::size_t leaves = 0, nestedGrids = 0;
-    for (std::size_t c = 0; c < cells; ++c) {
-      const std::size_t n = std::size_t(top[c].n[0]) * top[c].n[1] * top[c].n[2];
-      top[c].firstLeaf = std::uint32_t(leaves);
-      leaves += n;
-      nestedGrids += n > 1;
-      if (leaves >= 0xffffffffu)
-        throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 cells", m_in.res.str()));
-    }
-    m_out.nestedGrids = nestedGrids;
+    const std::size_t leaves = tbb::parallel_scan(
+        tbb::blocked_range<std::size_t>(0, m_cells, kCellGrain), std::size_t(0),
+        [&](const tbb::blocked_range<std::size_t>& range, std::size_t running, bool final) {
+          for (std::size_t c = range.begin(); c != range.end(); ++c) {
+            if (final) top[c].firstLeaf = std::uint32_t(running);
+            running += std::size_t(top[c].n[0]) * top[c].n[1] * top[c].n[2];
+          }
+          return running;
+        },
+        [](std::size_t x, std::size_t y) { return x + y; });
+    if (leaves >= 0xffffffffu)
+      throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 cells", m_in.res.str()));
+    // Only crowded cells are split.
+    m_out.nestedGrids = std::size_t(std::count_if(m_crowded.begin(), m_crowded.end(), [&](std::uint32_t c) {
+      return std::size_t(top[c].n[0]) * top[c].n[1] * top[c].n[2] > 1;
+    }));
     return leaves;
   }
 
@@ -380,17 +399,23 @@ class LeafLevelBuilder {
                       });
   }
 
-  // The leaves' sizes become their start offsets; returns the references in all. Throws past 2^32.
+  // The leaves' sizes become their start offsets (a parallel prefix sum); returns the references
+  // in all. Throws past 2^32 (the offsets written are then of no use).
   std::size_t leafStarts(std::size_t leaves) {
     BulkVector<std::uint32_t>& offsets = m_out.leafOffsets;
-    std::size_t total = 0;
-    for (std::size_t l = 0; l < leaves; ++l) {
-      const std::size_t n = offsets[l];
-      offsets[l] = std::uint32_t(total);
-      total += n;
-      if (total > 0xffffffffu)
-        throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", m_in.res.str()));
-    }
+    const std::size_t total = tbb::parallel_scan(
+        tbb::blocked_range<std::size_t>(0, leaves, kCellGrain), std::size_t(0),
+        [&](const tbb::blocked_range<std::size_t>& range, std::size_t running, bool final) {
+          for (std::size_t l = range.begin(); l != range.end(); ++l) {
+            const std::size_t n = offsets[l];
+            if (final) offsets[l] = std::uint32_t(running);
+            running += n;
+          }
+          return running;
+        },
+        [](std::size_t x, std::size_t y) { return x + y; });
+    if (total > 0xffffffffu)
+      throw std::runtime_error(fmt::format("grid resolution {}: more than 2^32 references", m_in.res.str()));
     offsets[leaves] = std::uint32_t(total);
     return total;
   }
