@@ -398,13 +398,20 @@ BulkVector<std::uint32_t> fillReferences(const Primitives& prims, const Binner& 
   return refs;
 }
 
-// Each cell's references in key order, whatever order the threads filled them in.
+// Each cell's references in key order, whatever order the threads filled them in. The fill pass
+// walks a chunk's primitives in key order and writes each cell from its end, so a cell filled by
+// one chunk, or by chunks taken in order, holds them in descending order: reversed, it is sorted,
+// and std::sort (an insertion sort on short runs, quadratic on descending ones) runs only where
+// threads interleaved.
 void sortCellReferences(const BulkVector<std::uint32_t>& offsets, BulkVector<std::uint32_t>& refs) {
+  const auto byKey = [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, offsets.size() - 1, 4096),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t c = range.begin(); c != range.end(); ++c)
-                        std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
-                                  [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
+                      for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                        const auto begin = refs.begin() + offsets[c], end = refs.begin() + offsets[c + 1];
+                        std::reverse(begin, end);
+                        if (!std::is_sorted(begin, end, byKey)) std::sort(begin, end, byKey);
+                      }
                     });
 }
 
