@@ -12,3 +12,5 @@ endif()
 
 # The floor bench checks its own flat grid against its read pass (a mismatch exits 1).
 add_test(NAME bench.build_floor_smoke COMMAND build_floor_bench --repeat 1 ${PROJECT_SOURCE_DIR}/scenes/default.ray)
+# The peer bench exits 1 when Embree refuses the scene or the commit fails.
+add_test(NAME bench.build_peer_smoke COMMAND build_peer_bench --repeat 1 --breakdown ${PROJECT_SOURCE_DIR}/scenes/default.ray)

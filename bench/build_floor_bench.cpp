@@ -29,6 +29,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_scan.h>
 
+#include "guarded_main.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 
@@ -190,11 +191,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace raygrid
 
-int main(int argc, char** argv) {
-  try {
-    return raygrid::run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "build_floor_bench: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return guardedMain("build_floor_bench", raygrid::run, argc, argv); }

@@ -33,6 +33,7 @@
 #include <embree3/rtcore.h>
 #endif
 
+#include "guarded_main.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
 
@@ -246,11 +247,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace raygrid
 
-int main(int argc, char** argv) {
-  try {
-    return raygrid::run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "build_peer_bench: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return guardedMain("build_peer_bench", raygrid::run, argc, argv); }

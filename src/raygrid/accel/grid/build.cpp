@@ -21,8 +21,8 @@
 #include <tbb/parallel_scan.h>
 
 #include "raygrid/accel/grid/build_binner.h"
-#include "raygrid/accel/grid/build_cell_log.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
+#include "raygrid/accel/grid/build_cell_log.h"
 #include "raygrid/accel/grid/build_distances.h"
 #include "raygrid/accel/grid/build_nested.h"
 #include "raygrid/accel/grid/grid.h"
@@ -417,8 +417,7 @@ void sortCellReferences(const BulkVector<std::uint32_t>& offsets, BulkVector<std
 
 // The octant distance fields (build_distances.h) over the cells that hold references; `most`
 // gets the most references a cell holds, in the same parallel pass.
-BulkVector<std::uint8_t> topDistances(GridResolution res, const BulkVector<std::uint32_t>& offsets,
-                                      std::size_t& most) {
+BulkVector<std::uint8_t> topDistances(GridResolution res, const BulkVector<std::uint32_t>& offsets, std::size_t& most) {
   const std::size_t cells = offsets.size() - 1;
   BulkVector<std::uint8_t> occupied(cells);
   most = tbb::parallel_reduce(
