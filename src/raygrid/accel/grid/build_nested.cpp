@@ -134,8 +134,7 @@ enum class Binned { kDone, kOverCap, kGaveUp };
     const std::size_t first = binned.size();
     auto emit = [&](std::size_t l) { binned.emplace_back(std::uint32_t(l), ref); };
     const Box b = primitiveBox(in, ref);
-    box.extend(b.lo - margin);
-    box.extend(b.hi + margin);
+    box.extend(b);  // grown by the margin once at the end: rounding is monotonic, so alike
     // The sum only grows: once past the cap, the rest cannot bring it back. Checked before the
     // reference is binned, so that a cell given up has binned only references within the pace.
     const std::size_t seen = i + 1 - in.offsets[c];
@@ -159,6 +158,7 @@ enum class Binned { kDone, kOverCap, kGaveUp };
     if (binned.size() - first > 1)
       for (std::size_t k = first; k < binned.size(); ++k) binned[k].second |= gridref::kMultiCellBit;
   }
+  box = Box{box.lo - margin, box.hi + margin};
   firstSphere = std::min(firstSphere, binned.size());
   // A stable counting sort by leaf keeps each leaf in key order: the cell's references come in
   // key order, triangles before spheres, so each leaf's triangles come first too.
@@ -388,11 +388,10 @@ class LeafLevelBuilder {
                           Box box;
                           std::uint32_t t = 0;
                           for (const std::uint32_t* r = begin; r != end; ++r) {
-                            const Box b = primitiveBox(m_in, *r);
-                            box.extend(b.lo - m_margin);
-                            box.extend(b.hi + m_margin);
+                            box.extend(primitiveBox(m_in, *r));
                             t += !(*r & gridref::kSphereBit);
                           }
+                          box = Box{box.lo - m_margin, box.hi + m_margin};  // as binNestedCell grows it
                           if (counts) counts->add(t + (t & 1));
                           quantizeCellBox(m_in, m_frame, c, box, tc);
                         }
