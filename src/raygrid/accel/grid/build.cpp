@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -14,11 +15,14 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/parallel_scan.h>
 
 #include "raygrid/accel/grid/build_binner.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
+#include "raygrid/accel/grid/build_cell_log.h"
 #include "raygrid/accel/grid/build_distances.h"
 #include "raygrid/accel/grid/build_nested.h"
 #include "raygrid/accel/grid/grid.h"
@@ -34,6 +38,7 @@ std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0
 constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2, kNoCell = 3;
 constexpr std::uint32_t kLastCell = 0x80000000u;  // in the log: the last cell of its primitive
 constexpr std::size_t kPrimGrain = 2048;          // primitives per task: small scenes stay on one thread
+constexpr std::size_t kCellGrain = 1 << 16;       // cells per task of the passes over the cells
 
 double surfaceArea(const Box& b) {
   const Vec3 s = b.size();
@@ -266,24 +271,25 @@ std::pair<std::size_t, std::size_t> chunkRange(std::size_t j, std::size_t prims)
 // What the count pass leaves the fill pass.
 struct ReferenceCount {
   std::size_t total = 0, multiCell = 0;  // references; primitives in more than one cell
-  // Per chunk, its primitives' cells, the last of each marked kLastCell; with replay false, the
-  // fill pass bins again and reads none of it.
-  std::vector<std::vector<std::uint32_t>> log;
+  // Per chunk, its primitives' cells, the last of each marked kLastCell, as stretches of the
+  // arenas' blocks; with replay false, the fill pass bins again and reads none of it.
+  std::vector<std::vector<std::span<const std::uint32_t>>> log;
+  std::unique_ptr<tbb::enumerable_thread_specific<CellLogArena>> arenas =
+      std::make_unique<tbb::enumerable_thread_specific<CellLogArena>>();
   bool replay = false;
 };
 
 // The count pass: per-cell counts into `counts` (cells + 1 zeros on entry), which primitives span
 // several cells (only those need the traversal's mailbox) or none (role), and each primitive's
 // cells logged, so that the fill pass replays the log instead of binning again: the overlap tests
-// are most of either pass. Each chunk of primitives logs into a vector of its own, as long as it
+// are most of either pass. Each chunk of primitives logs into its thread's arena, as long as it
 // is: sizing shared stretches in advance would take a pass of its own over every primitive's box
 // (docs/grid.md, "Build: levers tried"). When the log and the references together pass the
 // references' share of the memory limit (huge boxes at a fine resolution), or the grid has more
 // than 2^31 cells (bit 31 is the marker), the fill pass bins again instead. Refuses references
 // past the memory limit.
-ReferenceCount countReferences(const Primitives& prims, const Binner& binner, GridResolution res,
-                               std::size_t memoryLimit, std::vector<std::uint8_t>& role,
-                               BulkVector<std::uint32_t>& counts) {
+void countReferences(const Primitives& prims, const Binner& binner, GridResolution res, std::size_t memoryLimit,
+                     std::vector<std::uint8_t>& role, BulkVector<std::uint32_t>& counts, ReferenceCount& out) {
   const std::size_t cells = counts.size() - 1;
   std::atomic<std::size_t> total{0}, multi{0};
   const std::size_t refLimit = std::min<std::size_t>(
@@ -292,21 +298,19 @@ ReferenceCount countReferences(const Primitives& prims, const Binner& binner, Gr
   // The log holds an entry per reference, so it fits beside them while twice the references
   // counted so far do; that sum only grows, so a chunk that gives up knows the whole log
   // would not have fit either.
-  ReferenceCount out;
-  std::vector<std::vector<std::uint32_t>>& log = out.log;
-  log.resize(chunks);
+  out.log.resize(chunks);
   std::atomic<bool> logging{cells <= kLastCell};  // only ever cleared: then no chunk's log is read
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t j) {
     std::size_t localTotal = 0, localMulti = 0;
     bool logThis = logging.load(std::memory_order_relaxed);
-    std::vector<std::uint32_t>& chunkLog = log[j];
-    if (logThis) chunkLog.reserve(2 * kPrimGrain);
+    CellLogArena& chunkLog = out.arenas->local();
+    if (logThis) chunkLog.begin(out.log[j]);
     for (auto [i, end] = chunkRange(j, role.size()); i != end; ++i) {
       if (role[i] == kOutlier) continue;
       std::size_t n = 0;
       auto count = [&](std::size_t c) {
         std::atomic_ref<std::uint32_t>(counts[c]).fetch_add(1, std::memory_order_relaxed);
-        if (logThis) chunkLog.push_back(std::uint32_t(c));
+        if (logThis) chunkLog.push(std::uint32_t(c));
         ++n;
       };
       prims.bin(binner, i, count);
@@ -326,9 +330,10 @@ ReferenceCount countReferences(const Primitives& prims, const Binner& binner, Gr
       if (logThis && 2 * sofar > refLimit) {
         logThis = false;
         logging.store(false, std::memory_order_relaxed);
-        std::vector<std::uint32_t>().swap(chunkLog);
+        chunkLog.end();
       }
     }
+    if (logThis) chunkLog.end();
     total += localTotal;
     multi += localMulti;
     if (!logThis) logging.store(false, std::memory_order_relaxed);
@@ -336,17 +341,28 @@ ReferenceCount countReferences(const Primitives& prims, const Binner& binner, Gr
   out.total = total;
   out.multiCell = multi;
   out.replay = logging.load() && 2 * total <= refLimit;
-  if (!out.replay) std::vector<std::vector<std::uint32_t>>(chunks).swap(log);
-  return out;
+  if (!out.replay) {
+    out.log.clear();
+    out.arenas.reset();
+  }
 }
 
 // Per-cell counts become each cell's end, and the last entry the total: the fill pass decrements
-// them, which leaves every cell's start in place.
+// them, which leaves every cell's start in place. A parallel prefix sum (the count pass has
+// checked that the total fits in 32 bits).
 void countsToCellEnds(BulkVector<std::uint32_t>& offsets) {
   const std::size_t cells = offsets.size() - 1;
-  std::uint32_t running = 0;
-  for (std::size_t c = 0; c < cells; ++c) offsets[c] = running += offsets[c];
-  offsets[cells] = running;
+  const std::uint32_t total = tbb::parallel_scan(
+      tbb::blocked_range<std::size_t>(0, cells, kCellGrain), std::uint32_t(0),
+      [&](const tbb::blocked_range<std::size_t>& range, std::uint32_t running, bool final) {
+        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+          running += offsets[c];
+          if (final) offsets[c] = running;
+        }
+        return running;
+      },
+      [](std::uint32_t x, std::uint32_t y) { return x + y; });
+  offsets[cells] = total;
 }
 
 // The fill pass: every primitive's reference into each of its cells, from the count pass's log
@@ -357,9 +373,10 @@ BulkVector<std::uint32_t> fillReferences(const Primitives& prims, const Binner& 
   BulkVector<std::uint32_t> refs;
   refs.resize(counted.total);
   const bool replay = counted.replay;
-  const std::vector<std::vector<std::uint32_t>>& log = counted.log;
   tbb::parallel_for(std::size_t(0), chunkCount(role.size()), [&](std::size_t j) {
-    std::size_t at = 0;
+    std::span<const std::span<const std::uint32_t>> stretches;
+    if (replay) stretches = counted.log[j];
+    CellLogReader log(stretches);
     for (auto [i, end] = chunkRange(j, role.size()); i != end; ++i) {
       if (role[i] == kOutlier || role[i] == kNoCell) continue;
       const std::uint32_t ref = prims.ref(i, role[i] == kMultiCell ? gridref::kMultiCellBit : 0);
@@ -369,39 +386,52 @@ BulkVector<std::uint32_t> fillReferences(const Primitives& prims, const Binner& 
       if (replay) {
         std::uint32_t entry;
         do {
-          entry = log[j][at++];
+          entry = log.next();
           put(entry & ~kLastCell);
         } while (!(entry & kLastCell));
       } else
         prims.bin(binner, i, put);
     }
   });
-  std::vector<std::vector<std::uint32_t>>().swap(counted.log);
+  counted.log.clear();
+  counted.arenas.reset();
   return refs;
 }
 
-// Each cell's references in key order, whatever order the threads filled them in.
+// Each cell's references in key order, whatever order the threads filled them in. The fill pass
+// walks a chunk's primitives in key order and writes each cell from its end, so a cell filled by
+// one chunk, or by chunks taken in order, holds them in descending order: reversed, it is sorted,
+// and std::sort (an insertion sort on short runs, quadratic on descending ones) runs only where
+// threads interleaved.
 void sortCellReferences(const BulkVector<std::uint32_t>& offsets, BulkVector<std::uint32_t>& refs) {
+  const auto byKey = [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, offsets.size() - 1, 4096),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t c = range.begin(); c != range.end(); ++c)
-                        std::sort(refs.begin() + offsets[c], refs.begin() + offsets[c + 1],
-                                  [](std::uint32_t x, std::uint32_t y) { return gridref::key(x) < gridref::key(y); });
+                      for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                        const auto begin = refs.begin() + offsets[c], end = refs.begin() + offsets[c + 1];
+                        std::reverse(begin, end);
+                        if (!std::is_sorted(begin, end, byKey)) std::sort(begin, end, byKey);
+                      }
                     });
 }
 
-// The octant distance fields (build_distances.h) over the cells that hold references.
-BulkVector<std::uint8_t> topDistances(GridResolution res, const BulkVector<std::uint32_t>& offsets) {
+// The octant distance fields (build_distances.h) over the cells that hold references; `most`
+// gets the most references a cell holds, in the same parallel pass.
+BulkVector<std::uint8_t> topDistances(GridResolution res, const BulkVector<std::uint32_t>& offsets, std::size_t& most) {
   const std::size_t cells = offsets.size() - 1;
   BulkVector<std::uint8_t> occupied(cells);
-  for (std::size_t c = 0; c < cells; ++c) occupied[c] = offsets[c + 1] > offsets[c];
+  most = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, cells, kCellGrain), std::size_t(0),
+      [&](const tbb::blocked_range<std::size_t>& range, std::size_t m) {
+        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+          const std::uint32_t n = offsets[c + 1] - offsets[c];
+          occupied[c] = n > 0;
+          m = std::max<std::size_t>(m, n);
+        }
+        return m;
+      },
+      [](std::size_t x, std::size_t y) { return std::max(x, y); });
   return octantDistances(res, occupied);
-}
-
-std::size_t mostCellReferences(const BulkVector<std::uint32_t>& offsets) {
-  std::size_t most = 0;
-  for (std::size_t c = 0; c + 1 < offsets.size(); ++c) most = std::max<std::size_t>(most, offsets[c + 1] - offsets[c]);
-  return most;
 }
 
 // The leaves: nested grids if asked for; a flat grid when they would not fit in the memory
@@ -440,15 +470,15 @@ GridLevels binLevels(const Primitives& prims, const Box& bounds, GridResolution 
   const Binner binner(bounds, res);
   BulkVector<std::uint32_t> offsets;
   offsets.assign(cells + 1, 0);
-  ReferenceCount counted = countReferences(prims, binner, res, settings.memoryLimitBytes, role, offsets);
+  ReferenceCount counted;
+  countReferences(prims, binner, res, settings.memoryLimitBytes, role, offsets, counted);
   countsToCellEnds(offsets);
   BulkVector<std::uint32_t> refs = fillReferences(prims, binner, role, counted, offsets);
   sortCellReferences(offsets, refs);
   GridLevels out;
-  out.distance = topDistances(res, offsets);
+  out.distance = topDistances(res, offsets, out.maxTopRefs);
   out.multiCell = counted.multiCell;
   out.topRefs = refs.size();
-  out.maxTopRefs = mostCellReferences(offsets);
   const TopBinning binning{prims.triangles, prims.spheres,      res,     bounds.lo, cell.size,
                            cell.inverse,    binner.magnitude(), offsets, refs};
   out.leaves = buildLeaves(binning, settings);
