@@ -45,24 +45,26 @@ echo "packets, 2 threads: off $(best <("$bench" --res 512 --threads 2 --packets 
 
 echo "== 4. primary rays only: --aov depth, 1 spp, 1024x1024, 1 thread (best of 3)"
 echo "bench: raygrid bench's primary set (thread CPU time); render: realtime_bench's frame (thread CPU"
-echo "time, best of 3); process: raygrid render ... -o x.png, user+sys CPU time and wall (best of 3)"
-echo "scene          bench_ms  render_ms  process_cpu_ms  process_wall_ms  render/bench  process_cpu/bench"
+echo "time, best of 3); process: raygrid render ... -o x.png, user+sys CPU time and wall (bench/process_time.py, best of 3)"
+echo "bench16: the same rays as 4x4 packets (World::intersect16), what the renderer's --packets auto traces"
+echo "scene          bench_ms  bench16_ms  render_ms  process_cpu_ms  process_wall_ms  render/bench  render/bench16  process_cpu/bench"
 for scene in teapot_size6 tetra_size6 balls_size4; do
   file="$spd/$scene.nff"
   # The bench's primary set is one ray per pixel centre of the same camera: its time is rays/rate.
-  rate=$("$raygrid" bench "$file" --res 1024 --threads 1 --peer none --repeat 3 | awk '$1 == "primary" { print $2 / $4 }')
-  bench_ms=$(awk -v r="$rate" 'BEGIN { printf "%.1f", r / 1000 }')
+  "$raygrid" bench "$file" --res 1024 --threads 1 --peer none --repeat 3 > "$work/bench.txt"
+  bench_ms=$(awk '$1 == "primary" { printf "%.1f", $2 / $4 / 1000 }' "$work/bench.txt")
+  bench16_ms=$(awk '$1 == "primary16" { printf "%.1f", $2 / $4 / 1000 }' "$work/bench.txt")
   render_ms=$("$bench" "$file" --aov depth --res 1024 --threads 1 --repeats 3 | sed -n 's/best frame thread cpu: \([0-9.]*\) ms/\1/p')
   cpu_best=1e9 wall_best=1e9
   for _ in 1 2 3; do
-    /usr/bin/time -f "%U %S %e" -o "$work/time.txt" \
-      "$raygrid" render "$file" --aov depth --res 1024 --spp 1 --threads 1 -q -o "$work/depth.png"
+    python3 bench/process_time.py \
+      "$raygrid" render "$file" --aov depth --res 1024 --spp 1 --threads 1 -q -o "$work/depth.png" > "$work/time.txt"
     read -r user sys wall < "$work/time.txt"
     cpu_best=$(awk -v a="$cpu_best" -v u="$user" -v s="$sys" 'BEGIN { c = (u + s) * 1000; print c < a ? c : a }')
     wall_best=$(awk -v a="$wall_best" -v w="$wall" 'BEGIN { print w * 1000 < a ? w * 1000 : a }')
   done
-  awk -v s="$scene" -v b="$bench_ms" -v r="$render_ms" -v c="$cpu_best" -v w="$wall_best" \
-    'BEGIN { printf "%-14s %8.1f %10.1f %15.0f %16.0f %13.2f %18.2f\n", s, b, r, c, w, r / b, c / b }'
+  awk -v s="$scene" -v b="$bench_ms" -v b16="$bench16_ms" -v r="$render_ms" -v c="$cpu_best" -v w="$wall_best" \
+    'BEGIN { printf "%-14s %8.1f %11.1f %10.1f %15.0f %16.0f %13.2f %15.2f %18.2f\n", s, b, b16, r, c, w, r / b, r / b16, c / b }'
 done
 
 echo "== 5. the viewer under Xvfb: a 1.5 s drag at 512x512, 2 threads, every frame dumped"

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <utility>
+
 #include "raygrid/io/image_io.h"
 #include "raygrid/render/aov.h"
 #include "raygrid/render/aov_heatmap.h"
@@ -19,7 +21,8 @@ Image aovOutputImage(const Renderer& renderer, const std::string& outputPath, do
     if (log) fmt::print(log, "{}\n", aovLegendText(aov, range, top));
   }
   if (!isEightBitImagePath(outputPath)) return values;
-  return aovDisplayImage(values, aov, top);
+  // Moved: a megapixel image is 24 MB, and a copy's page clearing cost more than its colouring.
+  return aovDisplayImage(std::move(values), aov, top);
 }
 
 }  // namespace raygrid

@@ -28,8 +28,7 @@ double heatmapTop(const AovRange& range, double requested) {
   return requested > 0 ? requested : std::max(1.0, range.max);
 }
 
-Image aovDisplayImage(const Image& values, Aov aov, double top) {
-  Image out = values;
+Image aovDisplayImage(Image out, Aov aov, double top) {
   if (isCountAov(aov)) {
     for (Color& c : out.pixels) c = viridis(c.x / top);
   } else if (aov == Aov::Normal) {

@@ -26,7 +26,7 @@ double heatmapTop(const AovRange& range, double requested);
 // The 8-bit view of an AOV image: for cells and tests, count c becomes viridis(c / top) (0 the
 // bottom colour #440154, top and above the top colour #FDE725); normals 0.5·(n + 1) (a miss,
 // 0, stays black); the others unchanged (the writer clamps them).
-Image aovDisplayImage(const Image& values, Aov aov, double top);
+Image aovDisplayImage(Image values, Aov aov, double top);
 
 // "cells per ray: min 0, max 37, mean 8.214 over 65536 pixels; colour map viridis 0 to 37".
 std::string aovLegendText(Aov aov, const AovRange& range, double top);
