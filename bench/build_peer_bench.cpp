@@ -5,18 +5,17 @@
 //                         [--breakdown] scene files...
 // For each scene and thread count, the best of N wall-clock times of:
 //   raygrid  Grid::build at the automatic resolution (or the given densities), into fresh memory;
-//   embree   rtcCommitScene alone, on a scene given the same triangles (float vertices, an index
-//            buffer) and spheres (round ones as RTC_GEOMETRY_TYPE_SPHERE_POINT, ellipsoids and
-//            cones as user geometry with their bounds), as the Embree peer hands them over; the
+//   embree   rtcCommitScene alone, on the Embree peer's scene (peer/embree_scene.h: the same
+//            triangles as float vertices and an index buffer, round spheres as
+//            RTC_GEOMETRY_TYPE_SPHERE_POINT, ellipsoids, cones and planes as user geometry); the
 //            device is made once per thread count (threads=N) and the copies are not timed;
 //            --peer none leaves it out (to count the build's instructions with perf stat).
 // Memory: raygrid's triangle and sphere arrays plus Grid::memoryBytes(); Embree's bytes reported
 // through rtcSetDeviceMemoryMonitorFunction after the commit (its geometry buffers and the BVH).
-// Planes are tested beside both structures, so neither side counts them. --breakdown adds a line
+// Planes are tested beside raygrid's grid; Embree's few bytes for their user geometry count. --breakdown adds a line
 // per scene of where raygrid's bytes go (the default grid, as World builds it), with the bytes of
 // its triangles and spheres were they stored as Embree's buffers store them (float).
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -30,7 +29,7 @@
 #include <tbb/global_control.h>
 
 #ifdef RAYGRID_HAVE_EMBREE
-#include <embree3/rtcore.h>
+#include "raygrid/peer/embree_scene.h"
 #endif
 
 #include "guarded_main.h"
@@ -81,95 +80,13 @@ Measure raygridBuild(const World& world, const GridSettings& settings, int repea
 }
 
 #ifdef RAYGRID_HAVE_EMBREE
-struct EmbreeBytes {
-  std::atomic<std::int64_t> bytes{0};
-  static bool monitor(void* self, ssize_t n, bool /*post*/) {
-    static_cast<EmbreeBytes*>(self)->bytes.fetch_add(std::int64_t(n), std::memory_order_relaxed);
-    return true;
-  }
-};
-
-void sphereBounds(const RTCBoundsFunctionArguments* args) {
-  const auto* spheres = static_cast<const Sphere* const*>(args->geometryUserPtr);
-  const Box b = spheres[args->primID]->bounds();
-  RTCBounds& o = *args->bounds_o;
-  o.lower_x = std::nextafter(float(b.lo.x), -1e30f);
-  o.lower_y = std::nextafter(float(b.lo.y), -1e30f);
-  o.lower_z = std::nextafter(float(b.lo.z), -1e30f);
-  o.upper_x = std::nextafter(float(b.hi.x), 1e30f);
-  o.upper_y = std::nextafter(float(b.hi.y), 1e30f);
-  o.upper_z = std::nextafter(float(b.hi.z), 1e30f);
-}
-
-// The scene handed to a fresh RTCScene; returns the commit's seconds and the bytes Embree holds.
-Measure embreeCommit(RTCDevice device, EmbreeBytes& monitor, const World& world) {
-  const std::int64_t before = monitor.bytes.load();
-  RTCScene scene = rtcNewScene(device);
-  const auto tris = world.triangles();
-  if (!tris.empty()) {
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * tris.size()));
-    auto* ix = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), tris.size()));
-    for (std::size_t i = 0; i < tris.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        const Vec3 p = tris[i].vertex(k);
-        v[9 * i + 3 * k + 0] = float(p.x);
-        v[9 * i + 3 * k + 1] = float(p.y);
-        v[9 * i + 3 * k + 2] = float(p.z);
-        ix[3 * i + k] = unsigned(3 * i + k);
-      }
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-  }
-  std::vector<const Sphere*> round, user;
-  for (const Sphere& s : world.spheres()) (s.ellipsoid || s.cone ? user : round).push_back(&s);
-  if (!round.empty()) {
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* v = static_cast<float*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), round.size()));
-    for (std::size_t k = 0; k < round.size(); ++k) {
-      v[4 * k + 0] = float(round[k]->center.x);
-      v[4 * k + 1] = float(round[k]->center.y);
-      v[4 * k + 2] = float(round[k]->center.z);
-      v[4 * k + 3] = float(round[k]->radius);
-    }
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-  }
-  if (!user.empty()) {
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(g, unsigned(user.size()));
-    rtcSetGeometryUserData(g, user.data());
-    rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-  }
-  const double t0 = wallSeconds();
-  rtcCommitScene(scene);
-  Measure m{wallSeconds() - t0, std::size_t(std::max<std::int64_t>(0, monitor.bytes.load() - before))};
-  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error("embree: rtcCommitScene failed");
-  rtcReleaseScene(scene);
-  return m;
-}
-
+// The Embree peer's own scene on a device of `threads` threads: its rebuild() times
+// rtcCommitScene alone, and its memory monitor gives the bytes held after the commit.
 Measure embreeBuild(const World& world, int threads, int repeat) {
-  EmbreeBytes monitor;
-  const std::string config = fmt::format("threads={}", threads);
-  RTCDevice device = rtcNewDevice(config.c_str());
-  if (!device) throw std::runtime_error("embree: rtcNewDevice failed");
-  rtcSetDeviceMemoryMonitorFunction(device, &EmbreeBytes::monitor, &monitor);
+  EmbreeScene scene(world, "", threads);
   Measure best;
-  for (int k = 0; k < repeat; ++k) {
-    const Measure m = embreeCommit(device, monitor, world);
-    best.seconds = std::min(best.seconds, m.seconds);
-    best.bytes = m.bytes;
-  }
-  rtcReleaseDevice(device);
+  for (int k = 0; k < repeat; ++k) best.seconds = std::min(best.seconds, scene.rebuild());
+  best.bytes = scene.memoryBytes();
   return best;
 }
 #endif

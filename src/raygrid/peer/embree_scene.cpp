@@ -146,10 +146,11 @@ unsigned EmbreeScene::attach(RTCGeometry g, PrimKind kind, std::vector<std::uint
   return id;
 }
 
-EmbreeScene::EmbreeScene(const World& world, const std::string& isa)
+EmbreeScene::EmbreeScene(const World& world, const std::string& isa, int threads)
     : m_world(&world), m_isa(isa.empty() ? "default" : isa) {
   const auto start = std::chrono::steady_clock::now();
-  const std::string config = isa.empty() ? "" : "isa=" + isa;
+  std::string config = isa.empty() ? "" : "isa=" + isa;
+  if (threads > 0) config += fmt::format("{}threads={}", config.empty() ? "" : ",", threads);
   m_device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!m_device)
     throw std::runtime_error(

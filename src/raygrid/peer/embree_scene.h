@@ -48,9 +48,10 @@ struct EmbreeKernels {
 class EmbreeScene {
  public:
   // Builds and commits the scene on a device made with `isa` as its config ("avx2" gives
-  // "isa=avx2"; empty lets Embree pick the widest ISA the processor has); throws
-  // std::runtime_error with Embree's message on failure.
-  explicit EmbreeScene(const World& world, const std::string& isa = "");
+  // "isa=avx2"; empty lets Embree pick the widest ISA the processor has) and `threads` build
+  // threads (0: Embree's default, every core); throws std::runtime_error with Embree's message
+  // on failure.
+  explicit EmbreeScene(const World& world, const std::string& isa = "", int threads = 0);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
