@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "../tests/accel/grid/test_scenes.h"
+#include "machine_info.h"
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/geometry/ray_offset.h"
@@ -28,11 +29,7 @@ namespace {
 // Thread CPU time rather than wall time: the machine is shared, and a descheduled thread
 // should not count as a slow grid.
 struct Clock {
-  static double now() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-  }
+  static double now() { return threadCpuSeconds(); }
 };
 double seconds(double a, double b) { return b - a; }
 std::size_t g_sink = 0;  // results are summed here so that the optimizer keeps every query

@@ -1,6 +1,8 @@
-// What the benchmarks print about the machine they measured on.
-// The processor's model name from /proc/cpuinfo ("unknown" elsewhere).
+// What the benchmarks share about the machine and its clocks: the processor's model name from
+// /proc/cpuinfo ("unknown" elsewhere) and the calling thread's CPU time.
 #pragma once
+
+#include <time.h>
 
 #include <fstream>
 #include <string>
@@ -11,4 +13,12 @@ inline std::string cpuModel() {
   while (std::getline(f, line))
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   return "unknown";
+}
+
+// The calling thread's CPU time in seconds: what a single-thread measurement times, free of what
+// other processes on a shared machine take.
+inline double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }

@@ -19,6 +19,7 @@
 
 #include <fmt/format.h>
 
+#include "machine_info.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/geometry/ray_offset.h"
 #include "raygrid/io/scene_loader.h"
@@ -30,12 +31,6 @@
 
 namespace raygrid {
 namespace {
-
-double threadSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
 
 // Rays in packet order: packet p is rays [p·width, (p + 1)·width), lanes of `valid` set.
 struct PacketRays {
@@ -58,9 +53,9 @@ struct Answer {
 double bestOf(int repeat, const std::function<void()>& run) {
   double best = kInfinity;
   for (int i = 0; i < repeat; ++i) {
-    const double t0 = threadSeconds();
+    const double t0 = threadCpuSeconds();
     run();
-    best = std::min(best, threadSeconds() - t0);
+    best = std::min(best, threadCpuSeconds() - t0);
   }
   return best;
 }
@@ -165,22 +160,8 @@ void embreePass(const EmbreeScene& em, const PacketRays& p, bool shadow, std::si
     alignas(64) RayHitN rh;
     for (int k = 0; k < W; ++k) {
       const std::size_t i = q * W + std::size_t(k);
-      const RTCRayHit one = toEmbreeRay(p.rays[i], p.tmax[i], 0);
       valid[k] = (p.valid[q] >> k & 1) ? -1 : 0;
-      rh.ray.org_x[k] = one.ray.org_x;
-      rh.ray.org_y[k] = one.ray.org_y;
-      rh.ray.org_z[k] = one.ray.org_z;
-      rh.ray.dir_x[k] = one.ray.dir_x;
-      rh.ray.dir_y[k] = one.ray.dir_y;
-      rh.ray.dir_z[k] = one.ray.dir_z;
-      rh.ray.tnear[k] = 0;
-      rh.ray.tfar[k] = one.ray.tfar;
-      rh.ray.time[k] = 0;
-      rh.ray.mask[k] = 0xffffffffu;
-      rh.ray.id[k] = 0;
-      rh.ray.flags[k] = 0;
-      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      setEmbreeLane(rh, k, p.rays[i], p.tmax[i], 0);
     }
     if constexpr (W == 8) {
       if (shadow)

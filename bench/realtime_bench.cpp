@@ -30,12 +30,6 @@ using namespace raygrid;
 
 namespace {
 
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
 // FNV-1a over the image's doubles: equal hashes, equal bytes (for a side-by-side check).
 std::uint64_t imageHash(const Image& img) {
   std::uint64_t h = 1469598103934665603ull;
@@ -79,8 +73,7 @@ int main(int argc, char** argv) {
     else if (a == "--packets") {
       const std::string v = next();
       s.packets = v == "auto" ? Grid::frustumPackets() : v != "off";
-    }
-    else if (a == "--previews")
+    } else if (a == "--previews")
       previews = true;
     else if (a == "--save")
       save = next();
@@ -125,12 +118,12 @@ int main(int argc, char** argv) {
   double best = 1e300, bestCpu = 1e300;
   RenderStats stats;
   for (int r = 0; r < repeats; ++r) {
-    const double c0 = threadCpuMs();
+    const double c0 = 1e3 * threadCpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     renderer.render(camera);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     best = std::min(best, ms);
-    bestCpu = std::min(bestCpu, threadCpuMs() - c0);
+    bestCpu = std::min(bestCpu, 1e3 * threadCpuSeconds() - c0);
     stats = renderer.stats();
   }
   fmt::print("rays: {} ({} eye, {} shadow, {} reflection, {} refraction, {} glossy)\n", stats.totalRays(),
