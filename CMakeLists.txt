@@ -68,10 +68,23 @@ endif()
 
 add_subdirectory(src/raygrid)
 
-add_executable(raygrid_cli src/raygrid/cli/main.cpp src/raygrid/cli/commands.cpp)
+# Two executables side by side. raygrid-full has every subcommand and links the viewer (SDL2 and
+# its ~40 libraries), MPI and Embree. raygrid, the one to run, links none of them: it does render,
+# info, --version and --help itself, and execs raygrid-full with the same arguments for view, bench
+# and launches of several ranks (docs/architecture.md), so that it starts in a third of the time.
+add_executable(raygrid_full src/raygrid/cli/full_main.cpp src/raygrid/cli/commands.cpp)
+set_target_properties(raygrid_full PROPERTIES OUTPUT_NAME raygrid-full RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(raygrid_full PRIVATE raygrid_cli_lib raygrid_bench_cli)
+target_compile_definitions(raygrid_full PRIVATE RAYGRID_VERSION="${PROJECT_VERSION}")
+
+add_executable(raygrid_cli src/raygrid/cli/main.cpp src/raygrid/cli/commands.cpp src/raygrid/cli/delegated_commands.cpp
+                           src/raygrid/cli/full_program.cpp)
 set_target_properties(raygrid_cli PROPERTIES OUTPUT_NAME raygrid RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(raygrid_cli PRIVATE raygrid_cli_lib raygrid_bench_cli)
-target_compile_definitions(raygrid_cli PRIVATE RAYGRID_VERSION="${PROJECT_VERSION}")
+target_link_libraries(raygrid_cli PRIVATE raygrid_cli_core raygrid_distributed_local)
+target_compile_definitions(raygrid_cli PRIVATE RAYGRID_VERSION="${PROJECT_VERSION}"
+                                               RAYGRID_FULL_PROGRAM="$<TARGET_FILE_NAME:raygrid_full>")
+# Building raygrid builds what it runs.
+add_dependencies(raygrid_cli raygrid_full)
 
 if(RAYGRID_TESTS)
   enable_testing()

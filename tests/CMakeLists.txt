@@ -21,3 +21,6 @@ target_link_libraries(mesh_reader_test PRIVATE assimp::assimp)
 
 # The Embree oracle compares with Embree through the bench's own loops (cli/bench_trace.h).
 target_link_libraries(embree_oracle_test PRIVATE raygrid_bench_cli)
+
+# The start-up test asks whether the full program maps Embree, so it needs RAYGRID_HAVE_EMBREE.
+target_link_libraries(lean_start_test PRIVATE raygrid_bench_cli)

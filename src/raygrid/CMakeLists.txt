@@ -45,31 +45,49 @@ if(RAYGRID_VIEWER AND viewer_sources)
   target_compile_definitions(raygrid_viewer PUBLIC RAYGRID_HAVE_VIEWER=1)
 endif()
 
-# One image across MPI ranks: only this library sees MPI; without it, a launch of several ranks
-# is refused with a message.
+# One image across MPI ranks: only raygrid_distributed's *_mpi.cpp see MPI; without it, a launch of
+# several ranks is refused with a message. raygrid_distributed_local is always the one without MPI,
+# for the lean raygrid executable, which hands launches of several ranks to raygrid-full.
 file(GLOB distributed_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)
+set(distributed_mpi_sources ${distributed_sources})
+list(FILTER distributed_mpi_sources INCLUDE REGEX ".*_mpi\\.cpp$")
+list(FILTER distributed_mpi_sources EXCLUDE REGEX ".*_without_mpi\\.cpp$")
+list(FILTER distributed_sources EXCLUDE REGEX ".*_mpi\\.cpp$")
+add_library(raygrid_distributed_common OBJECT ${distributed_sources})
+target_link_libraries(raygrid_distributed_common PUBLIC raygrid)
+add_library(raygrid_distributed_local STATIC $<TARGET_OBJECTS:raygrid_distributed_common>
+                                             ${CMAKE_CURRENT_SOURCE_DIR}/distributed/rank_group_without_mpi.cpp)
+target_link_libraries(raygrid_distributed_local PUBLIC raygrid)
+# What RankGroup::builtIn() says there: whether raygrid-full has MPI (render --help tells).
 if(RAYGRID_MPI)
-  list(FILTER distributed_sources EXCLUDE REGEX ".*_without_mpi\\.cpp$")
+  target_compile_definitions(raygrid_distributed_local PRIVATE RAYGRID_BUILD_HAS_MPI=true)
 else()
-  list(FILTER distributed_sources EXCLUDE REGEX ".*_mpi\\.cpp$")
-  list(APPEND distributed_sources ${CMAKE_CURRENT_SOURCE_DIR}/distributed/rank_group_without_mpi.cpp)
+  target_compile_definitions(raygrid_distributed_local PRIVATE RAYGRID_BUILD_HAS_MPI=false)
 endif()
-add_library(raygrid_distributed STATIC ${distributed_sources})
-target_link_libraries(raygrid_distributed PUBLIC raygrid)
 if(RAYGRID_MPI)
-  target_link_libraries(raygrid_distributed PRIVATE MPI::MPI_CXX)
+  add_library(raygrid_distributed STATIC $<TARGET_OBJECTS:raygrid_distributed_common> ${distributed_mpi_sources})
+  target_link_libraries(raygrid_distributed PUBLIC raygrid PRIVATE MPI::MPI_CXX)
   target_compile_definitions(raygrid_distributed PUBLIC RAYGRID_HAVE_MPI=1 RAYGRID_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+else()
+  add_library(raygrid_distributed ALIAS raygrid_distributed_local)
 endif()
 
-# The subcommands but bench, and what they share; the bench subcommand apart, the one to link the
-# Embree peer; main.cpp and commands.cpp (runCli, which registers every subcommand) make the
-# raygrid executable (../../CMakeLists.txt).
+# The subcommands and what they share, in three parts by what they link: raygrid_cli_core (render,
+# info and the shared options; it leaves the rank group to the executable, which picks
+# raygrid_distributed or raygrid_distributed_local), raygrid_cli_lib (adds view, the viewer and
+# MPI) and raygrid_bench_cli (adds bench and the Embree peer). main.cpp, commands.cpp (runCli,
+# which registers every subcommand) and the rest make the executables (../../CMakeLists.txt).
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 set(bench_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_command.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_trace.cpp)
-list(REMOVE_ITEM cli_sources ${bench_cli_sources} ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands.cpp)
-add_library(raygrid_cli_lib STATIC ${cli_sources})
-target_link_libraries(raygrid_cli_lib PUBLIC raygrid raygrid_distributed CLI11::CLI11)
+set(view_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/view_command.cpp)
+list(REMOVE_ITEM cli_sources ${bench_cli_sources} ${view_cli_sources})
+foreach(entry main full_main commands delegated_commands full_program)
+  list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/${entry}.cpp)
+endforeach()
+add_library(raygrid_cli_core STATIC ${cli_sources})
+target_link_libraries(raygrid_cli_core PUBLIC raygrid CLI11::CLI11)
+add_library(raygrid_cli_lib STATIC ${view_cli_sources})
+target_link_libraries(raygrid_cli_lib PUBLIC raygrid_cli_core raygrid_distributed)
 if(TARGET raygrid_viewer)
   target_link_libraries(raygrid_cli_lib PUBLIC raygrid_viewer)
 endif()

@@ -553,7 +553,7 @@ int runBench(const BenchOptions& opt) {
 }  // namespace
 
 void registerBenchCommand(CLI::App& app, int& exitCode) {
-  auto* cmd = app.add_subcommand("bench", "time raygrid against Embree on primary, shadow and secondary rays");
+  auto* cmd = app.add_subcommand("bench", kBenchSummary);
   auto opt = std::make_shared<BenchOptions>();
   addSceneOptions(*cmd, opt->scene);
   addResolutionOption(*cmd, opt->resolution, "one primary ray per pixel centre (default 1024x1024)");

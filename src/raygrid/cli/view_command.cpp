@@ -90,7 +90,7 @@ int runView(ViewArgs a) {
 }  // namespace
 
 void registerViewCommand(CLI::App& app, int& exitCode) {
-  auto* cmd = app.add_subcommand("view", "open an interactive window whose picture refines progressively");
+  auto* cmd = app.add_subcommand("view", kViewSummary);
   auto args = std::make_shared<ViewArgs>();
   args->scene.shading = true;
   addSceneOptions(*cmd, args->scene);
