@@ -71,7 +71,7 @@ add_subdirectory(src/raygrid)
 # Two executables side by side. raygrid-full has every subcommand and links the viewer (SDL2 and
 # its ~40 libraries), MPI and Embree. raygrid, the one to run, links none of them: it does render,
 # info, --version and --help itself, and execs raygrid-full with the same arguments for view, bench
-# and launches of several ranks (docs/architecture.md), so that it starts in a third of the time.
+# and launches of several ranks (docs/architecture.md), so that it starts in under half the time.
 add_executable(raygrid_full src/raygrid/cli/full_main.cpp src/raygrid/cli/commands.cpp)
 set_target_properties(raygrid_full PROPERTIES OUTPUT_NAME raygrid-full RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(raygrid_full PRIVATE raygrid_cli_lib raygrid_bench_cli)

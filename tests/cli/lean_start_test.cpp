@@ -40,21 +40,40 @@ TEST(LeanStart, VersionHelpRenderAndInfoLoadNoViewerMpiOrEmbree) {
   expectLean(r);
 }
 
-TEST(LeanStart, ViewAndBenchRunInTheFullProgram) {
-  Scratch dir("full");
-  // The lean executable registers view and bench by name only: their options come from the full one.
-  RunResult r = runLoggingLibraries(dir, "bench --help");
-  EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("--peer"), std::string::npos) << r.out;
-#ifdef RAYGRID_HAVE_EMBREE
-  EXPECT_TRUE(loaded(r, "libembree"));
-#endif
-  r = runLoggingLibraries(dir, "view --help");
-  EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("--refresh-ms"), std::string::npos) << r.out;
 #ifdef RAYGRID_HAVE_VIEWER
-  EXPECT_TRUE(loaded(r, "libSDL2"));
+constexpr bool kHaveViewer = true;
+#else
+constexpr bool kHaveViewer = false;
 #endif
+#ifdef RAYGRID_HAVE_MPI
+constexpr bool kHaveMpi = true;
+#else
+constexpr bool kHaveMpi = false;
+#endif
+#ifdef RAYGRID_HAVE_EMBREE
+constexpr bool kHaveEmbree = true;
+#else
+constexpr bool kHaveEmbree = false;
+#endif
+
+// raygrid ARGS ran in the full program: it exits 0, prints `shows` and has mapped `library`
+// when the build has that part.
+void expectFullProgram(const std::string& args, const std::string& env, const std::string& shows, bool built,
+                       const std::string& library) {
+  Scratch dir("full");
+  const RunResult r = runLoggingLibraries(dir, args, env);
+  EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+  EXPECT_NE(r.out.find(shows), std::string::npos) << args << ": " << r.out;
+  if (built) {
+    EXPECT_TRUE(loaded(r, library)) << args << ": no " << library;
+  }
+}
+
+TEST(LeanStart, ViewBenchAndSeveralRanksRunInTheFullProgram) {
+  // The lean executable registers view and bench by name only: their options come from the full one.
+  expectFullProgram("bench --help", "", "--peer", kHaveEmbree, "libembree");
+  expectFullProgram("view --help", "", "--refresh-ms", kHaveViewer, "libSDL2");
+  expectFullProgram("--version", "OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=0", "raygrid ", kHaveMpi, "libmpi");
 }
 
 // The commands the lean executable runs itself say what the full one would, to the byte.
@@ -68,16 +87,6 @@ TEST(LeanStart, HelpTextsAreTheFullProgramsOwn) {
     EXPECT_EQ(lean.out, readText(dir / "full")) << args;
     EXPECT_FALSE(lean.out.empty()) << args;
   }
-}
-
-TEST(LeanStart, SeveralRanksRunInTheFullProgram) {
-  Scratch dir("ranks");
-  const RunResult r = runLoggingLibraries(dir, "--version", "OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=0");
-  EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("raygrid "), std::string::npos) << r.out;
-#ifdef RAYGRID_HAVE_MPI
-  EXPECT_TRUE(loaded(r, "libmpi"));
-#endif
 }
 
 TEST(LeanStart, AMissingFullProgramIsNamed) {
