@@ -624,7 +624,8 @@ bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tma
                         m_leafRefs.data(),
                         m_outliers.data(),
                         m_outliers.size(),
-                        &m_triangles.data()->p0.x,
+                        // No member access through the null data() of a scene without triangles.
+                        m_triangles.empty() ? nullptr : &m_triangles.data()->p0.x,
                         {m_boxFrameGrowth.x, m_boxFrameGrowth.y, m_boxFrameGrowth.z},
                         {m_boxStep.x, m_boxStep.y, m_boxStep.z},
                         sphereLane,
