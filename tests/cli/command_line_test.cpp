@@ -86,7 +86,8 @@ TEST(CommandLine, RenderAndViewRefuseTheSameOutOfRangeValues) {
       EXPECT_NE(r.err.find(option), std::string::npos) << sub << " " << bad << ": " << r.err;
     }
   }
-  // And accept the same values at the edges (render renders; view then finds no display).
+  // And accept the same values at the edges (render renders; view then finds no display, or
+  // says that the build has no viewer).
   for (const char* sub : {"render", "view"}) {
     const RunResult r = runRaygrid(dir,
                                    std::string(sub) + " '" + kDefaultScene +
@@ -96,7 +97,11 @@ TEST(CommandLine, RenderAndViewRefuseTheSameOutOfRangeValues) {
     if (std::string(sub) == "render")
       EXPECT_EQ(r.status, 0) << r.err;
     else
+#ifdef RAYGRID_HAVE_VIEWER
       EXPECT_NE(r.err.find("no display"), std::string::npos) << r.err;
+#else
+      EXPECT_NE(r.err.find("this build has no viewer"), std::string::npos) << r.err;
+#endif
   }
 }
 
