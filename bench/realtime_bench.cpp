@@ -2,7 +2,8 @@
 // run it, timed over repeats (best kept), with the rays traced and a hash of the image bytes, so
 // that two settings (threads, shadow walk, packets) can be compared for speed and sameness.
 // Usage: realtime_bench [SCENE] [--res N] [--spp N] [--threads N] [--repeats N] [--aov depth]
-//                       [--shadows anyhit|nearest] [--packets auto|on|off] [--previews] [--save FILE]
+//                       [--shadows anyhit|nearest] [--packets auto|on|off] [--light-sampling all|one]
+//                       [--previews] [--save FILE]
 // --previews: instead of whole frames, the time from a restart (a move of the camera) to the
 // first coarse picture (RenderProgress::firstPictureMs), as in the viewer, best and median.
 // --save: the last frame's image to FILE (.pfm keeps the film's values to float), to compare two
@@ -70,6 +71,8 @@ int main(int argc, char** argv) {
       s.aov = next() == "depth" ? Aov::Depth : Aov::Color;
     else if (a == "--shadows")
       s.anyHitShadows = next() != "nearest";
+    else if (a == "--light-sampling")
+      s.lightSampling = next() == "one" ? LightSampling::One : LightSampling::All;
     else if (a == "--packets") {
       const std::string v = next();
       s.packets = v == "auto" ? Grid::frustumPackets() : v != "off";
@@ -91,9 +94,10 @@ int main(int argc, char** argv) {
   fmt::print("machine: {} ({} hardware threads)\n", cpuModel(), std::thread::hardware_concurrency());
   fmt::print("scene: {} ({} triangles, {} spheres, {} planes, {} lights)\n", scene, desc.triangles.size(),
              desc.spheres.size(), desc.planes.size(), desc.lights.size());
-  fmt::print("frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, packets {}, {} repeats (best kept)\n", s.width,
-             s.height, s.spp, s.aov == Aov::Depth ? "depth" : "color", s.threads,
-             s.anyHitShadows ? "anyhit" : "nearest", s.packets ? "on" : "off", repeats);
+  fmt::print("frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, packets {}, lights {}, {} repeats (best kept)\n",
+             s.width, s.height, s.spp, s.aov == Aov::Depth ? "depth" : "color", s.threads,
+             s.anyHitShadows ? "anyhit" : "nearest", s.packets ? "on" : "off",
+             s.lightSampling == LightSampling::One ? "one" : "all", repeats);
 
   if (previews) {
     s.previewPasses = true;

@@ -54,12 +54,32 @@ TEST(CommandLine, RenderAndViewShareEveryShadingOption) {
   Scratch dir("shading");
   const std::string render = runRaygrid(dir, "render --help").out;
   const std::string view = runRaygrid(dir, "view --help").out;
-  for (const char* option :
-       {"--spp",         "--seed",        "--threads",     "--max-depth",        "--light-radius",   "--gloss",
-        "--shadow-rays", "--glossy-rays", "--dialect",     "--lenient",          "--nff-cones",      "--grid",
-        "--grid-lambda", "--grid-nested", "--grid-memory", "--no-default-light", "--texture-filter", "--look-from",
-        "--look-at",     "--up",          "--fov",         "--aperture",         "--focus-distance", "--exposure",
-        "--tonemap"}) {
+  for (const char* option : {"--spp",
+                             "--seed",
+                             "--threads",
+                             "--max-depth",
+                             "--light-radius",
+                             "--gloss",
+                             "--shadow-rays",
+                             "--glossy-rays",
+                             "--dialect",
+                             "--lenient",
+                             "--nff-cones",
+                             "--grid",
+                             "--grid-lambda",
+                             "--grid-nested",
+                             "--grid-memory",
+                             "--no-default-light",
+                             "--texture-filter",
+                             "--look-from",
+                             "--look-at",
+                             "--up",
+                             "--fov",
+                             "--aperture",
+                             "--focus-distance",
+                             "--exposure",
+                             "--tonemap",
+                             "--light-sampling"}) {
     const std::string line = helpLine(render, option);
     EXPECT_FALSE(line.empty()) << "render lacks " << option;
     EXPECT_EQ(line, helpLine(view, option)) << option;

@@ -106,6 +106,13 @@ void addShadingOptions(CLI::App& cmd, RenderSettings& s) {
   cmd.add_option("--glossy-rays", s.glossyRaysPerHit, "glossy reflection rays per sample and hit")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxRaysPerHit));
+  cmd.add_option_function<std::string>(
+         "--light-sampling",
+         [&s](const std::string& v) { s.lightSampling = v == "one" ? LightSampling::One : LightSampling::All; },
+         "all: shadow rays to every light at every hit; one: to one light a hit, picked by what it gives there "
+         "unshadowed (fewer rays, noisier samples, the same image on average)")
+      ->check(CLI::IsMember({"all", "one"}))
+      ->default_str("all");
   // auto: where packets pay, that is where the frustum kernel runs.
   s.packets = Grid::frustumPackets();
   cmd.add_option_function<std::string>(

@@ -16,6 +16,11 @@ constexpr int kMaxSpp = 1 << 20;
 // the pixel's footprint (shader.cpp, docs/rendering.md "Textures").
 enum class TextureFilter : std::uint8_t { Bilinear, Trilinear };
 
+// Which lights a hit sends shadow rays to: every light that can light it, or one of them,
+// picked by its unshadowed contribution there and weighted by the inverse of its chance
+// (fewer rays a sample, more noise in each, the same image on average: docs/rendering.md).
+enum class LightSampling : std::uint8_t { All, One };
+
 struct RenderSettings {
   int width = 512, height = 512;
   int spp = 16;  // samples per pixel
@@ -31,6 +36,7 @@ struct RenderSettings {
   bool glossy = true;          // false: gloss treated as 0 (viewer's O)
   int shadowRaysPerLight = 1;  // per eye sample and hit
   int glossyRaysPerHit = 1;    // per eye sample and reflective hit
+  LightSampling lightSampling = LightSampling::All;
   Aov aov = Aov::Color;
   // false: every shadow ray of a scene with transmissive materials walks its hits nearest first
   // (the reference the any-hit answers are tested against; the image is the same).

@@ -13,13 +13,19 @@ namespace raygrid {
 namespace {
 
 // Random dimensions of one object ray's stream. Children get their own streams.
-constexpr std::uint32_t kDimLight = 0;     // 2 per (light, shadow ray)
-constexpr std::uint32_t kDimGloss = 1024;  // 2 per glossy ray
+constexpr std::uint32_t kDimLight = 0;             // 2 per (light, shadow ray)
+constexpr std::uint32_t kDimGloss = 1024;          // 2 per glossy ray
+constexpr std::uint32_t kDimLightPick = 1u << 30;  // the light picked, when one is
+
+// With one light picked per hit, this share of the choice is uniform over the lights that can
+// light the point, the rest in proportion to their unshadowed contributions.
+constexpr double kUniformLightShare = 0.1;
 
 // A shadow ray passes at most this many transmissive surfaces before it is given up as dark.
 constexpr int kMaxShadowCrossings = 64;
 
 double maxChannel(const Color& c) { return maxComponent(c); }
+double channelSum(const Color& c) { return c.x + c.y + c.z; }
 
 // Keeps a direction on the side of the facing geometric normal: shading normals and gloss
 // can tilt a reflection below the surface, where it would only hit the surface itself.
@@ -155,14 +161,11 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
   pixelSum += w * (m.emissive + m.ambient * m_ambient);
 
   const auto spp = std::uint32_t(std::max(1, m_settings.spp));
-  const auto& lights = m_world.lights();
   const int shadowRays = std::max(1, m_settings.shadowRaysPerLight);
   const bool specular = maxChannel(m.specular) > 0;
-  for (std::size_t k = 0; k < lights.size(); ++k) {
-    // What does not depend on the sample first: a light outside its spot cone or below the
-    // horizon of every sample gets no shadow ray, and no random numbers are drawn for it.
-    const LightView view = viewLight(m_lights[k], sp.p);
-    if (!view.valid || view.below(n)) continue;
+  // Light k's shadow rays, each carrying its unshadowed contribution divided by `probability`
+  // (1 when every light is sampled, the chance that k was picked when one is).
+  auto sampleShadows = [&](std::size_t k, const LightView& view, double probability) {
     for (int j = 0; j < shadowRays; ++j) {
       Vec2 u{0.5, 0.5};
       if (view.sinAlpha > 0) {
@@ -183,6 +186,7 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
       }
       c = w * c;
       if (shadowRays > 1) c = c / double(shadowRays);  // dividing by one would change nothing
+      if (probability != 1) c = c / probability;
       if (maxChannel(c) <= 0) continue;
       QueuedRay s = r;
       s.kind = RayKind::Shadow;
@@ -191,6 +195,63 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
       s.tmax = ls.distance;
       s.weight = c;
       q.push(s);
+    }
+  };
+  if (m_settings.lightSampling == LightSampling::All) {
+    for (std::size_t k = 0; k < m_lights.size(); ++k) {
+      // What does not depend on the sample first: a light outside its spot cone or below the
+      // horizon of every sample gets no shadow ray, and no random numbers are drawn for it.
+      const LightView view = viewLight(m_lights[k], sp.p);
+      if (!view.valid || view.below(n)) continue;
+      sampleShadows(k, view, 1.0);
+    }
+  } else {
+    // One light per hit, picked with a probability proportional to what it would give here
+    // unshadowed, seen from its centre (Shirley, Wang and Zimmerman, "Monte Carlo techniques
+    // for direct lighting calculations", 1996), mixed with a uniform pick among the lights that
+    // can light the point: a sphere light whose centre is below the horizon but part of it above,
+    // or a highlight the centre misses, still has a chance, and its weight stays bounded.
+    constexpr std::size_t kOnStack = 32;
+    double onStack[kOnStack];
+    std::vector<double> onHeap;
+    double* estimate = onStack;
+    if (m_lights.size() > kOnStack) {
+      onHeap.resize(m_lights.size());
+      estimate = onHeap.data();
+    }
+    double total = 0;
+    int candidates = 0;
+    for (std::size_t k = 0; k < m_lights.size(); ++k) {
+      const LightView view = viewLight(m_lights[k], sp.p);
+      estimate[k] = -1;  // cannot light the point
+      if (!view.valid || view.below(n)) continue;
+      ++candidates;
+      const LightDesc& light = *m_lights[k].light;
+      double e = channelSum(m.diffuse * light.diffuse) * std::max(0.0, dot(n, view.w));
+      if (specular) {
+        const double rv = dot(reflect(-view.w, n), v);
+        if (rv > 0) e += channelSum(m.specular * light.specular) * shadingPower(rv, m.shininess);
+      }
+      estimate[k] = e * view.factor;
+      total += estimate[k];
+    }
+    if (candidates > 0) {
+      const double uniformShare = total > 0 ? kUniformLightShare / candidates : 1.0 / candidates;
+      const double byEstimate = total > 0 ? (1 - kUniformLightShare) / total : 0.0;
+      // Stratified over the pixel's samples: at 16 samples every light's share is nearly exact.
+      const std::uint32_t stratum = permuteIndex(r.sample, spp, mix64(r.pixelKey ^ 0x2545F4914F6CDD1Dull ^ r.depth));
+      const double u = (double(stratum) + r.rng.uniform(kDimLightPick)) / double(spp);
+      double below = 0;
+      for (std::size_t k = 0; k < m_lights.size(); ++k) {
+        if (estimate[k] < 0) continue;
+        const double p = uniformShare + byEstimate * estimate[k];
+        // The last candidate takes what rounding leaves of [0, 1).
+        if (u < below + p || --candidates == 0) {
+          sampleShadows(k, viewLight(m_lights[k], sp.p), p);
+          break;
+        }
+        below += p;
+      }
     }
   }
 
