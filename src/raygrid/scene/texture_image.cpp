@@ -30,17 +30,40 @@ TextureImage TextureImage::fromFloats(int w, int h, std::vector<float> rgb) {
   return t;
 }
 
-Color TextureImage::at(int x, int y) const {
-  const std::size_t i = 3 * (std::size_t(y) * std::size_t(width) + std::size_t(x));
+namespace {
+
+// Texel i (the index of its first sample) of each stored format, as at() and bilinear() read it.
+struct ScaledTexels {
+  template <class Sample>
+  Color operator()(const Sample* samples, std::size_t i) const {
+    return Color(samples[i], samples[i + 1], samples[i + 2]) * scale;
+  }
+  double scale;
+};
+struct FloatTexels {
+  Color operator()(const float* samples, std::size_t i) const {
+    return Color(double(samples[i]), double(samples[i + 1]), double(samples[i + 2]));
+  }
+};
+
+}  // namespace
+
+template <class Visit>
+auto TextureImage::withTexels(Visit&& visit) const {
   switch (m_format) {
     case Format::U8:
-      return Color(m_u8[i], m_u8[i + 1], m_u8[i + 2]) * m_scale;
+      return visit(m_u8.data(), ScaledTexels{m_scale});
     case Format::U16:
-      return Color(m_u16[i], m_u16[i + 1], m_u16[i + 2]) * m_scale;
+      return visit(m_u16.data(), ScaledTexels{m_scale});
     case Format::F32:
       break;
   }
-  return Color(double(m_f32[i]), double(m_f32[i + 1]), double(m_f32[i + 2]));
+  return visit(m_f32.data(), FloatTexels{});
+}
+
+Color TextureImage::at(int x, int y) const {
+  const std::size_t i = 3 * (std::size_t(y) * std::size_t(width) + std::size_t(x));
+  return withTexels([i](const auto* samples, auto texel) { return texel(samples, i); });
 }
 
 Image TextureImage::toImage() const {
@@ -59,8 +82,16 @@ Color TextureImage::bilinear(double s, double t) const {
   const double ax = fx - x0f, ay = fy - y0f;
   const int x0 = wrap(int(x0f), width), y0 = wrap(int(y0f), height);
   const int x1 = wrap(x0 + 1, width), y1 = wrap(y0 + 1, height);
-  return at(x0, y0) * ((1 - ax) * (1 - ay)) + at(x1, y0) * (ax * (1 - ay)) + at(x0, y1) * ((1 - ax) * ay) +
-         at(x1, y1) * (ax * ay);
+  // The format looked at once for the four texels, not once each.
+  const auto w = std::size_t(width);
+  const std::size_t i00 = 3 * (std::size_t(y0) * w + std::size_t(x0)),
+                    i10 = 3 * (std::size_t(y0) * w + std::size_t(x1));
+  const std::size_t i01 = 3 * (std::size_t(y1) * w + std::size_t(x0)),
+                    i11 = 3 * (std::size_t(y1) * w + std::size_t(x1));
+  return withTexels([&](const auto* samples, auto texel) {
+    return texel(samples, i00) * ((1 - ax) * (1 - ay)) + texel(samples, i10) * (ax * (1 - ay)) +
+           texel(samples, i01) * ((1 - ax) * ay) + texel(samples, i11) * (ax * ay);
+  });
 }
 
 }  // namespace raygrid

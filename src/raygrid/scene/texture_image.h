@@ -40,6 +40,11 @@ class TextureImage {
   int height = 0;
 
  private:
+  // Calls visit(samples, texel) with the stored samples and a reader of the texel at a sample
+  // index in the stored format, so that a lookup of several texels chooses the format once.
+  template <class Visit>
+  auto withTexels(Visit&& visit) const;
+
   enum class Format : std::uint8_t { U8, U16, F32 };
   Format m_format = Format::U8;
   double m_scale = 1;
