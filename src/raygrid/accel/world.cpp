@@ -170,28 +170,58 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   }
   for (const auto& m : w.m_materials) w.m_anyTransmissive |= m.hasTransmission();
   w.m_grid.build(w.m_triangles, w.m_spheres, settings);
-  if (w.m_anyTransmissive) w.buildTransmissiveGrid(settings);
+  w.buildShadowGrids(settings);
   return w;
 }
 
-void World::buildTransmissiveGrid(const GridSettings& settings) {
+void World::buildShadowGrids(const GridSettings& settings) {
   const auto transmits = [&](int material) { return m_materials[std::size_t(material)].hasTransmission(); };
-  for (std::size_t i = 0; i < m_triangles.size(); ++i)
-    if (transmits(m_triangleShading[i].material)) m_transmissiveTriangles.push_back(m_triangles[i]);
-  for (std::size_t i = 0; i < m_spheres.size(); ++i)
-    if (transmits(m_sphereMaterial[i])) m_transmissiveSpheres.push_back(m_spheres[i]);
-  for (const int m : m_planeMaterial) m_planeTransmits.push_back(transmits(m) ? 1 : 0);
-  if (m_transmissiveTriangles.size() + m_transmissiveSpheres.size() <= kDirectTransmissive) return;
+  for (std::uint32_t i = 0; i < m_planes.size(); ++i) {
+    if (!transmits(m_planeMaterial[i])) {
+      m_opaquePlanes.push_back(m_planes[i]);
+      continue;
+    }
+    m_transmissivePlanes.push_back(m_planes[i]);
+    m_transmissivePlaneIndex.push_back(i);
+  }
+  if (!m_anyTransmissive) return;
+  for (std::uint32_t i = 0; i < m_triangles.size(); ++i) {
+    if (!transmits(m_triangleShading[i].material)) continue;
+    m_transmissiveTriangles.push_back(m_triangles[i]);
+    m_transmissiveTriangleIndex.push_back(i);
+  }
+  for (std::uint32_t i = 0; i < m_spheres.size(); ++i) {
+    if (!transmits(m_sphereMaterial[i])) continue;
+    m_transmissiveSpheres.push_back(m_spheres[i]);
+    m_transmissiveSphereIndex.push_back(i);
+  }
+  const std::size_t transmissive = m_transmissiveTriangles.size() + m_transmissiveSpheres.size();
+  m_opaqueIsWhole = transmissive == 0;
+  if (!m_opaqueIsWhole) {
+    m_opaqueTriangles.reserve(m_triangles.size() - m_transmissiveTriangles.size());
+    for (std::size_t i = 0; i < m_triangles.size(); ++i)
+      if (!transmits(m_triangleShading[i].material)) m_opaqueTriangles.push_back(m_triangles[i]);
+    m_opaqueSpheres.reserve(m_spheres.size() - m_transmissiveSpheres.size());
+    for (std::size_t i = 0; i < m_spheres.size(); ++i)
+      if (!transmits(m_sphereMaterial[i])) m_opaqueSpheres.push_back(m_spheres[i]);
+    // The scene's settings: the opaque primitives are most of it, as a rule.
+    m_opaqueGrid.build(m_opaqueTriangles, m_opaqueSpheres, settings);
+  }
+  if (transmissive <= kDirectTransmissive) return;
   // Its own automatic resolution: a fixed one asked for the whole scene means nothing here.
   GridSettings own;
   own.memoryLimitBytes = settings.memoryLimitBytes;
   m_transmissiveGrid.build(m_transmissiveTriangles, m_transmissiveSpheres, own);
+  m_transmissiveGridBuilt = true;
 }
 
 void World::rebuildGrid(const GridSettings& settings) {
-  Grid g;
-  g.build(m_triangles, m_spheres, settings);  // may throw; the old grid stays valid then
+  // Both may throw; the old grids stay valid then.
+  Grid g, opaque;
+  g.build(m_triangles, m_spheres, settings);
+  if (!m_opaqueIsWhole) opaque.build(m_opaqueTriangles, m_opaqueSpheres, settings);
   m_grid = std::move(g);
+  if (!m_opaqueIsWhole) m_opaqueGrid = std::move(opaque);
 }
 
 std::optional<Hit> World::intersect(const Ray& r, double tmax, TraversalStats* stats) const {
@@ -217,39 +247,102 @@ bool World::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
 }
 
 ShadowOcclusion World::shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats) const {
-  // The transmissive primitives first: usually a few, tested directly, and a ray that crosses
-  // one needs the nearest-first walk whatever else it meets.
-  if (crossesTransmissive(r, tmax, stats)) return ShadowOcclusion::Transmissive;
-  return occluded(r, tmax, stats) ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+  // Opaque first: most shadow rays that meet anything meet an opaque surface, and one ends the
+  // answer whatever transmits in front of it.
+  if (stats) ++stats->rays;
+  double t;
+  for (const auto& p : m_opaquePlanes)
+    if (intersectPlane(p, r, 0, tmax, t)) return ShadowOcclusion::Opaque;
+  if (opaqueGrid().occluded(r, tmax, stats)) return ShadowOcclusion::Opaque;
+  return crossesTransmissive(r, tmax, stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Clear;
+}
+
+template <int Width, class OccludedQuery>
+void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                         TraversalStats* stats, OccludedQuery&& opaqueQuery) const {
+  valid &= (1u << Width) - 1;
+  if (stats) stats->rays += unsigned(std::popcount(valid));
+  unsigned blocked = 0;
+  double t;
+  for (unsigned m = m_opaquePlanes.empty() ? 0 : valid; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (const auto& p : m_opaquePlanes)
+      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
+        blocked |= 1u << k;
+        break;
+      }
+  }
+  blocked |= opaqueQuery(valid & ~blocked);
+  for (unsigned m = valid; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    if (blocked >> k & 1)
+      out[k] = ShadowOcclusion::Opaque;
+    else
+      out[k] = crossesTransmissive(rays[k], tmax[k], stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Clear;
+  }
 }
 
 void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                              TraversalStats* stats) const {
-  const unsigned occluded = occluded8(rays, tmax, valid, stats);
-  for (unsigned m = valid & ((1u << Grid::kPacketSize) - 1); m; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    if (!(occluded >> k & 1))
-      out[k] = ShadowOcclusion::Clear;
-    else
-      out[k] = crossesTransmissive(rays[k], tmax[k], stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Opaque;
-  }
+  shadowPacket<Grid::kPacketSize>(rays, tmax, valid, out, stats,
+                                  [&](unsigned v) { return opaqueGrid().occluded8(rays, tmax, v, stats); });
+}
+
+void World::shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                              TraversalStats* stats) const {
+  shadowPacket<Grid::kWidePacketSize>(rays, tmax, valid, out, stats,
+                                      [&](unsigned v) { return opaqueGrid().occluded16(rays, tmax, v, stats); });
 }
 
 bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
   if (!m_anyTransmissive) return false;
   double t;
-  for (std::size_t i = 0; i < m_planes.size(); ++i)
-    if (m_planeTransmits[i] && intersectPlane(m_planes[i], r, 0, tmax, t)) return true;
-  const std::size_t count = m_transmissiveTriangles.size() + m_transmissiveSpheres.size();
-  if (count > kDirectTransmissive) return m_transmissiveGrid.occluded(r, tmax, stats);
+  for (const auto& p : m_transmissivePlanes)
+    if (intersectPlane(p, r, 0, tmax, t)) return true;
+  if (m_transmissiveGridBuilt) return m_transmissiveGrid.occluded(r, tmax, stats);
   // A few glass objects: testing them costs less than setting up a grid walk.
-  if (stats) stats->primTests += count;
+  if (stats) stats->primTests += m_transmissiveTriangles.size() + m_transmissiveSpheres.size();
   double u, v;
   for (const Sphere& s : m_transmissiveSpheres)
     if (intersectSphere(s, r, 0, tmax, t)) return true;
   for (const Triangle& tri : m_transmissiveTriangles)
     if (intersectTriangle(tri, r, 0, tmax, t, u, v)) return true;
   return false;
+}
+
+std::optional<Hit> World::intersectTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
+  if (stats) ++stats->rays;
+  // The order and the strict limits of intersect (the grid's contract, then the planes), so that
+  // ties between equal t go to the same primitive.
+  std::optional<Hit> best;
+  double t, u, v;
+  if (m_transmissiveGridBuilt) {
+    best = m_transmissiveGrid.intersect(r, tmax, stats);
+    if (best) {
+      const bool sphere = best->prim.kind == PrimKind::Sphere;
+      best->prim.index = (sphere ? m_transmissiveSphereIndex : m_transmissiveTriangleIndex)[best->prim.index];
+      tmax = best->t;
+    }
+  } else {
+    if (stats) stats->primTests += m_transmissiveTriangles.size() + m_transmissiveSpheres.size();
+    for (std::size_t i = 0; i < m_transmissiveTriangles.size(); ++i)
+      if (intersectTriangle(m_transmissiveTriangles[i], r, 0, tmax, t, u, v)) {
+        tmax = t;
+        best = Hit{t, {PrimKind::Triangle, m_transmissiveTriangleIndex[i]}, u, v};
+      }
+    for (std::size_t i = 0; i < m_transmissiveSpheres.size(); ++i)
+      if (intersectSphere(m_transmissiveSpheres[i], r, 0, tmax, t)) {
+        tmax = t;
+        best = Hit{t, {PrimKind::Sphere, m_transmissiveSphereIndex[i]}, 0, 0};
+      }
+  }
+  for (std::size_t i = 0; i < m_transmissivePlanes.size(); ++i)
+    if (intersectPlane(m_transmissivePlanes[i], r, 0, tmax, t)) {
+      tmax = t;
+      best = Hit{t, {PrimKind::Plane, m_transmissivePlaneIndex[i]}, 0, 0};
+    }
+  if (stats) stats->primTests += m_transmissivePlanes.size();
+  return best;
 }
 
 namespace {
@@ -423,6 +516,12 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
   }
   if (dot(sp.ns, sp.ng) < 0) sp.ns = -sp.ns;
   return sp;
+}
+
+std::size_t World::opaqueGridBytes() const {
+  if (m_opaqueIsWhole) return 0;
+  return m_opaqueGrid.memoryBytes() + m_opaqueTriangles.capacity() * sizeof(Triangle) +
+         m_opaqueSpheres.capacity() * sizeof(Sphere);
 }
 
 std::size_t World::geometryBytes() const {

@@ -49,9 +49,9 @@ struct SphereShading {
   double uvPerUnit = 0;    // SurfacePoint::uvPerUnit
 };
 
-// What a shadow ray meets on (0, tmax), for lights behind glass: Clear (nothing), Opaque (only
-// surfaces that do not transmit, so the light is blocked), or Transmissive (at least one surface
-// that transmits, perhaps opaque ones too: the caller walks the hits nearest first to attenuate).
+// What a shadow ray meets on (0, tmax), for lights behind glass: Clear (nothing), Opaque (at
+// least one surface that does not transmit, so the light is blocked), or Transmissive (only
+// surfaces that transmit: the caller attenuates by walking them alone, World::intersectTransmissive).
 enum class ShadowOcclusion : std::uint8_t { Clear, Opaque, Transmissive };
 
 // Move-only: the grid refers into the primitive arrays, which a move keeps in place.
@@ -71,18 +71,27 @@ class World {
 
   [[nodiscard]] std::optional<Hit> intersect(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   [[nodiscard]] bool occluded(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
-  // Up to Grid::kPacketSize rays at once (bit k of `valid`: ray k is one), answered exactly as
-  // intersect and occluded answer each: the mask of the rays hit (occluded), hits[k] for those.
-  // Any-hit walks only: in a scene with transmissive materials, one over those alone (a grid of
-  // their own, usually a handful of primitives), then, when none is crossed, one over everything
-  // that stops at the first surface. The same answer as walking the hits nearest first.
+  // Any-hit walks only: one over the opaque primitives (in a scene with transmissive materials a
+  // grid of their own, opaqueGrid), which ends the answer at the first it meets; when it meets
+  // none, the transmissive primitives (usually a handful, tested one by one; more get a grid of
+  // their own). docs/rendering.md, "Shadow rays", says where this differs from walking every hit
+  // nearest first from origins offset at each glass surface.
   [[nodiscard]] ShadowOcclusion shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
-  // shadowOcclusion for up to Grid::kPacketSize rays (bit k of `valid`), into out[k]: one
-  // occluded8 walk, then the transmissive test for the rays it found occluded.
+  // shadowOcclusion for up to Grid::kPacketSize (kWidePacketSize) rays, bit k of `valid`, into
+  // out[k], the same answer ray by ray: one occluded8 (occluded16) walk over the opaque
+  // primitives, then the transmissive test for the rays it left.
   void shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                         TraversalStats* stats = nullptr) const;
+  void shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                         TraversalStats* stats = nullptr) const;
   // Whether a transmissive triangle, sphere or plane is hit with t in (0, tmax).
   [[nodiscard]] bool crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  // The nearest transmissive triangle, sphere or plane with t in (0, tmax), the Hit intersect
+  // would give if nothing else were in the scene (indices into triangles(), spheres(), planes()).
+  [[nodiscard]] std::optional<Hit> intersectTransmissive(const Ray& r, double tmax,
+                                                         TraversalStats* stats = nullptr) const;
+  // Up to Grid::kPacketSize rays at once (bit k of `valid`: ray k is one), answered exactly as
+  // intersect and occluded answer each: the mask of the rays hit (occluded), hits[k] for those.
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
                       TraversalStats* stats = nullptr) const;
   unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats = nullptr) const;
@@ -100,6 +109,10 @@ class World {
   SurfacePoint surface(const Ray& r, const Hit& h, SurfaceUv uvs = SurfaceUv::Always) const;
 
   const Grid& grid() const { return m_grid; }
+  // The grid shadowOcclusion walks first: over the opaque triangles and spheres alone where some
+  // transmit, else grid() itself. opaqueGridBytes: what it and its copies of the primitives add.
+  const Grid& opaqueGrid() const { return m_opaqueIsWhole ? m_grid : m_opaqueGrid; }
+  std::size_t opaqueGridBytes() const;
   std::span<const Triangle> triangles() const { return m_triangles; }
   std::span<const Sphere> spheres() const { return m_spheres; }
   std::span<const Plane> planes() const { return m_planes; }
@@ -115,7 +128,10 @@ class World {
   std::size_t geometryBytes() const;
 
  private:
-  void buildTransmissiveGrid(const GridSettings& settings);
+  void buildShadowGrids(const GridSettings& settings);
+  template <int Width, class OccludedQuery>
+  void shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out, TraversalStats* stats,
+                    OccludedQuery&& opaqueQuery) const;
   bool textured(int material) const;
 
   template <class T>
@@ -141,12 +157,22 @@ class World {
   Box m_bounds;
   bool m_anyTransmissive = false;
   Grid m_grid;
-  // Copies of the transmissive triangles and spheres under a grid of their own: the second walk
-  // of shadowOcclusion. Empty (and the grid unbuilt) when no triangle or sphere transmits.
+  // Shadow rays' split of the scene. Copies of the opaque triangles and spheres under a grid of
+  // their own, the first walk of shadowOcclusion: empty, and m_opaqueIsWhole, when none transmits
+  // (m_grid serves). Copies of the transmissive ones with their indices in m_triangles and
+  // m_spheres, under a grid of their own when more than a few (else it stays unbuilt). The planes
+  // are split likewise, each list in the planes' order.
+  Bulk<Triangle> m_opaqueTriangles;
+  Bulk<Sphere> m_opaqueSpheres;
+  Grid m_opaqueGrid;
+  bool m_opaqueIsWhole = true;
   Bulk<Triangle> m_transmissiveTriangles;
   Bulk<Sphere> m_transmissiveSpheres;
-  std::vector<std::uint8_t> m_planeTransmits;  // per plane
+  std::vector<std::uint32_t> m_transmissiveTriangleIndex, m_transmissiveSphereIndex;
+  bool m_transmissiveGridBuilt = false;
   Grid m_transmissiveGrid;
+  std::vector<Plane> m_opaquePlanes, m_transmissivePlanes;
+  std::vector<std::uint32_t> m_transmissivePlaneIndex;
 };
 
 }  // namespace raygrid

@@ -106,9 +106,11 @@ void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats
 }
 
 void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
-  if (r.shadowAnswer >= 0 || !m_world.anyTransmissive() || m_settings.anyHitShadows) {
-    // Most shadow rays meet nothing, or only opaque surfaces: any-hit walks answer those
-    // (here, or before in a packet).
+  // Any-hit answers (here, or before in a packet) unless the nearest-first walk over everything
+  // is asked for in a scene with glass; Transmissive then means that only transmissive surfaces
+  // lie on the ray, so the walk below needs none of the rest.
+  const bool anyHit = r.shadowAnswer >= 0 || !m_world.anyTransmissive() || m_settings.anyHitShadows;
+  if (anyHit) {
     ShadowOcclusion o;
     if (r.shadowAnswer >= 0)
       o = ShadowOcclusion(r.shadowAnswer);
@@ -119,13 +121,15 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
     if (o == ShadowOcclusion::Clear) pixelSum += r.weight;
     if (o != ShadowOcclusion::Transmissive) return;
   }
-  // Transmissive occluders attenuate by their transmission at every surface crossed.
+  // Transmissive occluders attenuate by their transmission at every surface crossed, walked
+  // nearest first from an origin offset past each.
   Ray ray = r.ray;
   double tmax = r.tmax;
   Color w = r.weight;
   const Vec3 target = std::isfinite(tmax) ? ray.at(tmax) : Vec3{};
   for (int i = 0; i < kMaxShadowCrossings; ++i) {
-    const auto hit = m_world.intersect(ray, tmax, &stats.traversal);
+    const auto hit = anyHit ? m_world.intersectTransmissive(ray, tmax, &stats.traversal)
+                            : m_world.intersect(ray, tmax, &stats.traversal);
     if (!hit) {
       pixelSum += w;
       return;
