@@ -74,7 +74,7 @@ class World {
   // Any-hit walks only: one over the opaque primitives (in a scene with transmissive materials a
   // grid of their own, opaqueGrid), which ends the answer at the first it meets; when it meets
   // none, the transmissive primitives (usually a handful, tested one by one; more get a grid of
-  // their own). docs/rendering.md, "Shadow rays", says where this differs from walking every hit
+  // their own). docs/rendering.md, "Shading", says where this differs from walking every hit
   // nearest first from origins offset at each glass surface.
   [[nodiscard]] ShadowOcclusion shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   // shadowOcclusion for up to Grid::kPacketSize (kWidePacketSize) rays, bit k of `valid`, into

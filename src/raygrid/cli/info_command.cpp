@@ -47,6 +47,12 @@ int runInfo(const SceneOptions& opt) {
   fmt::print("grid: {} = {} cells ({:.2f} per primitive) over {} to {}, built in {:.3f} s, {:.2f} MiB\n",
              g.resolution().str(), g.cellCount(), inGrid ? double(g.cellCount()) / double(inGrid) : 0.0,
              vec(g.bounds().lo), vec(g.bounds().hi), g.buildSeconds(), double(g.memoryBytes()) / (1024.0 * 1024.0));
+  if (world.opaqueGridBytes() > 0) {
+    // Shadow rays' first walk in a scene with transmissive triangles or spheres.
+    const Grid& og = world.opaqueGrid();
+    fmt::print("shadow grid: {} over the opaque triangles and spheres, built in {:.3f} s, {:.2f} MiB with their copies\n",
+               og.resolution().str(), og.buildSeconds(), double(world.opaqueGridBytes()) / (1024.0 * 1024.0));
+  }
   fmt::print(
       "occupancy: {} non-empty cells ({:.1f} %), {} references, {:.2f} per cell, {:.2f} per non-empty cell, max {}, "
       "{} primitives in more than one cell, {} huge primitives kept out of the cells (tested on every ray)\n",
