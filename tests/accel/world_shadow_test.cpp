@@ -40,25 +40,6 @@ SceneDesc withMaterials() {
   return s;
 }
 
-void addSphere(SceneDesc& s, Vec3 c, double r, int material) {
-  SphereDesc sp;
-  sp.center = c;
-  sp.radius = r;
-  sp.material = material;
-  s.spheres.push_back(sp);
-}
-
-// A closed box of 12 triangles.
-void addBox(SceneDesc& s, Vec3 lo, Vec3 hi, int material) {
-  const auto at = [&](int i) { return Vec3{i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z}; };
-  addQuad(s, at(0), at(1), at(3), at(2), material);
-  addQuad(s, at(4), at(6), at(7), at(5), material);
-  addQuad(s, at(0), at(4), at(5), at(1), material);
-  addQuad(s, at(2), at(3), at(7), at(6), material);
-  addQuad(s, at(0), at(2), at(6), at(4), material);
-  addQuad(s, at(1), at(5), at(7), at(3), material);
-}
-
 void addOpaqueClutter(SceneDesc& s, Uniform& rng, int spheres, int triangles) {
   for (int i = 0; i < spheres; ++i) addSphere(s, rng.point(4), rng.in(0.15, 0.5), kOpaque);
   for (int i = 0; i < triangles; ++i) {
@@ -201,7 +182,7 @@ struct Counts {
 };
 
 // Shadow rays from points in the scene toward points (lights), a fifth of them toward infinity.
-void expectSameAsNearestFirst(const SceneDesc& desc, unsigned seed, Counts& c) {
+void compareWithNearestFirst(const SceneDesc& desc, unsigned seed, Counts& c) {
   const World w = World::build(desc);
   Uniform rng(seed);
   for (int i = 0; i < 20000; ++i) {
@@ -230,55 +211,46 @@ void expectSameAsNearestFirst(const SceneDesc& desc, unsigned seed, Counts& c) {
   }
 }
 
-}  // namespace
-
-TEST(WorldShadow, GlassSpheresAsNearestFirst) {
+// compareWithNearestFirst, and at least atLeast's rays of each kind.
+Counts expectSameAsNearestFirst(const SceneDesc& desc, unsigned seed, const Counts& atLeast) {
   Counts c;
-  expectSameAsNearestFirst(glassSpheres(), 1, c);
-  EXPECT_GT(c.clear, 1000);
-  EXPECT_GT(c.opaque, 1000);
-  EXPECT_GT(c.throughGlass, 500);
-  EXPECT_GT(c.blockedBehindGlass, 100);
+  compareWithNearestFirst(desc, seed, c);
+  EXPECT_GE(c.clear, atLeast.clear);
+  EXPECT_GE(c.opaque, atLeast.opaque);
+  EXPECT_GE(c.throughGlass, atLeast.throughGlass);
+  EXPECT_GE(c.blockedBehindGlass, atLeast.blockedBehindGlass);
+  return c;
 }
 
+}  // namespace
+
+// Each scene with the fewest rays of each kind it must give (0: not asked), so that every
+// branch of the answer is checked on it.
+TEST(WorldShadow, GlassSpheresAsNearestFirst) { expectSameAsNearestFirst(glassSpheres(), 1, {1000, 1000, 500, 100}); }
+
 TEST(WorldShadow, GlassTrianglesThroughTheirGridAsNearestFirst) {
-  Counts c;
-  expectSameAsNearestFirst(glassTriangles(), 2, c);
-  EXPECT_GT(c.clear, 1000);
-  EXPECT_GT(c.throughGlass, 500);
-  EXPECT_GT(c.blockedBehindGlass, 100);
+  expectSameAsNearestFirst(glassTriangles(), 2, {1000, 0, 500, 100});
 }
 
 TEST(WorldShadow, FewGlassTrianglesTestedDirectlyAsNearestFirst) {
-  Counts c;
-  expectSameAsNearestFirst(fewGlassTriangles(), 3, c);
-  EXPECT_GT(c.throughGlass, 500);
-  EXPECT_GT(c.blockedBehindGlass, 100);
+  expectSameAsNearestFirst(fewGlassTriangles(), 3, {0, 0, 500, 100});
 }
 
 TEST(WorldShadow, ManyGlassPrimitivesAndPlanesAsNearestFirst) {
-  Counts c;
-  expectSameAsNearestFirst(manyGlass(), 4, c);
-  EXPECT_GT(c.clear, 200);
-  EXPECT_GT(c.throughGlass, 1000);
-  EXPECT_GT(c.blockedBehindGlass, 1000);
+  expectSameAsNearestFirst(manyGlass(), 4, {200, 0, 1000, 1000});
 }
 
+// Rays from inside the glass straight onto the inner object (opaque), and rays that cross the
+// outer glass before they meet it (blocked behind glass).
 TEST(WorldShadow, OpaqueObjectInsideGlassAsNearestFirst) {
-  Counts c;
-  expectSameAsNearestFirst(opaqueInsideGlass(), 5, c);
-  EXPECT_GT(c.throughGlass, 1000);
-  EXPECT_GT(c.blockedBehindGlass, 300);  // crossed the outer glass, then met the inner object
-  EXPECT_GT(c.opaque, 200);              // from inside the glass straight onto the inner object
+  expectSameAsNearestFirst(opaqueInsideGlass(), 5, {0, 200, 1000, 300});
 }
 
 TEST(WorldShadow, GlassOnlyAsNearestFirst) {
   const World w = World::build(glassOnly());
   EXPECT_EQ(w.opaqueGrid().occupancy().totalRefs, 0u);
-  Counts c;
-  expectSameAsNearestFirst(glassOnly(), 6, c);
+  const Counts c = expectSameAsNearestFirst(glassOnly(), 6, {0, 0, 5000, 0});
   EXPECT_EQ(c.opaque + c.blockedBehindGlass, 0);
-  EXPECT_GT(c.throughGlass, 5000);
 }
 
 TEST(WorldShadow, OpaqueGridOnlyWhereSomethingTransmits) {
@@ -368,4 +340,27 @@ TEST(WorldShadow, PacketsAnswerAsSingleRays) {
       EXPECT_GT(seen[int(ShadowOcclusion::Opaque)], 1000);
     }
   }
+}
+
+// The viewer's rebuild at another resolution rebuilds the opaque grid too, with the same answers.
+TEST(WorldShadow, RebuiltGridsAnswerAlike) {
+  const World fresh = World::build(manyGlass());
+  World rebuilt = World::build(manyGlass());
+  GridSettings coarse;
+  coarse.resolution = GridResolution{5, 4, 3};
+  rebuilt.rebuildGrid(coarse);
+  EXPECT_EQ(rebuilt.grid().resolution(), coarse.resolution);
+  EXPECT_EQ(rebuilt.opaqueGrid().resolution(), coarse.resolution);
+  EXPECT_NE(fresh.opaqueGrid().resolution(), coarse.resolution);
+  Uniform rng(31);
+  int opaque = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 o = rng.point(5);
+    const Ray r{o, normalize(rng.point(1))};
+    const double tmax = rng.in(0.5, 9);
+    const ShadowOcclusion expected = fresh.shadowOcclusion(r, tmax);
+    ASSERT_EQ(int(rebuilt.shadowOcclusion(r, tmax)), int(expected)) << "ray " << i;
+    opaque += expected == ShadowOcclusion::Opaque;
+  }
+  EXPECT_GT(opaque, 500);
 }

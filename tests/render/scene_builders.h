@@ -73,6 +73,25 @@ inline void addQuad(SceneDesc& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int material) 
   s.triangles.push_back(t2);
 }
 
+inline void addSphere(SceneDesc& s, Vec3 center, double radius, int material) {
+  SphereDesc sp;
+  sp.center = center;
+  sp.radius = radius;
+  sp.material = material;
+  s.spheres.push_back(sp);
+}
+
+// A closed box of 12 triangles (addQuad's, with their texture coordinates) from lo to hi.
+inline void addBox(SceneDesc& s, Vec3 lo, Vec3 hi, int material) {
+  const auto at = [&](int i) { return Vec3{i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z}; };
+  addQuad(s, at(0), at(1), at(3), at(2), material);
+  addQuad(s, at(4), at(6), at(7), at(5), material);
+  addQuad(s, at(0), at(4), at(5), at(1), material);
+  addQuad(s, at(2), at(3), at(7), at(6), material);
+  addQuad(s, at(0), at(2), at(6), at(4), material);
+  addQuad(s, at(1), at(5), at(7), at(3), material);
+}
+
 inline CameraDesc lookAt(Vec3 eye, Vec3 target, double halfAngle, Vec3 up = {0, 1, 0}) {
   CameraDesc c;
   c.eye = eye;

@@ -116,25 +116,6 @@ TEST(ShadowAnyHit, DefaultSceneHasTheNearestHitWalksBytes) {
 
 namespace {
 
-void addSphere(SceneDesc& s, Vec3 c, double r, int material) {
-  SphereDesc sp;
-  sp.center = c;
-  sp.radius = r;
-  sp.material = material;
-  s.spheres.push_back(sp);
-}
-
-// A closed box of 12 triangles with texture coordinates on every face.
-void addBox(SceneDesc& s, Vec3 lo, Vec3 hi, int material) {
-  const auto at = [&](int i) { return Vec3{i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z}; };
-  addQuad(s, at(0), at(1), at(3), at(2), material);
-  addQuad(s, at(4), at(6), at(7), at(5), material);
-  addQuad(s, at(0), at(4), at(5), at(1), material);
-  addQuad(s, at(2), at(3), at(7), at(6), material);
-  addQuad(s, at(0), at(2), at(6), at(4), material);
-  addQuad(s, at(1), at(5), at(7), at(3), material);
-}
-
 // A lit stage for glass: an opaque floor and back wall, a point light, a spot light, a
 // directional light, a camera looking at the middle. Materials: 0 opaque, 1 glass, 2 glass with
 // a texture, 3 a second opaque one.

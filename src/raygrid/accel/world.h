@@ -66,7 +66,8 @@ class World {
   // Builds from a scene. Throws std::runtime_error (clear message) if the requested grid
   // would exceed settings.memoryLimitBytes.
   static World build(const SceneDesc& desc, const GridSettings& settings = {});
-  // Rebuilds only the grid (the viewer's G key); the same errors as build.
+  // Rebuilds only the grids, the scene's and opaqueGrid (the viewer's G key); the same errors
+  // as build.
   void rebuildGrid(const GridSettings& settings);
 
   [[nodiscard]] std::optional<Hit> intersect(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;

@@ -50,8 +50,10 @@ int runInfo(const SceneOptions& opt) {
   if (world.opaqueGridBytes() > 0) {
     // Shadow rays' first walk in a scene with transmissive triangles or spheres.
     const Grid& og = world.opaqueGrid();
-    fmt::print("shadow grid: {} over the opaque triangles and spheres, built in {:.3f} s, {:.2f} MiB with their copies\n",
-               og.resolution().str(), og.buildSeconds(), double(world.opaqueGridBytes()) / (1024.0 * 1024.0));
+    fmt::print(
+        "shadow grid: {} over the opaque triangles and spheres, built in {:.3f} s, {:.2f} MiB with "
+        "their copies\n",
+        og.resolution().str(), og.buildSeconds(), double(world.opaqueGridBytes()) / (1024.0 * 1024.0));
   }
   fmt::print(
       "occupancy: {} non-empty cells ({:.1f} %), {} references, {:.2f} per cell, {:.2f} per non-empty cell, max {}, "
