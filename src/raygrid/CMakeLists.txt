@@ -13,8 +13,6 @@ add_library(raygrid STATIC ${RAYGRID_SOURCES})
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geometry/triangle_avx.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geometry/triangle_filter_avx.cpp
-                              PROPERTIES COMPILE_OPTIONS "-mavx;-ffp-contract=off")
   # The frustum packet kernel alike, for AVX-512.
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accel/grid/walk_frustum.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off")

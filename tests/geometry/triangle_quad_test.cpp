@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "../accel/grid/test_scenes.h"
-#include "quad_of.h"
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/geometry/triangle_quad.h"
 
@@ -15,6 +14,17 @@ namespace raygrid {
 namespace {
 
 using testing::Draw;
+
+TriangleQuad quadOf(const Triangle (&t)[4]) {
+  TriangleQuad q;
+  for (int k = 0; k < 4; ++k)
+    for (int a = 0; a < 3; ++a) {
+      q.e1[a][k] = t[k].e1[a];
+      q.e2[a][k] = t[k].e2[a];
+      q.p0[a][k] = t[k].p0[a];
+    }
+  return q;
+}
 
 TEST(GridTriangleQuad, AvxAnswersBitForBitAsTheScalarTest) {
   if (!cpuHasAvx()) GTEST_SKIP() << "this processor has no AVX: grids use the SSE2 pairs only";

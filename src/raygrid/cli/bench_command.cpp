@@ -417,10 +417,6 @@ int runBench(const BenchOptions& opt) {
                           occupancy.leafBlocks, mib(occupancy.leafBlockBytes), occupancy.minTrianglesPerBlockedLeaf)
                     : std::string(quadTestAvailable() ? "SSE2 pairs (no leaf crowded enough for blocks)"
                                                       : "SSE2 pairs (no AVX, or RAYGRID_SIMD=sse2)");
-  if (occupancy.floatFilter)
-    report.simd +=
-        "; each two blocks behind the float filter (RAYGRID_FLOAT_FILTER=1), the tests column counting "
-        "the double tests it leaves";
   report.scene = desc.sourcePath.empty() ? opt.scene.path : desc.sourcePath;
   report.triangles = world.triangles().size();
   report.cones = desc.cones.size();

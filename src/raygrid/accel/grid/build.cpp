@@ -536,7 +536,6 @@ void Grid::buildOnce(std::span<const Triangle> triangles, std::span<const Sphere
   m_leafOffsets = std::move(levels.leaves.leafOffsets);
   m_leafRefs = std::move(levels.leaves.leafRefs);
   m_quads = std::move(levels.leaves.blocks.quads);
-  m_quadFloats = floatLeafBlocks(m_quads);
   m_blockedLeaves = levels.leaves.blocks.blockedLeaves;
   m_minBlockedLeafTriangles = levels.leaves.blocks.minTriangles;
   m_nestedGrids = levels.leaves.nestedGrids;

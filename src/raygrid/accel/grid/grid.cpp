@@ -41,7 +41,7 @@ bool Grid::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
 std::size_t Grid::memoryBytes() const {
   return m_distance.size() + m_top.size() * sizeof(GridTopCell) +
          (m_leafOffsets.size() + m_leafRefs.size() + m_outliers.size()) * sizeof(std::uint32_t) +
-         m_quads.size() * sizeof(TriangleQuad) + m_quadFloats.size() * sizeof(TriangleQuadFloat);
+         m_quads.size() * sizeof(TriangleQuad);
 }
 
 GridStats Grid::occupancy() const {
@@ -61,9 +61,8 @@ GridStats Grid::occupancy() const {
     s.maxRefsPerLeaf = std::max<std::size_t>(s.maxRefsPerLeaf, end - begin);
   }
   s.leafBlocks = m_quads.size();
-  s.leafBlockBytes = m_quads.size() * sizeof(TriangleQuad) + m_quadFloats.size() * sizeof(TriangleQuadFloat);
+  s.leafBlockBytes = m_quads.size() * sizeof(TriangleQuad);
   s.minTrianglesPerBlockedLeaf = m_minBlockedLeafTriangles;
-  s.floatFilter = !m_quadFloats.empty();
   s.meanRefsPerCell = s.cells ? double(s.totalRefs) / double(s.cells) : 0;
   s.meanRefsPerNonEmptyCell = s.nonEmptyCells ? double(s.totalRefs) / double(s.nonEmptyCells) : 0;
   return s;

@@ -15,7 +15,6 @@
 #include "raygrid/accel/traversal_stats.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"
-#include "raygrid/geometry/triangle_filter.h"
 #include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/math/box.h"
 #include "raygrid/scene/bulk_allocator.h"
@@ -62,8 +61,7 @@ struct GridStats {
   std::size_t maxRefsPerLeaf = 0;
   std::size_t leafBlocks = 0;                  // blocks of four triangles for the quad test
   std::size_t minTrianglesPerBlockedLeaf = 0;  // the smallest leaf given blocks
-  std::size_t leafBlockBytes = 0;              // with the float copies, where there are any
-  bool floatFilter = false;                    // the blocks go through the float filter first
+  std::size_t leafBlockBytes = 0;
 };
 
 // Cell references are 32 bits: the kind, whether the primitive lies in more than one cell (only
@@ -165,7 +163,6 @@ class Grid {
     const std::uint32_t* offsets;
     const std::uint32_t* refs;
     const TriangleQuad* quads;
-    const TriangleQuadFloat* quadFloats;  // the blocks' float copies for the filter, or null
   };
 
  private:
@@ -174,10 +171,7 @@ class Grid {
   void buildOnce(std::span<const Triangle> triangles, std::span<const Sphere> spheres, const GridSettings& settings);
   // Leaf l's references (without the two words naming its blocks): [first, second) of m_leafRefs.
   std::pair<std::uint32_t, std::uint32_t> leafRefRange(std::size_t leaf) const;
-  Leaves leafView() const {
-    return {m_leafOffsets.data(), m_leafRefs.data(), m_quads.data(),
-            m_quadFloats.empty() ? nullptr : m_quadFloats.data()};
-  }
+  Leaves leafView() const { return {m_leafOffsets.data(), m_leafRefs.data(), m_quads.data()}; }
   template <class Visitor>
   void walk(const Ray& r, double tmax, Visitor& visit) const;
   // The frustum kernel's query (walk_frustum.h) over `width` rays, hits[k] written where found;
@@ -205,9 +199,8 @@ class Grid {
   BulkVector<GridTopCell> m_top;            // per top cell
   BulkVector<std::uint32_t> m_leafOffsets;  // leaf l is [m_leafOffsets[l], m_leafOffsets[l + 1]) of m_leafRefs
   BulkVector<std::uint32_t> m_leafRefs;
-  BulkVector<TriangleQuad> m_quads;            // blocks of four triangles of the crowded leaves
-  BulkVector<TriangleQuadFloat> m_quadFloats;  // their float copies (leaf_blocks.h), or none
-  std::size_t m_blockedLeaves = 0;             // leaves with blocks: two words each in m_leafRefs
+  BulkVector<TriangleQuad> m_quads;  // blocks of four triangles of the crowded leaves
+  std::size_t m_blockedLeaves = 0;   // leaves with blocks: two words each in m_leafRefs
   std::uint32_t m_minBlockedLeafTriangles = 0;
 
   std::size_t m_nestedGrids = 0;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <cstring>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -121,23 +120,6 @@ void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::ui
                         }
                       }
                     });
-}
-
-bool floatFilterWanted() {
-  const char* e = std::getenv("RAYGRID_FLOAT_FILTER");
-  return quadTestAvailable() && e && std::strcmp(e, "1") == 0;
-}
-
-BulkVector<TriangleQuadFloat> floatLeafBlocks(std::span<const TriangleQuad> quads) {
-  BulkVector<TriangleQuadFloat> out;
-  if (quads.empty() || !floatFilterWanted()) return out;
-  out.resize(quads.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, quads.size(), kLeafGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t b = range.begin(); b != range.end(); ++b)
-                        fillTriangleQuadFloat(quads[b], out[b]);
-                    });
-  return out;
 }
 
 LeafBlocks addLeafBlocks(std::span<const Triangle> triangles, BulkVector<std::uint32_t>& leafOffsets,

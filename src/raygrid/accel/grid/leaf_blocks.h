@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "raygrid/geometry/triangle.h"
-#include "raygrid/geometry/triangle_filter.h"
 #include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/scene/bulk_allocator.h"
 
@@ -84,14 +83,6 @@ void writeLeafBlockWords(std::span<const BlockedLeaf> blocked, std::span<const s
 // Then, once the references are in place, fills the blocks from them.
 void fillLeafBlocks(std::span<const Triangle> triangles, std::span<const std::uint32_t> offsets,
                     std::span<const std::uint32_t> refs, LeafBlocks& blocks);
-
-// The blocks' float copies for the float filter (geometry/triangle_filter.h), block for block:
-// none where floatFilterWanted() is false.
-BulkVector<TriangleQuadFloat> floatLeafBlocks(std::span<const TriangleQuad> quads);
-// Whether grids are to filter their blocks in float: only when the environment variable
-// RAYGRID_FLOAT_FILTER is "1" and quadTestAvailable(). Off by default: measured, it costs more
-// than the double tests it spares (docs/performance.md, "Levers tried"). Read at every build.
-bool floatFilterWanted();
 
 // What the blocks may take: at most kMaxBlockBudget (the blocks copy the triangles they cover,
 // and copies beyond the caches' reach cost more than the gathers they save: docs/grid.md,

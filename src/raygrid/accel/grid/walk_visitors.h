@@ -7,7 +7,6 @@
 
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/grid/walk.h"
-#include "raygrid/geometry/triangle_filter.h"
 #include "raygrid/geometry/triangle_pair.h"
 
 namespace raygrid::gridvisit {
@@ -37,8 +36,6 @@ struct CellVisitor {
   const Ray& ray;
   PairRay pairRay;
   QuadRay quadRay;
-  FilterRay filterRay;  // made at the first leaf with blocks, where the grid has float copies
-  bool filterRayMade = false;
   double tmax;
   std::uint64_t cells = 0, tests = 0;
   Mailbox mailbox;
@@ -52,26 +49,8 @@ struct CellVisitor {
     if (first & gridleaf::kBlocked) {
       const std::uint32_t block = leaves.refs[i], blocks = leaves.refs[i + 1];
       i += 2;
-      if (leaves.quadFloats && !filterRayMade) {
-        filterRay = makeFilterRay(quadRay.origin, quadRay.dir);
-        filterRayMade = true;
-      }
-      if (leaves.quadFloats && filterRay.use) {
-        // Eight at a time through the float filter; only a block with a lane it leaves undecided
-        // goes through the double test, which decides every answer.
-        const std::uint32_t* refs = leaves.refs + i;  // block b's references at refs + 4 (b − block)
-        for (std::uint32_t b = block, last = block + blocks; b < last; b += 2) {
-          const bool two = b + 1 < last;
-          const int m =
-              filterTriangleQuadsAvx(leaves.quadFloats[b], leaves.quadFloats[two ? b + 1 : b], filterRay, self.bound());
-          if ((m & 0xf) && self.testQuad(leaves.quads[b], refs + 4 * (b - block))) return true;
-          if (two && (m & 0xf0) && self.testQuad(leaves.quads[b + 1], refs + 4 * (b + 1 - block))) return true;
-        }
-        i += 4 * blocks;
-      } else {
-        for (std::uint32_t b = block; b < block + blocks; ++b, i += 4)
-          if (self.testQuad(leaves.quads[b], leaves.refs + i)) return true;
-      }
+      for (std::uint32_t b = block; b < block + blocks; ++b, i += 4)
+        if (self.testQuad(leaves.quads[b], leaves.refs + i)) return true;
     }
     for (; i < end; i += 2) {
       const std::uint32_t ref = leaves.refs[i];
@@ -149,7 +128,6 @@ struct NearestVisitor : CellVisitor<NearestVisitor> {
   // Every primitive that could be hit before tExit overlaps a cell visited so far (or is an
   // outlier, all tested before the walk).
   bool mayStop(double tExit) const { return (found ? best.t : tmax) <= tExit; }
-  double bound() const { return limit; }
 };
 
 // Any hit in (0, tmax): the first one ends the query.
@@ -183,7 +161,6 @@ struct AnyVisitor : CellVisitor<AnyVisitor> {
   }
 
   bool mayStop(double tExit) const { return tmax <= tExit; }
-  double bound() const { return tmax; }
 };
 
 }  // namespace raygrid::gridvisit
