@@ -3,8 +3,9 @@
 // 16-ray calls where it is built in), one thread; every packet answer is checked against the
 // single-ray one (a mismatch exits 1).
 //
-// usage: packet_bench [--res N] [--repeat R] scene files...
-//   prints one line per scene and measure: Mrays/s, best of R runs (thread CPU time).
+// usage: packet_bench [--res N] [--repeat R] [--only primary8|shadow8|primary16|shadow16] scene files...
+//   prints one line per scene and measure: Mrays/s, best of R runs (thread CPU time). --only
+//   times that one packet measure alone, R runs, for a profiler (the answers are still checked).
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -183,6 +184,7 @@ void embreePass(const EmbreeScene& em, const PacketRays& p, bool shadow, std::si
 
 int run(int argc, char** argv) {
   int res = 512, repeat = 3;
+  std::string only;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -190,14 +192,20 @@ int run(int argc, char** argv) {
       res = std::atoi(argv[++i]);
     else if (a == "--repeat" && i + 1 < argc)
       repeat = std::atoi(argv[++i]);
+    else if (a == "--only" && i + 1 < argc)
+      only = argv[++i];
     else if (a.starts_with("--")) {
       std::fprintf(stderr, "packet_bench: unknown option %s\n", a.c_str());
       return 2;
     } else
       files.push_back(a);
   }
-  if (files.empty() || res < 4 || repeat < 1) {
-    std::fprintf(stderr, "usage: packet_bench [--res N] [--repeat R] scene files...\n");
+  const bool onlyKnown =
+      only.empty() || only == "primary8" || only == "shadow8" || only == "primary16" || only == "shadow16";
+  if (files.empty() || res < 4 || repeat < 1 || !onlyKnown) {
+    std::fprintf(stderr,
+                 "usage: packet_bench [--res N] [--repeat R] [--only primary8|shadow8|primary16|shadow16] scene "
+                 "files...\n");
     return 2;
   }
   int failures = 0;
@@ -216,14 +224,17 @@ int run(int argc, char** argv) {
 #endif
     const std::string name = std::filesystem::path(path).stem().string();
     for (const bool shadow : {false, true}) {
+      if (!only.empty() && only.starts_with("shadow") != shadow) continue;
       PacketRays blocks[2] = {primaryBlocks(cam, res, 4, 2), primaryBlocks(cam, res, 4, 4)};
       if (shadow)
         for (auto& b : blocks) b = shadowBlocks(world, b, light);
       double mrays[5] = {0, 0, 0, 0, 0};
       const std::vector<Answer> single = singleAnswers(world, blocks[0], shadow);
-      mrays[0] =
-          double(blocks[0].count) / bestOf(repeat, [&] { (void)singleAnswers(world, blocks[0], shadow); }) * 1e-6;
+      if (only.empty())
+        mrays[0] =
+            double(blocks[0].count) / bestOf(repeat, [&] { (void)singleAnswers(world, blocks[0], shadow); }) * 1e-6;
       for (int b = 0; b < 2; ++b) {
+        if (!only.empty() && only.ends_with("16") != (b == 1)) continue;
         const std::vector<Answer> reference = b == 0 ? single : singleAnswers(world, blocks[b], shadow);
         std::vector<Answer> answers(reference.size());
         TraversalStats stats;
@@ -244,10 +255,12 @@ int run(int argc, char** argv) {
       }
 #ifdef RAYGRID_HAVE_EMBREE
       std::size_t sink = 0;
-      mrays[3] = double(blocks[0].count) /
-                 bestOf(repeat * 2, [&] { embreePass<RTCRayHit8, 8>(embree, blocks[0], shadow, sink); }) * 1e-6;
-      mrays[4] = double(blocks[1].count) /
-                 bestOf(repeat * 2, [&] { embreePass<RTCRayHit16, 16>(embree, blocks[1], shadow, sink); }) * 1e-6;
+      if (only.empty()) {
+        mrays[3] = double(blocks[0].count) /
+                   bestOf(repeat * 2, [&] { embreePass<RTCRayHit8, 8>(embree, blocks[0], shadow, sink); }) * 1e-6;
+        mrays[4] = double(blocks[1].count) /
+                   bestOf(repeat * 2, [&] { embreePass<RTCRayHit16, 16>(embree, blocks[1], shadow, sink); }) * 1e-6;
+      }
 #endif
       std::printf("%-16s %-8s %6.2f %9.2f %9.2f %9.2f %9.2f %4.2f/%4.2f\n", name.c_str(), shadow ? "shadow" : "primary",
                   mrays[0], mrays[1], mrays[2], mrays[3], mrays[4], mrays[3] > 0 ? mrays[3] / mrays[1] : 0,
