@@ -198,6 +198,12 @@ struct Walk {
     return begin < end ? testRefs(g.leafRefs + begin, end - begin, mask) : mask;
   }
 
+  // Whether leaf `leaf` holds a sphere (they come last in a leaf).
+  bool hasSpheres(std::uint32_t leaf) const {
+    const std::uint32_t begin = g.leafOffsets[leaf] & kOffsetMask, end = g.leafOffsets[leaf + 1] & kOffsetMask;
+    return begin < end && (g.leafRefs[end - 1] & kSphereBit);
+  }
+
   // The rays of mask that are done: occluded, or whose best t lies no further than tout.
   unsigned settled(unsigned mask, const double* tout) const {
     if constexpr (kAny) {
@@ -410,6 +416,18 @@ struct Walk {
                            // The whole frustum's part of the slice beside the box: no ray meets it.
                            if (boxHi[b] < span[0] || boxLo[b] > span[1] || boxHi[c] < span[2] || boxLo[c] > span[3])
                              continue;
+                           const bool split = !(tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1);
+                           if (!split && !hasSpheres(tc.firstLeaf)) {
+                             // Every present ray against a leaf of triangles: the box clip would only
+                             // leave some out, and testing a ray that misses the box changes nothing
+                             // (spheres, tested ray by ray, keep the clip).
+                             (void)leaf(tc.firstLeaf, left);
+                             if constexpr (kAny) {
+                               left &= ~p.found;
+                               if (!left) return 0;
+                             }
+                             continue;
+                           }
                            alignas(64) double c0[N], c1[N];
                            unsigned in = 0;
                            for (int q = 0; q < Packet<N>::kBlocks; ++q) {
