@@ -98,6 +98,8 @@ struct Walk {
   const View& g;
   Packet<N>& p;
   int a, lat[2], sign[3];
+  unsigned leapViaA = 0;  // the top level's last leap: the rays that left through face a
+  int leapRank = 0;       // and the rank of the slice beyond that face
 
   // The references refs[0, count) (triangles first, then spheres, in key order; a repeated
   // triangle is the leaf's pair padding) against the rays of `mask`, each with its limit, as the
@@ -306,7 +308,9 @@ struct Walk {
         ++r;
         continue;
       }
-      r = imax(r + 1, firstRank(l, faceBase, faceDelta, lo, mask));
+      // Every ray still walking left the leap's box through its far face along a: the walk goes
+      // on from the slice beyond it, without finding each ray's slice.
+      r = imax(r + 1, (mask & ~leapViaA) == 0 ? leapRank : firstRank(l, faceBase, faceDelta, lo, mask));
     }
     return mask;
   }
@@ -458,6 +462,9 @@ struct Walk {
                          const int fa = sign[a] > 0 ? s + dmin : s - dmin + 1;
                          const int fb = sign[b] > 0 ? rb1 + dmin : rb0 - dmin + 1;
                          const int fc = sign[c] > 0 ? rc1 + dmin : rc0 - dmin + 1;
+                         // The rank of the slice beyond face fa, where a ray leaving the box through
+                         // it goes on (its part of the slice before is the one point on the face).
+                         unsigned viaA = 0;
                          for (int q = 0; q < Packet<N>::kBlocks; ++q) {
                            const int k0 = 8 * q;
                            const unsigned mq = present >> k0 & 0xffu;
@@ -469,10 +476,13 @@ struct Walk {
                            const __mmask8 forward = __mmask8(_mm512_cmp_pd_mask(leap, ld(tin + k0), _CMP_GT_OQ) & mq);
                            if (!forward) continue;
                            leapt = true;
+                           viaA |= unsigned(_mm512_mask_cmp_pd_mask(forward, leap, la, _CMP_EQ_OQ)) << k0;
                            _mm512_mask_store_pd(p.tcur + k0, forward, leap);
                            // A ray whose leap reaches its end is done.
                            left &= ~(unsigned(_mm512_cmp_pd_mask(leap, ld(p.tend + k0), _CMP_GE_OQ) & forward) << k0);
                          }
+                         leapViaA = viaA;
+                         leapRank = sign[a] > 0 ? fa : l.n[a] - fa;
                        }
                        return left;
                      });
