@@ -100,6 +100,7 @@ struct Walk {
   int a, lat[2], sign[3];
   unsigned leapViaA = 0;  // the top level's last leap: the rays that left through face a
   int leapRank = 0;       // and the rank of the slice beyond that face
+  unsigned startFirst = 0;  // the rays that start in the top level's first slice
 
   // The references refs[0, count) (triangles first, then spheres, in key order; a repeated
   // triangle is the leaf's pair padding) against the rays of `mask`, each with its limit, as the
@@ -263,7 +264,10 @@ struct Walk {
   unsigned slices(const Level& l, const double* faceBase, const double* faceDelta, double* lo, const double* hi,
                   unsigned mask, Cells&& cells) {
     const int n = l.n[a], sa = sign[a];
-    int r = firstRank(l, faceBase, faceDelta, lo, mask);
+    // Rays that all start in the top level's first slice need no search for it (run), at the
+    // top level's call, which comes first.
+    int r = mask & ~startFirst ? firstRank(l, faceBase, faceDelta, lo, mask) : 0;
+    startFirst = 0;
     const int b = lat[0], c = lat[1];
     while (mask && r < n) {
       const int s = sa > 0 ? r : n - 1 - r;
@@ -517,7 +521,7 @@ struct Walk {
 
     // The lanes; the single walk's slab clip to the grid box (Grid::walk, the same arithmetic:
     // a NaN bound fails its comparison and leaves the clip as it was) and faces.
-    V t0[Packet<N>::kBlocks], t1[Packet<N>::kBlocks];
+    V t0[Packet<N>::kBlocks], t1[Packet<N>::kBlocks], tnA[Packet<N>::kBlocks];
     for (int q = 0; q < Packet<N>::kBlocks; ++q) {
       const int k0 = 8 * q;
       const V tm = ld(rays.tmax + k0);
@@ -540,6 +544,7 @@ struct Walk {
         tn = lo;
         tf = hi;
         t0[q] = keepGreater(tn, t0[q]);
+        if (x == a) tnA[q] = tn;
         t1[q] = keepLess(tf, t1[q]);
         // The single walk's faces: base = (lo − o)·inv, delta = cs·inv; ∞ and 0 where d = 0.
         const __mmask8 moves = _mm512_cmp_pd_mask(d, _mm512_setzero_pd(), _CMP_NEQ_UQ);
@@ -548,6 +553,10 @@ struct Walk {
         _mm512_store_pd(p.delta[x] + k0, _mm512_maskz_mul_pd(moves, set(g.cs[x]), inv));
       }
       _mm512_store_pd(p.tcur + k0, t0[q]);
+      // Rays from outside the grid that enter it through its near face along a: in its first slice.
+      startFirst |= unsigned(_mm512_cmp_pd_mask(t0[q], tnA[q], _CMP_EQ_OQ) &
+                             _mm512_cmp_pd_mask(t0[q], _mm512_setzero_pd(), _CMP_GT_OQ))
+                    << k0;
       _mm512_store_pd(p.tend + k0, t1[q]);
       p.alive |= unsigned(_mm512_cmp_pd_mask(t0[q], t1[q], _CMP_LE_OQ)) << k0;
     }
