@@ -2,7 +2,8 @@
 // same rays one by one, bit for bit: camera blocks, converging shadow rays, rays along cell faces
 // and edges, rays through triangles' vertices and edges, staggered starts, packets whose rays
 // cross into other octants (the fallback) and partial masks, on generated scenes (flat, nested,
-// split everywhere, outliers, spheres) and SPD scenes; then the lanes kernel, still selectable.
+// split everywhere, outliers, spheres, walls in cell faces after empty space) and SPD scenes;
+// then the lanes kernel, still selectable.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -181,6 +182,61 @@ TEST(GridFrustum, SpheresAnswerAsSingleRays) {
   expectSceneAsSingleRays(scene, 270);
 }
 TEST(GridFrustum, AwkwardMixAnswersAsSingleRays) { expectSceneAsSingleRays(testing::awkwardMix(6), 270); }
+
+// Walls in the planes of top-level cell faces or just past them, across empty cells: the packets
+// leap through the empty space and land on a face, from where the walk goes on without searching
+// for each ray's slice; hits on the walls, on their edges and beside them must be those of single
+// rays.
+TEST(GridFrustum, LeapsOntoWallsInCellFacesAnswerAsSingleRays) {
+  GeneratedScene scene;
+  scene.name = "walls in cell faces";
+  const double size = 16;
+  auto corner = [&](const Vec3& at) {
+    scene.triangles.push_back(Triangle::fromVertices(at, at + Vec3{0.2, 0, 0}, at + Vec3{0, 0.2, 0}));
+  };
+  corner(Vec3{0, 0, 0});
+  corner(Vec3{size - 0.2, size - 0.2, size});
+  GridSettings settings{GridResolution{16, 16, 16}};
+  Grid probe;
+  probe.build(scene.triangles, scene.spheres, settings);
+  const Box box = probe.bounds();
+  const double cell = (box.hi.x - box.lo.x) / 16;
+  std::vector<double> faces;
+  for (const int j : {5, 8, 11, 14}) {
+    // On the face, or a third of a cell past it: then in the slice beyond the face alone, the
+    // one a ray leaping up to the face goes on from.
+    const double x = box.lo.x + j * cell + (j % 2 ? cell / 3 : 0);
+    faces.push_back(x);
+    const double lo = 2 + j * 0.3, hi = 13 - j * 0.2;
+    scene.triangles.push_back(Triangle::fromVertices(Vec3{x, lo, lo}, Vec3{x, hi, lo}, Vec3{x, lo, hi}));
+  }
+  Grid grid;
+  grid.build(scene.triangles, scene.spheres, settings);
+  ASSERT_EQ(grid.bounds().lo.x, box.lo.x);
+  Draw d(11);
+  for (const int width : {8, 16}) {
+    std::vector<Packet> packets;
+    for (int i = 0; i < 240; ++i) {
+      const Vec3 eye{-30 + d.uniform() * 20, d.range(-10, 26), d.range(-10, 26)};
+      // Aimed at a wall's inside, one of its edges or its corner, a block of rays around it.
+      const double x = faces[std::size_t(i) % faces.size()];
+      const int j = i % 3;
+      Vec3 at{x, d.range(2, 12), d.range(2, 12)};
+      if (j == 1) at.z = at.y;                            // near the hypotenuse's line
+      if (j == 2) at = Vec3{x, 2 + (i % 4) * 0.3, at.z};  // near the edge along z
+      const double spread = i % 2 ? 1e-3 : 0.2;
+      Packet p;
+      for (int k = 0; k < width; ++k) {
+        const Vec3 target = at + Vec3{0, (k % 4 - 1.5) * spread, (k / 4 - 1.5) * spread};
+        p.rays.push_back(Ray{eye, target - eye});
+        p.tmax.push_back(i % 5 == 0 ? 1.0 : kInfinity);  // some end on the wall
+      }
+      packets.push_back(std::move(p));
+    }
+    const int together = expectAsSingleRays(grid, packets, width, scene.name + ", " + std::to_string(width) + " rays");
+    EXPECT_GT(together, 100) << width << " rays: the packets were hardly ever walked together";
+  }
+}
 
 // The lanes kernel (the one processors without AVX-512 run), chosen at the first packet query of
 // the process; each test runs in a process of its own under ctest.
