@@ -466,8 +466,9 @@ struct Walk {
                          const int fa = sign[a] > 0 ? s + dmin : s - dmin + 1;
                          const int fb = sign[b] > 0 ? rb1 + dmin : rb0 - dmin + 1;
                          const int fc = sign[c] > 0 ? rc1 + dmin : rc0 - dmin + 1;
-                         // The rank of the slice beyond face fa, where a ray leaving the box through
-                         // it goes on (its part of the slice before is the one point on the face).
+                         // The rays that leave the box through face fa, and the rank of the slice
+                         // beyond it, where they go on (their part of the slice before is the one
+                         // point on the face).
                          unsigned viaA = 0;
                          for (int q = 0; q < Packet<N>::kBlocks; ++q) {
                            const int k0 = 8 * q;
