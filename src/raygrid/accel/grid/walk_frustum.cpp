@@ -98,6 +98,9 @@ struct Walk {
   const View& g;
   Packet<N>& p;
   int a, lat[2], sign[3];
+  unsigned leapViaA = 0;  // the top level's last leap: the rays that left through face a
+  int leapRank = 0;       // and the rank of the slice beyond that face
+  unsigned startFirst = 0;  // the rays that start in the top level's first slice
 
   // The references refs[0, count) (triangles first, then spheres, in key order; a repeated
   // triangle is the leaf's pair padding) against the rays of `mask`, each with its limit, as the
@@ -198,6 +201,12 @@ struct Walk {
     return begin < end ? testRefs(g.leafRefs + begin, end - begin, mask) : mask;
   }
 
+  // Whether leaf `leaf` holds a sphere (they come last in a leaf).
+  bool hasSpheres(std::uint32_t leaf) const {
+    const std::uint32_t begin = g.leafOffsets[leaf] & kOffsetMask, end = g.leafOffsets[leaf + 1] & kOffsetMask;
+    return begin < end && (g.leafRefs[end - 1] & kSphereBit);
+  }
+
   // The rays of mask that are done: occluded, or whose best t lies no further than tout.
   unsigned settled(unsigned mask, const double* tout) const {
     if constexpr (kAny) {
@@ -255,7 +264,10 @@ struct Walk {
   unsigned slices(const Level& l, const double* faceBase, const double* faceDelta, double* lo, const double* hi,
                   unsigned mask, Cells&& cells) {
     const int n = l.n[a], sa = sign[a];
-    int r = firstRank(l, faceBase, faceDelta, lo, mask);
+    // Rays that all start in the top level's first slice need no search for it (run), at the
+    // top level's call, which comes first.
+    int r = mask & ~startFirst ? firstRank(l, faceBase, faceDelta, lo, mask) : 0;
+    startFirst = 0;
     const int b = lat[0], c = lat[1];
     while (mask && r < n) {
       const int s = sa > 0 ? r : n - 1 - r;
@@ -300,7 +312,9 @@ struct Walk {
         ++r;
         continue;
       }
-      r = imax(r + 1, firstRank(l, faceBase, faceDelta, lo, mask));
+      // Every ray still walking left the leap's box through its far face along a: the walk goes
+      // on from the slice beyond it, without finding each ray's slice.
+      r = imax(r + 1, (mask & ~leapViaA) == 0 ? leapRank : firstRank(l, faceBase, faceDelta, lo, mask));
     }
     return mask;
   }
@@ -410,6 +424,18 @@ struct Walk {
                            // The whole frustum's part of the slice beside the box: no ray meets it.
                            if (boxHi[b] < span[0] || boxLo[b] > span[1] || boxHi[c] < span[2] || boxLo[c] > span[3])
                              continue;
+                           const bool split = !(tc.n[0] == 1 && tc.n[1] == 1 && tc.n[2] == 1);
+                           if (!split && !hasSpheres(tc.firstLeaf)) {
+                             // Every present ray against a leaf of triangles: the box clip would only
+                             // leave some out, and testing a ray that misses the box changes nothing
+                             // (spheres, tested ray by ray, keep the clip).
+                             (void)leaf(tc.firstLeaf, left);
+                             if constexpr (kAny) {
+                               left &= ~p.found;
+                               if (!left) return 0;
+                             }
+                             continue;
+                           }
                            alignas(64) double c0[N], c1[N];
                            unsigned in = 0;
                            for (int q = 0; q < Packet<N>::kBlocks; ++q) {
@@ -440,6 +466,10 @@ struct Walk {
                          const int fa = sign[a] > 0 ? s + dmin : s - dmin + 1;
                          const int fb = sign[b] > 0 ? rb1 + dmin : rb0 - dmin + 1;
                          const int fc = sign[c] > 0 ? rc1 + dmin : rc0 - dmin + 1;
+                         // The rays that leave the box through face fa, and the rank of the slice
+                         // beyond it, where they go on (their part of the slice before is the one
+                         // point on the face).
+                         unsigned viaA = 0;
                          for (int q = 0; q < Packet<N>::kBlocks; ++q) {
                            const int k0 = 8 * q;
                            const unsigned mq = present >> k0 & 0xffu;
@@ -451,10 +481,13 @@ struct Walk {
                            const __mmask8 forward = __mmask8(_mm512_cmp_pd_mask(leap, ld(tin + k0), _CMP_GT_OQ) & mq);
                            if (!forward) continue;
                            leapt = true;
+                           viaA |= unsigned(_mm512_mask_cmp_pd_mask(forward, leap, la, _CMP_EQ_OQ)) << k0;
                            _mm512_mask_store_pd(p.tcur + k0, forward, leap);
                            // A ray whose leap reaches its end is done.
                            left &= ~(unsigned(_mm512_cmp_pd_mask(leap, ld(p.tend + k0), _CMP_GE_OQ) & forward) << k0);
                          }
+                         leapViaA = viaA;
+                         leapRank = sign[a] > 0 ? fa : l.n[a] - fa;
                        }
                        return left;
                      });
@@ -489,7 +522,7 @@ struct Walk {
 
     // The lanes; the single walk's slab clip to the grid box (Grid::walk, the same arithmetic:
     // a NaN bound fails its comparison and leaves the clip as it was) and faces.
-    V t0[Packet<N>::kBlocks], t1[Packet<N>::kBlocks];
+    V t0[Packet<N>::kBlocks], t1[Packet<N>::kBlocks], tnA[Packet<N>::kBlocks];
     for (int q = 0; q < Packet<N>::kBlocks; ++q) {
       const int k0 = 8 * q;
       const V tm = ld(rays.tmax + k0);
@@ -512,6 +545,7 @@ struct Walk {
         tn = lo;
         tf = hi;
         t0[q] = keepGreater(tn, t0[q]);
+        if (x == a) tnA[q] = tn;
         t1[q] = keepLess(tf, t1[q]);
         // The single walk's faces: base = (lo − o)·inv, delta = cs·inv; ∞ and 0 where d = 0.
         const __mmask8 moves = _mm512_cmp_pd_mask(d, _mm512_setzero_pd(), _CMP_NEQ_UQ);
@@ -520,6 +554,10 @@ struct Walk {
         _mm512_store_pd(p.delta[x] + k0, _mm512_maskz_mul_pd(moves, set(g.cs[x]), inv));
       }
       _mm512_store_pd(p.tcur + k0, t0[q]);
+      // Rays from outside the grid that enter it through its near face along a: in its first slice.
+      startFirst |= unsigned(_mm512_cmp_pd_mask(t0[q], tnA[q], _CMP_EQ_OQ) &
+                             _mm512_cmp_pd_mask(t0[q], _mm512_setzero_pd(), _CMP_GT_OQ))
+                    << k0;
       _mm512_store_pd(p.tend + k0, t1[q]);
       p.alive |= unsigned(_mm512_cmp_pd_mask(t0[q], t1[q], _CMP_LE_OQ)) << k0;
     }
