@@ -235,6 +235,17 @@ void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid
   }
 }
 
+void World::shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                              TraversalStats* stats) const {
+  const unsigned occluded = occluded16(rays, tmax, valid, stats);
+  for (unsigned m = valid & ((1u << Grid::kWidePacketSize) - 1); m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    out[k] = !(occluded >> k & 1)                           ? ShadowOcclusion::Clear
+             : crossesTransmissive(rays[k], tmax[k], stats) ? ShadowOcclusion::Transmissive
+                                                            : ShadowOcclusion::Opaque;
+  }
+}
+
 bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
   if (!m_anyTransmissive) return false;
   double t;

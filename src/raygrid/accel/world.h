@@ -81,6 +81,9 @@ class World {
   // occluded8 walk, then the transmissive test for the rays it found occluded.
   void shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                         TraversalStats* stats = nullptr) const;
+  // The same for up to Grid::kWidePacketSize rays, through one occluded16 walk.
+  void shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
+                         TraversalStats* stats = nullptr) const;
   // Whether a transmissive triangle, sphere or plane is hit with t in (0, tmax).
   [[nodiscard]] bool crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,

@@ -2,6 +2,7 @@
 // computes (its weight), its depth and random stream; rendering is popping rays until empty.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -24,10 +25,16 @@ struct QueuedRay {
   RayKind kind = RayKind::Eye;
   std::uint16_t light = 0;        // shadow rays: the light they go to
   std::int8_t shadowAnswer = -1;  // shadow rays: a ShadowOcclusion found in a packet, -1 not yet
+  // Other rays answered in a packet: their hit's index in the table of the packets' hits
+  // (Renderer), kPacketMiss when they hit nothing; kTraceAlone: traced by itself when popped.
+  std::int32_t packetHit = kTraceAlone;
+  static constexpr std::int32_t kPacketMiss = -1, kTraceAlone = -2;
 };
 
 // FIFO of one worker: rays are processed in the order they are generated. Each worker owns one,
 // so pushing and popping take no lock; the eye rays that feed it are generated lazily per tile.
+// Traced as packets, the queue also keeps a mark: the rays before it have been offered to a
+// packet (answered, or left to be traced alone), those from it on were pushed since.
 class RayQueue {
  public:
   void push(const QueuedRay& r) { m_rays.push_back(r); }
@@ -41,15 +48,21 @@ class RayQueue {
   void clear() {
     m_rays.clear();
     m_head = 0;
+    m_offered = 0;
   }
   std::size_t size() const { return m_rays.size() - m_head; }
   // The queued rays, first to be popped first, to be answered in place (shadow packets).
   QueuedRay* begin() { return m_rays.data() + m_head; }
   QueuedRay* end() { return m_rays.data() + m_rays.size(); }
+  // Packets: the rays not yet offered to one, and whether the next to be popped has been.
+  QueuedRay* unoffered() { return m_rays.data() + std::max(m_head, m_offered); }
+  void markOffered() { m_offered = m_rays.size(); }
+  bool headOffered() const { return m_head < m_offered; }
 
  private:
   std::vector<QueuedRay> m_rays;
   std::size_t m_head = 0;
+  std::size_t m_offered = 0;  // rays [0, m_offered) of m_rays have been offered to a packet
 };
 
 }  // namespace raygrid

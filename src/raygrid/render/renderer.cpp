@@ -39,6 +39,96 @@ bool usesPreviews(const RenderSettings& s) { return s.previewPasses; }
 // The preview rays' own streams, apart from every sample's (sample indices stay far below).
 constexpr std::uint32_t kPreviewSample = 0xFFFFFF00u;
 
+// A block's ray trees, level by level: every ray its queues hold that no packet has been offered
+// yet goes into one of up to 16, shadow rays per light, the others on their own, both per
+// direction octant (a packet walk takes one octant; mixed ones go ray by ray): shadow rays to
+// Shader::answerShadows, the others to World::intersect16. Fewer than kMinSecondaryPacket other
+// rays of an octant are left to be traced alone (docs/performance.md, "Real time").
+class BlockPackets {
+ public:
+  static constexpr int kMinSecondaryPacket = 3;
+
+  BlockPackets(const World& world, const Shader& shader)
+      : m_world(world), m_shader(shader), m_shadows(world.lights().size() * kOctants) {}
+
+  // Offers every ray of queues [0, count) not yet offered to a packet and answers the packets.
+  void offer(RayQueue* queues, int count, RenderStats& stats) {
+    for (int k = 0; k < count; ++k) {
+      for (QueuedRay* r = queues[k].unoffered(); r != queues[k].end(); ++r) {
+        if (r->kind == RayKind::Shadow) {
+          Packet& p = m_shadows[std::size_t(r->light) * kOctants + octant(r->ray.dir)];
+          p.ray[p.n++] = r;
+          if (p.n == kLanes) answerShadows(p, stats);
+        } else {
+          Packet& p = m_secondary[octant(r->ray.dir)];
+          p.ray[p.n++] = r;
+          if (p.n == kLanes) trace(p, stats);
+        }
+      }
+      queues[k].markOffered();
+    }
+    for (Packet& p : m_shadows)
+      if (p.n > 0) answerShadows(p, stats);
+    for (Packet& p : m_secondary) {
+      if (p.n >= kMinSecondaryPacket) trace(p, stats);
+      for (int i = 0; i < p.n; ++i) p.ray[i]->packetHit = QueuedRay::kTraceAlone;
+      p.n = 0;
+    }
+  }
+
+  // Processes a ray popped off a queue, with its packet's answer if it has one.
+  void process(const QueuedRay& r, RayQueue& q, Color& sum, double cutoff, RenderStats& stats) const {
+    if (r.kind == RayKind::Shadow || r.packetHit == QueuedRay::kTraceAlone)
+      m_shader.process(r, q, sum, cutoff, stats);
+    else
+      m_shader.processTraced(r, r.packetHit >= 0 ? &m_hits[std::size_t(r.packetHit)] : nullptr, q, sum, cutoff, stats);
+  }
+
+  // The block's trees are done: their hits are no longer needed.
+  void clear() { m_hits.clear(); }
+
+ private:
+  static constexpr int kLanes = Grid::kWidePacketSize;
+  static constexpr int kOctants = 8;
+  struct Packet {
+    int n = 0;
+    QueuedRay* ray[kLanes];
+  };
+
+  static std::size_t octant(const Vec3& d) { return std::size_t((d.x < 0) | (d.y < 0) << 1 | (d.z < 0) << 2); }
+
+  void answerShadows(Packet& p, RenderStats& stats) {
+    m_shader.answerShadows(p.ray, p.n, stats);
+    p.n = 0;
+  }
+
+  void trace(Packet& p, RenderStats& stats) {
+    Ray rays[kLanes];
+    double tmax[kLanes];
+    for (int i = 0; i < p.n; ++i) {
+      rays[i] = p.ray[i]->ray;
+      tmax[i] = p.ray[i]->tmax;
+    }
+    Hit hits[kLanes];
+    const unsigned hit = m_world.intersect16(rays, tmax, (1u << p.n) - 1, hits, &stats.traversal);
+    for (int i = 0; i < p.n; ++i) {
+      if (hit >> i & 1) {
+        p.ray[i]->packetHit = std::int32_t(m_hits.size());
+        m_hits.push_back(hits[i]);
+      } else {
+        p.ray[i]->packetHit = QueuedRay::kPacketMiss;
+      }
+    }
+    p.n = 0;
+  }
+
+  const World& m_world;
+  const Shader& m_shader;
+  std::vector<Packet> m_shadows;  // per light and octant
+  Packet m_secondary[kOctants];   // per octant
+  std::vector<Hit> m_hits;        // indexed by QueuedRay::packetHit
+};
+
 }  // namespace
 
 Renderer::Renderer(const World& world, RenderSettings settings)
@@ -364,12 +454,15 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
   };
 
   if (m_settings.packets) {
-    // Sample by sample, 4×4 pixels at a time: their eye rays in one packet, then the shadow
-    // rays of their hits toward each light in packets of 8, then each pixel's tree as without
-    // packets. A pixel's sums are added in the same order, so the image is the same bytes.
+    // Sample by sample, 4×4 pixels at a time: their eye rays in one packet, then their trees
+    // level by level (BlockPackets): each pixel's queue is popped while the ray at its head has
+    // its answer, and when every queue is empty or waits, the rays they hold go as packets. A
+    // pixel's rays are processed in the same order as without packets, so the image is the
+    // same bytes.
     constexpr int kLanes = Grid::kWidePacketSize;
     static_assert(kPacketSide * kPacketSide == kLanes);
     RayQueue queues[kLanes];
+    BlockPackets packets(*m_world, shader);
     for (int s = firstSample; s < endSample; ++s) {
       for (int by = 0; by < h; by += kPacketSide) {
         for (int bx = 0; bx < w; bx += kPacketSide) {
@@ -391,23 +484,20 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
           for (int k = 0; k < lanes; ++k)
             shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
                                  m_settings.minWeight * fw[k], stats);
-          // The queues now hold the hits' shadow rays (then their children): light by light.
-          for (std::size_t light = 0; light < m_world->lights().size(); ++light) {
-            QueuedRay* packet[Grid::kPacketSize];
-            int n = 0;
-            for (int k = 0; k < lanes; ++k)
-              for (QueuedRay& q : queues[k])
-                if (q.kind == RayKind::Shadow && q.light == light) {
-                  packet[n++] = &q;
-                  if (n == Grid::kPacketSize) {
-                    shader.answerShadows(packet, n, stats);
-                    n = 0;
-                  }
-                }
-            if (n > 0) shader.answerShadows(packet, n, stats);
+          for (bool waiting = true; waiting;) {
+            packets.offer(queues, lanes, stats);
+            waiting = false;
+            for (int k = 0; k < lanes; ++k) {
+              RayQueue& q = queues[k];
+              while (q.headOffered()) {
+                if (cancelled()) return false;  // drop the tile
+                packets.process(q.pop(), q, sums[k], m_settings.minWeight * fw[k], stats);
+              }
+              waiting |= !q.empty();
+            }
           }
+          packets.clear();
           for (int k = 0; k < lanes; ++k) {
-            if (!drain(queues[k], sums[k], m_settings.minWeight * fw[k])) return false;
             colour[eyes[k].pixel] += sums[k];
             weight[eyes[k].pixel] += fw[k];
           }

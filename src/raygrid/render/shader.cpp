@@ -87,19 +87,25 @@ void Shader::processTraced(const QueuedRay& r, const Hit* hit, RayQueue& q, Colo
 void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const {
   // Without any-hit shadows a scene with glass walks every shadow ray nearest first: nothing to answer.
   if (m_world.anyTransmissive() && !m_settings.anyHitShadows) return;
-  Ray packet[Grid::kPacketSize];
-  double tmax[Grid::kPacketSize] = {};
-  ShadowOcclusion answer[Grid::kPacketSize] = {};
-  const int n = std::min(count, Grid::kPacketSize);
+  Ray packet[Grid::kWidePacketSize];
+  double tmax[Grid::kWidePacketSize] = {};
+  ShadowOcclusion answer[Grid::kWidePacketSize] = {};
+  const int n = std::min(count, Grid::kWidePacketSize);
   for (int k = 0; k < n; ++k) {
     packet[k] = rays[k]->ray;
     tmax[k] = rays[k]->tmax;
   }
   const unsigned valid = (1u << n) - 1;
+  // Eight rays or fewer take the narrow walk: half a wide packet's lanes would go empty.
+  const bool wide = n > Grid::kPacketSize;
   if (m_world.anyTransmissive()) {
-    m_world.shadowOcclusion8(packet, tmax, valid, answer, &stats.traversal);
+    if (wide)
+      m_world.shadowOcclusion16(packet, tmax, valid, answer, &stats.traversal);
+    else
+      m_world.shadowOcclusion8(packet, tmax, valid, answer, &stats.traversal);
   } else {
-    const unsigned occluded = m_world.occluded8(packet, tmax, valid, &stats.traversal);
+    const unsigned occluded = wide ? m_world.occluded16(packet, tmax, valid, &stats.traversal)
+                                   : m_world.occluded8(packet, tmax, valid, &stats.traversal);
     for (int k = 0; k < n; ++k) answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
   }
   for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(answer[k]);

@@ -19,10 +19,11 @@ class Shader {
   // Processes one ray: adds what it contributes to `pixelSum` and pushes its children onto q.
   // cutoff: rays whose weight (max channel) falls below it are not queued.
   void process(const QueuedRay& r, RayQueue& q, Color& pixelSum, double cutoff, RenderStats& stats) const;
-  // The same for an eye ray already traced (in a packet): hit is its nearest hit or null.
+  // The same for a ray other than a shadow ray already traced (in a packet): hit is its nearest
+  // hit or null.
   void processTraced(const QueuedRay& r, const Hit* hit, RayQueue& q, Color& pixelSum, double cutoff,
                      RenderStats& stats) const;
-  // Answers up to Grid::kPacketSize queued shadow rays in one packet (their shadowAnswer), so
+  // Answers up to Grid::kWidePacketSize queued shadow rays in one packet (their shadowAnswer), so
   // that process() then only adds what reaches the light; the same answers as one by one.
   void answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const;
 
