@@ -47,6 +47,8 @@ std::string defaultScene() { return std::string(RAYGRID_SOURCE_DIR) + "/scenes/d
 // by occluded8/occluded16.
 SceneDesc hallOfMirrors() {
   SceneDesc d;
+  d.ambient = {0.05, 0.05, 0.05};
+  d.background = {0.1, 0.2, 0.3};
   d.materials.push_back(diffuseOnly({0.6, 0.6, 0.5}));
   d.materials.push_back(mirror({0.85, 0.85, 0.9}));
   MaterialDesc glossy = mirror({0.5, 0.4, 0.3});
@@ -63,10 +65,10 @@ SceneDesc hallOfMirrors() {
   l.radius = 0.4;
   d.lights.push_back(l);
   d.lights.push_back(pointLight({-2, 2.5, 3}, {0.3, 0.3, 0.4}));
-  d.ambient = {0.05, 0.05, 0.05};
-  d.background = {0.1, 0.2, 0.3};
   return d;
 }
+
+const CameraDesc kHallCam = lookAt({0.3, 1.4, 5}, {0, 0.6, 0}, 0.6);
 
 }  // namespace
 
@@ -98,19 +100,18 @@ TEST(PacketRender, SceneWithoutGlassIsTheSameBytes) {
 
 TEST(PacketRender, DeepMirrorTreesWithoutGlassAreTheSameBytes) {
   const World w = World::build(hallOfMirrors());
-  const CameraDesc cam = lookAt({0.3, 1.4, 5}, {0, 0.6, 0}, 0.6);
   RenderSettings s = smallFrame(2);
   s.maxDepth = 9;
   s.threads = 1;
-  const Image singles = renderImage(w, cam, s);
+  const Image singles = renderImage(w, kHallCam, s);
   s.packets = true;
-  const Image packets = renderImage(w, cam, s);
+  const Image packets = renderImage(w, kHallCam, s);
   EXPECT_TRUE(sameBytes(singles, packets));
   s.threads = 2;
-  EXPECT_TRUE(sameBytes(packets, renderImage(w, cam, s)));
+  EXPECT_TRUE(sameBytes(packets, renderImage(w, kHallCam, s)));
   // The mirrors matter: without their reflections the picture is another one.
   s.maxDepth = 0;
-  EXPECT_FALSE(sameBytes(packets, renderImage(w, cam, s)));
+  EXPECT_FALSE(sameBytes(packets, renderImage(w, kHallCam, s)));
 }
 
 TEST(PacketRender, DepthIsTheSameBytes) {
@@ -138,14 +139,11 @@ TEST(PacketRender, RestartMidTileLeavesNothingOfTheOldFrame) {
   green.background = {0, 0.1, 0};
   for (auto& l : green.lights) l.diffuse = l.specular = {0, l.diffuse.x, 0};
   const World redWorld = World::build(red), greenWorld = World::build(green);
-  RenderSettings s;
-  s.width = 160;
-  s.height = 120;
-  s.spp = 16;
+  RenderSettings s = smallFrame(16);
   s.maxDepth = 9;
   s.packets = true;
   s.threads = 2;
-  const Camera cam(lookAt({0.3, 1.4, 5}, {0, 0.6, 0}, 0.6), s.width, s.height);
+  const Camera cam(kHallCam, s.width, s.height);
   Renderer r(redWorld, s);
   for (int round = 0; round < 3; ++round) {
     r.start(cam);
@@ -167,5 +165,5 @@ TEST(PacketRender, RestartMidTileLeavesNothingOfTheOldFrame) {
   }
   EXPECT_GT(greenSum, 0.0);
   // And the frame is the one a render without any restart gives.
-  EXPECT_TRUE(sameBytes(image, renderImage(greenWorld, lookAt({0.3, 1.4, 5}, {0, 0.6, 0}, 0.6), s)));
+  EXPECT_TRUE(sameBytes(image, renderImage(greenWorld, kHallCam, s)));
 }

@@ -110,8 +110,8 @@ void addShadingOptions(CLI::App& cmd, RenderSettings& s) {
   s.packets = Grid::frustumPackets();
   cmd.add_option_function<std::string>(
          "--packets", [&s](const std::string& v) { s.packets = v == "auto" ? Grid::frustumPackets() : v == "on"; },
-         fmt::format("on: eye rays of 4x4 pixels traced 16 at a time and their shadow rays 8 at a time; off: one at "
-                     "a time (the same image); auto: on where the frustum kernel runs (AVX-512), here {}",
+         fmt::format("on: the rays of 4x4 pixels traced 16 at a time, level by level of their ray trees; off: one "
+                     "at a time (the same image); auto: on where the frustum kernel runs (AVX-512), here {}",
                      Grid::frustumPackets() ? "on" : "off"))
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->default_str("auto");

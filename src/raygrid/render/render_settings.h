@@ -38,8 +38,8 @@ struct RenderSettings {
   // The viewer's: before the full-resolution passes, coarse ones of one ray per 8×8, then 4×4
   // and 2×2 pixels, each shown enlarged where the film has no sample yet (colour only).
   bool previewPasses = false;
-  // Eye rays of 4×4 neighbouring pixels traced 16 at a time (World::intersect16) and their
-  // shadow rays toward each light 8 at a time (occluded8): the same image as one ray at a time.
+  // The ray trees of 4×4 neighbouring pixels traced level by level in packets of up to 16
+  // (World::intersect16, shadow rays per light): the same image as one ray at a time.
   // The command line's default (`--packets auto`) is on where the frustum kernel runs
   // (Grid::frustumPackets: AVX-512), where packets pay (docs/performance.md, "Real time").
   bool packets = false;
