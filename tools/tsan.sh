@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-tsan
-tests=(renderer_test regression_image_test world_build_test)
+tests=(renderer_test packet_render_test regression_image_test world_build_test)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRAYGRID_TSAN=ON -DRAYGRID_TBB=OFF -DRAYGRID_EMBREE=OFF \
   >/dev/null
 cmake --build "$build" -j"$(nproc)" --target "${tests[@]}"
