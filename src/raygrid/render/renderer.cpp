@@ -40,10 +40,10 @@ bool usesPreviews(const RenderSettings& s) { return s.previewPasses; }
 constexpr std::uint32_t kPreviewSample = 0xFFFFFF00u;
 
 // A block's ray trees, level by level: every ray its queues hold that no packet has been offered
-// yet goes into one of up to 16, shadow rays per light, the others on their own, both per
+// yet goes into one of up to 16, shadow rays per light and the other kinds together, both per
 // direction octant (a packet walk takes one octant; mixed ones go ray by ray): shadow rays to
 // Shader::answerShadows, the others to World::intersect16. Fewer than kMinSecondaryPacket other
-// rays of an octant are left to be traced alone (docs/performance.md, "Real time").
+// rays of an octant are left to be traced alone (1 to 5 measure the same: docs/performance.md).
 class BlockPackets {
  public:
   static constexpr int kMinSecondaryPacket = 3;
