@@ -24,6 +24,16 @@ constexpr std::size_t kBuildGrain = 8192;
 // sphere test costs about a tenth of a grid walk's set-up); more get a grid of their own.
 constexpr std::size_t kDirectTransmissive = 8;
 
+// Whether a round sphere's test cannot hit for t > 0: the origin outside and the ray going away.
+// Then intersectSphere's roots c/q and q/a are both negative (c > 0, b > 0, so q < 0), so it
+// answers false; this says so with two dot products and no division or square root. A shadow ray
+// that has crossed a glass sphere asks once more past its far side, outside and going away.
+bool sphereBehind(const Sphere& s, const Ray& r) {
+  if (s.cone || s.ellipsoid) return false;
+  const Vec3 o = r.origin - s.center;
+  return dot(o, r.dir) > 0 && dot(o, o) - s.radius * s.radius > 0;
+}
+
 // +0 in both coordinates, bit for bit: a triangle whose six are all +0 needs none stored, since
 // interpolating zeros gives +0 exactly as stored ones would.
 bool isPositiveZero(const Vec2& v) {
@@ -331,7 +341,7 @@ std::optional<Hit> World::intersectTransmissive(const Ray& r, double tmax, Trave
         best = Hit{t, {PrimKind::Triangle, m_transmissiveTriangleIndex[i]}, u, v};
       }
     for (std::size_t i = 0; i < m_transmissiveSpheres.size(); ++i)
-      if (intersectSphere(m_transmissiveSpheres[i], r, 0, tmax, t)) {
+      if (!sphereBehind(m_transmissiveSpheres[i], r) && intersectSphere(m_transmissiveSpheres[i], r, 0, tmax, t)) {
         tmax = t;
         best = Hit{t, {PrimKind::Sphere, m_transmissiveSphereIndex[i]}, 0, 0};
       }
