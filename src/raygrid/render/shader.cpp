@@ -229,10 +229,19 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
       onHeap.resize(m_lights.size());
       estimate = onHeap.data();
     }
+    // The views of the first lights, kept for the one picked; left unconstructed, as building 32
+    // of them a hit costs more than looking at the picked light again.
+    union KeptView {
+      KeptView() {}
+      LightView view;
+    };
+    KeptView kept[kOnStack];
+    LightView spare;
     double total = 0;
     int candidates = 0;
     for (std::size_t k = 0; k < m_lights.size(); ++k) {
-      const LightView view = viewLight(m_lights[k], sp.p);
+      LightView& view = k < kOnStack ? kept[k].view : spare;
+      view = viewLight(m_lights[k], sp.p);
       estimate[k] = -1;  // cannot light the point
       if (!view.valid || view.below(n)) continue;
       ++candidates;
@@ -257,7 +266,7 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
         const double p = uniformShare + byEstimate * estimate[k];
         // The last candidate takes what rounding leaves of [0, 1).
         if (u < below + p || --candidates == 0) {
-          sampleShadows(k, viewLight(m_lights[k], sp.p), p);
+          sampleShadows(k, k < kOnStack ? kept[k].view : viewLight(m_lights[k], sp.p), p);
           break;
         }
         below += p;
