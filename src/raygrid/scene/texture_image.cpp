@@ -81,7 +81,8 @@ Color TextureImage::bilinear(double s, double t) const {
   const double x0f = std::floor(fx), y0f = std::floor(fy);
   const double ax = fx - x0f, ay = fy - y0f;
   const int x0 = wrap(int(x0f), width), y0 = wrap(int(y0f), height);
-  const int x1 = wrap(x0 + 1, width), y1 = wrap(y0 + 1, height);
+  // x0 and y0 already lie in [0, n): the next texel wraps only at the last, with no division.
+  const int x1 = x0 + 1 == width ? 0 : x0 + 1, y1 = y0 + 1 == height ? 0 : y0 + 1;
   // The format looked at once for the four texels, not once each.
   const auto w = std::size_t(width);
   const std::size_t i00 = 3 * (std::size_t(y0) * w + std::size_t(x0)),
