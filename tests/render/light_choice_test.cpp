@@ -64,6 +64,25 @@ TEST(LightChoice, ALightThatCannotLightThePointIsNeverPicked) {
   EXPECT_TRUE(sameBytes(renderImage(both, cam, s), renderImage(above, cam, s)));
 }
 
+TEST(LightChoice, TheLightPickedPastTheKeptViewsIsLookedAtAgain) {
+  // The views of the first 32 lights are kept from the estimate; a light after them is looked
+  // at again when picked. Forty lights below the floor and one above, last: the image is the
+  // one that light alone gives, and it is not black.
+  SceneDesc scene;
+  scene.materials.push_back(diffuseOnly({0.8, 0.8, 0.8}));
+  addQuad(scene, {-4, 0, -4}, {4, 0, -4}, {4, 0, 4}, {-4, 0, 4}, 0);
+  for (int i = 0; i < 40; ++i) scene.lights.push_back(pointLight({0.1 * i, -3, 0}, {0.5, 0.5, 0.5}));
+  scene.lights.push_back(pointLight({0, 3, 0}, {0.9, 0.8, 0.7}));
+  const World many = World::build(scene);
+  scene.lights.erase(scene.lights.begin(), scene.lights.end() - 1);
+  const World last = World::build(scene);
+  const CameraDesc cam = lookAt({0, 5, 6}, {0, 0, 0}, 0.5);
+  const RenderSettings s = smallFrame(LightSampling::One, 24, 4);
+  const Image alone = renderImage(last, cam, s);
+  EXPECT_GT(maxComponent(alone.at(12, 12)), 0.1);
+  EXPECT_TRUE(sameBytes(renderImage(many, cam, s), alone));
+}
+
 TEST(LightChoice, SameBytesForAnyThreadCountAndWithPacketsOnOrOff) {
   RenderSettings s = smallFrame(LightSampling::One, 40, 2);
   s.threads = 1;
