@@ -12,6 +12,7 @@ Film::Film(int width, int height)
       m_tileLocks(std::size_t(tilesX()) * tilesY()),
       m_version(m_tileLocks.size(), 0),
       m_dirty(m_tileLocks.size(), 0),
+      m_stale(m_tileLocks.size(), 0),
       m_hasPreview(m_tileLocks.size(), 0),
       m_resolvedVersion(m_tileLocks.size(), ~std::uint64_t(0)) {}
 
@@ -29,13 +30,29 @@ void Film::forTilePixels(int tileIndex, F&& f) const {
 }
 
 void Film::commitTile(int tileIndex, const Color* colourSums, const double* weightSums) {
-  forTilePixels(tileIndex, [&](std::size_t i, int local) {
-    m_colour[i] += colourSums[local];
-    m_weight[i] += weightSums[local];
-  });
-  std::lock_guard lock(m_tileLocks[std::size_t(tileIndex)]);
-  ++m_version[std::size_t(tileIndex)];
-  m_dirty[std::size_t(tileIndex)] = 1;
+  const auto k = std::size_t(tileIndex);
+  const TileRect r = tileRect(tileIndex);
+  std::lock_guard lock(m_tileLocks[k]);
+  for (int y = 0; y < r.h; ++y) {
+    Color* colour = &m_colour[std::size_t(r.y0 + y) * m_width + r.x0];
+    double* weight = &m_weight[std::size_t(r.y0 + y) * m_width + r.x0];
+    const Color* cs = colourSums + y * r.w;
+    const double* ws = weightSums + y * r.w;
+    // Onto a stale tile as onto a zeroed one: 0 + s, not s, so that a -0 sum gives the same +0.
+    if (m_stale[k])
+      for (int x = 0; x < r.w; ++x) {
+        colour[x] = Color{} + cs[x];
+        weight[x] = 0.0 + ws[x];
+      }
+    else
+      for (int x = 0; x < r.w; ++x) {
+        colour[x] += cs[x];
+        weight[x] += ws[x];
+      }
+  }
+  m_stale[k] = 0;
+  ++m_version[k];
+  m_dirty[k] = 1;
 }
 
 void Film::enablePreviews() {
@@ -54,15 +71,9 @@ void Film::commitPreview(int tileIndex, const Color* colours) {
 void Film::clear() {
   for (int t = 0; t < tileCount(); ++t) {
     const auto k = std::size_t(t);
-    {
-      std::lock_guard lock(m_tileLocks[k]);
-      if (!m_dirty[k]) continue;
-    }
-    forTilePixels(t, [&](std::size_t i, int) {
-      m_colour[i] = {};
-      m_weight[i] = 0;
-    });
     std::lock_guard lock(m_tileLocks[k]);
+    if (!m_dirty[k]) continue;
+    m_stale[k] = 1;
     ++m_version[k];
     m_dirty[k] = 0;
     m_hasPreview[k] = 0;
@@ -99,7 +110,7 @@ void Film::resolveChanged(Image& out) const {
 Image Film::weights() const {
   Image img(m_width, m_height);
   for (int t = 0; t < tileCount(); ++t)
-    forTilePixels(t, [&](std::size_t i, int) { img.pixels[i] = Color(m_weight[i]); });
+    forTilePixels(t, [&](std::size_t i, int) { img.pixels[i] = Color(m_stale[std::size_t(t)] ? 0.0 : m_weight[i]); });
   return img;
 }
 

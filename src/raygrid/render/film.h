@@ -27,7 +27,8 @@ class Film {
   // A tile's preview (after enablePreviews): colours shown where the tile has no sample yet (a coarse pass's blocks,
   // already enlarged to the tile's pixels, tile-locally indexed like commitTile's).
   void commitPreview(int tileIndex, const Color* colours);
-  // Zeroes the tiles committed since the last clear (a new film is already zero), previews too.
+  // Empties the tiles committed since the last clear (a new film is already empty), previews too:
+  // they read as zero until their next commit, which stores its sums instead of adding them.
   void clear();
 
   // Σ w·c / Σ w; where Σ w == 0 the tile's preview, black without one.
@@ -58,10 +59,13 @@ class Film {
   // Per tile, under its lock: bumped by every commit and clear; dirty since the last clear.
   std::vector<std::uint64_t> m_version;
   std::vector<std::uint8_t> m_dirty;
+  // Per tile, under its lock: its sums are what was there before the last clear and read as zero.
+  // A clear then writes no pixel, and the next commit writes each pixel without reading it.
+  std::vector<std::uint8_t> m_stale;
   std::vector<std::uint8_t> m_hasPreview;  // per tile, under its lock
   SceneVector<Color> m_preview;            // sized by enablePreviews
   Color pixelValue(std::size_t pixel, std::size_t tile) const {
-    if (m_weight[pixel] > 0) return m_colour[pixel] / m_weight[pixel];
+    if (!m_stale[tile] && m_weight[pixel] > 0) return m_colour[pixel] / m_weight[pixel];
     return m_hasPreview[tile] ? m_preview[pixel] : Color{};
   }
   // The tile versions resolveChanged last wrote, under m_resolveMutex.

@@ -354,10 +354,19 @@ void Renderer::renderPreviewTile(int tileIndex, int block, const Shader& shader,
 }
 
 void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats) {
-  TileSums sums;
-  if (!renderTileSums(m_camera, tileIndex, pass.firstSample, pass.endSample, shader, sums, stats)) return;
-  m_film->commitTile(tileIndex, sums.colour, sums.weight);
-  m_samplesDone += std::uint64_t(sums.width) * sums.height * std::uint64_t(pass.endSample - pass.firstSample);
+  auto render = [&](TileSums& sums) {
+    if (!renderTileSums(m_camera, tileIndex, pass.firstSample, pass.endSample, shader, sums, stats)) return;
+    m_film->commitTile(tileIndex, sums.colour, sums.weight);
+    m_samplesDone += std::uint64_t(sums.width) * sums.height * std::uint64_t(pass.endSample - pass.firstSample);
+  };
+  if (isSingleRayAov(m_settings.aov)) {
+    // A single-ray AOV writes every sum (renderTileSums): one unzeroed set per thread serves.
+    static thread_local TileSums scratch;
+    render(scratch);
+  } else {
+    TileSums sums;  // other tiles add onto zeros
+    render(sums);
+  }
 }
 
 bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample, const Shader& shader,
@@ -376,18 +385,30 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
   if (isSingleRayAov(m_settings.aov)) {
     // One pixel-centre ray each, nothing to sample or shade: no random stream, no queue.
     const Aov aov = m_settings.aov;
+    // Every pixel of the tile is written once: its sums are stored whatever `sums` held (renderTile
+    // leaves them unzeroed here), summed from zero as before, so the same bits.
     auto add = [&](int local, const Color& value) {
+      Color c{};
+      double wt = 0;
       for (int s = 0; s < samples; ++s) {
-        colour[local] += value;
-        weight[local] += 1;
+        c += value;
+        wt += 1;
       }
+      colour[local] = c;
+      weight[local] = wt;
     };
     if (aov == Aov::Depth && m_settings.packets) {
       // 4×4 blocks through the 16-ray kernel (the counts of cells and tests stay ray by ray).
       for (int by = 0; by < h; by += kPacketSide) {
         if (cancelled()) return false;
         for (int bx = 0; bx < w; bx += kPacketSide) {
-          Ray rays[Grid::kWidePacketSize];
+          // The lanes of the block's pixels are written below and only they are read (`valid`),
+          // as with tmax; a plain Ray array would zero all 768 bytes first.
+          union Lanes {
+            Ray rays[Grid::kWidePacketSize];
+            Lanes() {}
+          } lanes;
+          Ray* rays = lanes.rays;
           double tmax[Grid::kWidePacketSize];
           int local[Grid::kWidePacketSize];
           int n = 0;

@@ -482,9 +482,17 @@ void loadLanes(Packet<Visitor>& p, const Ray* rays, unsigned todo) {
 
 // Rays that the single-ray queries turn away at once give no hit; they are left out of `todo`.
 unsigned validRays(const Ray* rays, const double* tmax, unsigned valid) {
+  // One test a ray, not six branches: x·0 is 0 for a finite x and NaN for an infinity or a NaN,
+  // so the sum of the six products is 0 exactly when all six are finite. Lanes not in `valid`
+  // are not read (callers may leave them unset).
   unsigned todo = 0;
-  for (int k = 0; k < kN; ++k)
-    if ((valid >> k & 1) && tmax[k] > 0 && isFinite(rays[k].origin) && isFinite(rays[k].dir)) todo |= 1u << k;
+  for (int k = 0; k < kN; ++k) {
+    if (!(valid >> k & 1)) continue;
+    const Vec3& o = rays[k].origin;
+    const Vec3& d = rays[k].dir;
+    const double zero = (o.x * 0 + o.y * 0) + (o.z * 0 + d.x * 0) + (d.y * 0 + d.z * 0);
+    todo |= unsigned((tmax[k] > 0) & (zero == 0)) << k;
+  }
   return todo;
 }
 
