@@ -58,7 +58,8 @@ struct RenderOptions {
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
 
 // --spp, --seed, --threads, --max-depth, --light-radius, --gloss, --shadow-rays, --glossy-rays,
-// --light-sampling, --packets, --texture-filter, bound to the settings' own fields and defaulting to their initial values.
+// --light-sampling, --packets, --texture-filter, bound to the settings' own fields and
+// defaulting to their initial values.
 void addShadingOptions(CLI::App& cmd, RenderSettings& settings);
 
 // --res, bound to text parsed later by parseResolution (scene_setup.h).

@@ -98,8 +98,8 @@ struct Walk {
   const View& g;
   Packet<N>& p;
   int a, lat[2], sign[3];
-  unsigned leapViaA = 0;  // the top level's last leap: the rays that left through face a
-  int leapRank = 0;       // and the rank of the slice beyond that face
+  unsigned leapViaA = 0;    // the top level's last leap: the rays that left through face a
+  int leapRank = 0;         // and the rank of the slice beyond that face
   unsigned startFirst = 0;  // the rays that start in the top level's first slice
 
   // The references refs[0, count) (triangles first, then spheres, in key order; a repeated
