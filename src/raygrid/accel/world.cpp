@@ -8,6 +8,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include "raygrid/geometry/sphere_lanes.h"
+
 namespace raygrid {
 
 namespace {
@@ -283,13 +285,74 @@ void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, Sh
       }
   }
   blocked |= opaqueQuery(valid & ~blocked);
+  const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, stats);
   for (unsigned m = valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);
-    if (blocked >> k & 1)
-      out[k] = ShadowOcclusion::Opaque;
-    else
-      out[k] = crossesTransmissive(rays[k], tmax[k], stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Clear;
+    out[k] = blocked >> k & 1    ? ShadowOcclusion::Opaque
+             : crossing >> k & 1 ? ShadowOcclusion::Transmissive
+                                 : ShadowOcclusion::Clear;
   }
+}
+
+unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, TraversalStats* stats) const {
+  if (!m_anyTransmissive || todo == 0) return 0;
+  unsigned crossing = 0;
+  if (m_transmissiveGridBuilt) {
+    for (unsigned m = todo; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      if (crossesTransmissive(rays[k], tmax[k], stats)) crossing |= 1u << k;
+    }
+    return crossing;
+  }
+  // The single ray's tests, primitive by primitive across the rays still open; an answer is
+  // "any", so the order changes nothing. Round spheres first go through the lane filter, which
+  // leaves out only rays the exact test misses.
+  double t, u, v;
+  for (unsigned m = m_transmissivePlanes.empty() ? 0 : todo; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (const auto& p : m_transmissivePlanes)
+      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
+        crossing |= 1u << k;
+        break;
+      }
+  }
+  unsigned open = todo & ~crossing;
+  if (stats) stats->primTests += (m_transmissiveTriangles.size() + m_transmissiveSpheres.size()) * std::popcount(open);
+  if (open != 0 && !m_transmissiveSpheres.empty()) {
+    const bool lanes = sphereLanesAvailable();
+    RayLanes packet;
+    if (lanes) {
+      // Every lane the filter reads holds a ray: those outside `open`, a copy of an open one.
+      const int first = std::countr_zero(open), width = open >> 8 ? RayLanes::kWidth : RayLanes::kWidth / 2;
+      for (int k = 0; k < width; ++k) {
+        const Ray& r = rays[open >> k & 1 ? k : first];
+        for (int a = 0; a < 3; ++a) {
+          packet.o[a][k] = r.origin[a];
+          packet.d[a][k] = r.dir[a];
+        }
+      }
+    }
+    for (const Sphere& s : m_transmissiveSpheres) {
+      const bool round = !s.cone && !s.ellipsoid;
+      const unsigned candidates =
+          lanes && round ? roundSphereMayHit(s.center.x, s.center.y, s.center.z, s.radius, packet, open) : open;
+      for (unsigned m = candidates; m; m &= m - 1) {
+        const int k = std::countr_zero(m);
+        if (intersectSphere(s, rays[k], 0, tmax[k], t)) crossing |= 1u << k;
+      }
+      open &= ~crossing;
+      if (open == 0) return crossing;
+    }
+  }
+  for (unsigned m = open; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (const Triangle& tri : m_transmissiveTriangles)
+      if (intersectTriangle(tri, rays[k], 0, tmax[k], t, u, v)) {
+        crossing |= 1u << k;
+        break;
+      }
+  }
+  return crossing;
 }
 
 void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,

@@ -134,6 +134,9 @@ class World {
   void shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out, TraversalStats* stats,
                     OccludedQuery&& opaqueQuery) const;
   bool textured(int material) const;
+  // crossesTransmissive for the rays of `todo` (up to 16) that no opaque surface blocks: the
+  // mask of those that meet a transmissive one.
+  unsigned crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, TraversalStats* stats) const;
 
   template <class T>
   using Bulk = std::vector<T, BulkAllocator<T>>;

@@ -10,6 +10,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 
+#include "raygrid/geometry/sphere_disc_lanes.h"
 #include "raygrid/geometry/triangle_lanes.h"
 #define RAYGRID_FRUSTUM_KERNEL 1
 #endif
@@ -152,9 +153,9 @@ struct Walk {
     }
     for (; i < n; ++i) {
       const std::uint32_t ref = refs[i];
-      for (unsigned m = mask; m; m &= m - 1) {
+      p.tests += std::uint64_t(count(mask));
+      for (unsigned m = roundSphereCandidates(ref & kIndexMask, mask); m; m &= m - 1) {
         const int k = lowest(m);
-        ++p.tests;
         double t;
         if (!g.sphere(g.sphereContext, ref & kIndexMask, k, p.limit[k], t)) continue;
         if constexpr (kAny) {
@@ -169,6 +170,27 @@ struct Walk {
       if (kAny && !mask) return 0;
     }
     return mask;
+  }
+
+  // The rays of mask that sphere `index` may hit: those the lane filter keeps if it is round
+  // (the rest miss it in intersectSphere too), else all of them.
+  unsigned roundSphereCandidates(std::uint32_t index, unsigned mask) const {
+    if (!g.spheres) return mask;
+    const double* s = g.spheres + std::size_t(index) * g.sphereStride;
+    const auto* kind = reinterpret_cast<const unsigned char*>(s + 4);
+    if (kind[0] | kind[1]) return mask;
+    unsigned keep = 0;
+    for (int b = 0; b < Packet<N>::kBlocks; ++b) {
+      const unsigned mb = mask >> (8 * b) & 0xffu;
+      if (!mb) continue;
+      const int k0 = 8 * b;
+      keep |=
+          (unsigned(roundSphereMayHitLanes<Lanes512>(ld(p.o[0] + k0), ld(p.o[1] + k0), ld(p.o[2] + k0), ld(p.d[0] + k0),
+                                                     ld(p.d[1] + k0), ld(p.d[2] + k0), s[0], s[1], s[2], s[3])) &
+           mb)
+          << k0;
+    }
+    return keep;
   }
 
   // Hits (t < limit) of reference `ref` in the lanes `hit` of block k0: NearestVisitor::accept's

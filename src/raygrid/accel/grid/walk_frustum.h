@@ -19,7 +19,7 @@ struct TopCell {
 };
 
 // A sphere reference's test for ray k of the packet, t in (0, limit): intersectSphere, in baseline
-// code (spheres are not tested in lanes).
+// code (spheres are tested in lanes only to leave out rays whose line misses them).
 using SphereTest = bool (*)(const void* context, std::uint32_t index, int k, double limit, double& t);
 
 struct View {
@@ -37,6 +37,11 @@ struct View {
   double frameGrowth[3], boxStep[3];
   SphereTest sphere;
   const void* sphereContext;
+  // The spheres as Sphere lays them out (walk_packet.cpp checks it), `sphereStride` doubles
+  // apart: centre at 0–2, radius at 3, then the bytes `ellipsoid` and `cone`. A round sphere's
+  // rays go through the lane filter of sphere_disc_lanes.h before the test above.
+  const double* spheres;
+  std::size_t sphereStride;
 };
 
 constexpr int kMaxRays = 16;

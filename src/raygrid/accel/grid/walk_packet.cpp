@@ -597,6 +597,12 @@ static_assert(gridref::kSphereBit == 0x80000000u && gridref::kMultiCellBit == 0x
                   gridleaf::kOffsetMask == 0x7fffffffu,
               "the frustum kernel repeats the reference and leaf bits");
 
+static_assert(offsetof(Sphere, center) == 0 && offsetof(Sphere, radius) == 3 * sizeof(double) &&
+                  offsetof(Sphere, ellipsoid) == 4 * sizeof(double) &&
+                  offsetof(Sphere, cone) == 4 * sizeof(double) + 1 && sizeof(Sphere) % sizeof(double) == 0 &&
+                  sizeof(bool) == 1,
+              "the frustum kernel reads a sphere's centre, radius and kind as Sphere lays them out");
+
 struct SphereLanes {
   const Sphere* spheres;
   const Ray* rays;
@@ -637,7 +643,9 @@ bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tma
                         {m_boxFrameGrowth.x, m_boxFrameGrowth.y, m_boxFrameGrowth.z},
                         {m_boxStep.x, m_boxStep.y, m_boxStep.z},
                         sphereLane,
-                        &spheres};
+                        &spheres,
+                        m_spheres.empty() ? nullptr : &m_spheres.data()->center.x,
+                        sizeof(Sphere) / sizeof(double)};
   frustum::Rays lanes;
   lanes.todo = todo;
   const int first = std::countr_zero(todo);
