@@ -234,7 +234,8 @@ def build_table(runs, md, date):
     lines = [
         f"Builds against Embree (`tools/spd-bench.sh`, {date}): raygrid's grid build (`World::rebuildGrid`) against "
         "Embree's `rtcCommitScene`, both on every core, best of the bench's runs for each, Embree under the faster "
-        "ISA by a trial; memory: `World::geometryBytes()` + the grid's `memoryBytes()` against the peak of Embree's "
+        "ISA by a trial; memory: `World::geometryBytes()` + the grid's `memoryBytes()` + `World::shadowGridsBytes()` "
+        "(the shadow rays' grids where something transmits) against the peak of Embree's "
         "memory monitor (its BVH and its copies of the geometry), under the ISA that held least. Targets: build "
         "ratio ≤ 1.5, memory ratio ≤ 1.",
         "",

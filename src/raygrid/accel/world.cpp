@@ -597,6 +597,16 @@ std::size_t World::opaqueGridBytes() const {
          m_opaqueSpheres.capacity() * sizeof(Sphere);
 }
 
+std::size_t World::shadowGridsBytes() const {
+  std::size_t bytes = opaqueGridBytes() + m_transmissiveTriangles.capacity() * sizeof(Triangle) +
+                      m_transmissiveSpheres.capacity() * sizeof(Sphere) +
+                      (m_transmissiveTriangleIndex.capacity() + m_transmissiveSphereIndex.capacity() +
+                       m_transmissivePlaneIndex.capacity()) *
+                          sizeof(std::uint32_t);
+  if (m_transmissiveGridBuilt) bytes += m_transmissiveGrid.memoryBytes();
+  return bytes;
+}
+
 std::size_t World::geometryBytes() const {
   return m_triangles.size() * (sizeof(Triangle) + sizeof(TriangleShading)) +
          m_triangleNormals.size() * sizeof(m_triangleNormals[0]) + m_triangleUvs.size() * sizeof(m_triangleUvs[0]) +

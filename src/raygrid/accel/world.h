@@ -114,6 +114,9 @@ class World {
   // transmit, else grid() itself. opaqueGridBytes: what it and its copies of the primitives add.
   const Grid& opaqueGrid() const { return m_opaqueIsWhole ? m_grid : m_opaqueGrid; }
   std::size_t opaqueGridBytes() const;
+  // Everything shadow rays keep beside grid() where something transmits: opaqueGridBytes() and
+  // the transmissive primitives' copies, indices and grid. 0 when nothing transmits.
+  std::size_t shadowGridsBytes() const;
   std::span<const Triangle> triangles() const { return m_triangles; }
   std::span<const Sphere> spheres() const { return m_spheres; }
   std::span<const Plane> planes() const { return m_planes; }

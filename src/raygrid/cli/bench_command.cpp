@@ -229,8 +229,8 @@ void printReport(const BenchReport& r) {
         "ratio {:.2f}\n",
         b.raygridSeconds, b.embreeSeconds, b.embreeConfig, r.nproc, b.runs, ratio(b.raygridSeconds, b.embreeSeconds));
     fmt::print(
-        "memory ratio: raygrid {:.2f} MiB (World::geometryBytes + grid memoryBytes), embree {:.2f} MiB (memory "
-        "monitor's peak, {}): ratio {:.2f}\n",
+        "memory ratio: raygrid {:.2f} MiB (World::geometryBytes, grid memoryBytes, shadowGridsBytes), "
+        "embree {:.2f} MiB (memory monitor's peak, {}): ratio {:.2f}\n",
         mib(b.raygridBytes), mib(b.embreePeakBytes), b.memoryConfig,
         ratio(double(b.raygridBytes), double(b.embreePeakBytes)));
     fmt::print(
@@ -407,7 +407,7 @@ int runBench(const BenchOptions& opt) {
   report.worldSeconds = loaded.buildSeconds;
   report.gridSeconds = world.grid().buildSeconds();
   report.gridRes = world.grid().resolution().str();
-  report.raygridBytes = world.geometryBytes() + world.grid().memoryBytes();
+  report.raygridBytes = world.geometryBytes() + world.grid().memoryBytes() + world.shadowGridsBytes();
   report.gridBytes = world.grid().memoryBytes();
   const GridStats occupancy = world.grid().occupancy();
   report.simd = occupancy.leafBlocks
@@ -479,7 +479,7 @@ int runBench(const BenchOptions& opt) {
     b.runs = timed.runs;
     b.embreeConfig = configs[timed.chosen].label();
     b.embreeTrials = trialsText(configs, timed.trials);
-    b.raygridBytes = world.geometryBytes() + world.grid().memoryBytes();
+    b.raygridBytes = world.geometryBytes() + world.grid().memoryBytes() + world.shadowGridsBytes();
     // Embree's memory at its smallest: the ISA whose build held the least at its peak.
     const EmbreeScene* least = *std::min_element(embrees.begin(), embrees.end(),
                                                  [](auto* x, auto* y) { return peakBytesOf(x) < peakBytesOf(y); });

@@ -32,8 +32,8 @@ void printStats(std::FILE* out, const SceneDesc& desc, const World& world, const
              world.grid().resolution().str(), world.grid().cellCount(),
              rays > 0 ? double(s.traversal.cellsVisited) / rays : 0.0,
              rays > 0 ? double(s.traversal.primTests) / rays : 0.0);
-  fmt::print(out, "stats: memory geometry {}, grid {}, film {}\n", mib(world.geometryBytes()),
-             mib(world.grid().memoryBytes()),
+  fmt::print(out, "stats: memory geometry {}, grid {}, shadow grids {}, film {}\n", mib(world.geometryBytes()),
+             mib(world.grid().memoryBytes()), mib(world.shadowGridsBytes()),
              mib(std::size_t(rs.width) * rs.height * (sizeof(Color) + sizeof(double))));
 }
 
