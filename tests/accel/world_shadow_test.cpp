@@ -259,10 +259,21 @@ TEST(WorldShadow, OpaqueGridOnlyWhereSomethingTransmits) {
   EXPECT_GT(glass.opaqueGridBytes(), 0u);
   EXPECT_NE(&glass.opaqueGrid(), &glass.grid());
   EXPECT_EQ(glass.opaqueGrid().occupancy().totalRefs > 0, true);
+  // Everything the shadow rays keep: the opaque grid and the three glass spheres' copies.
+  EXPECT_GE(glass.shadowGridsBytes(), glass.opaqueGridBytes() + 3 * sizeof(Sphere));
   for (auto& sp : s.spheres) sp.material = kOpaque;
   const World opaque = World::build(s);
   EXPECT_EQ(opaque.opaqueGridBytes(), 0u);
+  EXPECT_EQ(opaque.shadowGridsBytes(), 0u);
   EXPECT_EQ(&opaque.opaqueGrid(), &opaque.grid());
+}
+
+// Past eight glass primitives the transmissive ones get a grid of their own, counted too (it
+// holds some 13 KiB here: without it the sum falls below the bound).
+TEST(WorldShadow, ShadowGridsBytesCountTheTransmissiveGrid) {
+  const World w = World::build(manyGlass());
+  const std::size_t copies = 40 * sizeof(Sphere) + 30 * sizeof(Triangle) + 70 * sizeof(std::uint32_t);
+  EXPECT_GT(w.shadowGridsBytes(), w.opaqueGridBytes() + copies + 1024);
 }
 
 // An opaque surface closer to a glass one than the offset a ray starts past it: the walk from
