@@ -5,7 +5,8 @@
 //                       [--shadows anyhit|nearest] [--packets auto|on|off] [--light-sampling all|one]
 //                       [--previews] [--save FILE]
 // --previews: instead of whole frames, the time from a restart (a move of the camera) to the
-// first coarse picture (RenderProgress::firstPictureMs), as in the viewer, best and median.
+// first coarse picture (RenderProgress::firstPictureMs), as in the viewer, best and median, and
+// to the end of the first full-resolution pass behind the coarse ones.
 // --save: the last frame's image to FILE (.pfm keeps the film's values to float), to compare two
 // builds pixel by pixel (bench/image_diff.py).
 #include <algorithm>
@@ -102,18 +103,26 @@ int main(int argc, char** argv) {
   if (previews) {
     s.previewPasses = true;
     Renderer renderer(world, s);
-    std::vector<double> ms;
+    std::vector<double> ms, full;
     for (int r = 0; r < std::max(repeats, 5); ++r) {
       CameraDesc moved = cam;
       moved.eye = cam.eye + Vec3(0.01 * r, 0, 0);  // a small move, as a drag makes
+      const auto t0 = std::chrono::steady_clock::now();
       renderer.restart(Camera(moved, s.width, s.height), s);
       while (renderer.progress().firstPictureMs < 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
       ms.push_back(renderer.progress().firstPictureMs);
+      // Then the first whole pass at full resolution (one sample a pixel) behind the coarse ones.
+      while (renderer.progress().passesDone < 1 && !renderer.progress().finished)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      full.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     renderer.stop();
     std::sort(ms.begin(), ms.end());
+    std::sort(full.begin(), full.end());
     fmt::print("first coarse picture after a restart: best {:.2f} ms, median {:.2f} ms over {} restarts\n", ms.front(),
                ms[ms.size() / 2], ms.size());
+    fmt::print("first full-resolution pass after a restart (coarse passes first): best {:.2f} ms, median {:.2f} ms\n",
+               full.front(), full[full.size() / 2]);
     return 0;
   }
 

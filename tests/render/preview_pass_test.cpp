@@ -61,6 +61,58 @@ TEST(PreviewPasses, TheFinishedImageIsTheSameBytesWithOrWithoutThem) {
   EXPECT_TRUE(sameBytes(previewed.image, renderDefault(true, 2).image));
 }
 
+// The coarse passes of shaded colour are the first pass's own samples of a lattice of pixels:
+// they add no eye ray, every pixel gets each sample once (the films' weights are the same bytes),
+// and after the first coarse pass exactly the pixels of the coarsest lattice have a sample.
+TEST(PreviewPasses, CoarsePassesAreTheFirstPassesSamples) {
+  SceneDesc desc = loadScene(defaultScenePath());
+  addDefaultLight(desc);
+  const World world = World::build(desc);
+  const Camera camera(sceneCamera(desc, world.bounds(), 70.0 / 45.0), 70, 45);
+  RenderSettings s;
+  s.width = 70;
+  s.height = 45;
+  s.spp = 2;
+  s.threads = 2;
+  Renderer plain(world, s);
+  plain.render(camera);
+  s.previewPasses = true;
+  Renderer previewed(world, s);
+  previewed.render(camera);
+  EXPECT_EQ(previewed.stats().rays[int(RayKind::Eye)], plain.stats().rays[int(RayKind::Eye)]);
+  EXPECT_EQ(previewed.stats().totalRays(), plain.stats().totalRays());
+  EXPECT_TRUE(sameBytes(previewed.film().weights(), plain.film().weights()));
+  EXPECT_TRUE(sameBytes(previewed.snapshot(), plain.snapshot()));
+  EXPECT_EQ(previewed.progress().samplesDone, previewed.progress().samplesTotal);
+
+  // Held after the first coarse pass: its lattice has every sample, the next one's lattice may
+  // have some (its pass may have begun), no other pixel has any (tiles start on the lattices).
+  s.threads = 1;
+  s.width = 640;  // long enough to be paused in
+  s.height = 480;
+  Renderer held(world, s);
+  held.start(Camera(sceneCamera(desc, world.bounds(), 640.0 / 480.0), 640, 480));
+  while (held.progress().previewsDone < 1 && !held.progress().finished) std::this_thread::yield();
+  held.pause();
+  const RenderProgress p = held.progress();
+  const Image w = held.film().weights();
+  held.resume();
+  held.stop();
+  ASSERT_EQ(p.passesDone, 0);
+  std::uint64_t onLattice = 0;
+  for (int y = 0; y < w.height; ++y)
+    for (int x = 0; x < w.width; ++x) {
+      const bool sampled = w.at(x, y).x > 0;
+      if (x % 8 == 0 && y % 8 == 0) {
+        ++onLattice;
+        ASSERT_TRUE(sampled) << x << "," << y;
+      } else if (x % 4 != 0 || y % 4 != 0) {
+        ASSERT_FALSE(sampled) << x << "," << y;
+      }
+    }
+  EXPECT_GE(p.samplesDone, onLattice);
+}
+
 TEST(PreviewPasses, AMapsCoarsePicturesShowTheMap) {
   SceneDesc desc = loadScene(defaultScenePath());
   addDefaultLight(desc);

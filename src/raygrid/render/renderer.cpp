@@ -35,6 +35,9 @@ static_assert(Film::kTileSize % 8 == 0);
 
 // Every output gets the coarse passes: the colour shaded, a single-ray AOV its own values.
 bool usesPreviews(const RenderSettings& s) { return s.previewPasses; }
+// Shaded colour's coarse passes are the first full pass's samples of a lattice of pixels, so that
+// they cost the full pass nothing; a single-ray AOV's are rays of their own (as cheap as they are).
+bool latticePreviews(const RenderSettings& s) { return usesPreviews(s) && !isSingleRayAov(s.aov); }
 
 // The preview rays' own streams, apart from every sample's (sample indices stay far below).
 constexpr std::uint32_t kPreviewSample = 0xFFFFFF00u;
@@ -156,6 +159,7 @@ void Renderer::prepareFrame(const Camera& camera) {
   else
     m_film->clear();
   if (usesPreviews(m_settings)) m_film->enablePreviews();
+  if (latticePreviews(m_settings)) m_latticeColour.resize(std::size_t(m_settings.width) * m_settings.height);
   m_cancel = false;
   m_paused = false;
   resetProgress();
@@ -288,14 +292,21 @@ void Renderer::runPasses() {
   if (usesPreviews(m_settings))
     for (const int block : kPreviewBlocks) {
       if (cancelled()) break;
-      onEveryTile([&](int t, RenderStats& stats) { renderPreviewTile(t, block, shader, stats); });
+      onEveryTile([&](int t, RenderStats& stats) {
+        if (latticePreviews(m_settings))
+          renderLatticePreviewTile(t, block, shader, stats);
+        else
+          renderPreviewTile(t, block, shader, stats);
+      });
       if (cancelled()) break;
       ++m_previewsDone;
       notePicture();
     }
   for (std::size_t p = 0; p + 1 < bounds.size() && !cancelled(); ++p) {
     const Pass pass{bounds[p], bounds[p + 1]};
-    onEveryTile([&](int t, RenderStats& stats) { renderTile(t, pass, shader, stats); });
+    // After the coarse passes, the first pass renders the pixels they left: off the step-2 lattice.
+    const PixelSubset subset = p == 0 && latticePreviews(m_settings) ? PixelSubset{1, true} : PixelSubset{};
+    onEveryTile([&](int t, RenderStats& stats) { renderTile(t, pass, shader, stats, subset); });
     if (cancelled()) break;
     ++m_passesDone;
     notePicture();
@@ -353,11 +364,15 @@ void Renderer::renderPreviewTile(int tileIndex, int block, const Shader& shader,
   m_film->commitPreview(tileIndex, colour);
 }
 
-void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats) {
+void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats,
+                          PixelSubset subset) {
   auto render = [&](TileSums& sums) {
-    if (!renderTileSums(m_camera, tileIndex, pass.firstSample, pass.endSample, shader, sums, stats)) return;
+    if (!renderTileSums(m_camera, tileIndex, pass.firstSample, pass.endSample, shader, sums, stats, subset)) return;
     m_film->commitTile(tileIndex, sums.colour, sums.weight);
-    m_samplesDone += std::uint64_t(sums.width) * sums.height * std::uint64_t(pass.endSample - pass.firstSample);
+    std::uint64_t pixels = 0;
+    for (int ly = 0; ly < sums.height; ++ly)
+      for (int lx = 0; lx < sums.width; ++lx) pixels += subset.contains(lx, ly);
+    m_samplesDone += pixels * std::uint64_t(pass.endSample - pass.firstSample);
   };
   if (isSingleRayAov(m_settings.aov)) {
     // A single-ray AOV writes every sum (renderTileSums): one unzeroed set per thread serves.
@@ -369,8 +384,44 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
   }
 }
 
+void Renderer::renderLatticePreviewTile(int tileIndex, int block, const Shader& shader, RenderStats& stats) {
+  // The lattice's pixels of a coarser pass were rendered already: only the new ones here.
+  const PixelSubset subset{block, block != kPreviewBlocks[0]};
+  TileSums sums;
+  if (!renderTileSums(m_camera, tileIndex, 0, 1, shader, sums, stats, subset)) return;
+  m_film->commitTile(tileIndex, sums.colour, sums.weight);
+  const Film& film = *m_film;
+  const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
+  const int y0 = (tileIndex / film.tilesX()) * Film::kTileSize;
+  const int w = sums.width, h = sums.height;
+  std::uint64_t pixels = 0;
+  for (int ly = 0; ly < h; ++ly)
+    for (int lx = 0; lx < w; ++lx)
+      if (subset.contains(lx, ly)) {
+        const int local = ly * w + lx;
+        m_latticeColour[std::size_t(y0 + ly) * std::size_t(film.width()) + std::size_t(x0 + lx)] =
+            sums.colour[local] / sums.weight[local];
+        ++pixels;
+      }
+  m_samplesDone += pixels;
+  // Every pixel shows its nearest lattice pixel in the tile (the tile holds the lattice's first
+  // row and column: the tile size is a multiple of the block).
+  static_assert(Film::kTileSize % kPreviewBlocks[0] == 0);
+  const int lastX = (w - 1) / block * block, lastY = (h - 1) / block * block;
+  Color colour[Film::kTileSize * Film::kTileSize];
+  for (int ly = 0; ly < h; ++ly) {
+    const int ny = std::min(lastY, (ly + block / 2) / block * block);
+    for (int lx = 0; lx < w; ++lx) {
+      const int nx = std::min(lastX, (lx + block / 2) / block * block);
+      colour[ly * w + lx] = m_latticeColour[std::size_t(y0 + ny) * std::size_t(film.width()) + std::size_t(x0 + nx)];
+    }
+  }
+  if (cancelled()) return;
+  m_film->commitPreview(tileIndex, colour);
+}
+
 bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample, const Shader& shader,
-                              TileSums& sums, RenderStats& stats) const {
+                              TileSums& sums, RenderStats& stats, PixelSubset subset) const {
   const Film& film = *m_film;
   const int x0 = (tileIndex % film.tilesX()) * Film::kTileSize;
   const int y0 = (tileIndex / film.tilesX()) * Film::kTileSize;
@@ -484,21 +535,25 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
     static_assert(kPacketSide * kPacketSide == kLanes);
     RayQueue queues[kLanes];
     BlockPackets packets(*m_world, shader);
+    // Blocks of 4×4 of the subset's lattice (its pixels `step` apart), each pixel of the subset.
+    const int step = subset.step, side = kPacketSide * step;
     for (int s = firstSample; s < endSample; ++s) {
-      for (int by = 0; by < h; by += kPacketSide) {
-        for (int bx = 0; bx < w; bx += kPacketSide) {
+      for (int by = 0; by < h; by += side) {
+        for (int bx = 0; bx < w; bx += side) {
           if (cancelled()) return false;
           QueuedRay eyes[kLanes];
           Ray rays[kLanes];
           double fw[kLanes], tmax[kLanes];
           int lanes = 0;
-          for (int ly = by; ly < std::min(h, by + kPacketSide); ++ly)
-            for (int lx = bx; lx < std::min(w, bx + kPacketSide); ++lx) {
+          for (int ly = by; ly < std::min(h, by + side); ly += step)
+            for (int lx = bx; lx < std::min(w, bx + side); lx += step) {
+              if (!subset.contains(lx, ly)) continue;
               eyes[lanes] = eyeRay(lx, ly, s, fw[lanes]);
               rays[lanes] = eyes[lanes].ray;
               tmax[lanes] = kInfinity;
               ++lanes;
             }
+          if (lanes == 0) continue;
           Hit hits[kLanes];
           const unsigned hit = m_world->intersect16(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
           Color sums[kLanes];
@@ -529,6 +584,7 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
     RayQueue queue;
     for (int ly = 0; ly < h; ++ly) {
       for (int lx = 0; lx < w; ++lx) {
+        if (!subset.contains(lx, ly)) continue;
         const int local = ly * w + lx;
         for (int s = firstSample; s < endSample; ++s) {
           if (cancelled()) return false;  // drop the tile: its partial sums never reach the film

@@ -35,6 +35,19 @@ struct RenderProgress {
   std::uint64_t generation = 0;  // increments on every restart
 };
 
+// Which of a tile's pixels Renderer::renderTileSums renders (tile-local coordinates): those on the lattice of every
+// `step`-th row and column, less, with `skipCoarser`, those on the lattice of twice the step. The coarse passes render
+// sample 0 of the pixels of step 8, then 4 and 2 without the coarser ones, and the first full pass the rest (step 1
+// without step 2): each pixel still gets each sample once.
+struct PixelSubset {
+  int step = 1;
+  bool skipCoarser = false;
+  bool contains(int lx, int ly) const {
+    const bool on = lx % step == 0 && ly % step == 0;
+    return on && !(skipCoarser && lx % (2 * step) == 0 && ly % (2 * step) == 0);
+  }
+};
+
 class Renderer {
  public:
   // The world must outlive the renderer and must not change while a render runs
@@ -85,8 +98,9 @@ class Renderer {
     Color colour[Film::kTileSize * Film::kTileSize] = {};
     double weight[Film::kTileSize * Film::kTileSize] = {};
   };
+  // `subset` only for shaded colour (a single-ray AOV renders every pixel).
   bool renderTileSums(const Camera& camera, int tileIndex, int firstSample, int endSample, const Shader& shader,
-                      TileSums& sums, RenderStats& stats) const;
+                      TileSums& sums, RenderStats& stats, PixelSubset subset = {}) const;
   // The first sample of every pass and, last, spp: {0, 1, 2, 4, 8, …, spp}.
   static std::vector<int> passBoundaries(int spp);
   // The samples a pixel gets: spp for colour, one for the single-ray AOVs (depth, counts, normal…).
@@ -99,10 +113,15 @@ class Renderer {
   void runPasses();
   // Renders samples [pass.firstSample, pass.endSample) of every pixel of one tile and commits
   // them to the film unless the render was cancelled meanwhile.
-  void renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats);
-  // One ray through the centre of every block×block square of one tile, its colour given to
-  // the whole square, committed as the tile's preview unless cancelled.
+  // Only the pixels of `subset` (shaded colour only).
+  void renderTile(int tileIndex, const Pass& pass, const Shader& shader, RenderStats& stats, PixelSubset subset = {});
+  // A coarse pass of a single-ray AOV: one ray through the centre of every block×block square of
+  // one tile, its value given to the whole square, committed as the tile's preview unless cancelled.
   void renderPreviewTile(int tileIndex, int block, const Shader& shader, RenderStats& stats);
+  // A coarse pass of shaded colour: sample 0 of the tile's pixels on the lattice of step `block`
+  // (less the coarser lattice's, done before), committed to the film as the first full pass would
+  // commit them, and every pixel shown the colour of the nearest of the lattice's pixels.
+  void renderLatticePreviewTile(int tileIndex, int block, const Shader& shader, RenderStats& stats);
   void notePicture();  // a pass (coarse or full) is complete: the picture is whole
   void launch();
   // With the workers joined: sizes the film to the settings and clears it, resets progress.
@@ -114,6 +133,9 @@ class Renderer {
   RenderSettings m_settings;
   Camera m_camera;
   std::unique_ptr<Film> m_film;
+  // The colour of sample 0 of every pixel the coarse passes rendered (film-sized while they run):
+  // the finer passes' previews read the coarser passes' pixels from it.
+  std::vector<Color> m_latticeColour;
   std::vector<Pass> m_passes;
   void waitWhilePaused();
 
