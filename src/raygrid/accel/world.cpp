@@ -179,6 +179,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   for (const auto& pd : desc.planes) {
     w.m_planes.push_back(Plane{pd.point, normalize(pd.normal)});
     w.m_planeMaterial.push_back(resolveMaterial(pd.material, defaultIndex));
+    w.m_planeFrames.push_back(w.m_planes.back().frame());
   }
   for (const auto& m : w.m_materials) w.m_anyTransmissive |= m.hasTransmission();
   w.m_grid.build(w.m_triangles, w.m_spheres, settings);
@@ -534,7 +535,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       sp.material = sh.material;
       sp.offsetScale = sh.offsetScale;
       // Only a texture lookup reads it (two square roots): left 0 where there is none.
-      if (uvs == SurfaceUv::WhenTextured && !textured(sp.material)) break;
+      if (uvs == SurfaceUv::WhenTexturedUnfiltered || (uvs == SurfaceUv::WhenTextured && !textured(sp.material))) break;
       // The square root of the triangle's area in texture space over its area in world space.
       const Vec2 a{uv[1].x - uv[0].x, uv[1].y - uv[0].y}, b{uv[2].x - uv[0].x, uv[2].y - uv[0].y};
       const double worldArea = length(cross(tri.e1, tri.e2));
@@ -547,7 +548,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       sp.ng = s.normalAt(sp.p);
       sp.ns = sp.ng;
       sp.material = m_sphereMaterial[h.prim.index];
-      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);  // WhenTextured* alike
       sp.offsetScale = m_sphereShading[h.prim.index].offsetScale;
       sp.uvPerUnit = m_sphereShading[h.prim.index].uvPerUnit;
       if (s.cone) {
@@ -576,10 +577,10 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       sp.ng = pl.normal;
       sp.ns = pl.normal;
       sp.material = m_planeMaterial[h.prim.index];
-      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);  // WhenTextured* alike
       sp.uvPerUnit = 1;
       if (sp.hasUv) {
-        const Frame f = pl.frame();
+        const Frame& f = m_planeFrames[h.prim.index];
         const Vec3 rel = sp.p - pl.point;
         sp.uv = {dot(rel, f.s), dot(rel, f.t)};
       }
@@ -611,7 +612,7 @@ std::size_t World::geometryBytes() const {
   return m_triangles.size() * (sizeof(Triangle) + sizeof(TriangleShading)) +
          m_triangleNormals.size() * sizeof(m_triangleNormals[0]) + m_triangleUvs.size() * sizeof(m_triangleUvs[0]) +
          m_spheres.size() * (sizeof(Sphere) + sizeof(int) + sizeof(SphereShading)) +
-         m_planes.size() * (sizeof(Plane) + sizeof(int));
+         m_planes.size() * (sizeof(Plane) + sizeof(int) + sizeof(Frame));
 }
 
 }  // namespace raygrid

@@ -106,7 +106,9 @@ class World {
   // WhenTextured leaves a sphere's, cone's or plane's coordinates out (hasUv false) unless its
   // material has a texture: they cost an atan2 and an asin, and nothing else reads them; likewise
   // a triangle's uvPerUnit (0 then).
-  enum class SurfaceUv : std::uint8_t { Always, WhenTextured };
+  // WhenTexturedUnfiltered: as WhenTextured, and a triangle's uvPerUnit left 0 even where
+  // textured, for lookups that never read it (bilinear: no footprint).
+  enum class SurfaceUv : std::uint8_t { Always, WhenTextured, WhenTexturedUnfiltered };
   SurfacePoint surface(const Ray& r, const Hit& h, SurfaceUv uvs = SurfaceUv::Always) const;
 
   const Grid& grid() const { return m_grid; }
@@ -156,6 +158,7 @@ class World {
   Bulk<SphereShading> m_sphereShading;
   std::vector<Plane> m_planes;
   std::vector<int> m_planeMaterial;
+  std::vector<Frame> m_planeFrames;       // Plane::frame(), found once: a textured plane's coordinates
   std::vector<MaterialDesc> m_materials;  // the scene's, then the default material last
   std::vector<TextureDesc> m_textures;
   std::vector<MipMap> m_mipMaps;

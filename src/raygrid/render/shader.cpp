@@ -39,6 +39,9 @@ Vec3 keepAbove(Vec3 dir, const Vec3& facingNg) {
 
 Shader::Shader(const World& world, const RenderSettings& settings, const PixelFootprint& footprint)
     : m_world(world), m_settings(settings), m_footprint(footprint) {
+  // textureAt reads a footprint only for trilinear lookups with a pixel's angle.
+  const bool footprints = settings.textureFilter == TextureFilter::Trilinear && footprint.radiansPerPixel > 0;
+  m_surfaceUv = footprints ? World::SurfaceUv::WhenTextured : World::SurfaceUv::WhenTexturedUnfiltered;
   m_ambient = world.ambient();
   for (const auto& l : world.lights()) {
     m_ambient += l.ambient;
@@ -146,7 +149,7 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
       pixelSum += w;
       return;
     }
-    const SurfacePoint sp = m_world.surface(ray, *hit, World::SurfaceUv::WhenTextured);
+    const SurfacePoint sp = m_world.surface(ray, *hit, m_surfaceUv);
     const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
     if (!m.hasTransmission()) return;
     w *= m.transmission * textureAt(m, sp);
@@ -159,7 +162,7 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
 void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
                       RenderStats& stats) const {
   (void)stats;
-  const SurfacePoint sp = m_world.surface(r.ray, h, World::SurfaceUv::WhenTextured);
+  const SurfacePoint sp = m_world.surface(r.ray, h, m_surfaceUv);
   const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
   const Vec3 d = r.ray.dir;
   const bool entering = dot(d, sp.ng) < 0;

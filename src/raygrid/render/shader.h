@@ -36,6 +36,7 @@ class Shader {
   const World& m_world;
   RenderSettings m_settings;
   PixelFootprint m_footprint;
+  World::SurfaceUv m_surfaceUv;         // what a hit's surface point needs for the texture lookups
   Color m_ambient;                      // scene ambient plus every light's own ambient term
   std::vector<PreparedLight> m_lights;  // per light, overrides and the soft-shadow switch applied
   std::vector<double> m_gloss;          // per material, likewise
