@@ -18,6 +18,21 @@ double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
 
 int resolveMaterial(int m, int count) { return (m < 0 || m >= count) ? count : m; }
 
+// The rays of `todo` that meet any of the planes on (0, tmax): a packet's plane tests, ray by ray.
+unsigned raysMeetingPlanes(std::span<const Plane> planes, const Ray* rays, const double* tmax, unsigned todo) {
+  unsigned met = 0;
+  double t;
+  for (unsigned m = planes.empty() ? 0 : todo; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (const auto& p : planes)
+      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
+        met |= 1u << k;
+        break;
+      }
+  }
+  return met;
+}
+
 // Primitives per task of the build's parallel loops: large enough that a task's overhead
 // (a microsecond or so) is small against its work, small enough to balance two to 64 threads.
 constexpr std::size_t kBuildGrain = 8192;
@@ -275,16 +290,7 @@ void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, Sh
                          TraversalStats* stats, OccludedQuery&& opaqueQuery) const {
   valid &= (1u << Width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
-  unsigned blocked = 0;
-  double t;
-  for (unsigned m = m_opaquePlanes.empty() ? 0 : valid; m; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    for (const auto& p : m_opaquePlanes)
-      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
-        blocked |= 1u << k;
-        break;
-      }
-  }
+  unsigned blocked = raysMeetingPlanes(m_opaquePlanes, rays, tmax, valid);
   blocked |= opaqueQuery(valid & ~blocked);
   const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, stats);
   for (unsigned m = valid; m; m &= m - 1) {
@@ -309,14 +315,7 @@ unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigne
   // "any", so the order changes nothing. Round spheres first go through the lane filter, which
   // leaves out only rays the exact test misses.
   double t, u, v;
-  for (unsigned m = m_transmissivePlanes.empty() ? 0 : todo; m; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    for (const auto& p : m_transmissivePlanes)
-      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
-        crossing |= 1u << k;
-        break;
-      }
-  }
+  crossing = raysMeetingPlanes(m_transmissivePlanes, rays, tmax, todo);
   unsigned open = todo & ~crossing;
   if (stats) stats->primTests += (m_transmissiveTriangles.size() + m_transmissiveSpheres.size()) * std::popcount(open);
   if (open != 0 && !m_transmissiveSpheres.empty()) {
@@ -450,16 +449,7 @@ unsigned occludedWithPlanes(std::span<const Plane> planes, int width, const Ray*
                             unsigned valid, TraversalStats* stats, GridQuery&& grid) {
   valid &= (1u << width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
-  unsigned byPlane = 0;
-  double t;
-  for (unsigned m = planes.empty() ? 0 : valid; m; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    for (const auto& p : planes)
-      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
-        byPlane |= 1u << k;
-        break;
-      }
-  }
+  const unsigned byPlane = raysMeetingPlanes(planes, rays, tmax, valid);
   return byPlane | grid(valid & ~byPlane);
 }
 
