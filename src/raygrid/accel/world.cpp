@@ -8,7 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
-#include "raygrid/geometry/sphere_lanes.h"
+#include "raygrid/geometry/shape_lanes.h"
 
 namespace raygrid {
 
@@ -18,9 +18,32 @@ double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
 
 int resolveMaterial(int m, int count) { return (m < 0 || m >= count) ? count : m; }
 
-// The rays of `todo` that meet any of the planes on (0, tmax): a packet's plane tests, ray by ray.
-unsigned raysMeetingPlanes(std::span<const Plane> planes, const Ray* rays, const double* tmax, unsigned todo) {
+// A packet's rays (up to 16) in lanes for the lane forms of the plane and sphere tests, or null
+// where they do not run; lanes outside `todo` repeat a ray of it.
+const RayLanes* packLanes(const Ray* rays, const double* tmax, unsigned todo, RayLanes& lanes) {
+  if (todo == 0 || !shapeLanesAvailable()) return nullptr;
+  const int first = std::countr_zero(todo), width = todo >> 8 ? RayLanes::kWidth : RayLanes::kWidth / 2;
+  for (int k = 0; k < width; ++k) {
+    const int j = todo >> k & 1 ? k : first;
+    for (int a = 0; a < 3; ++a) {
+      lanes.o[a][k] = rays[j].origin[a];
+      lanes.d[a][k] = rays[j].dir[a];
+    }
+    lanes.tmax[k] = tmax[j];
+  }
+  return &lanes;
+}
+
+// The rays of `todo` that meet any of the planes on (0, tmax): a packet's plane tests, in lanes
+// where `lanes` holds them (the same answers), else ray by ray.
+unsigned raysMeetingPlanes(std::span<const Plane> planes, const Ray* rays, const double* tmax, unsigned todo,
+                           const RayLanes* lanes) {
   unsigned met = 0;
+  if (lanes) {
+    for (const Plane& p : planes)
+      met |= planeHits(p.point.x, p.point.y, p.point.z, p.normal.x, p.normal.y, p.normal.z, *lanes, todo & ~met);
+    return met;
+  }
   double t;
   for (unsigned m = planes.empty() ? 0 : todo; m; m &= m - 1) {
     const int k = std::countr_zero(m);
@@ -290,9 +313,12 @@ void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, Sh
                          TraversalStats* stats, OccludedQuery&& opaqueQuery) const {
   valid &= (1u << Width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
-  unsigned blocked = raysMeetingPlanes(m_opaquePlanes, rays, tmax, valid);
+  RayLanes storage;
+  const bool inLanes = !m_opaquePlanes.empty() || !m_transmissivePlanes.empty() || !m_transmissiveSpheres.empty();
+  const RayLanes* lanes = inLanes ? packLanes(rays, tmax, valid, storage) : nullptr;
+  unsigned blocked = raysMeetingPlanes(m_opaquePlanes, rays, tmax, valid, lanes);
   blocked |= opaqueQuery(valid & ~blocked);
-  const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, stats);
+  const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, lanes, stats);
   for (unsigned m = valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);
     out[k] = blocked >> k & 1    ? ShadowOcclusion::Opaque
@@ -301,7 +327,8 @@ void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, Sh
   }
 }
 
-unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, TraversalStats* stats) const {
+unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, const RayLanes* lanes,
+                                    TraversalStats* stats) const {
   if (!m_anyTransmissive || todo == 0) return 0;
   unsigned crossing = 0;
   if (m_transmissiveGridBuilt) {
@@ -315,27 +342,14 @@ unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigne
   // "any", so the order changes nothing. Round spheres first go through the lane filter, which
   // leaves out only rays the exact test misses.
   double t, u, v;
-  crossing = raysMeetingPlanes(m_transmissivePlanes, rays, tmax, todo);
+  crossing = raysMeetingPlanes(m_transmissivePlanes, rays, tmax, todo, lanes);
   unsigned open = todo & ~crossing;
   if (stats) stats->primTests += (m_transmissiveTriangles.size() + m_transmissiveSpheres.size()) * std::popcount(open);
   if (open != 0 && !m_transmissiveSpheres.empty()) {
-    const bool lanes = sphereLanesAvailable();
-    RayLanes packet;
-    if (lanes) {
-      // Every lane the filter reads holds a ray: those outside `open`, a copy of an open one.
-      const int first = std::countr_zero(open), width = open >> 8 ? RayLanes::kWidth : RayLanes::kWidth / 2;
-      for (int k = 0; k < width; ++k) {
-        const Ray& r = rays[open >> k & 1 ? k : first];
-        for (int a = 0; a < 3; ++a) {
-          packet.o[a][k] = r.origin[a];
-          packet.d[a][k] = r.dir[a];
-        }
-      }
-    }
     for (const Sphere& s : m_transmissiveSpheres) {
       const bool round = !s.cone && !s.ellipsoid;
       const unsigned candidates =
-          lanes && round ? roundSphereMayHit(s.center.x, s.center.y, s.center.z, s.radius, packet, open) : open;
+          lanes && round ? roundSphereMayHit(s.center.x, s.center.y, s.center.z, s.radius, *lanes, open) : open;
       for (unsigned m = candidates; m; m &= m - 1) {
         const int k = std::countr_zero(m);
         if (intersectSphere(s, rays[k], 0, tmax[k], t)) crossing |= 1u << k;
@@ -449,7 +463,9 @@ unsigned occludedWithPlanes(std::span<const Plane> planes, int width, const Ray*
                             unsigned valid, TraversalStats* stats, GridQuery&& grid) {
   valid &= (1u << width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
-  const unsigned byPlane = raysMeetingPlanes(planes, rays, tmax, valid);
+  RayLanes storage;
+  const unsigned byPlane =
+      raysMeetingPlanes(planes, rays, tmax, valid, planes.empty() ? nullptr : packLanes(rays, tmax, valid, storage));
   return byPlane | grid(valid & ~byPlane);
 }
 

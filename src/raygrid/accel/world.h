@@ -20,6 +20,8 @@
 
 namespace raygrid {
 
+struct RayLanes;
+
 // What shading needs at the nearest hit, derived once from a Hit.
 struct SurfacePoint {
   Vec3 p;   // on the surface (reconstructed, not origin + t·dir)
@@ -141,7 +143,9 @@ class World {
   bool textured(int material) const;
   // crossesTransmissive for the rays of `todo` (up to 16) that no opaque surface blocks: the
   // mask of those that meet a transmissive one.
-  unsigned crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, TraversalStats* stats) const;
+  // `lanes`: the same rays packed for the lane tests (shape_lanes.h), or null to test ray by ray.
+  unsigned crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, const RayLanes* lanes,
+                               TraversalStats* stats) const;
 
   template <class T>
   using Bulk = std::vector<T, BulkAllocator<T>>;

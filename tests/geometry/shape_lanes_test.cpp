@@ -1,14 +1,17 @@
-// The round spheres' lane filter against intersectSphere: a ray it leaves out is one the exact
-// test misses whatever the limits, over many scales, far from the origin, rays grazing the
-// sphere, degenerate and non-finite directions; and it does leave out most plain misses.
+// The lane tests against the scalar ones. The round spheres' filter: a ray it leaves out is one
+// intersectSphere misses whatever the limits, over many scales, far from the origin, rays grazing
+// the sphere, degenerate and non-finite directions, and it leaves out most plain misses. The
+// planes: exactly intersectPlane's answers, rays in the plane, parallel to it, from on it, limits
+// just before and past the hit and infinite ones included.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "raygrid/geometry/plane.h"
+#include "raygrid/geometry/shape_lanes.h"
 #include "raygrid/geometry/sphere.h"
-#include "raygrid/geometry/sphere_lanes.h"
 
 namespace raygrid {
 namespace {
@@ -35,6 +38,7 @@ Ray passing(Draw& draw, const Sphere& s, double offset, double back) {
 }
 
 TEST(SphereLanes, RaysLeftOutMissTheExactTest) {
+  if (!shapeLanesAvailable()) GTEST_SKIP() << "no AVX-512 here: the lane tests are never called";
   Draw draw;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   int misses = 0, missesLeftOut = 0;
@@ -79,9 +83,56 @@ TEST(SphereLanes, RaysLeftOutMissTheExactTest) {
     }
   }
   ASSERT_GT(misses, 1000);
-  if (!sphereLanesAvailable()) GTEST_SKIP() << "no AVX-512 here: every ray goes to the exact test";
   // Plain misses (not grazing) are what the filter is for: nearly all of them are left out.
   EXPECT_GT(missesLeftOut, misses * 99 / 100);
+}
+
+TEST(PlaneLanes, SameAnswersAsTheScalarTest) {
+  if (!shapeLanesAvailable()) GTEST_SKIP() << "no AVX-512 here: the lane tests are never called";
+  Draw draw;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  int hits = 0, misses = 0;
+  for (int p = 0; p < 20000; ++p) {
+    const double scale = std::pow(10.0, draw.in(-6, 8));
+    const Plane plane{draw.point(1) * scale + (p % 3 == 0 ? Vec3{4e4, -4e4, 4e4} : Vec3{}), draw.unit()};
+    RayLanes lanes;
+    Ray rays[RayLanes::kWidth];
+    for (int k = 0; k < RayLanes::kWidth; ++k) {
+      const int kind = (p + k) % 8;
+      Vec3 o = plane.point + draw.point(3 * scale);
+      Vec3 d = draw.unit() * draw.in(0.5, 2);
+      if (kind == 0) d = d - plane.normal * dot(d, plane.normal);                // along the plane, or nearly
+      if (kind == 1) o = o - plane.normal * dot(o - plane.point, plane.normal);  // from on it
+      if (kind == 2) d = Vec3{};
+      if (kind == 3) d = (p & 1) ? Vec3{kInf, 0, 1} : Vec3{std::nan(""), 1, 0};
+      rays[k] = Ray{o, d};
+      double t = 0;
+      const bool meets = intersectPlane(plane, Ray{o, d}, -kInf, kInf, t);
+      // Limits around the hit: just before it, at it, just past it, far past it, infinite.
+      const int limit = (p / 8 + k) % 5;
+      lanes.tmax[k] = !meets || limit == 4 ? kInf
+                      : limit == 0         ? std::nextafter(t, -kInf)
+                      : limit == 1         ? t
+                      : limit == 2         ? std::nextafter(t, kInf)
+                                           : std::abs(t) * 10;
+      for (int a = 0; a < 3; ++a) {
+        lanes.o[a][k] = o[a];
+        lanes.d[a][k] = d[a];
+      }
+    }
+    const unsigned todo = p % 4 == 0 ? unsigned(draw.in(0, 65536)) : 0xffffu;
+    const unsigned met = planeHits(plane.point.x, plane.point.y, plane.point.z, plane.normal.x, plane.normal.y,
+                                   plane.normal.z, lanes, todo);
+    for (int k = 0; k < RayLanes::kWidth; ++k) {
+      double t;
+      const bool scalar = (todo >> k & 1) && intersectPlane(plane, rays[k], 0, lanes.tmax[k], t);
+      ASSERT_EQ(bool(met >> k & 1), scalar) << "packet " << p << " lane " << k;
+      hits += scalar;
+      misses += (todo >> k & 1) && !scalar;
+    }
+  }
+  EXPECT_GT(hits, 20000);
+  EXPECT_GT(misses, 20000);
 }
 
 }  // namespace
