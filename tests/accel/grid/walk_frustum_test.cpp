@@ -238,6 +238,69 @@ TEST(GridFrustum, LeapsOntoWallsInCellFacesAnswerAsSingleRays) {
   }
 }
 
+// Leaves of many triangles met by one ray of an occluded packet, which tests them against that
+// ray four at a time: a cluster of small triangles in one top cell (a few crossing into the next
+// cells, through the mailbox) with a sphere among them, unsplit, nested and split everywhere. One
+// ray of each packet aims at a triangle's inside, edge or vertex, just beside a vertex, or at the
+// sphere; the others pass far from the cluster, start past it, or end short of it.
+TEST(GridFrustum, CrowdedLeavesMetByOneRayAnswerAsSingleRays) {
+  GeneratedScene scene;
+  scene.name = "crowded leaves";
+  Draw d(17);
+  const Vec3 centre{6, 6, 6};
+  for (int i = 0; i < 23; ++i) {
+    const Vec3 a = centre + Vec3{d.range(-1.5, 1.5), d.range(-1.5, 1.5), d.range(-1.5, 1.5)};
+    const double size = i % 8 == 0 ? 3.0 : 0.6;
+    scene.triangles.push_back(
+        Triangle::fromVertices(a, a + Vec3{d.range(-1, 1), 1, 0} * size, a + Vec3{0, d.range(-1, 1), 1} * size));
+  }
+  scene.spheres.push_back(Sphere{centre + Vec3{0.5, 0.2, -0.3}, 0.3});
+  scene.triangles.push_back(Triangle::fromVertices(Vec3{0, 0, 0}, Vec3{0.2, 0, 0}, Vec3{0, 0.2, 0}));
+  scene.triangles.push_back(Triangle::fromVertices(Vec3{16, 16, 16}, Vec3{15.8, 16, 16}, Vec3{16, 15.8, 16}));
+  const std::size_t clustered = scene.triangles.size() - 2;
+  for (const double nested : {0.0, kNestedLambda, 8.0}) {
+    GridSettings settings{GridResolution{4, 4, 4}};
+    settings.nestedLambda = nested;
+    if (nested == 8.0) settings.nestThreshold = 0;
+    Grid grid;
+    grid.build(scene.triangles, scene.spheres, settings);
+    for (const int width : {8, 16}) {
+      std::vector<Packet> packets;
+      for (int i = 0; i < 400; ++i) {
+        const Triangle& t = scene.triangles[std::size_t(i) % clustered];
+        const double u = d.uniform(), v = d.uniform() * (1 - u);
+        Vec3 target = t.p0 + t.e1 * u + t.e2 * v;                   // inside
+        if (i % 5 == 1) target = t.p0 + t.e1 * u + t.e2 * (1 - u);  // on the far edge
+        if (i % 5 == 2) target = t.p0 + t.e1;                       // on a vertex
+        if (i % 5 == 3) target = t.p0 - (t.e1 + t.e2) * 1e-9;       // just beside one
+        if (i % 5 == 4) target = scene.spheres[0].center;
+        const Vec3 dir{d.range(1, 2), d.range(0.05, 0.6), d.range(0.05, 0.6)};
+        const int chosen = i % width;
+        Packet p;
+        for (int k = 0; k < width; ++k) {
+          if (k == chosen) {
+            p.rays.push_back(Ray{target - dir * 2, dir});
+            p.tmax.push_back(i % 7 == 0 ? 1.5 : i % 7 == 1 ? 2.0 : 4.0);  // short of it, at it, past it
+          } else if (k % 3 == 0) {
+            p.rays.push_back(Ray{Vec3{1 + 0.1 * k, 13, 1 + 0.3 * k}, dir});  // far from the cluster
+            p.tmax.push_back(kInfinity);
+          } else if (k % 3 == 1) {
+            p.rays.push_back(Ray{centre + Vec3{2.5, 0.1 * k, -0.1 * k}, dir});  // starting past it
+            p.tmax.push_back(kInfinity);
+          } else {
+            p.rays.push_back(Ray{target - dir * 2 + Vec3{0, 0.01 * k, 0}, dir});  // ending short of it
+            p.tmax.push_back(0.5);
+          }
+        }
+        packets.push_back(std::move(p));
+      }
+      const std::string what =
+          scene.name + ", nested λ " + std::to_string(nested) + ", " + std::to_string(width) + " rays";
+      EXPECT_GT(expectAsSingleRays(grid, packets, width, what), 200) << what << ": hardly ever walked together";
+    }
+  }
+}
+
 // The lanes kernel (the one processors without AVX-512 run), chosen at the first packet query of
 // the process; each test runs in a process of its own under ctest.
 TEST(GridFrustum, LanesKernelStillAnswersAsSingleRays) {

@@ -23,6 +23,10 @@ constexpr double kInf = __builtin_inf();
 // gridref's and gridleaf's bits (grid.h; walk_packet.cpp checks them).
 constexpr std::uint32_t kSphereBit = 0x80000000u, kMultiCellBit = 0x40000000u, kIndexMask = 0x3fffffffu;
 constexpr std::uint32_t kBlocked = 0x80000000u, kOffsetMask = 0x7fffffffu;
+// The fewest references of a leaf met by one ray that an any-hit query tests four triangles a
+// test against that ray (oneRay) rather than one a test against the packet's lanes: below it the
+// groups' assembly costs what they save (docs/performance.md, "Levers tried").
+constexpr std::uint32_t kOneRayMinRefs = 8;
 
 using V = __m512d;
 
@@ -46,6 +50,27 @@ struct Lanes512 {
   static __mmask8 ngt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NGT_US); }
   static int movemask(__mmask8 m) { return m; }
   static void store(double* p, V a) { _mm512_store_pd(p, a); }
+};
+
+// The same with four lanes (one ray's triangles): AVX-512 VL's comparisons to masks.
+struct Lanes256 {
+  using W = __m256d;
+  static W add(W a, W b) { return _mm256_add_pd(a, b); }
+  static W sub(W a, W b) { return _mm256_sub_pd(a, b); }
+  static W mul(W a, W b) { return _mm256_mul_pd(a, b); }
+  static W div(W a, W b) { return _mm256_div_pd(a, b); }
+  static W set1(double x) { return _mm256_set1_pd(x); }
+  static W load(const double* p) { return _mm256_load_pd(p); }
+  static W zero() { return _mm256_setzero_pd(); }
+  static W abs(W a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
+  static __mmask8 andMask(__mmask8 a, __mmask8 b) { return __mmask8(a & b); }
+  static __mmask8 neq(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
+  static __mmask8 lt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_LT_OS); }
+  static __mmask8 gt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_GT_OS); }
+  static __mmask8 nlt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_NLT_US); }
+  static __mmask8 ngt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_NGT_US); }
+  static int movemask(__mmask8 m) { return m; }
+  static void store(double* p, W a) { _mm256_store_pd(p, a); }
 };
 
 inline V ld(const double* p) { return _mm512_load_pd(p); }
@@ -108,6 +133,11 @@ struct Walk {
   // not hit).
   unsigned testRefs(const std::uint32_t* refs, std::uint32_t n, unsigned mask) {
     std::uint32_t i = 0, previous = kSphereBit;
+    if (kAny && n >= kOneRayMinRefs && count(mask) == 1) {
+      // i: the first sphere, where the loop below stops at once.
+      i = oneRay(refs, n, lowest(mask));
+      if (p.found & mask) return 0;
+    }
     for (; i < n; ++i) {
       const std::uint32_t ref = refs[i];
       if (ref & kSphereBit) break;
@@ -169,6 +199,54 @@ struct Walk {
       if (kAny && !mask) return 0;
     }
     return mask;
+  }
+
+  // testRefs' triangles for an any-hit query of the one ray k: four triangles a test, the ray in
+  // every lane of a 256-bit register (a register of the packet's lanes against each triangle would
+  // be all but empty: tree 11's thin branches leave one ray in most of their cells), each lane the
+  // scalar test's arithmetic as in testRefs; the mailbox as there. Sets found when one hits;
+  // returns the index of the first sphere, n once hit.
+  std::uint32_t oneRay(const std::uint32_t* refs, std::uint32_t n, int k) {
+    const __m256d ox = _mm256_set1_pd(p.o[0][k]), oy = _mm256_set1_pd(p.o[1][k]), oz = _mm256_set1_pd(p.o[2][k]);
+    const __m256d dx = _mm256_set1_pd(p.d[0][k]), dy = _mm256_set1_pd(p.d[1][k]), dz = _mm256_set1_pd(p.d[2][k]);
+    const __m256d limit = _mm256_set1_pd(p.limit[k]);
+    const unsigned ray = 1u << k;
+    const double* tri[4];
+    int pending = 0;
+    // Whether a triangle of tri[0, pending) hits the ray; a short group repeats its first.
+    const auto test = [&] {
+      for (int j = pending; j < 4; ++j) tri[j] = tri[0];
+      const auto row = [&](int c) { return _mm256_set_pd(tri[3][c], tri[2][c], tri[1][c], tri[0][c]); };
+      p.tests += std::uint64_t(pending);
+      pending = 0;
+      alignas(32) double ht[4], hu[4], hv[4];
+      return intersectTriangleLanes<Lanes256>(row(3), row(4), row(5), row(6), row(7), row(8), row(0), row(1), row(2),
+                                              ox, oy, oz, dx, dy, dz, limit, ht, hu, hv) != 0;
+    };
+    std::uint32_t i = 0, previous = kSphereBit;
+    for (; i < n; ++i) {
+      const std::uint32_t ref = refs[i];
+      if (ref & kSphereBit) break;
+      if (ref == previous) continue;
+      previous = ref;
+      if (ref & kMultiCellBit) {
+        const int slot = int(ref & (Packet<N>::kMailSlots - 1));
+        if (p.mailRef[slot] == ref) {
+          if (p.mailRays[slot] & ray) continue;
+          p.mailRays[slot] |= ray;
+        } else {
+          p.mailRef[slot] = ref;
+          p.mailRays[slot] = ray;
+        }
+      }
+      tri[pending++] = g.triangles + std::size_t(ref & kIndexMask) * 9;
+      if (pending == 4 && test()) {
+        p.found |= ray;
+        return n;
+      }
+    }
+    if (pending && test()) p.found |= ray;
+    return i;
   }
 
   // Hits (t < limit) of reference `ref` in the lanes `hit` of block k0: NearestVisitor::accept's
