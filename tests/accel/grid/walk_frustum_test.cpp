@@ -238,19 +238,20 @@ TEST(GridFrustum, LeapsOntoWallsInCellFacesAnswerAsSingleRays) {
   }
 }
 
-// Leaves of many triangles met by one ray of an occluded packet, which tests them against that
-// ray four at a time: a cluster of small triangles in one top cell (a few crossing into the next
-// cells, through the mailbox) with a sphere among them, unsplit, nested and split everywhere. One
-// ray of each packet aims at a triangle's inside, edge or vertex, just beside a vertex, or at the
-// sphere; the others pass far from the cluster, start past it, or end short of it.
-TEST(GridFrustum, CrowdedLeavesMetByOneRayAnswerAsSingleRays) {
+// Leaves of many triangles met by one to three rays of an occluded packet, which tests them ray by
+// ray, four triangles at a time: a cluster of small triangles in one top cell (a few crossing into
+// the next cells, through the mailbox) with a sphere among them, unsplit, nested and split
+// everywhere. One, two or three rays of each packet aim at a triangle's inside, edge or vertex,
+// just beside a vertex, or at the sphere; the others pass far from the cluster, start past it, or
+// end short of it.
+TEST(GridFrustum, CrowdedLeavesMetByFewRaysAnswerAsSingleRays) {
   GeneratedScene scene;
   scene.name = "crowded leaves";
   Draw d(17);
   const Vec3 centre{6, 6, 6};
   for (int i = 0; i < 23; ++i) {
     const Vec3 a = centre + Vec3{d.range(-1.5, 1.5), d.range(-1.5, 1.5), d.range(-1.5, 1.5)};
-    const double size = i % 8 == 0 ? 3.0 : 0.6;
+    const double size = i % 3 == 0 ? 3.0 : 0.6;
     scene.triangles.push_back(
         Triangle::fromVertices(a, a + Vec3{d.range(-1, 1), 1, 0} * size, a + Vec3{0, d.range(-1, 1), 1} * size));
   }
@@ -267,20 +268,24 @@ TEST(GridFrustum, CrowdedLeavesMetByOneRayAnswerAsSingleRays) {
     for (const int width : {8, 16}) {
       std::vector<Packet> packets;
       for (int i = 0; i < 400; ++i) {
-        const Triangle& t = scene.triangles[std::size_t(i) % clustered];
-        const double u = d.uniform(), v = d.uniform() * (1 - u);
-        Vec3 target = t.p0 + t.e1 * u + t.e2 * v;                   // inside
-        if (i % 5 == 1) target = t.p0 + t.e1 * u + t.e2 * (1 - u);  // on the far edge
-        if (i % 5 == 2) target = t.p0 + t.e1;                       // on a vertex
-        if (i % 5 == 3) target = t.p0 - (t.e1 + t.e2) * 1e-9;       // just beside one
-        if (i % 5 == 4) target = scene.spheres[0].center;
         const Vec3 dir{d.range(1, 2), d.range(0.05, 0.6), d.range(0.05, 0.6)};
-        const int chosen = i % width;
+        // The rays at the cluster: lanes i, i + 5 and i + 9 (mod width), one to three of them.
+        const unsigned chosen =
+            1u << (i % width) | (i % 3 > 0 ? 1u << ((i + 5) % width) : 0u) | (i % 3 > 1 ? 1u << ((i + 9) % width) : 0u);
         Packet p;
         for (int k = 0; k < width; ++k) {
-          if (k == chosen) {
+          if (chosen >> k & 1) {
+            const int j = i + 7 * k;
+            // The same triangle for each of them, each ray its own point on it and its own end.
+            const Triangle& t = scene.triangles[std::size_t(i) % clustered];
+            const double u = d.uniform(), v = d.uniform() * (1 - u);
+            Vec3 target = t.p0 + t.e1 * u + t.e2 * v;                   // inside
+            if (j % 5 == 1) target = t.p0 + t.e1 * u + t.e2 * (1 - u);  // on the far edge
+            if (j % 5 == 2) target = t.p0 + t.e1;                       // on a vertex
+            if (j % 5 == 3) target = t.p0 - (t.e1 + t.e2) * 1e-9;       // just beside one
+            if (j % 5 == 4) target = scene.spheres[0].center;
             p.rays.push_back(Ray{target - dir * 2, dir});
-            p.tmax.push_back(i % 7 == 0 ? 1.5 : i % 7 == 1 ? 2.0 : 4.0);  // short of it, at it, past it
+            p.tmax.push_back(j % 7 == 0 ? 1.5 : j % 7 == 1 ? 2.0 : 4.0);  // short of it, at it, past it
           } else if (k % 3 == 0) {
             p.rays.push_back(Ray{Vec3{1 + 0.1 * k, 13, 1 + 0.3 * k}, dir});  // far from the cluster
             p.tmax.push_back(kInfinity);
@@ -288,7 +293,7 @@ TEST(GridFrustum, CrowdedLeavesMetByOneRayAnswerAsSingleRays) {
             p.rays.push_back(Ray{centre + Vec3{2.5, 0.1 * k, -0.1 * k}, dir});  // starting past it
             p.tmax.push_back(kInfinity);
           } else {
-            p.rays.push_back(Ray{target - dir * 2 + Vec3{0, 0.01 * k, 0}, dir});  // ending short of it
+            p.rays.push_back(Ray{centre - dir * 2 + Vec3{0, 0.01 * k, 0}, dir});  // ending short of it
             p.tmax.push_back(0.5);
           }
         }

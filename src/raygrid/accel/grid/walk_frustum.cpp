@@ -23,10 +23,12 @@ constexpr double kInf = __builtin_inf();
 // gridref's and gridleaf's bits (grid.h; walk_packet.cpp checks them).
 constexpr std::uint32_t kSphereBit = 0x80000000u, kMultiCellBit = 0x40000000u, kIndexMask = 0x3fffffffu;
 constexpr std::uint32_t kBlocked = 0x80000000u, kOffsetMask = 0x7fffffffu;
-// The fewest references of a leaf met by one ray that an any-hit query tests four triangles a
-// test against that ray (oneRay) rather than one a test against the packet's lanes: below it the
-// groups' assembly costs what they save (docs/performance.md, "Levers tried").
-constexpr std::uint32_t kOneRayMinRefs = 8;
+// A leaf of at least kFewRaysMinRefs references met by at most kFewRays rays of an any-hit query
+// goes ray by ray, four triangles a test (fewRays), rather than one triangle a test against the
+// packet's lanes: below that size the groups' assembly costs what it saves (docs/performance.md,
+// "Levers tried").
+constexpr int kFewRays = 3;
+constexpr std::uint32_t kFewRaysMinRefs = 8;
 
 using V = __m512d;
 
@@ -133,10 +135,11 @@ struct Walk {
   // not hit).
   unsigned testRefs(const std::uint32_t* refs, std::uint32_t n, unsigned mask) {
     std::uint32_t i = 0, previous = kSphereBit;
-    if (kAny && n >= kOneRayMinRefs && count(mask) == 1) {
+    if (kAny && n >= kFewRaysMinRefs && count(mask) <= kFewRays) {
       // i: the first sphere, where the loop below stops at once.
-      i = oneRay(refs, n, lowest(mask));
-      if (p.found & mask) return 0;
+      i = fewRays(refs, n, mask);
+      mask &= ~p.found;
+      if (!mask) return 0;
     }
     for (; i < n; ++i) {
       const std::uint32_t ref = refs[i];
@@ -201,27 +204,33 @@ struct Walk {
     return mask;
   }
 
-  // testRefs' triangles for an any-hit query of the one ray k: four triangles a test, the ray in
-  // every lane of a 256-bit register (a register of the packet's lanes against each triangle would
-  // be all but empty: tree 11's thin branches leave one ray in most of their cells), each lane the
-  // scalar test's arithmetic as in testRefs; the mailbox as there. Sets found when one hits;
-  // returns the index of the first sphere, n once hit.
-  std::uint32_t oneRay(const std::uint32_t* refs, std::uint32_t n, int k) {
-    const __m256d ox = _mm256_set1_pd(p.o[0][k]), oy = _mm256_set1_pd(p.o[1][k]), oz = _mm256_set1_pd(p.o[2][k]);
-    const __m256d dx = _mm256_set1_pd(p.d[0][k]), dy = _mm256_set1_pd(p.d[1][k]), dz = _mm256_set1_pd(p.d[2][k]);
-    const __m256d limit = _mm256_set1_pd(p.limit[k]);
-    const unsigned ray = 1u << k;
+  // testRefs' triangles for an any-hit query of the few rays of mask: four triangles a test, a ray
+  // in every lane of a 256-bit register (a register of the packet's lanes against each triangle
+  // would be all but empty: tree 11's thin branches leave one ray in most of their cells), each
+  // lane the scalar test's arithmetic as in testRefs; the mailbox as there (a triangle every ray of
+  // mask has tested is skipped). Sets found for the rays hit; returns the index of the first
+  // sphere, n once every ray is hit.
+  std::uint32_t fewRays(const std::uint32_t* refs, std::uint32_t n, unsigned mask) {
     const double* tri[4];
     int pending = 0;
-    // Whether a triangle of tri[0, pending) hits the ray; a short group repeats its first.
+    // The rays of mask not hit by a triangle of tri[0, pending); a short group repeats its first.
     const auto test = [&] {
       for (int j = pending; j < 4; ++j) tri[j] = tri[0];
       const auto row = [&](int c) { return _mm256_set_pd(tri[3][c], tri[2][c], tri[1][c], tri[0][c]); };
-      p.tests += std::uint64_t(pending);
+      const __m256d p0x = row(0), p0y = row(1), p0z = row(2), e1x = row(3), e1y = row(4), e1z = row(5);
+      const __m256d e2x = row(6), e2y = row(7), e2z = row(8);
+      for (unsigned m = mask; m; m &= m - 1) {
+        const int k = lowest(m);
+        p.tests += std::uint64_t(pending);
+        alignas(32) double ht[4], hu[4], hv[4];
+        if (intersectTriangleLanes<Lanes256>(e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, _mm256_set1_pd(p.o[0][k]),
+                                             _mm256_set1_pd(p.o[1][k]), _mm256_set1_pd(p.o[2][k]),
+                                             _mm256_set1_pd(p.d[0][k]), _mm256_set1_pd(p.d[1][k]),
+                                             _mm256_set1_pd(p.d[2][k]), _mm256_set1_pd(p.limit[k]), ht, hu, hv))
+          p.found |= 1u << k;
+      }
       pending = 0;
-      alignas(32) double ht[4], hu[4], hv[4];
-      return intersectTriangleLanes<Lanes256>(row(3), row(4), row(5), row(6), row(7), row(8), row(0), row(1), row(2),
-                                              ox, oy, oz, dx, dy, dz, limit, ht, hu, hv) != 0;
+      return mask & ~p.found;
     };
     std::uint32_t i = 0, previous = kSphereBit;
     for (; i < n; ++i) {
@@ -232,20 +241,17 @@ struct Walk {
       if (ref & kMultiCellBit) {
         const int slot = int(ref & (Packet<N>::kMailSlots - 1));
         if (p.mailRef[slot] == ref) {
-          if (p.mailRays[slot] & ray) continue;
-          p.mailRays[slot] |= ray;
+          if (!(mask & ~p.mailRays[slot])) continue;
+          p.mailRays[slot] |= mask;
         } else {
           p.mailRef[slot] = ref;
-          p.mailRays[slot] = ray;
+          p.mailRays[slot] = mask;
         }
       }
       tri[pending++] = g.triangles + std::size_t(ref & kIndexMask) * 9;
-      if (pending == 4 && test()) {
-        p.found |= ray;
-        return n;
-      }
+      if (pending == 4 && !(mask = test())) return n;
     }
-    if (pending && test()) p.found |= ray;
+    if (pending) (void)test();
     return i;
   }
 
