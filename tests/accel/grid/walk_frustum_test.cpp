@@ -238,12 +238,11 @@ TEST(GridFrustum, LeapsOntoWallsInCellFacesAnswerAsSingleRays) {
   }
 }
 
-// Leaves of many triangles met by one to three rays of an occluded packet, which tests them ray by
-// ray, four triangles at a time: a cluster of small triangles in one top cell (a few crossing into
-// the next cells, through the mailbox) with a sphere among them, unsplit, nested and split
-// everywhere. One, two or three rays of each packet aim at a triangle's inside, edge or vertex,
-// just beside a vertex, or at the sphere; the others pass far from the cluster, start past it, or
-// end short of it.
+// Leaves of many triangles met by one to three rays of a packet, which tests them ray by ray, four
+// triangles at a time (nearest hits accepted lane by lane, any hit ending a ray): a cluster of small triangles in one
+// top cell (a few crossing into the next cells, through the mailbox) with a sphere among them, unsplit, nested and
+// split everywhere. One, two or three rays of each packet aim at a triangle's inside, edge or vertex, just beside a
+// vertex, or at the sphere; the others pass far from the cluster, start past it, or end short of it.
 TEST(GridFrustum, CrowdedLeavesMetByFewRaysAnswerAsSingleRays) {
   GeneratedScene scene;
   scene.name = "crowded leaves";

@@ -23,10 +23,10 @@ constexpr double kInf = __builtin_inf();
 // gridref's and gridleaf's bits (grid.h; walk_packet.cpp checks them).
 constexpr std::uint32_t kSphereBit = 0x80000000u, kMultiCellBit = 0x40000000u, kIndexMask = 0x3fffffffu;
 constexpr std::uint32_t kBlocked = 0x80000000u, kOffsetMask = 0x7fffffffu;
-// A leaf of at least kFewRaysMinRefs references met by at most kFewRays rays of an any-hit query
-// goes ray by ray, four triangles a test (fewRays), rather than one triangle a test against the
-// packet's lanes: below that size the groups' assembly costs what it saves (docs/performance.md,
-// "Levers tried").
+// A leaf of at least kFewRaysMinRefs references met by at most kFewRays rays of the packet goes ray
+// by ray, four triangles a test (fewRays), rather than one triangle a test against the packet's
+// lanes: below that size the groups' assembly costs what it saves (docs/performance.md, "Levers
+// tried").
 constexpr int kFewRays = 3;
 constexpr std::uint32_t kFewRaysMinRefs = 8;
 
@@ -135,11 +135,13 @@ struct Walk {
   // not hit).
   unsigned testRefs(const std::uint32_t* refs, std::uint32_t n, unsigned mask) {
     std::uint32_t i = 0, previous = kSphereBit;
-    if (kAny && n >= kFewRaysMinRefs && count(mask) <= kFewRays) {
+    if (n >= kFewRaysMinRefs && count(mask) <= kFewRays) {
       // i: the first sphere, where the loop below stops at once.
       i = fewRays(refs, n, mask);
-      mask &= ~p.found;
-      if (!mask) return 0;
+      if constexpr (kAny) {
+        mask &= ~p.found;
+        if (!mask) return 0;
+      }
     }
     for (; i < n; ++i) {
       const std::uint32_t ref = refs[i];
@@ -204,14 +206,15 @@ struct Walk {
     return mask;
   }
 
-  // testRefs' triangles for an any-hit query of the few rays of mask: four triangles a test, a ray
-  // in every lane of a 256-bit register (a register of the packet's lanes against each triangle
-  // would be all but empty: tree 11's thin branches leave one ray in most of their cells), each
-  // lane the scalar test's arithmetic as in testRefs; the mailbox as there (a triangle every ray of
-  // mask has tested is skipped). Sets found for the rays hit; returns the index of the first
-  // sphere, n once every ray is hit.
+  // testRefs' triangles for the few rays of mask: four triangles a test, a ray in every lane of a
+  // 256-bit register (a register of the packet's lanes against each triangle would be all but
+  // empty: tree 11's thin branches leave one ray in most of their cells), each lane the scalar
+  // test's arithmetic as in testRefs; the mailbox as there (a triangle every ray of mask has tested
+  // is skipped). Hits are accepted as testRefs accepts them; returns the index of the first sphere,
+  // n once every ray of an any-hit query is hit.
   std::uint32_t fewRays(const std::uint32_t* refs, std::uint32_t n, unsigned mask) {
     const double* tri[4];
+    std::uint32_t triRef[4];
     int pending = 0;
     // The rays of mask not hit by a triangle of tri[0, pending); a short group repeats its first.
     const auto test = [&] {
@@ -223,14 +226,25 @@ struct Walk {
         const int k = lowest(m);
         p.tests += std::uint64_t(pending);
         alignas(32) double ht[4], hu[4], hv[4];
-        if (intersectTriangleLanes<Lanes256>(e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, _mm256_set1_pd(p.o[0][k]),
-                                             _mm256_set1_pd(p.o[1][k]), _mm256_set1_pd(p.o[2][k]),
-                                             _mm256_set1_pd(p.d[0][k]), _mm256_set1_pd(p.d[1][k]),
-                                             _mm256_set1_pd(p.d[2][k]), _mm256_set1_pd(p.limit[k]), ht, hu, hv))
+        unsigned hit = unsigned(intersectTriangleLanes<Lanes256>(
+            e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, _mm256_set1_pd(p.o[0][k]), _mm256_set1_pd(p.o[1][k]),
+            _mm256_set1_pd(p.o[2][k]), _mm256_set1_pd(p.d[0][k]), _mm256_set1_pd(p.d[1][k]), _mm256_set1_pd(p.d[2][k]),
+            _mm256_set1_pd(p.limit[k]), ht, hu, hv));
+        if (!hit) continue;
+        if constexpr (kAny) {
           p.found |= 1u << k;
+        } else {
+          // Lane by lane, as testRefs would meet them: each below the limit its predecessors left.
+          for (hit &= (1u << pending) - 1; hit; hit &= hit - 1) {
+            const int j = lowest(hit);
+            if (!(ht[j] < p.limit[k])) continue;
+            const int k0 = k & ~7;
+            accept(k0, 1u << (k - k0), set(ht[j]), set(hu[j]), set(hv[j]), triRef[j]);
+          }
+        }
       }
       pending = 0;
-      return mask & ~p.found;
+      return mask & ~(kAny ? p.found : 0u);
     };
     std::uint32_t i = 0, previous = kSphereBit;
     for (; i < n; ++i) {
@@ -248,6 +262,7 @@ struct Walk {
           p.mailRays[slot] = mask;
         }
       }
+      triRef[pending] = ref;
       tri[pending++] = g.triangles + std::size_t(ref & kIndexMask) * 9;
       if (pending == 4 && !(mask = test())) return n;
     }
