@@ -514,12 +514,16 @@ struct Walk {
                            if (d != 0) continue;
                            const TopCell tc = g.cells[cell];
                            double cellLo[3], boxLo[3], boxHi[3];
-                           for (int x = 0; x < 3; ++x) {
+                           const auto boxOn = [&](int x) {
                              cellLo[x] = g.lo[x] + idx[x] * g.cs[x];
                              const double frameLo = cellLo[x] - g.frameGrowth[x];
                              boxLo[x] = frameLo + tc.box[x] * g.boxStep[x];
                              boxHi[x] = frameLo + tc.box[3 + x] * g.boxStep[x];
-                           }
+                           };
+                           // The box across the lateral axes first: the test beside the frustum needs
+                           // only that; along a too only for the rays' clip.
+                           boxOn(b);
+                           boxOn(c);
                            // The whole frustum's part of the slice beside the box: no ray meets it.
                            if (boxHi[b] < span[0] || boxLo[b] > span[1] || boxHi[c] < span[2] || boxLo[c] > span[3])
                              continue;
@@ -535,6 +539,7 @@ struct Walk {
                              }
                              continue;
                            }
+                           boxOn(a);
                            alignas(64) double c0[N], c1[N];
                            unsigned in = 0;
                            for (int q = 0; q < Packet<N>::kBlocks; ++q) {
