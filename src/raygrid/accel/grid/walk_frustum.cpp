@@ -32,48 +32,71 @@ constexpr std::uint32_t kFewRaysMinRefs = 8;
 
 using V = __m512d;
 
-// AVX-512's eight lanes for intersectTriangleLanes, its comparisons giving masks, with the SSE2
-// comparisons' predicates (ordered for <, >; unordered for !=, "not less", "not greater") so that
-// NaN lanes answer as there. No FMA: -ffp-contract=off, and every operation is its own intrinsic.
-struct Lanes512 {
-  static V add(V a, V b) { return _mm512_add_pd(a, b); }
-  static V sub(V a, V b) { return _mm512_sub_pd(a, b); }
-  static V mul(V a, V b) { return _mm512_mul_pd(a, b); }
-  static V div(V a, V b) { return _mm512_div_pd(a, b); }
-  static V set1(double x) { return _mm512_set1_pd(x); }
-  static V load(const double* p) { return _mm512_load_pd(p); }
-  static V zero() { return _mm512_setzero_pd(); }
-  static V abs(V a) { return _mm512_abs_pd(a); }
-  static __mmask8 andMask(__mmask8 a, __mmask8 b) { return __mmask8(a & b); }
-  static __mmask8 neq(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
-  static __mmask8 lt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OS); }
-  static __mmask8 gt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OS); }
-  static __mmask8 nlt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NLT_US); }
-  static __mmask8 ngt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NGT_US); }
-  static int movemask(__mmask8 m) { return m; }
-  static void store(double* p, V a) { _mm512_store_pd(p, a); }
+// AVX-512's lanes for intersectTriangleLanes: eight (__m512d, a packet's rays against one
+// triangle) or four (__m256d with AVX-512 VL, one ray against four triangles), comparisons giving
+// masks, with the SSE2 comparisons' predicates (ordered for <, >; unordered for !=, "not less",
+// "not greater") so that NaN lanes answer as there. No FMA: -ffp-contract=off, and every
+// operation is one instruction (GCC's operators on vector types are).
+template <int kLanes>
+struct LaneType;
+template <>
+struct LaneType<8> {
+  using W = __m512d;
 };
-
-// The same with four lanes (one ray's triangles): AVX-512 VL's comparisons to masks.
-struct Lanes256 {
+template <>
+struct LaneType<4> {
   using W = __m256d;
-  static W add(W a, W b) { return _mm256_add_pd(a, b); }
-  static W sub(W a, W b) { return _mm256_sub_pd(a, b); }
-  static W mul(W a, W b) { return _mm256_mul_pd(a, b); }
-  static W div(W a, W b) { return _mm256_div_pd(a, b); }
-  static W set1(double x) { return _mm256_set1_pd(x); }
-  static W load(const double* p) { return _mm256_load_pd(p); }
-  static W zero() { return _mm256_setzero_pd(); }
-  static W abs(W a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
-  static __mmask8 andMask(__mmask8 a, __mmask8 b) { return __mmask8(a & b); }
-  static __mmask8 neq(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
-  static __mmask8 lt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_LT_OS); }
-  static __mmask8 gt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_GT_OS); }
-  static __mmask8 nlt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_NLT_US); }
-  static __mmask8 ngt(W a, W b) { return _mm256_cmp_pd_mask(a, b, _CMP_NGT_US); }
-  static int movemask(__mmask8 m) { return m; }
-  static void store(double* p, W a) { _mm256_store_pd(p, a); }
 };
+template <int kLanes>
+struct LanesOf {
+  using W = typename LaneType<kLanes>::W;
+  static constexpr bool kWide = kLanes == 8;
+  static W add(W a, W b) { return a + b; }
+  static W sub(W a, W b) { return a - b; }
+  static W mul(W a, W b) { return a * b; }
+  static W div(W a, W b) { return a / b; }
+  static W set1(double x) {
+    if constexpr (kWide)
+      return _mm512_set1_pd(x);
+    else
+      return _mm256_set1_pd(x);
+  }
+  static W load(const double* p) {
+    if constexpr (kWide)
+      return _mm512_load_pd(p);
+    else
+      return _mm256_load_pd(p);
+  }
+  static W zero() { return W{}; }
+  static W abs(W a) {
+    if constexpr (kWide)
+      return _mm512_abs_pd(a);
+    else
+      return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a);
+  }
+  template <int kPredicate>
+  static __mmask8 cmp(W a, W b) {
+    if constexpr (kWide)
+      return _mm512_cmp_pd_mask(a, b, kPredicate);
+    else
+      return _mm256_cmp_pd_mask(a, b, kPredicate);
+  }
+  static __mmask8 andMask(__mmask8 a, __mmask8 b) { return __mmask8(a & b); }
+  static __mmask8 neq(W a, W b) { return cmp<_CMP_NEQ_UQ>(a, b); }
+  static __mmask8 lt(W a, W b) { return cmp<_CMP_LT_OS>(a, b); }
+  static __mmask8 gt(W a, W b) { return cmp<_CMP_GT_OS>(a, b); }
+  static __mmask8 nlt(W a, W b) { return cmp<_CMP_NLT_US>(a, b); }
+  static __mmask8 ngt(W a, W b) { return cmp<_CMP_NGT_US>(a, b); }
+  static int movemask(__mmask8 m) { return m; }
+  static void store(double* p, W a) {
+    if constexpr (kWide)
+      _mm512_store_pd(p, a);
+    else
+      _mm256_store_pd(p, a);
+  }
+};
+using Lanes512 = LanesOf<8>;
+using Lanes256 = LanesOf<4>;
 
 inline V ld(const double* p) { return _mm512_load_pd(p); }
 inline V set(double x) { return _mm512_set1_pd(x); }
