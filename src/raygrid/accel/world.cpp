@@ -8,6 +8,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include "raygrid/geometry/sphere_lanes.h"
+
 namespace raygrid {
 
 namespace {
@@ -177,6 +179,7 @@ World World::build(const SceneDesc& desc, const GridSettings& settings) {
   for (const auto& pd : desc.planes) {
     w.m_planes.push_back(Plane{pd.point, normalize(pd.normal)});
     w.m_planeMaterial.push_back(resolveMaterial(pd.material, defaultIndex));
+    w.m_planeFrames.push_back(w.m_planes.back().frame());
   }
   for (const auto& m : w.m_materials) w.m_anyTransmissive |= m.hasTransmission();
   w.m_grid.build(w.m_triangles, w.m_spheres, settings);
@@ -283,13 +286,74 @@ void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, Sh
       }
   }
   blocked |= opaqueQuery(valid & ~blocked);
+  const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, stats);
   for (unsigned m = valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);
-    if (blocked >> k & 1)
-      out[k] = ShadowOcclusion::Opaque;
-    else
-      out[k] = crossesTransmissive(rays[k], tmax[k], stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Clear;
+    out[k] = blocked >> k & 1    ? ShadowOcclusion::Opaque
+             : crossing >> k & 1 ? ShadowOcclusion::Transmissive
+                                 : ShadowOcclusion::Clear;
   }
+}
+
+unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, TraversalStats* stats) const {
+  if (!m_anyTransmissive || todo == 0) return 0;
+  unsigned crossing = 0;
+  if (m_transmissiveGridBuilt) {
+    for (unsigned m = todo; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      if (crossesTransmissive(rays[k], tmax[k], stats)) crossing |= 1u << k;
+    }
+    return crossing;
+  }
+  // The single ray's tests, primitive by primitive across the rays still open; an answer is
+  // "any", so the order changes nothing. Round spheres first go through the lane filter, which
+  // leaves out only rays the exact test misses.
+  double t, u, v;
+  for (unsigned m = m_transmissivePlanes.empty() ? 0 : todo; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (const auto& p : m_transmissivePlanes)
+      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
+        crossing |= 1u << k;
+        break;
+      }
+  }
+  unsigned open = todo & ~crossing;
+  if (stats) stats->primTests += (m_transmissiveTriangles.size() + m_transmissiveSpheres.size()) * std::popcount(open);
+  if (open != 0 && !m_transmissiveSpheres.empty()) {
+    const bool lanes = sphereLanesAvailable();
+    RayLanes packet;
+    if (lanes) {
+      // Every lane the filter reads holds a ray: those outside `open`, a copy of an open one.
+      const int first = std::countr_zero(open), width = open >> 8 ? RayLanes::kWidth : RayLanes::kWidth / 2;
+      for (int k = 0; k < width; ++k) {
+        const Ray& r = rays[open >> k & 1 ? k : first];
+        for (int a = 0; a < 3; ++a) {
+          packet.o[a][k] = r.origin[a];
+          packet.d[a][k] = r.dir[a];
+        }
+      }
+    }
+    for (const Sphere& s : m_transmissiveSpheres) {
+      const bool round = !s.cone && !s.ellipsoid;
+      const unsigned candidates =
+          lanes && round ? roundSphereMayHit(s.center.x, s.center.y, s.center.z, s.radius, packet, open) : open;
+      for (unsigned m = candidates; m; m &= m - 1) {
+        const int k = std::countr_zero(m);
+        if (intersectSphere(s, rays[k], 0, tmax[k], t)) crossing |= 1u << k;
+      }
+      open &= ~crossing;
+      if (open == 0) return crossing;
+    }
+  }
+  for (unsigned m = open; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    for (const Triangle& tri : m_transmissiveTriangles)
+      if (intersectTriangle(tri, rays[k], 0, tmax[k], t, u, v)) {
+        crossing |= 1u << k;
+        break;
+      }
+  }
+  return crossing;
 }
 
 void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
@@ -471,7 +535,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       sp.material = sh.material;
       sp.offsetScale = sh.offsetScale;
       // Only a texture lookup reads it (two square roots): left 0 where there is none.
-      if (uvs == SurfaceUv::WhenTextured && !textured(sp.material)) break;
+      if (uvs == SurfaceUv::WhenTexturedUnfiltered || (uvs == SurfaceUv::WhenTextured && !textured(sp.material))) break;
       // The square root of the triangle's area in texture space over its area in world space.
       const Vec2 a{uv[1].x - uv[0].x, uv[1].y - uv[0].y}, b{uv[2].x - uv[0].x, uv[2].y - uv[0].y};
       const double worldArea = length(cross(tri.e1, tri.e2));
@@ -484,7 +548,7 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       sp.ng = s.normalAt(sp.p);
       sp.ns = sp.ng;
       sp.material = m_sphereMaterial[h.prim.index];
-      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);  // WhenTextured* alike
       sp.offsetScale = m_sphereShading[h.prim.index].offsetScale;
       sp.uvPerUnit = m_sphereShading[h.prim.index].uvPerUnit;
       if (s.cone) {
@@ -513,10 +577,10 @@ SurfacePoint World::surface(const Ray& r, const Hit& h, SurfaceUv uvs) const {
       sp.ng = pl.normal;
       sp.ns = pl.normal;
       sp.material = m_planeMaterial[h.prim.index];
-      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);
+      sp.hasUv = uvs == SurfaceUv::Always || textured(sp.material);  // WhenTextured* alike
       sp.uvPerUnit = 1;
       if (sp.hasUv) {
-        const Frame f = pl.frame();
+        const Frame& f = m_planeFrames[h.prim.index];
         const Vec3 rel = sp.p - pl.point;
         sp.uv = {dot(rel, f.s), dot(rel, f.t)};
       }
@@ -534,11 +598,21 @@ std::size_t World::opaqueGridBytes() const {
          m_opaqueSpheres.capacity() * sizeof(Sphere);
 }
 
+std::size_t World::shadowGridsBytes() const {
+  std::size_t bytes = opaqueGridBytes() + m_transmissiveTriangles.capacity() * sizeof(Triangle) +
+                      m_transmissiveSpheres.capacity() * sizeof(Sphere) +
+                      (m_transmissiveTriangleIndex.capacity() + m_transmissiveSphereIndex.capacity() +
+                       m_transmissivePlaneIndex.capacity()) *
+                          sizeof(std::uint32_t);
+  if (m_transmissiveGridBuilt) bytes += m_transmissiveGrid.memoryBytes();
+  return bytes;
+}
+
 std::size_t World::geometryBytes() const {
   return m_triangles.size() * (sizeof(Triangle) + sizeof(TriangleShading)) +
          m_triangleNormals.size() * sizeof(m_triangleNormals[0]) + m_triangleUvs.size() * sizeof(m_triangleUvs[0]) +
          m_spheres.size() * (sizeof(Sphere) + sizeof(int) + sizeof(SphereShading)) +
-         m_planes.size() * (sizeof(Plane) + sizeof(int));
+         m_planes.size() * (sizeof(Plane) + sizeof(int) + sizeof(Frame));
 }
 
 }  // namespace raygrid

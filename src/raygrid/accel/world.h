@@ -106,7 +106,9 @@ class World {
   // WhenTextured leaves a sphere's, cone's or plane's coordinates out (hasUv false) unless its
   // material has a texture: they cost an atan2 and an asin, and nothing else reads them; likewise
   // a triangle's uvPerUnit (0 then).
-  enum class SurfaceUv : std::uint8_t { Always, WhenTextured };
+  // WhenTexturedUnfiltered: as WhenTextured, and a triangle's uvPerUnit left 0 even where
+  // textured, for lookups that never read it (bilinear: no footprint).
+  enum class SurfaceUv : std::uint8_t { Always, WhenTextured, WhenTexturedUnfiltered };
   SurfacePoint surface(const Ray& r, const Hit& h, SurfaceUv uvs = SurfaceUv::Always) const;
 
   const Grid& grid() const { return m_grid; }
@@ -114,6 +116,9 @@ class World {
   // transmit, else grid() itself. opaqueGridBytes: what it and its copies of the primitives add.
   const Grid& opaqueGrid() const { return m_opaqueIsWhole ? m_grid : m_opaqueGrid; }
   std::size_t opaqueGridBytes() const;
+  // Everything shadow rays keep beside grid() where something transmits: opaqueGridBytes() and
+  // the transmissive primitives' copies, indices and grid. 0 when nothing transmits.
+  std::size_t shadowGridsBytes() const;
   std::span<const Triangle> triangles() const { return m_triangles; }
   std::span<const Sphere> spheres() const { return m_spheres; }
   std::span<const Plane> planes() const { return m_planes; }
@@ -134,6 +139,9 @@ class World {
   void shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out, TraversalStats* stats,
                     OccludedQuery&& opaqueQuery) const;
   bool textured(int material) const;
+  // crossesTransmissive for the rays of `todo` (up to 16) that no opaque surface blocks: the
+  // mask of those that meet a transmissive one.
+  unsigned crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, TraversalStats* stats) const;
 
   template <class T>
   using Bulk = std::vector<T, BulkAllocator<T>>;
@@ -150,6 +158,7 @@ class World {
   Bulk<SphereShading> m_sphereShading;
   std::vector<Plane> m_planes;
   std::vector<int> m_planeMaterial;
+  std::vector<Frame> m_planeFrames;       // Plane::frame(), found once: a textured plane's coordinates
   std::vector<MaterialDesc> m_materials;  // the scene's, then the default material last
   std::vector<TextureDesc> m_textures;
   std::vector<MipMap> m_mipMaps;
