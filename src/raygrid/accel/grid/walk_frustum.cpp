@@ -24,30 +24,80 @@ constexpr double kInf = __builtin_inf();
 // gridref's and gridleaf's bits (grid.h; walk_packet.cpp checks them).
 constexpr std::uint32_t kSphereBit = 0x80000000u, kMultiCellBit = 0x40000000u, kIndexMask = 0x3fffffffu;
 constexpr std::uint32_t kBlocked = 0x80000000u, kOffsetMask = 0x7fffffffu;
+// A leaf of at least kFewRaysMinRefs references met by at most kFewRays rays of the packet goes ray
+// by ray, four triangles a test (fewRays), rather than one triangle a test against the packet's
+// lanes: below that size the groups' assembly costs what it saves (docs/performance.md, "Levers
+// tried").
+constexpr int kFewRays = 3;
+constexpr std::uint32_t kFewRaysMinRefs = 8;
 
 using V = __m512d;
 
-// AVX-512's eight lanes for intersectTriangleLanes, its comparisons giving masks, with the SSE2
-// comparisons' predicates (ordered for <, >; unordered for !=, "not less", "not greater") so that
-// NaN lanes answer as there. No FMA: -ffp-contract=off, and every operation is its own intrinsic.
-struct Lanes512 {
-  static V add(V a, V b) { return _mm512_add_pd(a, b); }
-  static V sub(V a, V b) { return _mm512_sub_pd(a, b); }
-  static V mul(V a, V b) { return _mm512_mul_pd(a, b); }
-  static V div(V a, V b) { return _mm512_div_pd(a, b); }
-  static V set1(double x) { return _mm512_set1_pd(x); }
-  static V load(const double* p) { return _mm512_load_pd(p); }
-  static V zero() { return _mm512_setzero_pd(); }
-  static V abs(V a) { return _mm512_abs_pd(a); }
-  static __mmask8 andMask(__mmask8 a, __mmask8 b) { return __mmask8(a & b); }
-  static __mmask8 neq(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
-  static __mmask8 lt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OS); }
-  static __mmask8 gt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OS); }
-  static __mmask8 nlt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NLT_US); }
-  static __mmask8 ngt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NGT_US); }
-  static int movemask(__mmask8 m) { return m; }
-  static void store(double* p, V a) { _mm512_store_pd(p, a); }
+// AVX-512's lanes for intersectTriangleLanes: eight (__m512d, a packet's rays against one
+// triangle) or four (__m256d with AVX-512 VL, one ray against four triangles), comparisons giving
+// masks, with the SSE2 comparisons' predicates (ordered for <, >; unordered for !=, "not less",
+// "not greater") so that NaN lanes answer as there. No FMA: -ffp-contract=off, and every
+// operation is one instruction (GCC's operators on vector types are).
+template <int kLanes>
+struct LaneType;
+template <>
+struct LaneType<8> {
+  using W = __m512d;
 };
+template <>
+struct LaneType<4> {
+  using W = __m256d;
+};
+template <int kLanes>
+struct LanesOf {
+  using W = typename LaneType<kLanes>::W;
+  static constexpr bool kWide = kLanes == 8;
+  static W add(W a, W b) { return a + b; }
+  static W sub(W a, W b) { return a - b; }
+  static W mul(W a, W b) { return a * b; }
+  static W div(W a, W b) { return a / b; }
+  static W set1(double x) {
+    if constexpr (kWide)
+      return _mm512_set1_pd(x);
+    else
+      return _mm256_set1_pd(x);
+  }
+  static W load(const double* p) {
+    if constexpr (kWide)
+      return _mm512_load_pd(p);
+    else
+      return _mm256_load_pd(p);
+  }
+  static W zero() { return W{}; }
+  static W abs(W a) {
+    if constexpr (kWide)
+      return _mm512_abs_pd(a);
+    else
+      return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a);
+  }
+  template <int kPredicate>
+  static __mmask8 cmp(W a, W b) {
+    if constexpr (kWide)
+      return _mm512_cmp_pd_mask(a, b, kPredicate);
+    else
+      return _mm256_cmp_pd_mask(a, b, kPredicate);
+  }
+  static __mmask8 andMask(__mmask8 a, __mmask8 b) { return __mmask8(a & b); }
+  static __mmask8 neq(W a, W b) { return cmp<_CMP_NEQ_UQ>(a, b); }
+  static __mmask8 lt(W a, W b) { return cmp<_CMP_LT_OS>(a, b); }
+  static __mmask8 gt(W a, W b) { return cmp<_CMP_GT_OS>(a, b); }
+  static __mmask8 nlt(W a, W b) { return cmp<_CMP_NLT_US>(a, b); }
+  static __mmask8 ngt(W a, W b) { return cmp<_CMP_NGT_US>(a, b); }
+  static int movemask(__mmask8 m) { return m; }
+  static void store(double* p, W a) {
+    if constexpr (kWide)
+      _mm512_store_pd(p, a);
+    else
+      _mm256_store_pd(p, a);
+  }
+};
+using Lanes512 = LanesOf<8>;
+using Lanes256 = LanesOf<4>;
 
 inline V ld(const double* p) { return _mm512_load_pd(p); }
 inline V set(double x) { return _mm512_set1_pd(x); }
@@ -109,6 +159,14 @@ struct Walk {
   // not hit).
   unsigned testRefs(const std::uint32_t* refs, std::uint32_t n, unsigned mask) {
     std::uint32_t i = 0, previous = kSphereBit;
+    if (n >= kFewRaysMinRefs && count(mask) <= kFewRays) {
+      // i: the first sphere, where the loop below stops at once.
+      i = fewRays(refs, n, mask);
+      if constexpr (kAny) {
+        mask &= ~p.found;
+        if (!mask) return 0;
+      }
+    }
     for (; i < n; ++i) {
       const std::uint32_t ref = refs[i];
       if (ref & kSphereBit) break;
@@ -170,6 +228,70 @@ struct Walk {
       if (kAny && !mask) return 0;
     }
     return mask;
+  }
+
+  // testRefs' triangles for the few rays of mask: four triangles a test, a ray in every lane of a
+  // 256-bit register (a register of the packet's lanes against each triangle would be all but
+  // empty: tree 11's thin branches leave one ray in most of their cells), each lane the scalar
+  // test's arithmetic as in testRefs; the mailbox as there (a triangle every ray of mask has tested
+  // is skipped). Hits are accepted as testRefs accepts them; returns the index of the first sphere,
+  // n once every ray of an any-hit query is hit.
+  std::uint32_t fewRays(const std::uint32_t* refs, std::uint32_t n, unsigned mask) {
+    const double* tri[4];
+    std::uint32_t triRef[4];
+    int pending = 0;
+    // The rays of mask not hit by a triangle of tri[0, pending); a short group repeats its first.
+    const auto test = [&] {
+      for (int j = pending; j < 4; ++j) tri[j] = tri[0];
+      const auto row = [&](int c) { return _mm256_set_pd(tri[3][c], tri[2][c], tri[1][c], tri[0][c]); };
+      const __m256d p0x = row(0), p0y = row(1), p0z = row(2), e1x = row(3), e1y = row(4), e1z = row(5);
+      const __m256d e2x = row(6), e2y = row(7), e2z = row(8);
+      for (unsigned m = mask; m; m &= m - 1) {
+        const int k = lowest(m);
+        p.tests += std::uint64_t(pending);
+        alignas(32) double ht[4], hu[4], hv[4];
+        unsigned hit = unsigned(intersectTriangleLanes<Lanes256>(
+            e1x, e1y, e1z, e2x, e2y, e2z, p0x, p0y, p0z, _mm256_set1_pd(p.o[0][k]), _mm256_set1_pd(p.o[1][k]),
+            _mm256_set1_pd(p.o[2][k]), _mm256_set1_pd(p.d[0][k]), _mm256_set1_pd(p.d[1][k]), _mm256_set1_pd(p.d[2][k]),
+            _mm256_set1_pd(p.limit[k]), ht, hu, hv));
+        if (!hit) continue;
+        if constexpr (kAny) {
+          p.found |= 1u << k;
+        } else {
+          // Lane by lane, as testRefs would meet them: each below the limit its predecessors left.
+          for (hit &= (1u << pending) - 1; hit; hit &= hit - 1) {
+            const int j = lowest(hit);
+            if (!(ht[j] < p.limit[k])) continue;
+            const int k0 = k & ~7;
+            accept(k0, 1u << (k - k0), set(ht[j]), set(hu[j]), set(hv[j]), triRef[j]);
+          }
+        }
+      }
+      pending = 0;
+      return mask & ~(kAny ? p.found : 0u);
+    };
+    std::uint32_t i = 0, previous = kSphereBit;
+    for (; i < n; ++i) {
+      const std::uint32_t ref = refs[i];
+      if (ref & kSphereBit) break;
+      if (ref == previous) continue;
+      previous = ref;
+      if (ref & kMultiCellBit) {
+        const int slot = int(ref & (Packet<N>::kMailSlots - 1));
+        if (p.mailRef[slot] == ref) {
+          if (!(mask & ~p.mailRays[slot])) continue;
+          p.mailRays[slot] |= mask;
+        } else {
+          p.mailRef[slot] = ref;
+          p.mailRays[slot] = mask;
+        }
+      }
+      triRef[pending] = ref;
+      tri[pending++] = g.triangles + std::size_t(ref & kIndexMask) * 9;
+      if (pending == 4 && !(mask = test())) return n;
+    }
+    if (pending) (void)test();
+    return i;
   }
 
   // The rays of mask that sphere `index` may hit: those the lane filter keeps if it is round
@@ -437,12 +559,16 @@ struct Walk {
                            if (d != 0) continue;
                            const TopCell tc = g.cells[cell];
                            double cellLo[3], boxLo[3], boxHi[3];
-                           for (int x = 0; x < 3; ++x) {
+                           const auto boxOn = [&](int x) {
                              cellLo[x] = g.lo[x] + idx[x] * g.cs[x];
                              const double frameLo = cellLo[x] - g.frameGrowth[x];
                              boxLo[x] = frameLo + tc.box[x] * g.boxStep[x];
                              boxHi[x] = frameLo + tc.box[3 + x] * g.boxStep[x];
-                           }
+                           };
+                           // The box across the lateral axes first: the test beside the frustum needs
+                           // only that; along a too only for the rays' clip.
+                           boxOn(b);
+                           boxOn(c);
                            // The whole frustum's part of the slice beside the box: no ray meets it.
                            if (boxHi[b] < span[0] || boxLo[b] > span[1] || boxHi[c] < span[2] || boxLo[c] > span[3])
                              continue;
@@ -458,6 +584,7 @@ struct Walk {
                              }
                              continue;
                            }
+                           boxOn(a);
                            alignas(64) double c0[N], c1[N];
                            unsigned in = 0;
                            for (int q = 0; q < Packet<N>::kBlocks; ++q) {
