@@ -48,6 +48,19 @@ Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
   return ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds();
 }
 
+// A reference's bounding box and its largest coordinate magnitude (what the binner's margin
+// takes), taken once for every resolution the growth cap tries. A top cell's references all have
+// finite boxes: the top level bins no other.
+struct ReferenceBox {
+  Box box;
+  double magnitude = 0;
+};
+
+ReferenceBox referenceBox(const TopBinning& in, std::uint32_t ref) {
+  const Box box = primitiveBox(in, ref);
+  return {box, std::max(maxAbs(box.lo), maxAbs(box.hi))};
+}
+
 // Long primitives (the thin facets of a tessellated cylinder) lie in many nested cells each. A
 // nested grid whose references, counted by their bounding boxes, would pass kMaxNestedGrowth
 // times the cell's own is coarsened, every axis halved, until it does not: uncapped, long facets
@@ -55,14 +68,16 @@ Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
 // (docs/grid.md, "Build: levers tried"). `boxes` are the cell's
 // references' bounding boxes, in order: the cells that get here are those the cap coarsens, often
 // more than once, and the boxes, per-thread scratch, are taken once for all the halvings.
-GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResolution sub, std::span<const Box> boxes) {
+GridResolution capNestedGrowth(const TopBinning& in, std::size_t c, GridResolution sub,
+                               std::span<const ReferenceBox> boxes) {
   while (std::size_t(sub.nx) * sub.ny * sub.nz > 1) {
     const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
     const Binner nested = nestedBinner(in, c, n);
     // The sum only grows: once past the cap, the rest cannot bring it back.
     const std::size_t cap = kMaxNestedGrowth * refCount(in, c);
     std::size_t estimate = 0;
-    for (std::size_t i = 0; i < boxes.size() && estimate <= cap; ++i) estimate += nested.boxCells(boxes[i]);
+    for (std::size_t i = 0; i < boxes.size() && estimate <= cap; ++i)
+      estimate += nested.boxCells(boxes[i].box, boxes[i].magnitude);
     if (estimate <= cap) break;
     sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
   }
@@ -101,7 +116,10 @@ struct NestedLeaves {
 struct BinScratch {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> binned;
   std::vector<std::uint32_t> start, triangles;
-  std::vector<Box> boxes;  // for the growth cap
+  std::vector<ReferenceBox> boxes;  // for the growth cap
+  // Whether the last cell this thread nested was coarsened by the growth cap: neighbouring cells
+  // hold alike primitives, so the next one likely is too, and takes the cap's estimate first.
+  bool lastCapped = false;
 };
 
 // One nested cell's leaves at resolution n, each in key order and padded to pairs
@@ -306,22 +324,25 @@ class LeafLevelBuilder {
     GridResolution sub =
         autoResolution(Box{Vec3(0), m_in.cellSize}, refCount(m_in, c), m_settings.nestedLambda, kMaxNestedPerAxis);
     if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) return false;
-    const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
+    const GridResolution first = sub;
     Box box;
-    const Binned binned = binNestedCell(m_in, c, n, kMaxNestedGrowth * refCount(m_in, c), m_margin, m_arenas.local(),
-                                        scratch, m_nestedLeaves[k], box);
+    // After a cell the cap coarsened, the cap's estimate first: binning at the first resolution
+    // would likely be given up. Either way the resolution is capNestedGrowth()'s.
+    const Binned binned = scratch.lastCapped
+                              ? Binned::kGaveUp
+                              : binAt(sub, c, kMaxNestedGrowth * refCount(m_in, c), scratch, m_nestedLeaves[k], box);
     if (binned != Binned::kDone) {
       // Past the growth cap at the first resolution, or likely to be (rare but for long
       // primitives): the cap's estimate alone, then the binning at what it leaves.
       if (binned == Binned::kOverCap) sub = {(sub.nx + 1) / 2, (sub.ny + 1) / 2, (sub.nz + 1) / 2};
       scratch.boxes.clear();
       for (std::uint32_t i = m_in.offsets[c]; i < m_in.offsets[c + 1]; ++i)
-        scratch.boxes.push_back(primitiveBox(m_in, m_in.refs[i]));
+        scratch.boxes.push_back(referenceBox(m_in, m_in.refs[i]));
       sub = capNestedGrowth(m_in, c, sub, scratch.boxes);
+      scratch.lastCapped = sub.nx != first.nx || sub.ny != first.ny || sub.nz != first.nz;
       if (std::size_t(sub.nx) * sub.ny * sub.nz <= 1) return false;
-      const std::uint8_t m[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
       box = Box{};
-      binNestedCell(m_in, c, m, std::size_t(-1), m_margin, m_arenas.local(), scratch, m_nestedLeaves[k], box);
+      binAt(sub, c, std::size_t(-1), scratch, m_nestedLeaves[k], box);
     }
     GridTopCell& tc = m_out.top[c];
     tc.n[0] = std::uint8_t(sub.nx);
@@ -329,6 +350,13 @@ class LeafLevelBuilder {
     tc.n[2] = std::uint8_t(sub.nz);
     quantizeCellBox(m_in, m_frame, c, box, tc);
     return true;
+  }
+
+  // binNestedCell() at resolution sub, into this thread's arena.
+  Binned binAt(GridResolution sub, std::size_t c, std::size_t cap, BinScratch& scratch, NestedLeaves& leaves,
+               Box& box) {
+    const std::uint8_t n[3] = {std::uint8_t(sub.nx), std::uint8_t(sub.ny), std::uint8_t(sub.nz)};
+    return binNestedCell(m_in, c, n, cap, m_margin, m_arenas.local(), scratch, leaves, box);
   }
 
   // Each top cell's first leaf: the leaves, numbered cell after cell (a parallel prefix sum).
