@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <type_traits>
 
 #include "raygrid/accel/grid/walk_visitors.h"
 
@@ -66,6 +67,60 @@ GridStats Grid::occupancy() const {
   s.meanRefsPerCell = s.cells ? double(s.totalRefs) / double(s.cells) : 0;
   s.meanRefsPerNonEmptyCell = s.nonEmptyCells ? double(s.totalRefs) / double(s.nonEmptyCells) : 0;
   return s;
+}
+
+namespace {
+
+// FNV-1a over the bytes in order: a change anywhere, or a swap of two references, changes it.
+class DigestSink {
+ public:
+  void bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) m_h = (m_h ^ p[i]) * 0x100000001b3ull;
+  }
+  template <class T>
+  void value(const T& v) {
+    static_assert(std::has_unique_object_representations_v<T> || std::is_floating_point_v<T>);
+    bytes(&v, sizeof v);
+  }
+  template <class T>
+  void array(const T* data, std::size_t n) {
+    value(std::uint64_t(n));
+    bytes(data, n * sizeof(T));
+  }
+  std::uint64_t done() const { return m_h ^ (m_h >> 29); }
+
+ private:
+  std::uint64_t m_h = 0xcbf29ce484222325ull;
+};
+
+}  // namespace
+
+std::uint64_t Grid::digest() const {
+  DigestSink sink;
+  for (const int n : {m_res.nx, m_res.ny, m_res.nz}) sink.value(n);
+  for (const Vec3& v : {m_bounds.lo, m_bounds.hi, m_cellSize, m_invCellSize, m_boxFrameGrowth, m_boxStep})
+    for (int a = 0; a < 3; ++a) sink.value(v[a]);
+  sink.array(m_distance.data(), m_distance.size());
+  // Field by field: a record's padding bytes are never written.
+  sink.value(std::uint64_t(m_top.size()));
+  for (const GridTopCell& tc : m_top) {
+    sink.value(tc.firstLeaf);
+    sink.bytes(tc.n, sizeof tc.n);
+    sink.bytes(tc.box, sizeof tc.box);
+  }
+  sink.array(m_leafOffsets.data(), m_leafOffsets.size());
+  sink.array(m_leafRefs.data(), m_leafRefs.size());
+  sink.value(std::uint64_t(m_quads.size()));
+  for (const TriangleQuad& q : m_quads)
+    for (const auto* rows : {&q.e1, &q.e2, &q.p0})
+      for (const auto& row : *rows)
+        for (const double x : row) sink.value(x);
+  sink.array(m_outliers.data(), m_outliers.size());
+  for (const std::size_t n : {m_blockedLeaves, std::size_t(m_minBlockedLeafTriangles), m_nestedGrids, m_topRefs,
+                              m_maxTopRefs, m_multiCellPrims})
+    sink.value(std::uint64_t(n));
+  return sink.done();
 }
 
 int Grid::emptyDistance(int x, int y, int z, int octant) const {

@@ -142,6 +142,12 @@ class Grid {
   std::size_t memoryBytes() const;
   double buildSeconds() const { return m_buildSeconds; }
   GridStats occupancy() const;
+  // A 64-bit hash of everything the build computes: resolution, bounds, distance fields, top
+  // cells (records and boxes), leaf offsets and references, blocks, outliers and the figures of
+  // occupancy(). Two builds with equal digests are, but for a collision, the same grid; for
+  // checking that a change to the build leaves the grid as it was (bench/build_peer_bench
+  // --digest, GridBuild tests).
+  std::uint64_t digest() const;
 
   // Contents of top cell (x, y, z), for tests and statistics: the keys (gridref::key) of the
   // references in its leaves, ascending, each once.
