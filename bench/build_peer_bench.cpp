@@ -2,9 +2,11 @@
 // number of threads: what the build is measured against (docs/performance.md, "Build time").
 //
 // usage: build_peer_bench [--repeat N] [--threads 1,2] [--grid-lambda L] [--grid-nested L] [--peer none]
-//                         [--breakdown] scene files...
+//                         [--breakdown] [--digest] [--fresh] scene files...
 // For each scene and thread count, the best of N wall-clock times of:
-//   raygrid  Grid::build at the automatic resolution (or the given densities), into fresh memory;
+//   raygrid  Grid::build at the automatic resolution (or the given densities), each build a new
+//            Grid, its huge blocks those the previous build freed (scene/block_cache.h) as
+//            in World's rebuilds; --fresh gives every build fresh memory (the kept blocks freed);
 //   embree   rtcCommitScene alone, on the Embree peer's scene (peer/embree_scene.h: the same
 //            triangles as float vertices and an index buffer, round spheres as
 //            RTC_GEOMETRY_TYPE_SPHERE_POINT, ellipsoids, cones and planes as user geometry); the
@@ -14,7 +16,9 @@
 // through rtcSetDeviceMemoryMonitorFunction after the commit (its geometry buffers and the BVH).
 // Planes are tested beside raygrid's grid; Embree's few bytes for their user geometry count. --breakdown adds a line
 // per scene of where raygrid's bytes go (the default grid, as World builds it), with the bytes of
-// its triangles and spheres were they stored as Embree's buffers store them (float).
+// its triangles and spheres were they stored as Embree's buffers store them (float). --digest adds a
+// line per scene and thread count with Grid::digest() of the grid built: what a change to the build
+// that must leave the grid as it was compares before and after.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -35,6 +39,7 @@
 #include "guarded_main.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/io/scene_loader.h"
+#include "raygrid/scene/block_cache.h"
 
 namespace raygrid {
 namespace {
@@ -46,6 +51,7 @@ double wallSeconds() {
 struct Measure {
   double seconds = 1e30;
   std::size_t bytes = 0;
+  std::uint64_t digest = 0;  // of raygrid's grid, when asked for
 };
 
 // Where raygrid's bytes go, in MB: the primitives, the top cells' records and distance fields,
@@ -66,15 +72,17 @@ void printBreakdown(const std::string& name, const World& world) {
       name, geometry / 1e6, asFloat / 1e6, top / 1e6, leaves / 1e6, refs / 1e6, blocks / 1e6);
 }
 
-Measure raygridBuild(const World& world, const GridSettings& settings, int repeat) {
+Measure raygridBuild(const World& world, const GridSettings& settings, int repeat, bool digest, bool fresh) {
   Measure m;
   for (int k = 0; k < repeat; ++k) {
+    if (fresh) blockcache::release();
     Grid grid;
     const double t0 = wallSeconds();
     grid.build(world.triangles(), world.spheres(), settings);
     m.seconds = std::min(m.seconds, wallSeconds() - t0);
     m.bytes =
         grid.memoryBytes() + world.triangles().size() * sizeof(Triangle) + world.spheres().size() * sizeof(Sphere);
+    if (digest && k == repeat - 1) m.digest = grid.digest();
   }
   return m;
 }
@@ -96,13 +104,17 @@ int run(int argc, char** argv) {
   std::vector<int> threadCounts{1, 2};
   std::vector<std::string> files;
   GridSettings settings;
-  bool peer = true, breakdown = false;
+  bool peer = true, breakdown = false, digest = false, fresh = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--breakdown") {
       breakdown = true;
+    } else if (a == "--digest") {
+      digest = true;
+    } else if (a == "--fresh") {
+      fresh = true;
     } else if (a == "--peer" && i + 1 < argc) {
       peer = std::string(argv[++i]) != "none";
     } else if (a == "--grid-lambda" && i + 1 < argc) {
@@ -122,7 +134,7 @@ int run(int argc, char** argv) {
     std::fprintf(
         stderr,
         "usage: build_peer_bench [--repeat N] [--threads 1,2] [--grid-lambda L] [--grid-nested L] [--peer none] "
-        "scene files...\n");
+        "[--breakdown] [--digest] [--fresh] scene files...\n");
     return 2;
   }
   fmt::print("wall clock, best of {}; memory = triangles and spheres + grid (raygrid), Embree's monitor (embree)\n",
@@ -140,7 +152,8 @@ int run(int argc, char** argv) {
     }
     for (const int threads : threadCounts) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-      const Measure rg = raygridBuild(world, settings, repeat);
+      const Measure rg = raygridBuild(world, settings, repeat, digest, fresh);
+      if (digest) fmt::print("{:<22} {:>10} {:>7} grid digest {:016x}\n", name, prims, threads, rg.digest);
 #ifdef RAYGRID_HAVE_EMBREE
       if (!peer) {
         fmt::print("{:<22} {:>10} {:>7} {:>11.2f} {:>10} {:>7} {:>10.2f}\n", name, prims, threads, rg.seconds * 1e3,

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "raygrid/scene/block_cache.h"
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -20,8 +22,9 @@ namespace raygrid {
 
 // Blocks from 2 MiB up are 2 MiB aligned and advised MADV_HUGEPAGE: faulting fresh 4 KiB pages in
 // costs far more than all the arithmetic of the World's build, huge pages a fraction of that
-// (docs/grid.md, "Build"). Smaller blocks: small
-// pages, aligned as T asks (the leaf blocks are loaded 32 bytes at a time).
+// (docs/grid.md, "Build"). Smaller blocks: small pages, aligned as T asks (the leaf blocks are
+// loaded 32 bytes at a time). Freed, blocks from 128 KiB up are kept for the next block of their
+// size and alignment (scene/block_cache.h).
 //
 // resize() leaves elements of trivially copyable, trivially destructible types (implicit-lifetime
 // types: the allocation creates them) as the memory was: the caller must write every one, which
@@ -51,20 +54,38 @@ struct BulkAllocator {
   T* allocate(std::size_t n) {
     // Past this the rounding below could overflow; no machine has that much memory anyway.
     if (n > (std::size_t(PTRDIFF_MAX) - kHugePage) / sizeof(T)) throw std::bad_alloc();
+    const Block b = block(n);
+    if (b.bytes >= blockcache::kMinBytes)
+      if (void* kept = blockcache::take(b.bytes, b.align)) return static_cast<T*>(kept);
+    void* p = std::aligned_alloc(b.align, b.bytes);
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (b.huge) (void)madvise(p, b.bytes, MADV_HUGEPAGE);  // advice only: without it the pages are just small
+#endif
+    return static_cast<T*>(p);
+  }
+  // A large block is kept for the next allocation of its size (scene/block_cache.h): faulting
+  // its pages in again would cost more than what a small scene's build writes into it.
+  void deallocate(T* p, std::size_t n) noexcept {
+    const Block b = block(n);
+    if (b.bytes >= blockcache::kMinBytes)
+      blockcache::give(p, b.bytes, b.align);
+    else
+      std::free(p);
+  }
+
+  // What n elements take: huge or small, the alignment, the bytes (a multiple of it, at least one).
+  struct Block {
+    bool huge;
+    std::size_t align, bytes;
+  };
+  static Block block(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
     const bool huge = kHugePages && bytes >= kHugePage;
     constexpr std::size_t kSmallAlign = alignof(T) > alignof(std::max_align_t) ? alignof(T) : alignof(std::max_align_t);
     const std::size_t align = huge ? kHugePage : kSmallAlign;
-    // aligned_alloc wants a multiple of the alignment, and at least one.
-    const std::size_t rounded = (std::max<std::size_t>(bytes, 1) + align - 1) / align * align;
-    void* p = std::aligned_alloc(align, rounded);
-    if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (huge) (void)madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without it the pages are just small
-#endif
-    return static_cast<T*>(p);
+    return {huge, align, (std::max<std::size_t>(bytes, 1) + align - 1) / align * align};
   }
-  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
 
   template <class U>
   void construct(U* p) {
