@@ -46,7 +46,7 @@ void* take(std::size_t bytes, std::size_t align) noexcept {
 }
 
 void give(void* p, std::size_t bytes, std::size_t align) noexcept {
-  if (bytes > kMaxBytes) {
+  if (bytes > kMaxBlockBytes) {
     std::free(p);
     return;
   }
