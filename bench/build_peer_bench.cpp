@@ -5,8 +5,9 @@
 //                         [--breakdown] [--digest] [--fresh] scene files...
 // For each scene and thread count, the best of N wall-clock times of:
 //   raygrid  Grid::build at the automatic resolution (or the given densities), each build a new
-//            Grid, its huge blocks those the previous build freed (scene/block_cache.h) as
-//            in World's rebuilds; --fresh gives every build fresh memory (the kept blocks freed);
+//            Grid, its blocks of 128 KiB to 8 MiB those the previous build freed
+//            (scene/block_cache.h), as in World's rebuilds; --fresh gives every build fresh
+//            memory (the kept blocks freed first);
 //   embree   rtcCommitScene alone, on the Embree peer's scene (peer/embree_scene.h: the same
 //            triangles as float vertices and an index buffer, round spheres as
 //            RTC_GEOMETRY_TYPE_SPHERE_POINT, ellipsoids, cones and planes as user geometry); the
