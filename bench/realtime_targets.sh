@@ -2,7 +2,8 @@
 # The real-time targets of docs/performance.md ("Real time"), measured side by side:
 #   1. the default scene, 512x512, 1 spp: one full-resolution frame on 2 threads and on 1, and
 #      on 2 threads with one light picked per hit (--light-sampling one);
-#   2. the first coarse picture after a restart (the viewer's previews), 512x512, 2 threads;
+#   2. the first coarse picture after a restart (the viewer's previews), 512x512, 2 threads, and
+#      the first full-resolution pass behind the coarse ones;
 #   3. image hashes for 1, 2 and all threads, packets on and off (equal hashes, equal bytes);
 #   4. primary rays only (--aov depth, 1 spp, 1024x1024, 1 thread) on SPD teapot 6, tetra 6 and
 #      balls 4: `raygrid bench`'s traversal time for the same rays, the render phase, the process;
@@ -35,7 +36,7 @@ awk -v a="$(best "$work/frame1.txt" 'best frame')" -v b="$(best "$work/frame2.tx
 echo "threads 2, --light-sampling one: $(best "$work/frame-one.txt" 'best frame') ms, $(grep '^rays' "$work/frame-one.txt")"
 
 echo "== 2. first coarse picture after a restart, 512x512, 2 threads"
-"$bench" --res 512 --threads 2 --repeats 20 --previews | tail -1
+"$bench" --res 512 --threads 2 --repeats 20 --previews | tail -2
 
 echo "== 3. image hashes (default scene, 512x512, 1 spp)"
 for t in 1 2 0; do

@@ -113,6 +113,29 @@ TEST(PreviewPasses, CoarsePassesAreTheFirstPassesSamples) {
   EXPECT_GE(p.samplesDone, onLattice);
 }
 
+// Every pixel of a tile in exactly one of the coarse passes' subsets and the first pass's, and
+// each subset's count its pixels', whole and edge tiles alike.
+TEST(PreviewPasses, PixelSubsetsPartitionATile) {
+  const PixelSubset subsets[] = {{8, false}, {4, true}, {2, true}, {1, true}};
+  for (int w = 1; w <= Film::kTileSize; ++w)
+    for (int h = 1; h <= Film::kTileSize; ++h) {
+      for (const PixelSubset& s : subsets) {
+        int in = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) in += s.contains(x, y);
+        ASSERT_EQ(s.count(w, h), in) << s.step << " " << w << "x" << h;
+      }
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          int owners = 0;
+          for (const PixelSubset& s : subsets) owners += s.contains(x, y);
+          ASSERT_EQ(owners, 1) << x << "," << y;
+          ASSERT_TRUE(PixelSubset{}.contains(x, y));
+        }
+      ASSERT_EQ(PixelSubset{}.count(w, h), w * h);
+    }
+}
+
 TEST(PreviewPasses, AMapsCoarsePicturesShowTheMap) {
   SceneDesc desc = loadScene(defaultScenePath());
   addDefaultLight(desc);

@@ -369,10 +369,8 @@ void Renderer::renderTile(int tileIndex, const Pass& pass, const Shader& shader,
   auto render = [&](TileSums& sums) {
     if (!renderTileSums(m_camera, tileIndex, pass.firstSample, pass.endSample, shader, sums, stats, subset)) return;
     m_film->commitTile(tileIndex, sums.colour, sums.weight);
-    std::uint64_t pixels = 0;
-    for (int ly = 0; ly < sums.height; ++ly)
-      for (int lx = 0; lx < sums.width; ++lx) pixels += subset.contains(lx, ly);
-    m_samplesDone += pixels * std::uint64_t(pass.endSample - pass.firstSample);
+    m_samplesDone +=
+        std::uint64_t(subset.count(sums.width, sums.height)) * std::uint64_t(pass.endSample - pass.firstSample);
   };
   if (isSingleRayAov(m_settings.aov)) {
     // A single-ray AOV writes every sum (renderTileSums): one unzeroed set per thread serves.

@@ -40,11 +40,16 @@ struct RenderProgress {
 // sample 0 of the pixels of step 8, then 4 and 2 without the coarser ones, and the first full pass the rest (step 1
 // without step 2): each pixel still gets each sample once.
 struct PixelSubset {
-  int step = 1;
+  int step = 1;  // a power of two
   bool skipCoarser = false;
   bool contains(int lx, int ly) const {
-    const bool on = lx % step == 0 && ly % step == 0;
-    return on && !(skipCoarser && lx % (2 * step) == 0 && ly % (2 * step) == 0);
+    const int on = step - 1, coarser = 2 * step - 1;
+    return ((lx | ly) & on) == 0 && !(skipCoarser && ((lx | ly) & coarser) == 0);
+  }
+  // How many pixels of a w × h tile it holds.
+  int count(int w, int h) const {
+    const auto along = [](int n, int s) { return (n + s - 1) / s; };
+    return along(w, step) * along(h, step) - (skipCoarser ? along(w, 2 * step) * along(h, 2 * step) : 0);
   }
 };
 
