@@ -1,8 +1,7 @@
-// The lane tests against the scalar ones. The round spheres' filter: a ray it leaves out is one
-// intersectSphere misses whatever the limits, over many scales, far from the origin, rays grazing
-// the sphere, degenerate and non-finite directions, and it leaves out most plain misses. The
-// planes: exactly intersectPlane's answers, rays in the plane, parallel to it, from on it, limits
-// just before and past the hit and infinite ones included.
+// The lane tests against the scalar ones: exactly intersectSphere's and intersectPlane's answers
+// over many scales, far from the origin, rays grazing a sphere or from inside it, along, parallel
+// to and from on a plane, zero and non-finite directions, limits just before, at and past the
+// hit and infinite ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,11 +36,11 @@ Ray passing(Draw& draw, const Sphere& s, double offset, double back) {
   return Ray{closest - dir * (back * s.radius), dir * draw.in(0.5, 2)};  // not unit on purpose
 }
 
-TEST(SphereLanes, RaysLeftOutMissTheExactTest) {
+TEST(SphereLanes, SameAnswersAsTheScalarTest) {
   if (!shapeLanesAvailable()) GTEST_SKIP() << "no AVX-512 here: the lane tests are never called";
   Draw draw;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  int misses = 0, missesLeftOut = 0;
+  int hits = 0, misses = 0, grazing = 0;
   for (int p = 0; p < 20000; ++p) {
     const double scale = std::pow(10.0, draw.in(-6, 8));
     Sphere s;
@@ -55,36 +54,40 @@ TEST(SphereLanes, RaysLeftOutMissTheExactTest) {
         rays[k] = passing(draw, s, 1 + draw.in(-1e-14, 1e-14), draw.in(-3, 3));
       else if (kind < 5)
         rays[k] = passing(draw, s, draw.in(0, 3), draw.in(-3, 3));
-      else if (kind == 5)
-        rays[k] = Ray{s.center + draw.point(3 * s.radius), draw.unit()};
+      else if (kind == 5)  // from inside or near, any way
+        rays[k] = Ray{s.center + draw.point(1.5 * s.radius), draw.unit()};
       else if (kind == 6)
         rays[k] = Ray{s.center + draw.point(3 * s.radius), Vec3{}};  // no direction
       else
         rays[k] = Ray{s.center + draw.point(3 * s.radius), (p & 1) ? Vec3{kInf, 0, 1} : Vec3{std::nan(""), 1, 0}};
+      double t = 0;
+      const bool meets = intersectSphere(s, rays[k], 0, kInf, t);
+      // Limits around the hit: just before it, at it, just past it, far past it, infinite.
+      const int limit = (p / 8 + k) % 5;
+      lanes.tmax[k] = !meets || limit == 4 ? kInf
+                      : limit == 0         ? std::nextafter(t, -kInf)
+                      : limit == 1         ? t
+                      : limit == 2         ? std::nextafter(t, kInf)
+                                           : t * 10;
       for (int a = 0; a < 3; ++a) {
         lanes.o[a][k] = rays[k].origin[a];
         lanes.d[a][k] = rays[k].dir[a];
       }
     }
     const unsigned todo = p % 4 == 0 ? unsigned(draw.in(0, 65536)) : 0xffffu;
-    const unsigned kept = roundSphereMayHit(s.center.x, s.center.y, s.center.z, s.radius, lanes, todo);
-    ASSERT_EQ(kept & ~todo, 0u) << "a lane outside todo came back";
+    const unsigned met = roundSphereHits(s.center.x, s.center.y, s.center.z, s.radius, lanes, todo);
     for (int k = 0; k < RayLanes::kWidth; ++k) {
-      if (!(todo >> k & 1)) continue;
       double t;
-      const bool hit = intersectSphere(s, rays[k], -kInf, kInf, t);
-      if (!(kept >> k & 1)) {
-        ASSERT_FALSE(hit) << "packet " << p << " lane " << k << ": left out, but the exact test hits";
-      }
-      if (!hit && (p + k) % 8 >= 3 && (p + k) % 8 < 5) {
-        ++misses;
-        missesLeftOut += !(kept >> k & 1);
-      }
+      const bool scalar = (todo >> k & 1) && intersectSphere(s, rays[k], 0, lanes.tmax[k], t);
+      ASSERT_EQ(bool(met >> k & 1), scalar) << "packet " << p << " lane " << k;
+      hits += scalar;
+      misses += (todo >> k & 1) && !scalar;
+      grazing += scalar && (p + k) % 8 < 3;
     }
   }
-  ASSERT_GT(misses, 1000);
-  // Plain misses (not grazing) are what the filter is for: nearly all of them are left out.
-  EXPECT_GT(missesLeftOut, misses * 99 / 100);
+  EXPECT_GT(hits, 20000);
+  EXPECT_GT(misses, 20000);
+  EXPECT_GT(grazing, 1000);
 }
 
 TEST(PlaneLanes, SameAnswersAsTheScalarTest) {

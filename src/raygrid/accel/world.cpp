@@ -339,24 +339,23 @@ unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigne
     return crossing;
   }
   // The single ray's tests, primitive by primitive across the rays still open; an answer is
-  // "any", so the order changes nothing. Round spheres first go through the lane filter, which
-  // leaves out only rays the exact test misses.
+  // "any", so the order changes nothing. Planes and round spheres go in lanes where `lanes` holds
+  // the rays (the same answers, shape_lanes.h).
   double t, u, v;
   crossing = raysMeetingPlanes(m_transmissivePlanes, rays, tmax, todo, lanes);
   unsigned open = todo & ~crossing;
   if (stats) stats->primTests += (m_transmissiveTriangles.size() + m_transmissiveSpheres.size()) * std::popcount(open);
-  if (open != 0 && !m_transmissiveSpheres.empty()) {
-    for (const Sphere& s : m_transmissiveSpheres) {
-      const bool round = !s.cone && !s.ellipsoid;
-      const unsigned candidates =
-          lanes && round ? roundSphereMayHit(s.center.x, s.center.y, s.center.z, s.radius, *lanes, open) : open;
-      for (unsigned m = candidates; m; m &= m - 1) {
+  for (const Sphere& s : m_transmissiveSpheres) {
+    if (open == 0) return crossing;
+    if (lanes && !s.cone && !s.ellipsoid) {
+      crossing |= roundSphereHits(s.center.x, s.center.y, s.center.z, s.radius, *lanes, open);
+    } else {
+      for (unsigned m = open; m; m &= m - 1) {
         const int k = std::countr_zero(m);
         if (intersectSphere(s, rays[k], 0, tmax[k], t)) crossing |= 1u << k;
       }
-      open &= ~crossing;
-      if (open == 0) return crossing;
     }
+    open &= ~crossing;
   }
   for (unsigned m = open; m; m &= m - 1) {
     const int k = std::countr_zero(m);

@@ -1,5 +1,5 @@
 // Round spheres and planes against up to 16 rays at once, where the processor has AVX-512: which
-// rays a sphere's exact test must still look at, and which rays meet a plane.
+// rays meet them, exactly as the scalar tests answer.
 #pragma once
 
 namespace raygrid {
@@ -18,11 +18,9 @@ struct alignas(64) RayLanes {
 // Whether the functions below run in lanes here (AVX-512). Without it they must not be called.
 bool shapeLanesAvailable();
 
-// The rays of `todo` whose line may meet the round sphere (centre c, radius): a ray left out is one
-// intersectSphere misses, because its discriminant, computed here lane by lane with the same
-// operations in the same order (no contraction), rounds to the same negative value. A ray kept
-// is only a candidate: the exact test decides.
-unsigned roundSphereMayHit(double cx, double cy, double cz, double radius, const RayLanes& rays, unsigned todo);
+// The rays of `todo` that meet the round sphere (centre c, radius) on (0, tmax): exactly
+// intersectSphere's answers, computed lane by lane with its operations.
+unsigned roundSphereHits(double cx, double cy, double cz, double radius, const RayLanes& rays, unsigned todo);
 
 // The rays of `todo` that meet the plane through p with unit normal n on (0, tmax): exactly
 // intersectPlane's answers, computed lane by lane with its operations.

@@ -89,6 +89,17 @@ struct LanesOf {
   static __mmask8 nlt(W a, W b) { return cmp<_CMP_NLT_US>(a, b); }
   static __mmask8 ngt(W a, W b) { return cmp<_CMP_NGT_US>(a, b); }
   static int movemask(__mmask8 m) { return m; }
+  // For roundSphereHitLanes (eight lanes only).
+  static W sqrt(W a) { return _mm512_sqrt_pd(a); }
+  static W neg(W a) { return _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(a), sign())); }
+  static W copySign(W magnitude, W s) {
+    const __m512i m = _mm512_castpd_si512(magnitude), from = _mm512_castpd_si512(s);
+    return _mm512_castsi512_pd(_mm512_or_si512(_mm512_and_si512(from, sign()), _mm512_andnot_si512(sign(), m)));
+  }
+  static W select(__mmask8 m, W a, W b) { return _mm512_mask_blend_pd(m, b, a); }
+  static __mmask8 orMask(__mmask8 a, __mmask8 b) { return __mmask8(a | b); }
+  static __mmask8 eq(W a, W b) { return cmp<_CMP_EQ_OQ>(a, b); }
+  static __m512i sign() { return _mm512_set1_epi64(static_cast<long long>(0x8000000000000000ull)); }
   static void store(double* p, W a) {
     if constexpr (kWide)
       _mm512_store_pd(p, a);
@@ -212,7 +223,29 @@ struct Walk {
     for (; i < n; ++i) {
       const std::uint32_t ref = refs[i];
       p.tests += std::uint64_t(count(mask));
-      for (unsigned m = roundSphereCandidates(ref & kIndexMask, mask); m; m &= m - 1) {
+      if (const double* s = roundSphere(ref & kIndexMask)) {
+        // In lanes, with intersectSphere's operations: the same hits and t.
+        for (int b = 0; b < Packet<N>::kBlocks; ++b) {
+          const unsigned mb = mask >> (8 * b) & 0xffu;
+          if (!mb) continue;
+          const int k0 = 8 * b;
+          V t;
+          const unsigned hit = unsigned(roundSphereHitLanes<Lanes512>(ld(p.o[0] + k0), ld(p.o[1] + k0), ld(p.o[2] + k0),
+                                                                      ld(p.d[0] + k0), ld(p.d[1] + k0), ld(p.d[2] + k0),
+                                                                      s[0], s[1], s[2], s[3], ld(p.limit + k0), t)) &
+                               mb;
+          if (!hit) continue;
+          if constexpr (kAny) {
+            p.found |= hit << k0;
+            mask &= ~(hit << k0);
+          } else {
+            accept(k0, hit, t, _mm512_setzero_pd(), _mm512_setzero_pd(), ref);
+          }
+        }
+        if (kAny && !mask) return 0;
+        continue;
+      }
+      for (unsigned m = mask; m; m &= m - 1) {
         const int k = lowest(m);
         double t;
         if (!g.sphere(g.sphereContext, ref & kIndexMask, k, p.limit[k], t)) continue;
@@ -294,25 +327,12 @@ struct Walk {
     return i;
   }
 
-  // The rays of mask that sphere `index` may hit: those the lane filter keeps if it is round
-  // (the rest miss it in intersectSphere too), else all of them.
-  unsigned roundSphereCandidates(std::uint32_t index, unsigned mask) const {
-    if (!g.spheres) return mask;
+  // Sphere `index`'s centre and radius where it is round (tested in lanes), else null.
+  const double* roundSphere(std::uint32_t index) const {
+    if (!g.spheres) return nullptr;
     const double* s = g.spheres + std::size_t(index) * g.sphereStride;
     const auto* kind = reinterpret_cast<const unsigned char*>(s + 4);
-    if (kind[0] | kind[1]) return mask;
-    unsigned keep = 0;
-    for (int b = 0; b < Packet<N>::kBlocks; ++b) {
-      const unsigned mb = mask >> (8 * b) & 0xffu;
-      if (!mb) continue;
-      const int k0 = 8 * b;
-      keep |=
-          (unsigned(roundSphereMayHitLanes<Lanes512>(ld(p.o[0] + k0), ld(p.o[1] + k0), ld(p.o[2] + k0), ld(p.d[0] + k0),
-                                                     ld(p.d[1] + k0), ld(p.d[2] + k0), s[0], s[1], s[2], s[3])) &
-           mb)
-          << k0;
-    }
-    return keep;
+    return kind[0] | kind[1] ? nullptr : s;
   }
 
   // Hits (t < limit) of reference `ref` in the lanes `hit` of block k0: NearestVisitor::accept's
