@@ -210,13 +210,7 @@ struct Walk {
                                                       ld(p.o[1] + k0), ld(p.o[2] + k0), ld(p.d[0] + k0),
                                                       ld(p.d[1] + k0), ld(p.d[2] + k0), ld(p.limit + k0), ht, hu, hv)) &
             mb;
-        if (!hit) continue;
-        if constexpr (kAny) {
-          p.found |= hit << k0;
-          mask &= ~(hit << k0);
-        } else {
-          accept(k0, hit, ld(ht), ld(hu), ld(hv), ref);
-        }
+        if (hit) answer(k0, hit, mask, ld(ht), ld(hu), ld(hv), ref);
       }
       if (kAny && !mask) return 0;
     }
@@ -234,13 +228,7 @@ struct Walk {
                                                                       ld(p.d[0] + k0), ld(p.d[1] + k0), ld(p.d[2] + k0),
                                                                       s[0], s[1], s[2], s[3], ld(p.limit + k0), t)) &
                                mb;
-          if (!hit) continue;
-          if constexpr (kAny) {
-            p.found |= hit << k0;
-            mask &= ~(hit << k0);
-          } else {
-            accept(k0, hit, t, _mm512_setzero_pd(), _mm512_setzero_pd(), ref);
-          }
+          if (hit) answer(k0, hit, mask, t, _mm512_setzero_pd(), _mm512_setzero_pd(), ref);
         }
         if (kAny && !mask) return 0;
         continue;
@@ -333,6 +321,17 @@ struct Walk {
     const double* s = g.spheres + std::size_t(index) * g.sphereStride;
     const auto* kind = reinterpret_cast<const unsigned char*>(s + 4);
     return kind[0] | kind[1] ? nullptr : s;
+  }
+
+  // Lanes `hit` of block k0 hit reference `ref` (at t, u, v): an any-hit query retires them from
+  // mask, a nearest one accepts them.
+  void answer(int k0, unsigned hit, unsigned& mask, V t, V u, V v, std::uint32_t ref) {
+    if constexpr (kAny) {
+      p.found |= hit << k0;
+      mask &= ~(hit << k0);
+    } else {
+      accept(k0, hit, t, u, v, ref);
+    }
   }
 
   // Hits (t < limit) of reference `ref` in the lanes `hit` of block k0: NearestVisitor::accept's
