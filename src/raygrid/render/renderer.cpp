@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <span>
 
 #include "raygrid/math/sampling.h"
 #include "raygrid/render/aov.h"
@@ -533,47 +534,56 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
     static_assert(kPacketSide * kPacketSide == kLanes);
     RayQueue queues[kLanes];
     BlockPackets packets(*m_world, shader);
-    // Blocks of 4×4 of the subset's lattice (its pixels `step` apart), each pixel of the subset.
-    const int step = subset.step, side = kPacketSide * step;
+    // The subset as lattices of one step and an offset each: its own, or without the coarser one
+    // the three of twice its step that make up the rest, so that every packet is a full 4×4
+    // block of one lattice (its pixels `step` apart).
+    struct Lattice {
+      int step, x, y;
+    };
+    const int st = subset.step;
+    const Lattice own[] = {{st, 0, 0}}, rest[] = {{2 * st, st, 0}, {2 * st, 0, st}, {2 * st, st, st}};
+    const std::span<const Lattice> lattices = subset.skipCoarser ? std::span<const Lattice>(rest) : own;
     for (int s = firstSample; s < endSample; ++s) {
-      for (int by = 0; by < h; by += side) {
-        for (int bx = 0; bx < w; bx += side) {
-          if (cancelled()) return false;
-          QueuedRay eyes[kLanes];
-          Ray rays[kLanes];
-          double fw[kLanes], tmax[kLanes];
-          int lanes = 0;
-          for (int ly = by; ly < std::min(h, by + side); ly += step)
-            for (int lx = bx; lx < std::min(w, bx + side); lx += step) {
-              if (!subset.contains(lx, ly)) continue;
-              eyes[lanes] = eyeRay(lx, ly, s, fw[lanes]);
-              rays[lanes] = eyes[lanes].ray;
-              tmax[lanes] = kInfinity;
-              ++lanes;
-            }
-          if (lanes == 0) continue;
-          Hit hits[kLanes];
-          const unsigned hit = m_world->intersect16(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
-          Color sums[kLanes];
-          for (int k = 0; k < lanes; ++k)
-            shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
-                                 m_settings.minWeight * fw[k], stats);
-          for (bool waiting = true; waiting;) {
-            packets.offer(queues, lanes, stats);
-            waiting = false;
-            for (int k = 0; k < lanes; ++k) {
-              RayQueue& q = queues[k];
-              while (q.headOffered()) {
-                if (cancelled()) return false;  // drop the tile
-                packets.process(q.pop(), q, sums[k], m_settings.minWeight * fw[k], stats);
+      for (const Lattice& lattice : lattices) {
+        const int step = lattice.step, side = kPacketSide * step;
+        for (int by = lattice.y; by < h; by += side) {
+          for (int bx = lattice.x; bx < w; bx += side) {
+            if (cancelled()) return false;
+            QueuedRay eyes[kLanes];
+            Ray rays[kLanes];
+            double fw[kLanes], tmax[kLanes];
+            int lanes = 0;
+            for (int ly = by; ly < std::min(h, by + side); ly += step)
+              for (int lx = bx; lx < std::min(w, bx + side); lx += step) {
+                eyes[lanes] = eyeRay(lx, ly, s, fw[lanes]);
+                rays[lanes] = eyes[lanes].ray;
+                tmax[lanes] = kInfinity;
+                ++lanes;
               }
-              waiting |= !q.empty();
+            if (lanes == 0) continue;
+            Hit hits[kLanes];
+            const unsigned hit = m_world->intersect16(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
+            Color sums[kLanes];
+            for (int k = 0; k < lanes; ++k)
+              shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
+                                   m_settings.minWeight * fw[k], stats);
+            for (bool waiting = true; waiting;) {
+              packets.offer(queues, lanes, stats);
+              waiting = false;
+              for (int k = 0; k < lanes; ++k) {
+                RayQueue& q = queues[k];
+                while (q.headOffered()) {
+                  if (cancelled()) return false;  // drop the tile
+                  packets.process(q.pop(), q, sums[k], m_settings.minWeight * fw[k], stats);
+                }
+                waiting |= !q.empty();
+              }
             }
-          }
-          packets.clear();
-          for (int k = 0; k < lanes; ++k) {
-            colour[eyes[k].pixel] += sums[k];
-            weight[eyes[k].pixel] += fw[k];
+            packets.clear();
+            for (int k = 0; k < lanes; ++k) {
+              colour[eyes[k].pixel] += sums[k];
+              weight[eyes[k].pixel] += fw[k];
+            }
           }
         }
       }
