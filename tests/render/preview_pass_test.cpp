@@ -74,17 +74,29 @@ TEST(PreviewPasses, CoarsePassesAreTheFirstPassesSamples) {
   s.height = 45;
   s.spp = 2;
   s.threads = 2;
-  Renderer plain(world, s);
-  plain.render(camera);
-  s.previewPasses = true;
-  Renderer previewed(world, s);
-  previewed.render(camera);
-  EXPECT_EQ(previewed.stats().rays[int(RayKind::Eye)], plain.stats().rays[int(RayKind::Eye)]);
-  EXPECT_EQ(previewed.stats().totalRays(), plain.stats().totalRays());
-  EXPECT_TRUE(sameBytes(previewed.film().weights(), plain.film().weights()));
-  EXPECT_TRUE(sameBytes(previewed.snapshot(), plain.snapshot()));
-  EXPECT_EQ(previewed.progress().samplesDone, previewed.progress().samplesTotal);
+  // Ray by ray and in packets (the lattices' 4×4 blocks): the same rays and bytes either way.
+  for (const bool packets : {false, true}) {
+    s.packets = packets;
+    s.previewPasses = false;
+    Renderer plain(world, s);
+    plain.render(camera);
+    s.previewPasses = true;
+    Renderer previewed(world, s);
+    previewed.render(camera);
+    EXPECT_EQ(previewed.stats().rays[int(RayKind::Eye)], plain.stats().rays[int(RayKind::Eye)]) << packets;
+    EXPECT_EQ(previewed.stats().totalRays(), plain.stats().totalRays()) << packets;
+    EXPECT_TRUE(sameBytes(previewed.film().weights(), plain.film().weights())) << packets;
+    EXPECT_TRUE(sameBytes(previewed.snapshot(), plain.snapshot())) << packets;
+    EXPECT_EQ(previewed.progress().samplesDone, previewed.progress().samplesTotal) << packets;
+    if (packets) {
+      s.packets = false;
+      Renderer single(world, s);
+      single.render(camera);
+      EXPECT_TRUE(sameBytes(previewed.snapshot(), single.snapshot()));
+    }
+  }
 
+  s.packets = true;
   // Held after the first coarse pass: its lattice has every sample, the next one's lattice may
   // have some (its pass may have begun), no other pixel has any (tiles start on the lattices).
   s.threads = 1;
