@@ -4,6 +4,7 @@
 // hit and infinite ones.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -36,6 +37,38 @@ Ray passing(Draw& draw, const Sphere& s, double offset, double back) {
   return Ray{closest - dir * (back * s.radius), dir * draw.in(0.5, 2)};  // not unit on purpose
 }
 
+// Lane k of `lanes` holds `ray`.
+void place(RayLanes& lanes, int k, const Ray& ray) {
+  for (int a = 0; a < 3; ++a) {
+    lanes.o[a][k] = ray.origin[a];
+    lanes.d[a][k] = ray.dir[a];
+  }
+}
+
+// A limit around a hit at t, by `choice`: just before it, at it, just past it, far past it,
+// infinite; infinite without a hit.
+double limitAround(bool meets, double t, int choice) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!meets || choice == 4) return kInf;
+  return choice == 0   ? std::nextafter(t, -kInf)
+         : choice == 1 ? t
+         : choice == 2 ? std::nextafter(t, kInf)
+                       : std::abs(t) * 10;
+}
+
+// The scalar test's answers for the lanes of `todo` (bit k: scalar(k)), each checked against
+// the lanes' mask `met`.
+template <class Scalar>
+unsigned expectScalarAnswers(unsigned met, unsigned todo, int packet, Scalar&& scalar) {
+  unsigned answers = 0;
+  for (int k = 0; k < RayLanes::kWidth; ++k) {
+    const bool hit = (todo >> k & 1) && scalar(k);
+    EXPECT_EQ(bool(met >> k & 1), hit) << "packet " << packet << " lane " << k;
+    answers |= unsigned(hit) << k;
+  }
+  return answers;
+}
+
 TEST(SphereLanes, SameAnswersAsTheScalarTest) {
   if (!shapeLanesAvailable()) GTEST_SKIP() << "no AVX-512 here: the lane tests are never called";
   Draw draw;
@@ -62,28 +95,18 @@ TEST(SphereLanes, SameAnswersAsTheScalarTest) {
         rays[k] = Ray{s.center + draw.point(3 * s.radius), (p & 1) ? Vec3{kInf, 0, 1} : Vec3{std::nan(""), 1, 0}};
       double t = 0;
       const bool meets = intersectSphere(s, rays[k], 0, kInf, t);
-      // Limits around the hit: just before it, at it, just past it, far past it, infinite.
-      const int limit = (p / 8 + k) % 5;
-      lanes.tmax[k] = !meets || limit == 4 ? kInf
-                      : limit == 0         ? std::nextafter(t, -kInf)
-                      : limit == 1         ? t
-                      : limit == 2         ? std::nextafter(t, kInf)
-                                           : t * 10;
-      for (int a = 0; a < 3; ++a) {
-        lanes.o[a][k] = rays[k].origin[a];
-        lanes.d[a][k] = rays[k].dir[a];
-      }
+      lanes.tmax[k] = limitAround(meets, t, (p / 8 + k) % 5);
+      place(lanes, k, rays[k]);
     }
     const unsigned todo = p % 4 == 0 ? unsigned(draw.in(0, 65536)) : 0xffffu;
     const unsigned met = roundSphereHits(s.center.x, s.center.y, s.center.z, s.radius, lanes, todo);
-    for (int k = 0; k < RayLanes::kWidth; ++k) {
+    const unsigned answers = expectScalarAnswers(met, todo, p, [&](int k) {
       double t;
-      const bool scalar = (todo >> k & 1) && intersectSphere(s, rays[k], 0, lanes.tmax[k], t);
-      ASSERT_EQ(bool(met >> k & 1), scalar) << "packet " << p << " lane " << k;
-      hits += scalar;
-      misses += (todo >> k & 1) && !scalar;
-      grazing += scalar && (p + k) % 8 < 3;
-    }
+      return intersectSphere(s, rays[k], 0, lanes.tmax[k], t);
+    });
+    hits += std::popcount(answers);
+    misses += std::popcount(todo & ~answers);
+    for (int k = 0; k < RayLanes::kWidth; ++k) grazing += (answers >> k & 1) && (p + k) % 8 < 3;
   }
   EXPECT_GT(hits, 20000);
   EXPECT_GT(misses, 20000);
@@ -111,28 +134,18 @@ TEST(PlaneLanes, SameAnswersAsTheScalarTest) {
       rays[k] = Ray{o, d};
       double t = 0;
       const bool meets = intersectPlane(plane, Ray{o, d}, -kInf, kInf, t);
-      // Limits around the hit: just before it, at it, just past it, far past it, infinite.
-      const int limit = (p / 8 + k) % 5;
-      lanes.tmax[k] = !meets || limit == 4 ? kInf
-                      : limit == 0         ? std::nextafter(t, -kInf)
-                      : limit == 1         ? t
-                      : limit == 2         ? std::nextafter(t, kInf)
-                                           : std::abs(t) * 10;
-      for (int a = 0; a < 3; ++a) {
-        lanes.o[a][k] = o[a];
-        lanes.d[a][k] = d[a];
-      }
+      lanes.tmax[k] = limitAround(meets, t, (p / 8 + k) % 5);
+      place(lanes, k, rays[k]);
     }
     const unsigned todo = p % 4 == 0 ? unsigned(draw.in(0, 65536)) : 0xffffu;
     const unsigned met = planeHits(plane.point.x, plane.point.y, plane.point.z, plane.normal.x, plane.normal.y,
                                    plane.normal.z, lanes, todo);
-    for (int k = 0; k < RayLanes::kWidth; ++k) {
+    const unsigned answers = expectScalarAnswers(met, todo, p, [&](int k) {
       double t;
-      const bool scalar = (todo >> k & 1) && intersectPlane(plane, rays[k], 0, lanes.tmax[k], t);
-      ASSERT_EQ(bool(met >> k & 1), scalar) << "packet " << p << " lane " << k;
-      hits += scalar;
-      misses += (todo >> k & 1) && !scalar;
-    }
+      return intersectPlane(plane, rays[k], 0, lanes.tmax[k], t);
+    });
+    hits += std::popcount(answers);
+    misses += std::popcount(todo & ~answers);
   }
   EXPECT_GT(hits, 20000);
   EXPECT_GT(misses, 20000);
