@@ -3,6 +3,7 @@
 // that two settings (threads, shadow walk, packets) can be compared for speed and sameness.
 // Usage: realtime_bench [SCENE] [--res N] [--spp N] [--threads N] [--repeats N] [--aov depth]
 //                       [--shadows anyhit|nearest] [--packets auto|on|off] [--light-sampling all|one]
+//                       [--light-lanes on|off]
 //                       [--previews] [--save FILE]
 // --previews: instead of whole frames, the time from a restart (a move of the camera) to the
 // first coarse picture (RenderProgress::firstPictureMs), as in the viewer, best and median, and
@@ -77,7 +78,9 @@ int main(int argc, char** argv) {
     else if (a == "--packets") {
       const std::string v = next();
       s.packets = v == "auto" ? Grid::frustumPackets() : v != "off";
-    } else if (a == "--previews")
+    } else if (a == "--light-lanes")
+      s.lightLanes = next() != "off";
+    else if (a == "--previews")
       previews = true;
     else if (a == "--save")
       save = next();
@@ -95,10 +98,12 @@ int main(int argc, char** argv) {
   fmt::print("machine: {} ({} hardware threads)\n", cpuModel(), std::thread::hardware_concurrency());
   fmt::print("scene: {} ({} triangles, {} spheres, {} planes, {} lights)\n", scene, desc.triangles.size(),
              desc.spheres.size(), desc.planes.size(), desc.lights.size());
-  fmt::print("frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, packets {}, lights {}, {} repeats (best kept)\n",
-             s.width, s.height, s.spp, s.aov == Aov::Depth ? "depth" : "color", s.threads,
-             s.anyHitShadows ? "anyhit" : "nearest", s.packets ? "on" : "off",
-             s.lightSampling == LightSampling::One ? "one" : "all", repeats);
+  fmt::print(
+      "frame: {}x{}, {} spp, aov {}, threads {}, shadows {}, packets {}, lights {}, light lanes {}, {} repeats (best "
+      "kept)\n",
+      s.width, s.height, s.spp, s.aov == Aov::Depth ? "depth" : "color", s.threads,
+      s.anyHitShadows ? "anyhit" : "nearest", s.packets ? "on" : "off",
+      s.lightSampling == LightSampling::One ? "one" : "all", s.lightLanes ? "on" : "off", repeats);
 
   if (previews) {
     s.previewPasses = true;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "raygrid/math/sin_cos_series.h"
 #include "raygrid/math/vec3.h"
 
 namespace raygrid {
@@ -50,23 +51,11 @@ inline Vec3 sampleSphereUniform(double u1, double u2) {
 // power (truncation below 5·10⁻¹⁷). Within 8·10⁻¹⁶ of libm's cos and sin of 2π·u, whose own
 // argument 2π·u is rounded first (an error of up to 9·10⁻¹⁶).
 inline Vec2 sinCos2Pi(double u) {
-  // 1/(2k+1)! and 1/(2k)! with alternating signs, highest power first (Horner's scheme).
-  constexpr double kSin[] = {-1.0 / 1307674368000, 1.0 / 6227020800, -1.0 / 39916800, 1.0 / 362880,
-                             -1.0 / 5040,          1.0 / 120,        -1.0 / 6,        1};
-  constexpr double kCos[] = {1.0 / 20922789888000,
-                             -1.0 / 87178291200,
-                             1.0 / 479001600,
-                             -1.0 / 3628800,
-                             1.0 / 40320,
-                             -1.0 / 720,
-                             1.0 / 24,
-                             -0.5,
-                             1};
   const int q = int(u * 4 + 0.5);
   const double x = (u - 0.25 * q) * (2 * std::numbers::pi), x2 = x * x;
   double s = 0, c = 0;
-  for (const double k : kSin) s = s * x2 + k;
-  for (const double k : kCos) c = c * x2 + k;
+  for (const double k : kSinSeries) s = s * x2 + k;
+  for (const double k : kCosSeries) c = c * x2 + k;
   s *= x;
   switch (q & 3) {
     case 0:

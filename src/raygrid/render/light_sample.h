@@ -126,4 +126,33 @@ inline LightSample sampleLight(const PreparedLight& l, const LightView& v, Vec2 
   return s;
 }
 
+// The surface a light sample shades with Phong's terms.
+struct PhongPoint {
+  Vec3 n;                   // unit shading normal on the side the ray came from
+  Vec3 v;                   // unit, towards where the ray came from
+  Color diffuse, specular;  // the material's
+  double shininess = 0;
+  bool specularOn = false;  // any specular channel above zero
+  Color weight;             // the ray's weight × the texture's colour
+};
+
+// What a shadow ray toward sample `s` of the light carries if it reaches the light: the Phong
+// terms at p, divided by `shadowRays` (the light's rays per hit) and by `probability` (of the
+// light being the one sampled). False where it would carry nothing (the sample below the
+// surface, or no colour), and then no shadow ray is traced.
+inline bool litSample(const LightSample& s, const PhongPoint& p, int shadowRays, double probability, Color& carried) {
+  const double ndotl = dot(p.n, s.dir);
+  if (ndotl <= 0) return false;
+  Color c = p.diffuse * s.diffuse * ndotl;
+  if (p.specularOn) {
+    const double rv = dot(reflect(-s.dir, p.n), p.v);
+    if (rv > 0) c += p.specular * s.specular * shadingPower(rv, p.shininess);
+  }
+  c = p.weight * c;
+  if (shadowRays > 1) c = c / double(shadowRays);  // dividing by one would change nothing
+  if (probability != 1) c = c / probability;
+  carried = c;
+  return !(maxComponent(c) <= 0);
+}
+
 }  // namespace raygrid

@@ -49,6 +49,9 @@ struct RenderSettings {
   // The command line's default (`--packets auto`) is on where the frustum kernel runs
   // (Grid::frustumPackets: AVX-512), where packets pay (docs/performance.md, "Real time").
   bool packets = false;
+  // Every light's shadow rays from a hit computed eight lights at a time where the processor has
+  // AVX-512 (render/light_lanes.h); false: one at a time. The same image either way.
+  bool lightLanes = true;
   TextureFilter textureFilter = TextureFilter::Bilinear;  // as the stored reference images were made
 };
 

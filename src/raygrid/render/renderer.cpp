@@ -82,11 +82,15 @@ class BlockPackets {
 
   // Processes a ray popped off a queue, with its packet's answer if it has one.
   void process(const QueuedRay& r, RayQueue& q, Color& sum, double cutoff, RenderStats& stats) const {
-    if (r.kind == RayKind::Shadow || r.packetHit == QueuedRay::kTraceAlone)
+    if (!answered(r))
       m_shader.process(r, q, sum, cutoff, stats);
     else
-      m_shader.processTraced(r, r.packetHit >= 0 ? &m_hits[std::size_t(r.packetHit)] : nullptr, q, sum, cutoff, stats);
+      m_shader.processTraced(r, hitOf(r), q, sum, cutoff, stats);
   }
+
+  // A ray to be shaded with its packet's answer (not a shadow ray, not one traced alone): its hit or null.
+  bool answered(const QueuedRay& r) const { return r.kind != RayKind::Shadow && r.packetHit != QueuedRay::kTraceAlone; }
+  const Hit* hitOf(const QueuedRay& r) const { return r.packetHit >= 0 ? &m_hits[std::size_t(r.packetHit)] : nullptr; }
 
   // The block's trees are done: their hits are no longer needed.
   void clear() { m_hits.clear(); }
@@ -534,6 +538,12 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
     static_assert(kPacketSide * kPacketSide == kLanes);
     RayQueue queues[kLanes];
     BlockPackets packets(*m_world, shader);
+    // Hits shaded together, their lights sampled in lanes (Shader::processTracedInLanes).
+    const bool inLanes = shader.lightsInLanes();
+    auto shadeInLanes = [&](const Shader::TracedRay* traced, int count) {
+      for (int first = 0; first < count; first += Shader::kLaneBatch)
+        shader.processTracedInLanes(traced + first, std::min(Shader::kLaneBatch, count - first), stats);
+    };
     // The subset as lattices of one step and an offset each: its own, or without the coarser one
     // the three of twice its step that make up the rest, so that every packet is a full 4×4
     // block of one lattice (its pixels `step` apart).
@@ -564,12 +574,48 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
             Hit hits[kLanes];
             const unsigned hit = m_world->intersect16(rays, tmax, (1u << lanes) - 1, hits, &stats.traversal);
             Color sums[kLanes];
-            for (int k = 0; k < lanes; ++k)
-              shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
-                                   m_settings.minWeight * fw[k], stats);
+            if (inLanes) {
+              Shader::TracedRay traced[kLanes];
+              for (int k = 0; k < lanes; ++k)
+                traced[k] = {&eyes[k], hit >> k & 1 ? &hits[k] : nullptr, &queues[k], &sums[k],
+                             m_settings.minWeight * fw[k]};
+              shadeInLanes(traced, lanes);
+            } else {
+              for (int k = 0; k < lanes; ++k)
+                shader.processTraced(eyes[k], hit >> k & 1 ? &hits[k] : nullptr, queues[k], sums[k],
+                                     m_settings.minWeight * fw[k], stats);
+            }
             for (bool waiting = true; waiting;) {
               packets.offer(queues, lanes, stats);
               waiting = false;
+              if (inLanes) {
+                // Queue by queue in turn, each one's rays in order: what needs no shading at once,
+                // the first ray to shade held, and the held rays (one a queue) shaded together.
+                for (;;) {
+                  QueuedRay held[kLanes];
+                  Shader::TracedRay traced[kLanes];
+                  int count = 0;
+                  for (int k = 0; k < lanes; ++k) {
+                    RayQueue& q = queues[k];
+                    while (q.headOffered()) {
+                      if (cancelled()) return false;  // drop the tile
+                      held[count] = q.pop();
+                      const QueuedRay& r = held[count];
+                      if (!packets.answered(r)) {
+                        packets.process(r, q, sums[k], m_settings.minWeight * fw[k], stats);
+                        continue;
+                      }
+                      traced[count] = {&r, packets.hitOf(r), &q, &sums[k], m_settings.minWeight * fw[k]};
+                      ++count;
+                      break;
+                    }
+                  }
+                  if (count == 0) break;
+                  shadeInLanes(traced, count);
+                }
+                for (int k = 0; k < lanes; ++k) waiting |= !queues[k].empty();
+                continue;
+              }
               for (int k = 0; k < lanes; ++k) {
                 RayQueue& q = queues[k];
                 while (q.headOffered()) {

@@ -1,10 +1,12 @@
 #include "raygrid/render/shader.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "raygrid/geometry/ray_offset.h"
 #include "raygrid/math/sampling.h"
+#include "raygrid/render/light_lanes.h"
 #include "raygrid/render/light_sample.h"
 #include "raygrid/render/shading_power.h"
 
@@ -49,6 +51,33 @@ Shader::Shader(const World& world, const RenderSettings& settings, const PixelFo
     if (!settings.softShadows || l.kind == LightKind::Directional) r = 0;
     m_lights.push_back(PreparedLight::make(l, r));
   }
+  // Light sampling in lanes where the processor has them and every exponent it takes is one that
+  // shadingPower squares (a spot light's drop-off; per material, the shininess).
+  const auto squared = [](double e) { return e >= 0 && e <= kMaxSquaredExponent && e == std::floor(e); };
+  bool lanes = settings.lightLanes && lightLanesAvailable() && settings.lightSampling == LightSampling::All &&
+               settings.shadowRaysPerLight <= kMaxLaneShadowRays;
+  for (const auto& l : m_lights) {
+    const LightDesc& d = *l.light;
+    if (d.kind == LightKind::Spot && !squared(d.spotDropoff)) lanes = false;
+    LaneLight& lane = m_laneLights.emplace_back();
+    for (int a = 0; a < 3; ++a) {
+      lane.position[a] = d.position[a];
+      lane.axis[a] = l.axis[a];
+      lane.diffuse[a] = d.diffuse[a];
+      lane.specular[a] = d.specular[a];
+    }
+    lane.radius = l.radius;
+    lane.cosCutoff = l.cosCutoff;
+    lane.spotDropoff = d.kind == LightKind::Spot ? d.spotDropoff : 0;
+    lane.atten[0] = d.constantAtten;
+    lane.atten[1] = d.linearAtten;
+    lane.atten[2] = d.quadraticAtten;
+    lane.belowSlack = kLightBelowSlack;
+    lane.directional = d.kind == LightKind::Directional;
+    lane.spot = d.kind == LightKind::Spot;
+  }
+  if (!lanes) m_laneLights.clear();
+  for (const auto& m : world.materials()) m_lanesForMaterial.push_back(squared(m.shininess));
   for (const auto& m : world.materials()) {
     double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
     if (!settings.glossy) g = 0;
@@ -159,55 +188,163 @@ void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats
   }
 }
 
-void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
-                      RenderStats& stats) const {
-  (void)stats;
-  const SurfacePoint sp = m_world.surface(r.ray, h, m_surfaceUv);
+Vec2 Shader::lightUniforms(const QueuedRay& r, std::size_t k, int j) const {
+  // Strata over the pixel's samples (and this light's shadow rays), in a per-pixel order.
+  const auto spp = std::uint32_t(std::max(1, m_settings.spp));
+  const auto shadowRays = std::uint32_t(std::max(1, m_settings.shadowRaysPerLight));
+  const std::uint32_t n = spp * shadowRays;
+  // One stratum (n = 1) needs no permutation, nor its key.
+  const std::uint32_t stratum = n <= 1 ? 0
+                                       : permuteIndex(r.sample * shadowRays + std::uint32_t(j), n,
+                                                      mix64(r.pixelKey ^ (k + 1) * 0x9E3779B97F4A7C15ull ^ r.depth));
+  const std::uint32_t dim = kDimLight + 2 * std::uint32_t(k * shadowRays + std::uint32_t(j));
+  return stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
+}
+
+void Shader::pushShadow(const QueuedRay& r, std::size_t k, const Ray& ray, double distance, const Color& carried,
+                        RayQueue& q) const {
+  QueuedRay s = r;
+  s.kind = RayKind::Shadow;
+  s.light = std::uint16_t(k);
+  s.ray = ray;
+  s.tmax = distance;
+  s.weight = carried;
+  q.push(s);
+}
+
+Shader::ShadingPoint Shader::beginShading(const QueuedRay& r, const Hit& h, Color& pixelSum) const {
+  ShadingPoint s;
+  s.sp = m_world.surface(r.ray, h, m_surfaceUv);
+  const SurfacePoint& sp = s.sp;
   const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
+  s.m = &m;
   const Vec3 d = r.ray.dir;
-  const bool entering = dot(d, sp.ng) < 0;
-  const Vec3 ngFacing = entering ? sp.ng : -sp.ng;
-  const Vec3 n = entering ? sp.ns : -sp.ns;
-  const Vec3 v = -d;
+  s.entering = dot(d, sp.ng) < 0;
+  s.ngFacing = s.entering ? sp.ng : -sp.ng;
   const Color w = r.weight * textureAt(m, sp);
-
+  s.phong =
+      PhongPoint{s.entering ? sp.ns : -sp.ns, -d, m.diffuse, m.specular, m.shininess, maxChannel(m.specular) > 0, w};
   pixelSum += w * (m.emissive + m.ambient * m_ambient);
+  return s;
+}
 
+// Flattened: one function again, as it was before its stages served the lanes too (split, the
+// one-by-one path took 6–7 % longer a frame).
+[[gnu::flatten]] void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
+                                       RenderStats& stats) const {
+  (void)stats;
+  const ShadingPoint s = beginShading(r, h, pixelSum);
+  sampleLights(r, s, q);
+  pushChildren(r, s, q, cutoff);
+}
+
+void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats& stats) const {
+  ShadingPoint points[HitLanes::kWidth];
+  HitLanes lanes;
+  int laneOf[HitLanes::kWidth];  // the lane of ray i's point, -1 if its lights go one by one
+  lanes.shadowRays = std::max(1, m_settings.shadowRaysPerLight);
+  for (int i = 0; i < count; ++i) {
+    const TracedRay& t = rays[i];
+    laneOf[i] = -1;
+    ++stats.rays[int(t.ray->kind)];
+    if (!t.hit) {
+      *t.sum += t.ray->weight * m_world.background();
+      continue;
+    }
+    points[i] = beginShading(*t.ray, *t.hit, *t.sum);
+    const ShadingPoint& s = points[i];
+    if (m_laneLights.empty() || !m_lanesForMaterial[std::size_t(s.sp.material)]) {
+      sampleLights(*t.ray, s, *t.queue);
+      continue;
+    }
+    const int k = lanes.count++;
+    laneOf[i] = k;
+    for (int a = 0; a < 3; ++a) {
+      lanes.p[a][k] = s.sp.p[a];
+      lanes.ng[a][k] = s.sp.ng[a];
+      lanes.n[a][k] = s.phong.n[a];
+      lanes.v[a][k] = s.phong.v[a];
+      lanes.diffuse[a][k] = s.phong.diffuse[a];
+      lanes.specular[a][k] = s.phong.specular[a];
+      lanes.weight[a][k] = s.phong.weight[a];
+    }
+    lanes.offset[k] = rayOffsetMagnitude(s.sp.p, s.sp.offsetScale);
+    lanes.shininess[k] = std::int64_t(s.phong.shininess);
+    if (s.phong.specularOn) lanes.specularOn |= 1u << k;
+  }
+  if (lanes.count > 0) {
+    int rayOf[HitLanes::kWidth];
+    for (int i = 0; i < count; ++i)
+      if (laneOf[i] >= 0) rayOf[laneOf[i]] = i;
+    // Unused lanes repeat the first point: finite values, masked off.
+    for (int k = lanes.count; k < HitLanes::kWidth; ++k) {
+      for (int a = 0; a < 3; ++a) {
+        lanes.p[a][k] = lanes.p[a][0];
+        lanes.ng[a][k] = lanes.ng[a][0];
+        lanes.n[a][k] = lanes.n[a][0];
+        lanes.v[a][k] = lanes.v[a][0];
+        lanes.diffuse[a][k] = lanes.diffuse[a][0];
+        lanes.specular[a][k] = lanes.specular[a][0];
+        lanes.weight[a][k] = lanes.weight[a][0];
+      }
+      lanes.offset[k] = lanes.offset[0];
+      lanes.shininess[k] = 0;
+    }
+    // Light by light, each light's rays in turn: every queue gets its rays in the order of
+    // sampleLights' loop (the rays of one batch come from different queues).
+    LightLaneSamples samples[kMaxLaneShadowRays];
+    unsigned lit[kMaxLaneShadowRays];
+    for (std::size_t light = 0; light < m_laneLights.size(); ++light) {
+      const LaneLight& l = m_laneLights[light];
+      unsigned any = 0;
+      for (int j = 0; j < lanes.shadowRays; ++j) {
+        // Drawn for every point of a sphere light; read only where the light can light it, and
+        // drawing them changes nothing else.
+        if (l.radius > 0)
+          for (int k = 0; k < lanes.count; ++k) {
+            const Vec2 u = lightUniforms(*rays[rayOf[k]].ray, light, j);
+            samples[j].u[0][k] = u.x;
+            samples[j].u[1][k] = u.y;
+          }
+        lit[j] = sampleLightLanes(l, lanes, samples[j]);
+        any |= lit[j];
+      }
+      for (; any; any &= any - 1) {
+        const int k = std::countr_zero(any);
+        const TracedRay& t = rays[rayOf[k]];
+        for (int j = 0; j < lanes.shadowRays; ++j) {
+          if (!(lit[j] >> k & 1)) continue;
+          const LightLaneSamples& ls = samples[j];
+          const Ray ray{{ls.origin[0][k], ls.origin[1][k], ls.origin[2][k]},
+                        {ls.dir[0][k], ls.dir[1][k], ls.dir[2][k]}};
+          pushShadow(*t.ray, light, ray, ls.distance[k], {ls.carried[0][k], ls.carried[1][k], ls.carried[2][k]},
+                     *t.queue);
+        }
+      }
+    }
+  }
+  for (int i = 0; i < count; ++i)
+    if (rays[i].hit) pushChildren(*rays[i].ray, points[i], *rays[i].queue, rays[i].cutoff);
+}
+
+void Shader::sampleLights(const QueuedRay& r, const ShadingPoint& s, RayQueue& q) const {
+  const SurfacePoint& sp = s.sp;
+  const MaterialDesc& m = *s.m;
+  const PhongPoint& phong = s.phong;
+  const Vec3& n = phong.n;
+  const Vec3& v = phong.v;
+  const bool specular = phong.specularOn;
   const auto spp = std::uint32_t(std::max(1, m_settings.spp));
   const int shadowRays = std::max(1, m_settings.shadowRaysPerLight);
-  const bool specular = maxChannel(m.specular) > 0;
   // Light k's shadow rays, each carrying its unshadowed contribution divided by `probability`
   // (1 when every light is sampled, the chance that k was picked when one is).
   auto sampleShadows = [&](std::size_t k, const LightView& view, double probability) {
     for (int j = 0; j < shadowRays; ++j) {
-      Vec2 u{0.5, 0.5};
-      if (view.sinAlpha > 0) {
-        // Strata over the pixel's samples (and this light's shadow rays), in a per-pixel order.
-        const std::uint32_t n = spp * std::uint32_t(shadowRays);
-        const std::uint32_t stratum = permuteIndex(r.sample * std::uint32_t(shadowRays) + std::uint32_t(j), n,
-                                                   mix64(r.pixelKey ^ (k + 1) * 0x9E3779B97F4A7C15ull ^ r.depth));
-        const std::uint32_t dim = kDimLight + 2 * std::uint32_t(k * shadowRays + j);
-        u = stratified2D(stratum, n, r.rng.uniform(dim), r.rng.uniform(dim + 1));
-      }
+      const Vec2 u = view.sinAlpha > 0 ? lightUniforms(r, k, j) : Vec2{0.5, 0.5};
       const LightSample ls = sampleLight(m_lights[k], view, u);
-      const double ndotl = dot(n, ls.dir);
-      if (ndotl <= 0) continue;
-      Color c = m.diffuse * ls.diffuse * ndotl;
-      if (specular) {
-        const double rv = dot(reflect(-ls.dir, n), v);
-        if (rv > 0) c += m.specular * ls.specular * shadingPower(rv, m.shininess);
-      }
-      c = w * c;
-      if (shadowRays > 1) c = c / double(shadowRays);  // dividing by one would change nothing
-      if (probability != 1) c = c / probability;
-      if (maxChannel(c) <= 0) continue;
-      QueuedRay s = r;
-      s.kind = RayKind::Shadow;
-      s.light = std::uint16_t(k);
-      s.ray = Ray{offsetRayOrigin(sp.p, sp.ng, ls.dir, sp.offsetScale), ls.dir};
-      s.tmax = ls.distance;
-      s.weight = c;
-      q.push(s);
+      Color c;
+      if (!litSample(ls, phong, shadowRays, probability, c)) continue;
+      pushShadow(r, k, Ray{offsetRayOrigin(sp.p, sp.ng, ls.dir, sp.offsetScale), ls.dir}, ls.distance, c, q);
     }
   };
   if (m_settings.lightSampling == LightSampling::All) {
@@ -276,8 +413,19 @@ void Shader::shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixe
       }
     }
   }
+}
 
+void Shader::pushChildren(const QueuedRay& r, const ShadingPoint& s, RayQueue& q, double cutoff) const {
   if (r.depth >= m_settings.maxDepth) return;
+  const SurfacePoint& sp = s.sp;
+  const MaterialDesc& m = *s.m;
+  const Vec3 d = r.ray.dir;
+  const Vec3& n = s.phong.n;
+  const Vec3& v = s.phong.v;
+  const Vec3& ngFacing = s.ngFacing;
+  const Color& w = s.phong.weight;
+  const bool entering = s.entering;
+  const auto spp = std::uint32_t(std::max(1, m_settings.spp));
 
   auto pushChild = [&](RayKind kind, const Vec3& dir, const Color& weight, std::uint32_t childIndex) {
     if (maxChannel(weight) < cutoff) return;

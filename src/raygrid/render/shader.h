@@ -6,6 +6,7 @@
 
 #include "raygrid/accel/world.h"
 #include "raygrid/render/camera.h"
+#include "raygrid/render/light_lanes.h"
 #include "raygrid/render/light_sample.h"
 #include "raygrid/render/ray_queue.h"
 #include "raygrid/render/render_settings.h"
@@ -23,23 +24,63 @@ class Shader {
   // hit or null.
   void processTraced(const QueuedRay& r, const Hit* hit, RayQueue& q, Color& pixelSum, double cutoff,
                      RenderStats& stats) const;
+  // A ray already traced, with what processing it needs: its hit (null for none), the queue
+  // its children go to, its pixel's sum and cut-off.
+  struct TracedRay {
+    const QueuedRay* ray;
+    const Hit* hit;
+    RayQueue* queue;
+    Color* sum;
+    double cutoff;
+  };
+  // processTraced for up to HitLanes::kWidth rays of different queues at once: their lights
+  // sampled in lanes where the processor has them (light_lanes.h). Each queue and sum gets the
+  // same rays and additions in the same order as from processTraced, so the image is the same.
+  static constexpr int kLaneBatch = HitLanes::kWidth;
+  void processTracedInLanes(const TracedRay* rays, int count, RenderStats& stats) const;
+  // Whether processTracedInLanes samples lights in lanes (else it is processTraced ray by ray).
+  bool lightsInLanes() const { return !m_laneLights.empty(); }
   // Answers up to Grid::kWidePacketSize queued shadow rays in one packet (their shadowAnswer), so
   // that process() then only adds what reaches the light; the same answers as one by one.
   void answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const;
 
  private:
+  // What shading a hit needs after its surface point: computed once, read by the light sampling
+  // and the children.
+  struct ShadingPoint {
+    SurfacePoint sp;
+    const MaterialDesc* m = nullptr;
+    Vec3 ngFacing;  // the geometric normal on the side the ray came from
+    bool entering = false;
+    PhongPoint phong;
+  };
   void shadeHit(const QueuedRay& r, const Hit& h, RayQueue& q, Color& pixelSum, double cutoff,
                 RenderStats& stats) const;
+  // The surface point, its material and texture; adds the emitted and ambient terms to pixelSum.
+  ShadingPoint beginShading(const QueuedRay& r, const Hit& h, Color& pixelSum) const;
+  // The shadow rays of every light (or of the one picked), in light order.
+  void sampleLights(const QueuedRay& r, const ShadingPoint& s, RayQueue& q) const;
+  // Reflection, glossy and refraction rays.
+  void pushChildren(const QueuedRay& r, const ShadingPoint& s, RayQueue& q, double cutoff) const;
   void traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const;
   Color textureAt(const MaterialDesc& m, const SurfacePoint& sp) const;
+  // The two uniform numbers of shadow ray j toward light k, stratified over the pixel's samples.
+  Vec2 lightUniforms(const QueuedRay& r, std::size_t k, int j) const;
+  void pushShadow(const QueuedRay& r, std::size_t k, const Ray& ray, double distance, const Color& carried,
+                  RayQueue& q) const;
+
+  // Rays per light and hit up to which lights are sampled in lanes.
+  static constexpr int kMaxLaneShadowRays = 8;
 
   const World& m_world;
   RenderSettings m_settings;
   PixelFootprint m_footprint;
-  World::SurfaceUv m_surfaceUv;         // what a hit's surface point needs for the texture lookups
-  Color m_ambient;                      // scene ambient plus every light's own ambient term
-  std::vector<PreparedLight> m_lights;  // per light, overrides and the soft-shadow switch applied
-  std::vector<double> m_gloss;          // per material, likewise
+  World::SurfaceUv m_surfaceUv;          // what a hit's surface point needs for the texture lookups
+  Color m_ambient;                       // scene ambient plus every light's own ambient term
+  std::vector<PreparedLight> m_lights;   // per light, overrides and the soft-shadow switch applied
+  std::vector<double> m_gloss;           // per material, likewise
+  std::vector<LaneLight> m_laneLights;   // per light, for the lanes; empty: no lanes here
+  std::vector<bool> m_lanesForMaterial;  // per material: its shininess allows the lanes
 };
 
 }  // namespace raygrid

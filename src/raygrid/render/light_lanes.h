@@ -1,0 +1,55 @@
+// One light sampled from up to eight shading points at once, where the processor has AVX-512:
+// each point's shadow ray and what it carries, exactly as viewLight, sampleLight and litSample give.
+#pragma once
+
+#include <cstdint>
+
+namespace raygrid {
+
+// Compiled for AVX-512 in light_lanes.cpp, so it includes nothing with inline functions (an
+// AVX-512 copy of one could stand in for the baseline copy elsewhere): plain doubles in and out.
+
+// One light's constants: the PreparedLight and LightDesc values that viewLight and sampleLight read.
+struct LaneLight {
+  double position[3];
+  double axis[3];  // PreparedLight::axis
+  double radius = 0;
+  double cosCutoff = 0;
+  double spotDropoff = 0;  // spot lights: an integer in [0, 2^20] (shadingPower by squaring)
+  double atten[3];         // constant, linear, quadratic
+  double diffuse[3], specular[3];
+  double belowSlack = 0;  // kLightBelowSlack
+  bool directional = false, spot = false;
+};
+
+// Up to eight shading points, coordinate by coordinate (the layout a vector loads): PhongPoint's
+// values and the ray offset of each.
+struct alignas(64) HitLanes {
+  static constexpr int kWidth = 8;
+  double p[3][kWidth], ng[3][kWidth];
+  double offset[kWidth];  // rayOffsetMagnitude of the point
+  double n[3][kWidth], v[3][kWidth];
+  double diffuse[3][kWidth], specular[3][kWidth], weight[3][kWidth];
+  std::int64_t shininess[kWidth];  // integers in [0, 2^20] (shadingPower by squaring)
+  unsigned specularOn = 0;         // a bit per lane
+  int count = 0;                   // lanes [0, count) hold points
+  int shadowRays = 1;              // the light's rays per hit: what each carries is divided by it
+};
+
+// One sample of the light from each point: its two uniform numbers in (read for a sphere light),
+// the shadow ray and what it carries out.
+struct alignas(64) LightLaneSamples {
+  double u[2][HitLanes::kWidth];
+  double origin[3][HitLanes::kWidth], dir[3][HitLanes::kWidth];
+  double distance[HitLanes::kWidth];
+  double carried[3][HitLanes::kWidth];
+};
+
+// Whether sampleLightLanes runs in lanes here (AVX-512). Without it, it must not be called.
+bool lightLanesAvailable();
+
+// The lanes whose shadow ray is traced: those where the light can light the point (viewLight
+// valid, not below the normal) and litSample is true, with offsetRayOrigin's origin.
+unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLaneSamples& samples);
+
+}  // namespace raygrid
