@@ -254,3 +254,24 @@ TEST(ShadowAnyHit, OpaqueObjectInsideGlassHasTheNearestHitWalksBytes) {
   EXPECT_GT(glassShadowedFloorPoints(s), 100);
   expectNearestHitBytes(s);
 }
+
+TEST(ShadowAnyHit, NestedAndOverlappingGlassSpheresHaveTheNearestHitWalksBytes) {
+  // Round glass only, a few spheres: packets walk the crossings in lanes (World::roundGlass).
+  // A sphere inside another, two that overlap, one the spot and the sun see through twice, in
+  // glass of different colours: shadow rays cross up to six surfaces, nearest first, and one
+  // more lies beyond a light.
+  SceneDesc s = glassStage();
+  MaterialDesc tinted = s.materials[1];
+  tinted.transmission = {0.9, 0.6, 0.3};
+  s.materials.push_back(tinted);  // 4
+  addSphere(s, {-1.0, 0.6, 0}, 1.4, 1);
+  addSphere(s, {-1.0, 0.6, 0}, 0.6, 4);  // inside the first
+  addSphere(s, {1.3, 0.4, 0.6}, 0.9, 4);
+  addSphere(s, {1.9, 0.8, 0.9}, 0.7, 1);  // through the one before
+  addSphere(s, {0.3, 2.6, 1.2}, 0.5, 4);  // above the others, under the lights
+  // Past the sphere light, on the line from the spheres below: the walk must stop at the light.
+  addSphere(s, {2.12, 5.8, 4.59}, 0.5, 1);
+  EXPECT_EQ(World::build(s).roundGlass().size(), 6u);
+  EXPECT_GT(glassShadowedFloorPoints(s), 100);
+  expectNearestHitBytes(s);
+}

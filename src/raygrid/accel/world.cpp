@@ -258,7 +258,16 @@ void World::buildShadowGrids(const GridSettings& settings) {
     // The scene's settings: the opaque primitives are most of it, as a rule.
     m_opaqueGrid.build(m_opaqueTriangles, m_opaqueSpheres, settings);
   }
-  if (transmissive <= kDirectTransmissive) return;
+  if (transmissive <= kDirectTransmissive) {
+    bool round = m_transmissiveTriangles.empty() && m_transmissivePlanes.empty();
+    for (const Sphere& s : m_transmissiveSpheres) round &= !s.cone && !s.ellipsoid;
+    for (std::size_t i = 0; round && i < m_transmissiveSpheres.size(); ++i) {
+      const std::uint32_t k = m_transmissiveSphereIndex[i];
+      m_roundGlass.push_back(
+          {m_spheres[k].center, m_spheres[k].radius, m_sphereShading[k].offsetScale, m_sphereMaterial[k]});
+    }
+    return;
+  }
   // Its own automatic resolution: a fixed one asked for the whole scene means nothing here.
   GridSettings own;
   own.memoryLimitBytes = settings.memoryLimitBytes;

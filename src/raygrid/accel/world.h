@@ -133,6 +133,21 @@ class World {
   // Box of triangles and spheres (planes excluded); empty when there are none.
   Box bounds() const { return m_bounds; }
   bool anyTransmissive() const { return m_anyTransmissive; }
+  // The transmissive primitives when they are a few round spheres and nothing else (no glass
+  // triangles, planes, ellipsoids or cones; none with a grid of their own), in the order
+  // intersectTransmissive tests them: what a shadow ray's crossing walk in lanes reads of each
+  // (shape_lanes.h, crossGlassSpheres). Empty otherwise.
+  struct RoundGlass {
+    Vec3 centre;
+    double radius = 0;
+    double offsetScale = 0;
+    int material = 0;
+  };
+  const std::vector<RoundGlass>& roundGlass() const { return m_roundGlass; }
+  // Primitives one intersectTransmissive call tests (its TraversalStats::primTests).
+  std::size_t transmissiveTestsPerWalk() const {
+    return m_transmissiveTriangles.size() + m_transmissiveSpheres.size() + m_transmissivePlanes.size();
+  }
   std::size_t geometryBytes() const;
 
  private:
@@ -187,6 +202,7 @@ class World {
   Grid m_transmissiveGrid;
   std::vector<Plane> m_opaquePlanes, m_transmissivePlanes;
   std::vector<std::uint32_t> m_transmissivePlaneIndex;
+  std::vector<RoundGlass> m_roundGlass;
 };
 
 }  // namespace raygrid

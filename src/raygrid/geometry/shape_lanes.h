@@ -27,4 +27,22 @@ unsigned roundSphereHits(double cx, double cy, double cz, double radius, const R
 unsigned planeHits(double px, double py, double pz, double nx, double ny, double nz, const RayLanes& rays,
                    unsigned todo);
 
+// A round sphere that transmits, as the crossing walk below reads it.
+struct GlassSphere {
+  double centre[3];
+  double radius = 0;
+  double offsetScale = 0;       // SphereShading::offsetScale: the ray offset's magnitude
+  double transmission[3] = {};  // the material's, a crossing's attenuation (no texture)
+};
+
+// A shadow ray's walk across the transmissive surfaces in front of its light (Shader::traceShadow),
+// for up to 16 rays at once, when those surfaces are `count` round untextured spheres and nothing
+// else: nearest crossing first (ties to the earlier sphere), the weight times the sphere's
+// transmission, the origin moved past the point (projected onto the sphere, offset along its
+// normal), the limit kept at the same point of the light, at most `maxCrossings` crossings. The
+// lanes of `todo` that reach the light, with their weights in `weight`; walks: how many nearest-hit
+// tests the rays made. Each lane the scalar walk's operations, so the same bits.
+unsigned crossGlassSpheres(const GlassSphere* spheres, int count, const RayLanes& rays, unsigned todo, int maxCrossings,
+                           double (*weight)[RayLanes::kWidth], unsigned& walks);
+
 }  // namespace raygrid

@@ -78,6 +78,18 @@ Shader::Shader(const World& world, const RenderSettings& settings, const PixelFo
   }
   if (!lanes) m_laneLights.clear();
   for (const auto& m : world.materials()) m_lanesForMaterial.push_back(squared(m.shininess));
+  // A crossing's attenuation is the material's transmission times textureAt, which is one
+  // exactly for a material without a texture.
+  bool glassInLanes = shapeLanesAvailable() && settings.lightLanes && !world.roundGlass().empty();
+  for (const auto& g : world.roundGlass()) {
+    const MaterialDesc& m = world.materials()[std::size_t(g.material)];
+    glassInLanes &= m.texture < 0 || m.texture >= int(world.textures().size());
+    m_glassSpheres.push_back({{g.centre.x, g.centre.y, g.centre.z},
+                              g.radius,
+                              g.offsetScale,
+                              {m.transmission.x, m.transmission.y, m.transmission.z}});
+  }
+  if (!glassInLanes) m_glassSpheres.clear();
   for (const auto& m : world.materials()) {
     double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
     if (!settings.glossy) g = 0;
@@ -147,6 +159,37 @@ void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats
     for (int k = 0; k < n; ++k) answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
   }
   for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(answer[k]);
+  if (m_glassSpheres.empty()) return;
+  // The rays that cross only glass walk it here, in lanes, as traceShadow would one by one: each
+  // then carries what reaches the light (answered clear) or nothing (answered opaque).
+  unsigned crossing = 0;
+  RayLanes lanes;
+  alignas(64) double weight[3][RayLanes::kWidth];
+  for (int k = 0; k < n; ++k)
+    if (answer[k] == ShadowOcclusion::Transmissive) crossing |= 1u << k;
+  if (crossing == 0) return;
+  const int first = std::countr_zero(crossing);
+  for (int k = 0; k < RayLanes::kWidth; ++k) {
+    // Lanes without a crossing ray repeat one: finite values, masked off.
+    const QueuedRay& r = *rays[crossing >> k & 1 ? k : first];
+    for (int a = 0; a < 3; ++a) {
+      lanes.o[a][k] = r.ray.origin[a];
+      lanes.d[a][k] = r.ray.dir[a];
+      weight[a][k] = r.weight[a];
+    }
+    lanes.tmax[k] = r.tmax;
+  }
+  unsigned walks = 0;
+  const unsigned reached = crossGlassSpheres(m_glassSpheres.data(), int(m_glassSpheres.size()), lanes, crossing,
+                                             kMaxShadowCrossings, weight, walks);
+  stats.traversal.rays += walks;
+  stats.traversal.primTests += walks * m_world.transmissiveTestsPerWalk();
+  for (unsigned m = crossing; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    const bool lit = reached >> k & 1;
+    rays[k]->shadowAnswer = std::int8_t(lit ? ShadowOcclusion::Clear : ShadowOcclusion::Opaque);
+    if (lit) rays[k]->weight = {weight[0][k], weight[1][k], weight[2][k]};
+  }
 }
 
 void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {

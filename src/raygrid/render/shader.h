@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "raygrid/accel/world.h"
+#include "raygrid/geometry/shape_lanes.h"
 #include "raygrid/render/camera.h"
 #include "raygrid/render/light_lanes.h"
 #include "raygrid/render/light_sample.h"
@@ -75,10 +76,13 @@ class Shader {
   const World& m_world;
   RenderSettings m_settings;
   PixelFootprint m_footprint;
-  World::SurfaceUv m_surfaceUv;          // what a hit's surface point needs for the texture lookups
-  Color m_ambient;                       // scene ambient plus every light's own ambient term
-  std::vector<PreparedLight> m_lights;   // per light, overrides and the soft-shadow switch applied
-  std::vector<double> m_gloss;           // per material, likewise
+  World::SurfaceUv m_surfaceUv;         // what a hit's surface point needs for the texture lookups
+  Color m_ambient;                      // scene ambient plus every light's own ambient term
+  std::vector<PreparedLight> m_lights;  // per light, overrides and the soft-shadow switch applied
+  std::vector<double> m_gloss;          // per material, likewise
+  // The glass a shadow ray crosses, for its walk in lanes (World::roundGlass, untextured); empty:
+  // the walk goes ray by ray in traceShadow.
+  std::vector<GlassSphere> m_glassSpheres;
   std::vector<LaneLight> m_laneLights;   // per light, for the lanes; empty: no lanes here
   std::vector<bool> m_lanesForMaterial;  // per material: its shininess allows the lanes
 };
