@@ -7,6 +7,7 @@
 #include <random>
 
 #include "raygrid/geometry/ray_offset.h"
+#include "raygrid/math/random.h"
 #include "raygrid/render/light_lanes.h"
 #include "raygrid/render/light_sample.h"
 #include "scene_builders.h"
@@ -142,6 +143,20 @@ TEST(LightLanes, EveryLaneIsTheScalarSample) {
   // Both answers were seen often, so the comparison covered lit and unlit lanes.
   EXPECT_GT(lit, checked / 10);
   EXPECT_GT(unlit, checked / 10);
+}
+
+TEST(LightLanes, UniformNumbersAreTheStreamsBits) {
+  if (!lightLanesAvailable()) GTEST_SKIP() << "no AVX-512 here: lights are sampled one by one";
+  std::mt19937_64 rng(11);
+  for (int round = 0; round < 2000; ++round) {
+    std::uint64_t keys[HitLanes::kWidth];
+    for (auto& k : keys) k = round == 0 ? 0 : round == 1 ? ~0ull : rng();
+    const std::uint32_t dimension = round % 3 == 0 ? std::uint32_t(rng()) : std::uint32_t(round % 64);
+    double out[HitLanes::kWidth];
+    uniformLanes(keys, dimension, out);
+    for (int k = 0; k < HitLanes::kWidth; ++k)
+      ASSERT_TRUE(sameBits(out[k], RandomStream{keys[k]}.uniform(dimension))) << "round " << round << " lane " << k;
+  }
 }
 
 namespace {

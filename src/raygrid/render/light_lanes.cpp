@@ -22,7 +22,7 @@ bool lightLanesAvailable() {
   // libgcc's check covers the operating system's saving of the AVX-512 registers (XCR0) too.
   static const bool on = [] {
     __builtin_cpu_init();
-    return bool(__builtin_cpu_supports("avx512f"));
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
   }();
   return on;
 }
@@ -123,6 +123,20 @@ void sinCos2Pi(V u, V& cosine, V& sine) {
 }
 
 }  // namespace
+
+void uniformLanes(const std::uint64_t* keys, std::uint32_t dimension, double* out) {
+  // RandomStream::uniform: mix64(key + 0x632BE59BD9B4E019 · (dimension + 1)), its top 53 bits
+  // times 2^-53; mix64 is SplitMix64's finalizer (math/random.h).
+  const auto constant = [](std::uint64_t c) { return _mm512_set1_epi64(std::int64_t(c)); };
+  __m512i z =
+      _mm512_add_epi64(_mm512_loadu_si512(keys), constant(0x632BE59BD9B4E019ull * (std::uint64_t(dimension) + 1)));
+  z = _mm512_add_epi64(z, constant(0x9E3779B97F4A7C15ull));
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 30)), constant(0xBF58476D1CE4E5B9ull));
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 27)), constant(0x94D049BB133111EBull));
+  z = _mm512_xor_si512(z, _mm512_srli_epi64(z, 31));
+  // Below 2^53: converted exactly, as the scalar conversion does.
+  _mm512_storeu_pd(out, _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(z, 11)), set(0x1.0p-53)));
+}
 
 unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLaneSamples& samples) {
   const M live = M((1u << hits.count) - 1);
@@ -240,6 +254,7 @@ unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLan
 
 bool lightLanesAvailable() { return false; }
 unsigned sampleLightLanes(const LaneLight&, const HitLanes&, LightLaneSamples&) { return 0; }
+void uniformLanes(const std::uint64_t*, std::uint32_t, double*) {}
 
 #endif
 

@@ -31,6 +31,7 @@ struct alignas(64) HitLanes {
   double n[3][kWidth], v[3][kWidth];
   double diffuse[3][kWidth], specular[3][kWidth], weight[3][kWidth];
   std::int64_t shininess[kWidth];  // integers in [0, 2^20] (shadingPower by squaring)
+  std::uint64_t rngKey[kWidth];    // each ray's RandomStream::key
   unsigned specularOn = 0;         // a bit per lane
   int count = 0;                   // lanes [0, count) hold points
   int shadowRays = 1;              // the light's rays per hit: what each carries is divided by it
@@ -45,8 +46,11 @@ struct alignas(64) LightLaneSamples {
   double carried[3][HitLanes::kWidth];
 };
 
-// Whether sampleLightLanes runs in lanes here (AVX-512). Without it, it must not be called.
+// Whether the functions below run in lanes here (AVX-512 F and DQ). Without it, they must not be called.
 bool lightLanesAvailable();
+
+// RandomStream{keys[k]}.uniform(dimension) for eight keys: its mix64 in 64-bit lanes, the same bits.
+void uniformLanes(const std::uint64_t* keys, std::uint32_t dimension, double* out);
 
 // The lanes whose shadow ray is traced: those where the light can light the point (viewLight
 // valid, not below the normal) and litSample is true, with offsetRayOrigin's origin.

@@ -38,11 +38,19 @@ struct QueuedRay {
 class RayQueue {
  public:
   void push(const QueuedRay& r) { m_rays.push_back(r); }
+  // Pushes a copy of r and returns it, for the caller to change in place (r must not be one of
+  // this queue's rays: pushing can move them).
+  QueuedRay& pushCopy(const QueuedRay& r) { return m_rays.emplace_back(r); }
   bool empty() const { return m_head == m_rays.size(); }
   QueuedRay pop() {
-    QueuedRay r = m_rays[m_head++];
-    if (m_head == m_rays.size()) clear();  // reuse storage: the queue never grows past one tree
+    QueuedRay r = front();
+    dropFront();
     return r;
+  }
+  // The next ray, in place: valid until the next push (which can move the rays) or drop.
+  const QueuedRay& front() const { return m_rays[m_head]; }
+  void dropFront() {
+    if (++m_head == m_rays.size()) clear();  // reuse storage: the queue never grows past one tree
   }
   // Drops every queued ray (a flush).
   void clear() {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <new>
 #include <span>
 
 #include "raygrid/math/sampling.h"
@@ -592,14 +593,25 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
                 // Queue by queue in turn, each one's rays in order: what needs no shading at once,
                 // the first ray to shade held, and the held rays (one a queue) shaded together.
                 for (;;) {
-                  QueuedRay held[kLanes];
+                  // Copied into as each is held: constructing sixteen first cost more than the copies.
+                  union Held {
+                    Held() {}
+                    QueuedRay at[kLanes];
+                  } storage;
+                  QueuedRay* held = storage.at;
                   Shader::TracedRay traced[kLanes];
                   int count = 0;
                   for (int k = 0; k < lanes; ++k) {
                     RayQueue& q = queues[k];
                     while (q.headOffered()) {
                       if (cancelled()) return false;  // drop the tile
-                      held[count] = q.pop();
+                      if (q.front().kind == RayKind::Shadow) {
+                        // Read in place: a shadow ray pushes nothing.
+                        packets.process(q.front(), q, sums[k], m_settings.minWeight * fw[k], stats);
+                        q.dropFront();
+                        continue;
+                      }
+                      new (&held[count]) QueuedRay(q.pop());
                       const QueuedRay& r = held[count];
                       if (!packets.answered(r)) {
                         packets.process(r, q, sums[k], m_settings.minWeight * fw[k], stats);

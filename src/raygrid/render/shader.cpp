@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <new>
 
 #include "raygrid/geometry/ray_offset.h"
 #include "raygrid/math/sampling.h"
@@ -246,13 +247,12 @@ Vec2 Shader::lightUniforms(const QueuedRay& r, std::size_t k, int j) const {
 
 void Shader::pushShadow(const QueuedRay& r, std::size_t k, const Ray& ray, double distance, const Color& carried,
                         RayQueue& q) const {
-  QueuedRay s = r;
+  QueuedRay& s = q.pushCopy(r);  // copied once, into the queue, and changed there
   s.kind = RayKind::Shadow;
   s.light = std::uint16_t(k);
   s.ray = ray;
   s.tmax = distance;
   s.weight = carried;
-  q.push(s);
 }
 
 Shader::ShadingPoint Shader::beginShading(const QueuedRay& r, const Hit& h, Color& pixelSum) const {
@@ -282,7 +282,12 @@ Shader::ShadingPoint Shader::beginShading(const QueuedRay& r, const Hit& h, Colo
 }
 
 void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats& stats) const {
-  ShadingPoint points[HitLanes::kWidth];
+  // Constructed as each is shaded: zeroing eight of them first cost more than the lanes saved.
+  union Points {
+    Points() {}
+    ShadingPoint at[HitLanes::kWidth];
+  } storage;
+  ShadingPoint* points = storage.at;
   HitLanes lanes;
   int laneOf[HitLanes::kWidth];  // the lane of ray i's point, -1 if its lights go one by one
   lanes.shadowRays = std::max(1, m_settings.shadowRaysPerLight);
@@ -294,7 +299,7 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
       *t.sum += t.ray->weight * m_world.background();
       continue;
     }
-    points[i] = beginShading(*t.ray, *t.hit, *t.sum);
+    new (&points[i]) ShadingPoint(beginShading(*t.ray, *t.hit, *t.sum));
     const ShadingPoint& s = points[i];
     if (m_laneLights.empty() || !m_lanesForMaterial[std::size_t(s.sp.material)]) {
       sampleLights(*t.ray, s, *t.queue);
@@ -313,6 +318,7 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
     }
     lanes.offset[k] = rayOffsetMagnitude(s.sp.p, s.sp.offsetScale);
     lanes.shininess[k] = std::int64_t(s.phong.shininess);
+    lanes.rngKey[k] = t.ray->rng.key;
     if (s.phong.specularOn) lanes.specularOn |= 1u << k;
   }
   if (lanes.count > 0) {
@@ -332,23 +338,32 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
       }
       lanes.offset[k] = lanes.offset[0];
       lanes.shininess[k] = 0;
+      lanes.rngKey[k] = lanes.rngKey[0];
     }
     // Light by light, each light's rays in turn: every queue gets its rays in the order of
     // sampleLights' loop (the rays of one batch come from different queues).
     LightLaneSamples samples[kMaxLaneShadowRays];
     unsigned lit[kMaxLaneShadowRays];
+    const bool oneStratum = std::max(1, m_settings.spp) * lanes.shadowRays <= 1;
     for (std::size_t light = 0; light < m_laneLights.size(); ++light) {
       const LaneLight& l = m_laneLights[light];
       unsigned any = 0;
       for (int j = 0; j < lanes.shadowRays; ++j) {
         // Drawn for every point of a sphere light; read only where the light can light it, and
         // drawing them changes nothing else.
-        if (l.radius > 0)
+        if (l.radius > 0 && oneStratum) {
+          // lightUniforms with one stratum: the stream's two numbers, in lanes.
+          const std::uint32_t dim =
+              kDimLight + 2 * std::uint32_t(light * std::size_t(lanes.shadowRays) + std::size_t(j));
+          uniformLanes(lanes.rngKey, dim, samples[j].u[0]);
+          uniformLanes(lanes.rngKey, dim + 1, samples[j].u[1]);
+        } else if (l.radius > 0) {
           for (int k = 0; k < lanes.count; ++k) {
             const Vec2 u = lightUniforms(*rays[rayOf[k]].ray, light, j);
             samples[j].u[0][k] = u.x;
             samples[j].u[1][k] = u.y;
           }
+        }
         lit[j] = sampleLightLanes(l, lanes, samples[j]);
         any |= lit[j];
       }
@@ -472,14 +487,17 @@ void Shader::pushChildren(const QueuedRay& r, const ShadingPoint& s, RayQueue& q
 
   auto pushChild = [&](RayKind kind, const Vec3& dir, const Color& weight, std::uint32_t childIndex) {
     if (maxChannel(weight) < cutoff) return;
-    QueuedRay c = r;
+    const Ray ray{offsetRayOrigin(sp.p, sp.ng, dir, sp.offsetScale), dir};
+    const RandomStream rng = r.rng.child(childIndex);
+    const auto depth = std::uint8_t(r.depth + 1);
+    // Copied once, into the queue, and changed there.
+    QueuedRay& c = q.pushCopy(r);
     c.kind = kind;
-    c.ray = Ray{offsetRayOrigin(sp.p, sp.ng, dir, sp.offsetScale), dir};
+    c.ray = ray;
     c.tmax = kInfinity;
     c.weight = weight;
-    c.depth = std::uint8_t(r.depth + 1);
-    c.rng = r.rng.child(childIndex);
-    q.push(c);
+    c.depth = depth;
+    c.rng = rng;
   };
 
   const Vec3 mirror = keepAbove(reflect(d, n), ngFacing);
