@@ -159,8 +159,12 @@ unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLan
     distance = d;
     valid = M(live & ~eq(d, zero));
     w = scale(toCentre, div(one, d));
-    const V denom = add(add(set(light.atten[0]), mul(set(light.atten[1]), d)), mul(mul(set(light.atten[2]), d), d));
-    factor = pick(eq(denom, one), one, pick(gt(denom, zero), div(one, denom), one));
+    // attenuation(): 1 + 0·d + 0·d² is 1 (or NaN, which gives 1 too) whatever d, so a light
+    // without falloff needs none of it.
+    if (light.atten[0] != 1 || light.atten[1] != 0 || light.atten[2] != 0) {
+      const V denom = add(add(set(light.atten[0]), mul(set(light.atten[1]), d)), mul(mul(set(light.atten[2]), d), d));
+      factor = pick(eq(denom, one), one, pick(gt(denom, zero), div(one, denom), one));
+    }
     if (light.spot) {
       const V cosTheta = dot(V3{neg(w.x), neg(w.y), neg(w.z)}, set3(light.axis));
       valid &= M(~lt(cosTheta, set(light.cosCutoff)));

@@ -607,7 +607,8 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
                       if (cancelled()) return false;  // drop the tile
                       if (q.front().kind == RayKind::Shadow) {
                         // Read in place: a shadow ray pushes nothing.
-                        packets.process(q.front(), q, sums[k], m_settings.minWeight * fw[k], stats);
+                        if (!shader.processAnsweredShadow(q.front(), sums[k], stats))
+                          packets.process(q.front(), q, sums[k], m_settings.minWeight * fw[k], stats);
                         q.dropFront();
                         continue;
                       }

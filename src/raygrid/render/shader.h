@@ -41,6 +41,15 @@ class Shader {
   void processTracedInLanes(const TracedRay* rays, int count, RenderStats& stats) const;
   // Whether processTracedInLanes samples lights in lanes (else it is processTraced ray by ray).
   bool lightsInLanes() const { return !m_laneLights.empty(); }
+  // process() for a shadow ray a packet answered clear or opaque, inline (the renderer calls it
+  // for most of a frame's rays): false, and nothing done, for any other ray.
+  bool processAnsweredShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
+    if (r.kind != RayKind::Shadow || r.shadowAnswer < 0 || r.shadowAnswer == std::int8_t(ShadowOcclusion::Transmissive))
+      return false;
+    ++stats.rays[int(RayKind::Shadow)];
+    if (r.shadowAnswer == std::int8_t(ShadowOcclusion::Clear)) pixelSum += r.weight;
+    return true;
+  }
   // Answers up to Grid::kWidePacketSize queued shadow rays in one packet (their shadowAnswer), so
   // that process() then only adds what reaches the light; the same answers as one by one.
   void answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const;

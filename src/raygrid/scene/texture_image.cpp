@@ -7,6 +7,10 @@ namespace raygrid {
 
 namespace {
 int wrap(int i, int n) {
+  // Without a division where it can: inside the image, or a power-of-two size (two's complement
+  // keeps the low bits of a negative i as the remainder's wrap would).
+  if (unsigned(i) < unsigned(n)) return i;
+  if ((n & (n - 1)) == 0) return i & (n - 1);
   const int r = i % n;
   return r < 0 ? r + n : r;
 }
