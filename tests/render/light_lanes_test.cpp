@@ -19,27 +19,6 @@ namespace {
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-LaneLight laneLight(const PreparedLight& l) {
-  const LightDesc& d = *l.light;
-  LaneLight lane;
-  for (int a = 0; a < 3; ++a) {
-    lane.position[a] = d.position[a];
-    lane.axis[a] = l.axis[a];
-    lane.diffuse[a] = d.diffuse[a];
-    lane.specular[a] = d.specular[a];
-  }
-  lane.radius = l.radius;
-  lane.cosCutoff = l.cosCutoff;
-  lane.spotDropoff = d.kind == LightKind::Spot ? d.spotDropoff : 0;
-  lane.atten[0] = d.constantAtten;
-  lane.atten[1] = d.linearAtten;
-  lane.atten[2] = d.quadraticAtten;
-  lane.belowSlack = kLightBelowSlack;
-  lane.directional = d.kind == LightKind::Directional;
-  lane.spot = d.kind == LightKind::Spot;
-  return lane;
-}
-
 Vec3 unitVector(std::mt19937_64& rng) {
   std::normal_distribution<double> g;
   return normalize(Vec3{g(rng), g(rng), g(rng)});
@@ -114,7 +93,7 @@ TEST(LightLanes, EveryLaneIsTheScalarSample) {
       samples.u[0][k] = u(rng);
       samples.u[1][k] = round % 11 == 0 ? ends[k % 6] : u(rng);
     }
-    const unsigned mask = sampleLightLanes(laneLight(light), hits, samples);
+    const unsigned mask = sampleLightLanes(light.lanes(), hits, samples);
     for (int k = 0; k < HitLanes::kWidth; ++k) {
       bool expected = false;
       LightSample ls;

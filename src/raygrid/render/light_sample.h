@@ -7,6 +7,7 @@
 #include "raygrid/math/ray.h"
 #include "raygrid/math/sampling.h"
 #include "raygrid/math/vec3.h"
+#include "raygrid/render/light_lanes.h"
 #include "raygrid/render/shading_power.h"
 #include "raygrid/scene/scene_desc.h"
 
@@ -21,6 +22,8 @@ struct PreparedLight {
   Vec3 axis;             // spot: the unit direction the light travels; directional: the unit
                          // direction towards the light
   static PreparedLight make(const LightDesc& light, double radius);
+  // The same constants as sampleLightLanes reads them.
+  LaneLight lanes() const;
 };
 
 // The light as seen from one point, before its direction is sampled: the centre's direction

@@ -60,22 +60,7 @@ Shader::Shader(const World& world, const RenderSettings& settings, const PixelFo
   for (const auto& l : m_lights) {
     const LightDesc& d = *l.light;
     if (d.kind == LightKind::Spot && !squared(d.spotDropoff)) lanes = false;
-    LaneLight& lane = m_laneLights.emplace_back();
-    for (int a = 0; a < 3; ++a) {
-      lane.position[a] = d.position[a];
-      lane.axis[a] = l.axis[a];
-      lane.diffuse[a] = d.diffuse[a];
-      lane.specular[a] = d.specular[a];
-    }
-    lane.radius = l.radius;
-    lane.cosCutoff = l.cosCutoff;
-    lane.spotDropoff = d.kind == LightKind::Spot ? d.spotDropoff : 0;
-    lane.atten[0] = d.constantAtten;
-    lane.atten[1] = d.linearAtten;
-    lane.atten[2] = d.quadraticAtten;
-    lane.belowSlack = kLightBelowSlack;
-    lane.directional = d.kind == LightKind::Directional;
-    lane.spot = d.kind == LightKind::Spot;
+    m_laneLights.push_back(l.lanes());
   }
   if (!lanes) m_laneLights.clear();
   for (const auto& m : world.materials()) m_lanesForMaterial.push_back(squared(m.shininess));
