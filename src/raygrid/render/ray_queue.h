@@ -23,8 +23,11 @@ struct QueuedRay {
   std::uint32_t sample = 0;    // sample index within the pixel (stratum selection)
   std::uint8_t depth = 0;      // 0 for eye rays
   RayKind kind = RayKind::Eye;
-  std::uint16_t light = 0;        // shadow rays: the light they go to
-  std::int8_t shadowAnswer = -1;  // shadow rays: a ShadowOcclusion found in a packet, -1 not yet
+  std::uint16_t light = 0;  // shadow rays: the light they go to
+  // Shadow rays: a ShadowOcclusion found in a packet, -1 not yet. A packet that also walked the
+  // ray across round glass (Shader::answerShadows) leaves Clear with the weight that reaches the
+  // light, or Opaque.
+  std::int8_t shadowAnswer = -1;
   // Other rays answered in a packet: their hit's index in the table of the packets' hits
   // (Renderer), kPacketMiss when they hit nothing; kTraceAlone: traced by itself when popped.
   std::int32_t packetHit = kTraceAlone;
