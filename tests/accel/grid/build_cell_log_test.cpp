@@ -42,10 +42,10 @@ TEST(CellLog, ChunksReadBackInOrderAcrossBlocks) {
 }
 
 TEST(CellLog, ReplayedGridIsTheGridBinnedTwice) {
-  // 6000 triangles of a tenth of the box in a 48³ grid: some 28 cells each, so a chunk of 2048
-  // primitives logs some 58,000 cells, more than its thread's first two blocks hold. A memory
-  // limit with room for the references but not for the log beside them makes the fill pass bin
-  // again instead; both grids must hold the same cells.
+  // 6000 triangles of a tenth of the box in a 48³ grid: some 28 cells each, so the chunks of 1024
+  // primitives a thread bins log some 29,000 cells each, more than its first two blocks hold. A
+  // memory limit with room for the references but not for the log beside them makes the fill
+  // pass bin again instead; both grids must hold the same cells.
   const auto scene = testing::randomTriangles(6000, 0.1, 11);
   const GridResolution res{48, 48, 48};
   const std::size_t cells = std::size_t(res.nx) * res.ny * res.nz;
