@@ -1,8 +1,13 @@
 // The binner's fast path (the sieve, row by row) against the exact test on every cell of the
-// triangle's box: the same cells, at both levels' kinds of grid and far from the origin.
+// triangle's box: the same cells, at both levels' kinds of grid and far from the origin; and its
+// primitives' boxes against Triangle::bounds() and Sphere::bounds().
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "raygrid/accel/grid/build_binner.h"
@@ -83,6 +88,63 @@ TEST(GridBinner, SievedRowsGiveTheCellsOfTheExactTest) {
     }
   EXPECT_GT(sieved, 5000u);
   EXPECT_GT(cellsSeen, 50000u);
+}
+
+// The build's boxes stand in for Triangle::bounds() and Sphere::bounds(): the same bits for every
+// primitive, the awkward ones too (a NaN coordinate, which Box::extend() passes over, infinities,
+// signed zeros, the far and the tiny), or the grid's cell boxes and cells would change.
+class AwkwardValues {
+ public:
+  explicit AwkwardValues(std::uint64_t seed) : m_draw(seed) {}
+  double next() {
+    static constexpr double kAwkward[] = {
+        std::numeric_limits<double>::quiet_NaN(), kInfinity, -kInfinity, 0.0, -0.0, 1e300, -1e-300, 5e-324};
+    if (m_draw.uniform() < 0.1) return kAwkward[int(m_draw.range(0, 8))];
+    return m_draw.range(-1, 1) * std::pow(10.0, m_draw.range(-20, 20));
+  }
+  testing::Draw& draw() { return m_draw; }
+
+ private:
+  testing::Draw m_draw;
+};
+
+::testing::AssertionResult sameBits(const Box& got, const Box& want) {
+  const double g[6] = {got.lo.x, got.lo.y, got.lo.z, got.hi.x, got.hi.y, got.hi.z};
+  const double w[6] = {want.lo.x, want.lo.y, want.lo.z, want.hi.x, want.hi.y, want.hi.z};
+  for (int k = 0; k < 6; ++k)
+    if (std::bit_cast<std::uint64_t>(g[k]) != std::bit_cast<std::uint64_t>(w[k]))
+      return ::testing::AssertionFailure() << "bound " << k << ": " << g[k] << " instead of " << w[k];
+  return ::testing::AssertionSuccess();
+}
+
+TEST(GridBinner, TriangleBoxIsTheTrianglesBoundsBitForBit) {
+  AwkwardValues values(5);
+  int nanVertices = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Triangle t{{values.next(), values.next(), values.next()},
+                     {values.next(), values.next(), values.next()},
+                     {values.next(), values.next(), values.next()}};
+    nanVertices += std::isnan(t.p0.x) || std::isnan(t.e1.y) || std::isnan(t.e2.z);
+    ASSERT_TRUE(sameBits(triangleBox(t), t.bounds())) << "triangle " << i;
+  }
+  EXPECT_GT(nanVertices, 100);
+}
+
+// Round spheres at awkward centres and radii (NaN, infinite, negative, zero), ellipsoids, cones.
+TEST(GridBinner, SphereBoxIsTheSpheresBoundsBitForBit) {
+  AwkwardValues values(6);
+  int nanSpheres = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Sphere s;
+    s.center = {values.next(), values.next(), values.next()};
+    s.radius = values.next();
+    if (i % 10 == 1) s.ellipsoid = true, s.linear[0][1] = 0.5;
+    if (i % 10 == 2)
+      s.setCone(Cone{values.draw().inBox({{0, 0, 0}, {1, 1, 1}}), values.draw().direction(), 0.5, 0.2, 0.1});
+    nanSpheres += std::isnan(s.center.z) || std::isnan(s.radius);
+    ASSERT_TRUE(sameBits(sphereBox(s), s.bounds())) << "sphere " << i;
+  }
+  EXPECT_GT(nanSpheres, 100);
 }
 
 }  // namespace

@@ -193,7 +193,7 @@ struct Primitives {
   std::size_t size() const { return triangles.size() + spheres.size(); }
   Box bounds(std::size_t i) const {
     const std::size_t nt = triangles.size();
-    return i < nt ? triangles[i].bounds() : spheres[i - nt].bounds();
+    return i < nt ? triangleBox(triangles[i]) : sphereBox(spheres[i - nt]);
   }
   // Primitive i's reference; multiBit is gridref::kMultiCellBit or 0.
   std::uint32_t ref(std::size_t i, std::uint32_t multiBit) const {

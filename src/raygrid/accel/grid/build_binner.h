@@ -14,6 +14,50 @@ namespace raygrid {
 
 inline double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
 
+// Triangle::bounds(), bit for bit, in SSE2 lanes: the empty box takes the three vertices in turn
+// (Triangle::vertex()'s sums), each step Box::extend()'s std::min(lo, v), which is minsd(v, lo)
+// (a NaN coordinate leaves the bound as it was), and likewise the maximum. GCC compiled the empty
+// box's first steps as a compare and three masks a coordinate, and the build takes a box per
+// reference at the nested level.
+inline Box triangleBox(const Triangle& t) {
+  const __m128d p0 = _mm_loadu_pd(&t.p0.x), p0z = _mm_load_sd(&t.p0.z);
+  const __m128d p1 = _mm_add_pd(p0, _mm_loadu_pd(&t.e1.x)), p1z = _mm_add_sd(p0z, _mm_load_sd(&t.e1.z));
+  const __m128d p2 = _mm_add_pd(p0, _mm_loadu_pd(&t.e2.x)), p2z = _mm_add_sd(p0z, _mm_load_sd(&t.e2.z));
+  __m128d lo = _mm_set1_pd(kInfinity), hi = _mm_set1_pd(-kInfinity), loZ = lo, hiZ = hi;
+  auto take = [&](__m128d v, __m128d vz) {
+    lo = _mm_min_pd(v, lo);
+    hi = _mm_max_pd(v, hi);
+    loZ = _mm_min_sd(vz, loZ);
+    hiZ = _mm_max_sd(vz, hiZ);
+  };
+  take(p0, p0z);
+  take(p1, p1z);
+  take(p2, p2z);
+  Box box;
+  _mm_storeu_pd(&box.lo.x, lo);
+  _mm_store_sd(&box.lo.z, loZ);
+  _mm_storeu_pd(&box.hi.x, hi);
+  _mm_store_sd(&box.hi.z, hiZ);
+  return box;
+}
+
+// Sphere::bounds(), bit for bit, the same way for a round sphere (the box of center ∓ radius, taken
+// in that order); an ellipsoid's or a cone's is its own.
+inline Box sphereBox(const Sphere& s) {
+  if (s.ellipsoid || s.cone) return s.bounds();
+  const __m128d c = _mm_loadu_pd(&s.center.x), cz = _mm_load_sd(&s.center.z), r = _mm_set1_pd(s.radius);
+  const __m128d lo = _mm_min_pd(_mm_add_pd(c, r), _mm_min_pd(_mm_sub_pd(c, r), _mm_set1_pd(kInfinity)));
+  const __m128d hi = _mm_max_pd(_mm_add_pd(c, r), _mm_max_pd(_mm_sub_pd(c, r), _mm_set1_pd(-kInfinity)));
+  const __m128d loZ = _mm_min_sd(_mm_add_sd(cz, r), _mm_min_sd(_mm_sub_sd(cz, r), _mm_set1_pd(kInfinity)));
+  const __m128d hiZ = _mm_max_sd(_mm_add_sd(cz, r), _mm_max_sd(_mm_sub_sd(cz, r), _mm_set1_pd(-kInfinity)));
+  Box box;
+  _mm_storeu_pd(&box.lo.x, lo);
+  _mm_store_sd(&box.lo.z, loZ);
+  _mm_storeu_pd(&box.hi.x, hi);
+  _mm_store_sd(&box.hi.z, hiZ);
+  return box;
+}
+
 // Maps primitives to the cells they overlap. Cells are tested grown by a margin so that
 // rounding in the overlap tests, in the hit routines and in the DDA's cell boundaries can never
 // leave a primitive out of a cell the ray's computed hit lies in: the margin is a millionth of
@@ -53,7 +97,7 @@ class Binner {
   // Calls emit(linear cell index) once for every cell the triangle overlaps.
   template <class Emit>
   void triangle(const Triangle& t, Emit&& emit) const {
-    triangle(t, t.bounds(), emit, [](std::size_t) { return true; });
+    triangle(t, triangleBox(t), emit, [](std::size_t) { return true; });
   }
   // The same for a triangle whose bounding box (t.bounds()) the caller already has, and only
   // if admit(boxCells(box)) says so (a finite box); returns boxCells(box). The nested level's
@@ -96,7 +140,7 @@ class Binner {
   // What triangle() computes, the slow way: the exact test on every cell of the bounding box.
   template <class Emit>
   void triangleByExactTests(const Triangle& t, Emit&& emit) const {
-    const Box box = t.bounds();
+    const Box box = triangleBox(t);
     if (!isFinite(box.lo) || !isFinite(box.hi)) return;
     const Vec3 margin = marginFor(std::max(maxAbs(box.lo), maxAbs(box.hi)));
     int lo[3], hi[3];
@@ -109,7 +153,7 @@ class Binner {
 
   template <class Emit>
   void sphere(const Sphere& s, Emit&& emit) const {
-    sphere(s, s.bounds(), emit, [](std::size_t) { return true; });
+    sphere(s, sphereBox(s), emit, [](std::size_t) { return true; });
   }
   // The same for a sphere whose bounding box (s.bounds()) the caller already has, with admit as
   // in triangle(); returns boxCells(box).

@@ -45,7 +45,7 @@ Binner nestedBinner(const TopBinning& in, std::size_t c, const std::uint8_t n[3]
 
 Box primitiveBox(const TopBinning& in, std::uint32_t ref) {
   const std::uint32_t index = ref & gridref::kIndexMask;
-  return ref & gridref::kSphereBit ? in.spheres[index].bounds() : in.triangles[index].bounds();
+  return ref & gridref::kSphereBit ? sphereBox(in.spheres[index]) : triangleBox(in.triangles[index]);
 }
 
 // A reference's bounding box and its largest coordinate magnitude (what the binner's margin
