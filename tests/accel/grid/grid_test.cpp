@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <span>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "raygrid/accel/grid/build_binner.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
@@ -569,6 +572,19 @@ TEST(GridLeafLevel, LeavesAreTheExactCellsInKeyOrderPaddedToPairs) {
         EXPECT_GE(bounds.lo[a] - frame.growth[a] + tc.box[3 + a] * frame.step[a], b.hi[a]);
       }
     EXPECT_LT(tc.box[0] + tc.box[1] + tc.box[2], 3 * 8);  // and it is tight: near the frame's corner
+  }
+}
+
+// A cell box's bytes: truncation after the clip stands in for std::floor and std::ceil before it,
+// on whole steps (and a step's neighbours), signed zeros, fractions and values past either end.
+TEST(GridCellBoxes, StepsRoundAsFloorAndCeilingClippedToTheFrame) {
+  std::vector<double> steps{0.0, -0.0, 1e-300, -1e-300, 1e300, -1e300, 255.5, 254.999, 1e10, -1e10};
+  for (int k = -3; k <= 258; ++k)
+    for (double q : {double(k), std::nextafter(double(k), -1e9), std::nextafter(double(k), 1e9), k + 0.5})
+      steps.push_back(q);
+  for (const double q : steps) {
+    EXPECT_EQ(stepsBelow(q), std::uint8_t(std::clamp(std::floor(q), 0.0, 255.0))) << q;
+    EXPECT_EQ(stepsAbove(q), std::uint8_t(std::clamp(std::ceil(q), 0.0, 255.0))) << q;
   }
 }
 

@@ -3,7 +3,6 @@
 #include "raygrid/accel/grid/build_cell_bounds.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 
 namespace raygrid {
@@ -36,10 +35,8 @@ void quantizeCellBox(const TopBinning& in, const CellBoxFrame& frame, std::size_
   for (int a = 0; a < 3; ++a) {
     const double frameLo = in.lo[a] + double(k[a]) * in.cellSize[a] - frame.growth[a];
     // Outwards: the lower bound down to a step, the upper one up; the frame clips both.
-    const double lo = std::floor((box.lo[a] - frameLo) / frame.step[a]);
-    const double hi = std::ceil((box.hi[a] - frameLo) / frame.step[a]);
-    tc.box[a] = std::uint8_t(std::clamp(lo, 0.0, 255.0));
-    tc.box[3 + a] = std::uint8_t(std::clamp(hi, 0.0, 255.0));
+    tc.box[a] = stepsBelow((box.lo[a] - frameLo) / frame.step[a]);
+    tc.box[3 + a] = stepsAbove((box.hi[a] - frameLo) / frame.step[a]);
   }
 }
 

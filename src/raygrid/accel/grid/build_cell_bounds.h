@@ -2,7 +2,9 @@
 // tests of a cell it crosses only where nothing is. Private to the accel layer.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 
 #include "raygrid/accel/grid/build_nested.h"
 #include "raygrid/accel/grid/grid.h"
@@ -21,6 +23,17 @@ CellBoxFrame cellBoxFrame(const Vec3& cellSize, double magnitude);
 // plus 1e-11 of the coordinates' magnitude, which bounds every in-grid primitive's own. A cell's
 // box is the union of its primitives' bounding boxes grown by it.
 inline Vec3 cellBoxMargin(const Vec3& cellSize, double magnitude) { return cellSize * 1e-6 + Vec3(1e-11 * magnitude); }
+
+// A bound's position in steps of the frame rounded down, and up, clipped to the frame's 0–255:
+// clipped first, where truncation is the floor (and one more for a fraction the ceiling), so the
+// same bytes as clipping std::floor and std::ceil, without their dozen instructions each (no
+// SSE4.1).
+inline std::uint8_t stepsBelow(double steps) { return std::uint8_t(int(std::clamp(steps, 0.0, 255.0))); }
+inline std::uint8_t stepsAbove(double steps) {
+  const double clipped = std::clamp(steps, 0.0, 255.0);
+  const int below = int(clipped);
+  return std::uint8_t(below + (double(below) < clipped));
+}
 
 // Sets tc.box for top cell c of `in` from `box`, the union of its primitives' grown boxes:
 // clipped to the frame, rounded outwards to the steps.
