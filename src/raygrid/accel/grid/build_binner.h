@@ -14,6 +14,16 @@ namespace raygrid {
 
 inline double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
 
+// The box whose x and y bounds are lo's and hi's lanes, its z bounds loZ's and hiZ's lower lanes.
+inline Box laneBox(__m128d lo, __m128d loZ, __m128d hi, __m128d hiZ) {
+  Box box;
+  _mm_storeu_pd(&box.lo.x, lo);
+  _mm_store_sd(&box.lo.z, loZ);
+  _mm_storeu_pd(&box.hi.x, hi);
+  _mm_store_sd(&box.hi.z, hiZ);
+  return box;
+}
+
 // Triangle::bounds(), bit for bit, in SSE2 lanes: the empty box takes the three vertices in turn
 // (Triangle::vertex()'s sums), each step Box::extend()'s std::min(lo, v), which is minsd(v, lo)
 // (a NaN coordinate leaves the bound as it was), and likewise the maximum. GCC compiled the empty
@@ -33,12 +43,7 @@ inline Box triangleBox(const Triangle& t) {
   take(p0, p0z);
   take(p1, p1z);
   take(p2, p2z);
-  Box box;
-  _mm_storeu_pd(&box.lo.x, lo);
-  _mm_store_sd(&box.lo.z, loZ);
-  _mm_storeu_pd(&box.hi.x, hi);
-  _mm_store_sd(&box.hi.z, hiZ);
-  return box;
+  return laneBox(lo, loZ, hi, hiZ);
 }
 
 // Sphere::bounds(), bit for bit, the same way for a round sphere (the box of center ∓ radius, taken
@@ -50,12 +55,7 @@ inline Box sphereBox(const Sphere& s) {
   const __m128d hi = _mm_max_pd(_mm_add_pd(c, r), _mm_max_pd(_mm_sub_pd(c, r), _mm_set1_pd(-kInfinity)));
   const __m128d loZ = _mm_min_sd(_mm_add_sd(cz, r), _mm_min_sd(_mm_sub_sd(cz, r), _mm_set1_pd(kInfinity)));
   const __m128d hiZ = _mm_max_sd(_mm_add_sd(cz, r), _mm_max_sd(_mm_sub_sd(cz, r), _mm_set1_pd(-kInfinity)));
-  Box box;
-  _mm_storeu_pd(&box.lo.x, lo);
-  _mm_store_sd(&box.lo.z, loZ);
-  _mm_storeu_pd(&box.hi.x, hi);
-  _mm_store_sd(&box.hi.z, hiZ);
-  return box;
+  return laneBox(lo, loZ, hi, hiZ);
 }
 
 // Maps primitives to the cells they overlap. Cells are tested grown by a margin so that
