@@ -695,11 +695,15 @@ TEST(GridCellBox, ARayCrossingAnOccupiedCellAwayFromItsPrimitivesTestsNone) {
     }
 }
 
-TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCellAhead) {
+// Rows of 23 cells take 16 bytes at a time with an overlapping last lane, of 32 whole lanes, of 7
+// none (build_distances.cpp).
+class GridEmptySpaceRows : public ::testing::TestWithParam<GridResolution> {};
+
+TEST_P(GridEmptySpaceRows, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCellAhead) {
   // Sparse spheres: most cells empty, at all sorts of distances from the occupied ones.
   const auto scene = testing::randomSpheres(12, 0.02, 9);
   Grid grid;
-  grid.build(scene.triangles, scene.spheres, flatGrid({23, 17, 29}));
+  grid.build(scene.triangles, scene.spheres, flatGrid(GetParam()));
   const GridResolution n = grid.resolution();
   std::vector<std::array<int, 3>> occupied;
   for (int z = 0; z < n.nz; ++z)
@@ -736,6 +740,10 @@ TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCell
     EXPECT_GT(unbounded, 0) << octant;  // and cells with nothing ahead at all
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(GridEmptySpace, GridEmptySpaceRows,
+                         ::testing::Values(GridResolution{23, 17, 29}, GridResolution{32, 11, 19},
+                                           GridResolution{7, 29, 23}));
 
 TEST(GridEmptySpace, WhatLiesBehindARayDoesNotShortenItsLeaps) {
   // A wall of small triangles at x = 0 and one target at the far corner of a 100^3 grid. A ray

@@ -37,7 +37,7 @@ std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0
 // kNoCell: in the grid, but in no cell (a non-finite primitive), so not in the count pass's log.
 constexpr std::uint8_t kInGrid = 0, kMultiCell = 1, kOutlier = 2, kNoCell = 3;
 constexpr std::uint32_t kLastCell = 0x80000000u;  // in the log: the last cell of its primitive
-constexpr std::size_t kPrimGrain = 1024;         // primitives per task: 2,328 make three (docs/grid.md)
+constexpr std::size_t kPrimGrain = 1024;          // primitives per task: 2,328 make three (docs/grid.md)
 constexpr std::size_t kCellGrain = 1 << 16;       // cells per task of the passes over the cells
 
 double surfaceArea(const Box& b) {

@@ -1,6 +1,8 @@
 // The octant distance fields: one backwards raster pass per octant over the 7 neighbours ahead.
 #include "raygrid/accel/grid/build_distances.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <vector>
@@ -10,6 +12,20 @@
 namespace raygrid {
 
 namespace {
+
+// Calls lanes(x) for x = 0, 16, 32, … and last for nx − 16, so that 16 bytes at a time cover
+// [0, nx) without a scalar tail (most rows are shorter than a few lanes, and GCC's vectorized
+// loops finished them one byte at a time): the last lanes may redo some of the ones before, so
+// they must give the same bytes twice. Needs nx ≥ 16.
+template <class Lanes>
+void inLanes(std::size_t nx, Lanes&& lanes) {
+  std::size_t x = 0;
+  for (; x + 16 <= nx; x += 16) lanes(x);
+  if (x < nx) lanes(nx - 16);
+}
+
+__m128i load16(const std::uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+void store16(std::uint8_t* p, __m128i v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
 
 // The cube from c to c + k·s is c itself and the cubes from each of c's 7 neighbours ahead
 // (c + e·s, e ∈ {0, 1}³ \ {0}) to k − 1 beyond them, so D(c) = 1 + the least D of those
@@ -48,12 +64,22 @@ void fillOctant(GridResolution res, const std::uint8_t* occupied, int octant, st
       // The three neighbour rows' least per x, then with x + s[0]'s: the six neighbours ahead
       // outside the row. A cell's own candidate is 1 more (0 if occupied, at most 255).
       std::uint8_t* leastAt = least.data() + pad;
-      for (std::size_t x = 0; x < nx; ++x) leastAt[x] = std::min(rowY[x], rowZ[x]);
       const std::uint8_t* occ = occupied + std::size_t(z) * plane + std::size_t(y) * nx;
       const std::uint8_t* leastNext = s[0] > 0 ? leastAt + 1 : leastAt - 1;
-      for (std::size_t x = 0; x < nx; ++x) {
-        const std::uint8_t a = std::min(leastAt[x], leastNext[x]);
-        own[x] = occ[x] ? 0 : std::uint8_t(std::min<int>(a, 254) + 1);
+      if (nx >= 16) {
+        // The same minima in SSE2 bytes: an occupied cell's 0 by a mask of the empty ones.
+        inLanes(nx, [&](std::size_t x) { store16(leastAt + x, _mm_min_epu8(load16(rowY + x), load16(rowZ + x))); });
+        const __m128i cap = _mm_set1_epi8(char(254)), one = _mm_set1_epi8(1), zero = _mm_setzero_si128();
+        inLanes(nx, [&](std::size_t x) {
+          const __m128i a = _mm_min_epu8(_mm_min_epu8(load16(leastAt + x), load16(leastNext + x)), cap);
+          store16(own.data() + x, _mm_and_si128(_mm_add_epi8(a, one), _mm_cmpeq_epi8(load16(occ + x), zero)));
+        });
+      } else {
+        for (std::size_t x = 0; x < nx; ++x) leastAt[x] = std::min(rowY[x], rowZ[x]);
+        for (std::size_t x = 0; x < nx; ++x) {
+          const std::uint8_t a = std::min(leastAt[x], leastNext[x]);
+          own[x] = occ[x] ? 0 : std::uint8_t(std::min<int>(a, 254) + 1);
+        }
       }
       // Along the row: D(x) = min(own(x), D(x + s[0]) + 1), which stays within 255 since own does.
       std::uint8_t* row = d + std::size_t(z) * plane + std::size_t(y) * nx;
