@@ -147,5 +147,23 @@ TEST(GridBinner, SphereBoxIsTheSpheresBoundsBitForBit) {
   EXPECT_GT(nanSpheres, 100);
 }
 
+// BoxUnion, the unsplit cells' boxes, against Box::extend() over the same boxes: awkward ones,
+// empty ones and NaN-free ones alike.
+TEST(GridBinner, BoxUnionIsBoxExtendBitForBit) {
+  AwkwardValues values(7);
+  for (int i = 0; i < 2000; ++i) {
+    Box want;
+    BoxUnion got;
+    for (int k = 0; k < 1 + i % 7; ++k) {
+      const Box b = k % 3 == 2 ? Box{}
+                               : Box{{values.next(), values.next(), values.next()},
+                                     {values.next(), values.next(), values.next()}};
+      want.extend(b);
+      got.extend(b);
+    }
+    ASSERT_TRUE(sameBits(got.box(), want)) << "union " << i;
+  }
+}
+
 }  // namespace
 }  // namespace raygrid

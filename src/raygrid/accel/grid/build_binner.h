@@ -24,6 +24,22 @@ inline Box laneBox(__m128d lo, __m128d loZ, __m128d hi, __m128d hiZ) {
   return box;
 }
 
+// A union of boxes held in lanes while it grows, as Box::extend(const Box&) grows it (minpd(b, lo)
+// is its std::min(lo, b)): a Box the loop passes on by reference would be stored at every step.
+class BoxUnion {
+ public:
+  void extend(const Box& b) {
+    m_lo = _mm_min_pd(_mm_loadu_pd(&b.lo.x), m_lo);
+    m_loZ = _mm_min_sd(_mm_load_sd(&b.lo.z), m_loZ);
+    m_hi = _mm_max_pd(_mm_loadu_pd(&b.hi.x), m_hi);
+    m_hiZ = _mm_max_sd(_mm_load_sd(&b.hi.z), m_hiZ);
+  }
+  Box box() const { return laneBox(m_lo, m_loZ, m_hi, m_hiZ); }
+
+ private:
+  __m128d m_lo = _mm_set1_pd(kInfinity), m_loZ = m_lo, m_hi = _mm_set1_pd(-kInfinity), m_hiZ = m_hi;
+};
+
 // Triangle::bounds(), bit for bit, in SSE2 lanes: the empty box takes the three vertices in turn
 // (Triangle::vertex()'s sums), each step Box::extend()'s std::min(lo, v), which is minsd(v, lo)
 // (a NaN coordinate leaves the bound as it was), and likewise the maximum. GCC compiled the empty

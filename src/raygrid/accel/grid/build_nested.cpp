@@ -413,13 +413,14 @@ class LeafLevelBuilder {
                           const std::uint32_t* begin = m_in.refs.data() + m_in.offsets[c];
                           const std::uint32_t* end = m_in.refs.data() + m_in.offsets[c + 1];
                           offsets[tc.firstLeaf] = pairedSize(begin, end);
-                          Box box;
+                          BoxUnion boxes;
                           std::uint32_t t = 0;
                           for (const std::uint32_t* r = begin; r != end; ++r) {
-                            box.extend(primitiveBox(m_in, *r));
+                            boxes.extend(primitiveBox(m_in, *r));
                             t += !(*r & gridref::kSphereBit);
                           }
-                          box = Box{box.lo - m_margin, box.hi + m_margin};  // as binNestedCell grows it
+                          const Box all = boxes.box();
+                          const Box box{all.lo - m_margin, all.hi + m_margin};  // as binNestedCell grows it
                           if (counts) counts->add(t + (t & 1));
                           quantizeCellBox(m_in, m_frame, c, box, tc);
                         }
