@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <span>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "raygrid/accel/grid/build_binner.h"
 #include "raygrid/accel/grid/build_cell_bounds.h"
@@ -572,6 +575,19 @@ TEST(GridLeafLevel, LeavesAreTheExactCellsInKeyOrderPaddedToPairs) {
   }
 }
 
+// A cell box's bytes: truncation after the clip stands in for std::floor and std::ceil before it,
+// on whole steps (and a step's neighbours), signed zeros, fractions and values past either end.
+TEST(GridCellBoxes, StepsRoundAsFloorAndCeilingClippedToTheFrame) {
+  std::vector<double> steps{0.0, -0.0, 1e-300, -1e-300, 1e300, -1e300, 255.5, 254.999, 1e10, -1e10};
+  for (int k = -3; k <= 258; ++k)
+    for (double q : {double(k), std::nextafter(double(k), -1e9), std::nextafter(double(k), 1e9), k + 0.5})
+      steps.push_back(q);
+  for (const double q : steps) {
+    EXPECT_EQ(stepsBelow(q), std::uint8_t(std::clamp(std::floor(q), 0.0, 255.0))) << q;
+    EXPECT_EQ(stepsAbove(q), std::uint8_t(std::clamp(std::ceil(q), 0.0, 255.0))) << q;
+  }
+}
+
 // The nested level plans the leaf blocks before it lays its leaves out (build_nested.cpp): the
 // result must be what addLeafBlocks() gives the level built without them, array for array, with
 // every crowded leaf blocked and with a memory limit that leaves room for only some of them.
@@ -679,11 +695,15 @@ TEST(GridCellBox, ARayCrossingAnOccupiedCellAwayFromItsPrimitivesTestsNone) {
     }
 }
 
-TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCellAhead) {
+// Rows of 23 cells take 16 bytes at a time with an overlapping last lane, of 32 whole lanes, of 7
+// none (build_distances.cpp).
+class GridEmptySpaceRows : public ::testing::TestWithParam<GridResolution> {};
+
+TEST_P(GridEmptySpaceRows, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCellAhead) {
   // Sparse spheres: most cells empty, at all sorts of distances from the occupied ones.
   const auto scene = testing::randomSpheres(12, 0.02, 9);
   Grid grid;
-  grid.build(scene.triangles, scene.spheres, flatGrid({23, 17, 29}));
+  grid.build(scene.triangles, scene.spheres, flatGrid(GetParam()));
   const GridResolution n = grid.resolution();
   std::vector<std::array<int, 3>> occupied;
   for (int z = 0; z < n.nz; ++z)
@@ -720,6 +740,10 @@ TEST(GridEmptySpace, DistancesAreExactChebyshevDistancesToTheNearestOccupiedCell
     EXPECT_GT(unbounded, 0) << octant;  // and cells with nothing ahead at all
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(GridEmptySpace, GridEmptySpaceRows,
+                         ::testing::Values(GridResolution{23, 17, 29}, GridResolution{32, 11, 19},
+                                           GridResolution{7, 29, 23}));
 
 TEST(GridEmptySpace, WhatLiesBehindARayDoesNotShortenItsLeaps) {
   // A wall of small triangles at x = 0 and one target at the far corner of a 100^3 grid. A ray
