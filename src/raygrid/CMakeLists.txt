@@ -16,9 +16,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   # The frustum packet kernel alike, for AVX-512.
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accel/grid/walk_frustum.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off")
-  # The lane forms of the round sphere and plane tests and of light sampling (with 64-bit
-  # multiplications for the random numbers): they must round as the scalar ones.
+  # The lane forms of the round sphere and plane tests, of camera rays and of light sampling (with
+  # 64-bit multiplications for the random numbers): they must round as the scalar ones.
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geometry/shape_lanes.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/render/camera_lanes.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/light_lanes.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-ffp-contract=off")

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "raygrid/math/sampling.h"
 #include "raygrid/render/camera.h"
@@ -36,6 +38,34 @@ TEST(Camera, PixelCentreRayFollowsTheStatedFormula) {
   // x runs right, y runs down.
   EXPECT_GT(dot(cam.pixelCentreRay(39, 12).dir, R), 0);
   EXPECT_GT(dot(cam.pixelCentreRay(20, 0).dir, U), 0);
+}
+
+TEST(Camera, RaysOfABlockAreEachRayBitForBit) {
+  // Camera::rays (AVX-512 lanes where the processor has them) against Camera::ray, for cameras
+  // in several directions and places, full and partial blocks, points inside and far outside the
+  // image.
+  std::uint64_t state = 99;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  for (int round = 0; round < 200; ++round) {
+    const Vec3 eye{next() * 2e4 - 1e4, next() * 10, next() * 40 - 20};
+    const Vec3 target = eye + Vec3{next() - 0.5, next() - 0.5, next() - 0.5};
+    const Camera camera(lookAt(eye, target, 0.05 + next()), 1 + round * 7, 1 + round * 3);
+    double fx[16], fy[16];
+    const int count = 1 + round % 16;
+    for (int k = 0; k < count; ++k) {
+      fx[k] = round % 5 == 0 ? next() * 1e7 - 5e6 : std::floor(next() * 2000) + 0.5;
+      fy[k] = round % 5 == 0 ? next() * 1e7 - 5e6 : std::floor(next() * 2000) + 0.5;
+    }
+    Ray rays[16];
+    camera.rays(fx, fy, count, rays);
+    for (int k = 0; k < count; ++k) {
+      const Ray one = camera.ray(fx[k], fy[k]);
+      EXPECT_EQ(std::memcmp(&one, &rays[k], sizeof one), 0) << "round " << round << " lane " << k;
+    }
+  }
 }
 
 TEST(Camera, NffAngleSpansThePixelCentres) {

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "raygrid/render/camera_lanes.h"
+
 namespace raygrid {
 
 Camera::Camera(const CameraDesc& desc, int width, int height) : m_desc(desc), m_width(width), m_height(height) {
@@ -26,6 +28,23 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : m_desc(desc), m_
   m_corner = m_d - m_r * m_tanX + m_u * m_tanY;
   m_stepX = m_r * (2.0 * m_tanX / width);
   m_stepY = m_u * (-2.0 * m_tanY / height);
+}
+
+void Camera::rays(const double* fx, const double* fy, int count, Ray* out) const {
+  if (!cameraLanesAvailable()) {
+    for (int k = 0; k < count; ++k) out[k] = ray(fx[k], fy[k]);
+    return;
+  }
+  CameraLanes lanes;
+  for (int k = 0; k < CameraLanes::kWidth; ++k) {
+    // Lanes past count repeat the first point: finite values, not read.
+    lanes.fx[k] = fx[k < count ? k : 0];
+    lanes.fy[k] = fy[k < count ? k : 0];
+  }
+  const double corner[] = {m_corner.x, m_corner.y, m_corner.z}, stepX[] = {m_stepX.x, m_stepX.y, m_stepX.z},
+               stepY[] = {m_stepY.x, m_stepY.y, m_stepY.z};
+  cameraDirections(corner, stepX, stepY, count, lanes);
+  for (int k = 0; k < count; ++k) out[k] = Ray{m_desc.eye, {lanes.dir[0][k], lanes.dir[1][k], lanes.dir[2][k]}};
 }
 
 Ray Camera::ray(double fx, double fy, Vec2 lens) const {

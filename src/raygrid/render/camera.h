@@ -27,6 +27,9 @@ class Camera {
     return Ray{m_desc.eye, d * (1.0 / std::sqrt(dot(d, d)))};
   }
   Ray pixelCentreRay(int x, int y) const { return ray(x + 0.5, y + 0.5); }
+  // ray(fx[k], fy[k]) for k in [0, count), count <= 16: in AVX-512 lanes where the processor has
+  // them (render/camera_lanes.h), the same bits.
+  void rays(const double* fx, const double* fy, int count, Ray* out) const;
   // The same through the lens point that lens, uniform in [0, 1)², picks (concentric map onto
   // the disk): every ray through (fx, fy) meets the pinhole ray on the plane of focus.
   Ray ray(double fx, double fy, Vec2 lens) const;

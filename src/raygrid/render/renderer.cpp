@@ -466,13 +466,17 @@ bool Renderer::renderTileSums(const Camera& camera, int tileIndex, int firstSamp
           Ray* rays = lanes.rays;
           double tmax[Grid::kWidePacketSize];
           int local[Grid::kWidePacketSize];
+          double fx[Grid::kWidePacketSize], fy[Grid::kWidePacketSize];
           int n = 0;
           for (int ly = by; ly < std::min(h, by + kPacketSide); ++ly)
             for (int lx = bx; lx < std::min(w, bx + kPacketSide); ++lx) {
-              rays[n] = camera.pixelCentreRay(x0 + lx, y0 + ly);
+              // Camera::pixelCentreRay's points, the block's rays at once.
+              fx[n] = x0 + lx + 0.5;
+              fy[n] = y0 + ly + 0.5;
               tmax[n] = kInfinity;
               local[n++] = ly * w + lx;
             }
+          camera.rays(fx, fy, n, rays);
           Hit hits[Grid::kWidePacketSize];
           const unsigned hit = m_world->intersect16(rays, tmax, (1u << n) - 1, hits, &stats.traversal);
           stats.rays[int(RayKind::Eye)] += std::uint64_t(n);
