@@ -241,8 +241,12 @@ void Shader::pushShadow(const QueuedRay& r, std::size_t k, const Ray& ray, doubl
 }
 
 Shader::ShadingPoint Shader::beginShading(const QueuedRay& r, const Hit& h, Color& pixelSum) const {
-  ShadingPoint s;
-  s.sp = m_world.surface(r.ray, h, m_surfaceUv);
+  ShadingPoint s{m_world.surface(r.ray, h, m_surfaceUv), nullptr, {}, false, {}};
+  finishShading(r, s, pixelSum);
+  return s;
+}
+
+void Shader::finishShading(const QueuedRay& r, ShadingPoint& s, Color& pixelSum) const {
   const SurfacePoint& sp = s.sp;
   const MaterialDesc& m = m_world.materials()[std::size_t(sp.material)];
   s.m = &m;
@@ -253,7 +257,6 @@ Shader::ShadingPoint Shader::beginShading(const QueuedRay& r, const Hit& h, Colo
   s.phong =
       PhongPoint{s.entering ? sp.ns : -sp.ns, -d, m.diffuse, m.specular, m.shininess, maxChannel(m.specular) > 0, w};
   pixelSum += w * (m.emissive + m.ambient * m_ambient);
-  return s;
 }
 
 // Flattened: one function again, as it was before its stages served the lanes too (split, the
@@ -276,6 +279,12 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
   HitLanes lanes;
   int laneOf[HitLanes::kWidth];  // the lane of ray i's point, -1 if its lights go one by one
   lanes.shadowRays = std::max(1, m_settings.shadowRaysPerLight);
+  // The surface points first, in a loop of their own: their square roots and divisions then
+  // overlap instead of each waiting behind the previous hit's shading.
+  for (int i = 0; i < count; ++i)
+    if (rays[i].hit)
+      new (&points[i])
+          ShadingPoint{m_world.surface(rays[i].ray->ray, *rays[i].hit, m_surfaceUv), nullptr, {}, false, {}};
   for (int i = 0; i < count; ++i) {
     const TracedRay& t = rays[i];
     laneOf[i] = -1;
@@ -284,7 +293,7 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
       *t.sum += t.ray->weight * m_world.background();
       continue;
     }
-    new (&points[i]) ShadingPoint(beginShading(*t.ray, *t.hit, *t.sum));
+    finishShading(*t.ray, points[i], *t.sum);
     const ShadingPoint& s = points[i];
     if (m_laneLights.empty() || !m_lanesForMaterial[std::size_t(s.sp.material)]) {
       sampleLights(*t.ray, s, *t.queue);

@@ -68,6 +68,8 @@ class Shader {
                 RenderStats& stats) const;
   // The surface point, its material and texture; adds the emitted and ambient terms to pixelSum.
   ShadingPoint beginShading(const QueuedRay& r, const Hit& h, Color& pixelSum) const;
+  // The same after the surface point (s.sp).
+  void finishShading(const QueuedRay& r, ShadingPoint& s, Color& pixelSum) const;
   // The shadow rays of every light (or of the one picked), in light order.
   void sampleLights(const QueuedRay& r, const ShadingPoint& s, RayQueue& q) const;
   // Reflection, glossy and refraction rays.
