@@ -352,8 +352,10 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
           uniformLanes(lanes.rngKey, dim, samples[j].u[0]);
           uniformLanes(lanes.rngKey, dim + 1, samples[j].u[1]);
         } else if (l.radius > 0) {
-          for (int k = 0; k < lanes.count; ++k) {
-            const Vec2 u = lightUniforms(*rays[rayOf[k]].ray, light, j);
+          for (int k = 0; k < HitLanes::kWidth; ++k) {
+            // Unused lanes repeat the first point's numbers, as they repeat its point.
+            const Vec2 u = k < lanes.count ? lightUniforms(*rays[rayOf[k]].ray, light, j)
+                                           : Vec2{samples[j].u[0][0], samples[j].u[1][0]};
             samples[j].u[0][k] = u.x;
             samples[j].u[1][k] = u.y;
           }
