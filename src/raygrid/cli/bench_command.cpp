@@ -22,6 +22,7 @@
 #include "raygrid/cli/scene_setup.h"
 #include "raygrid/geometry/triangle_quad.h"
 #include "raygrid/io/atomic_file.h"
+#include "raygrid/math/cpu_features.h"
 #include "raygrid/render/camera.h"
 
 namespace raygrid {
@@ -56,13 +57,7 @@ bool runsNatively(const EmbreeScene* e, int lanes) {
   return lanes == 16 ? k.native16 : lanes == 8 ? k.native8 : true;
 }
 std::size_t peakBytesOf(const EmbreeScene* e) { return e->peakMemoryBytes(); }
-bool processorHasAvx2() {
-#if defined(__x86_64__) || defined(__i386__)
-  return __builtin_cpu_supports("avx2");
-#else
-  return false;
-#endif
-}
+bool processorHasAvx2() { return cpuHasAvx2(); }
 #else
 std::string isaOf(const EmbreeScene*) { return ""; }
 bool runsNatively(const EmbreeScene*, int) { return false; }

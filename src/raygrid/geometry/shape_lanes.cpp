@@ -2,28 +2,18 @@
 #include "raygrid/geometry/shape_lanes.h"
 
 #ifdef __AVX512F__
-// GCC 12's AVX-512 headers start some intrinsics from a deliberately undefined register
-// (_mm512_undefined_pd), which -Wmaybe-uninitialized reports at every use.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-
 #include <cstdint>
 
 #include "raygrid/geometry/sphere_disc_lanes.h"
+#include "raygrid/math/avx512_intrinsics.h"
+#include "raygrid/math/cpu_features.h"
 #endif
 
 namespace raygrid {
 
 #ifdef __AVX512F__
 
-bool shapeLanesAvailable() {
-  // libgcc's check covers the operating system's saving of the AVX-512 registers (XCR0) too.
-  static const bool on = [] {
-    __builtin_cpu_init();
-    return bool(__builtin_cpu_supports("avx512f"));
-  }();
-  return on;
-}
+bool shapeLanesAvailable() { return cpuHasAvx512(); }
 
 namespace {
 

@@ -6,16 +6,6 @@
 
 namespace raygrid {
 
-bool cpuHasAvx() {
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-  // libgcc's check covers the operating system's saving of the AVX registers (XCR0) too.
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx");
-#else
-  return false;
-#endif
-}
-
 bool quadTestAvailable() {
   static const bool avx = cpuHasAvx();
   const char* forced = std::getenv("RAYGRID_SIMD");

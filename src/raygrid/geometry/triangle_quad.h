@@ -4,6 +4,8 @@
 
 #include <cstdint>
 
+#include "raygrid/math/cpu_features.h"
+
 namespace raygrid {
 
 // Four triangles, each component in a row of four lanes: what a quad test loads with nine aligned
@@ -23,8 +25,6 @@ struct QuadRay {
 int intersectTriangleQuadAvx(const TriangleQuad& q, const QuadRay& r, double tmax, double t[4], double u[4],
                              double v[4]);
 
-// Whether the processor and the operating system support AVX.
-bool cpuHasAvx();
 // Whether grids are to use the quad test: cpuHasAvx(), unless the environment variable
 // RAYGRID_SIMD is "sse2" (to measure or test the baseline on an AVX machine). Read at every call.
 bool quadTestAvailable();

@@ -2,25 +2,15 @@
 #include "raygrid/render/camera_lanes.h"
 
 #ifdef __AVX512F__
-// GCC 12's AVX-512 headers start some intrinsics from a deliberately undefined register
-// (_mm512_undefined_pd), which -Wmaybe-uninitialized and -Wuninitialized report at every use.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include <immintrin.h>
+#include "raygrid/math/avx512_intrinsics.h"
+#include "raygrid/math/cpu_features.h"
 #endif
 
 namespace raygrid {
 
 #ifdef __AVX512F__
 
-bool cameraLanesAvailable() {
-  // libgcc's check covers the operating system's saving of the AVX-512 registers (XCR0) too.
-  static const bool on = [] {
-    __builtin_cpu_init();
-    return bool(__builtin_cpu_supports("avx512f"));
-  }();
-  return on;
-}
+bool cameraLanesAvailable() { return cpuHasAvx512(); }
 
 void cameraDirections(const double* corner, const double* stepX, const double* stepY, int count, CameraLanes& lanes) {
   for (int k = 0; k < count; k += 8) {

@@ -2,15 +2,11 @@
 #include "raygrid/render/light_lanes.h"
 
 #ifdef __AVX512F__
-// GCC 12's AVX-512 headers start some intrinsics from a deliberately undefined register
-// (_mm512_undefined_pd), which -Wmaybe-uninitialized and -Wuninitialized report at every use.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include <immintrin.h>
-
 #include <limits>
 #include <numbers>
 
+#include "raygrid/math/avx512_intrinsics.h"
+#include "raygrid/math/cpu_features.h"
 #include "raygrid/math/sin_cos_series.h"
 #endif
 
@@ -18,14 +14,7 @@ namespace raygrid {
 
 #ifdef __AVX512F__
 
-bool lightLanesAvailable() {
-  // libgcc's check covers the operating system's saving of the AVX-512 registers (XCR0) too.
-  static const bool on = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-  }();
-  return on;
-}
+bool lightLanesAvailable() { return cpuHasAvx512(); }
 
 namespace {
 

@@ -1,17 +1,15 @@
 // The frustum walk of walk_frustum.h, compiled for AVX-512 (F, DQ, VL) for this file alone
 // (src/raygrid/CMakeLists.txt) and called only where available(). It includes nothing but the
-// intrinsics, its own header and the lanes template, and uses no library function: an inline
-// function compiled here could stand in for the baseline copy elsewhere.
+// intrinsics, its own header, the lanes template and the processor check's declarations, and uses
+// no library function: an inline function compiled here could stand in for the baseline copy
+// elsewhere.
 #include "raygrid/accel/grid/walk_frustum.h"
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__)
-// GCC 12's AVX-512 headers start some intrinsics from a deliberately undefined register
-// (_mm512_undefined_pd), which -Wmaybe-uninitialized reports at every use.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-
 #include "raygrid/geometry/sphere_disc_lanes.h"
 #include "raygrid/geometry/triangle_lanes.h"
+#include "raygrid/math/avx512_intrinsics.h"
+#include "raygrid/math/cpu_features.h"
 #define RAYGRID_FRUSTUM_KERNEL 1
 #endif
 
@@ -763,11 +761,7 @@ bool query(const View& g, const Rays& rays, Answers& out) {
 
 }  // namespace
 
-bool available() {
-  // libgcc's check covers the operating system's saving of the AVX-512 registers (XCR0) too.
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
-}
+bool available() { return cpuHasAvx512(); }
 
 bool intersect(const View& g, int width, const Rays& rays, Answers& out) {
   return width <= 8 ? query<8, false>(g, rays, out) : query<16, false>(g, rays, out);
