@@ -24,7 +24,7 @@ TextureImage noise(int w, int h) {
 }  // namespace
 
 TEST(TextureWrap, WholePeriodsAwayGiveTheSameLookup) {
-  for (const auto [w, h] : {std::pair{64, 64}, std::pair{5, 3}, std::pair{1, 1}, std::pair{6, 16}}) {
+  for (const auto& [w, h] : {std::pair{64, 64}, std::pair{5, 3}, std::pair{1, 1}, std::pair{6, 16}}) {
     const TextureImage image = noise(w, h);
     // Dyadic coordinates: s·w and (s + k)·w differ by an integer exactly, so only the wrap of
     // the texel index can tell the lookups apart. The edges' half texels included.
