@@ -1,5 +1,6 @@
 #include <mpi.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -9,6 +10,13 @@
 namespace raygrid {
 
 RankGroup::RankGroup(int launchedRanks) {
+  // Open MPI's shared-memory transport reads a large message straight out of the sender's
+  // memory (CMA); when the sender has been killed that read fails and ends the receiver at once,
+  // silently, so rank 0 could not say that no image is written. Copied through the shared
+  // segment, a killed sender's message just never arrives and rank 0 is ended by mpirun's
+  // SIGTERM, which it reports. Tile results are small, so the copy costs nothing measurable.
+  // A value the user set is kept.
+  setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", /*overwrite=*/0);
   int provided = 0;
   // Only the thread that constructs the group calls MPI; render threads never do.
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
