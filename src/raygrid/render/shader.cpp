@@ -76,6 +76,8 @@ Shader::Shader(const World& world, const RenderSettings& settings, const PixelFo
                               {m.transmission.x, m.transmission.y, m.transmission.z}});
   }
   if (!glassInLanes) m_glassSpheres.clear();
+  // A packet's answer is then final: clear (with what reaches the light) or opaque.
+  m_answersFinal = !world.anyTransmissive() || (settings.anyHitShadows && !m_glassSpheres.empty());
   for (const auto& m : world.materials()) {
     double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
     if (!settings.glossy) g = 0;
@@ -123,47 +125,55 @@ void Shader::processTraced(const QueuedRay& r, const Hit* hit, RayQueue& q, Colo
 void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const {
   // Without any-hit shadows a scene with glass walks every shadow ray nearest first: nothing to answer.
   if (m_world.anyTransmissive() && !m_settings.anyHitShadows) return;
-  Ray packet[Grid::kWidePacketSize];
-  double tmax[Grid::kWidePacketSize] = {};
-  ShadowOcclusion answer[Grid::kWidePacketSize] = {};
+  ShadowPacket p;
   const int n = std::min(count, Grid::kWidePacketSize);
   for (int k = 0; k < n; ++k) {
-    packet[k] = rays[k]->ray;
-    tmax[k] = rays[k]->tmax;
+    p.ray[k] = rays[k]->ray;
+    p.tmax[k] = rays[k]->tmax;
   }
+  if (!m_glassSpheres.empty())
+    for (int k = 0; k < n; ++k) p.weight[k] = rays[k]->weight;
+  const unsigned crossed = answerShadowPacket(p, n, stats);
+  for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(p.answer[k]);
+  for (unsigned m = crossed; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    if (p.answer[k] == ShadowOcclusion::Clear) rays[k]->weight = p.weight[k];
+  }
+}
+
+unsigned Shader::answerShadowPacket(ShadowPacket& p, int n, RenderStats& stats) const {
   const unsigned valid = (1u << n) - 1;
   // Eight rays or fewer take the narrow walk: half a wide packet's lanes would go empty.
   const bool wide = n > Grid::kPacketSize;
   if (m_world.anyTransmissive()) {
     if (wide)
-      m_world.shadowOcclusion16(packet, tmax, valid, answer, &stats.traversal);
+      m_world.shadowOcclusion16(p.ray, p.tmax, valid, p.answer, &stats.traversal);
     else
-      m_world.shadowOcclusion8(packet, tmax, valid, answer, &stats.traversal);
+      m_world.shadowOcclusion8(p.ray, p.tmax, valid, p.answer, &stats.traversal);
   } else {
-    const unsigned occluded = wide ? m_world.occluded16(packet, tmax, valid, &stats.traversal)
-                                   : m_world.occluded8(packet, tmax, valid, &stats.traversal);
-    for (int k = 0; k < n; ++k) answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+    const unsigned occluded = wide ? m_world.occluded16(p.ray, p.tmax, valid, &stats.traversal)
+                                   : m_world.occluded8(p.ray, p.tmax, valid, &stats.traversal);
+    for (int k = 0; k < n; ++k) p.answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
   }
-  for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(answer[k]);
-  if (m_glassSpheres.empty()) return;
+  if (m_glassSpheres.empty()) return 0;
   // The rays that cross only glass walk it here, in lanes, as traceShadow would one by one: each
   // then carries what reaches the light (answered clear) or nothing (answered opaque).
   unsigned crossing = 0;
   RayLanes lanes;
   alignas(64) double weight[3][RayLanes::kWidth];
   for (int k = 0; k < n; ++k)
-    if (answer[k] == ShadowOcclusion::Transmissive) crossing |= 1u << k;
-  if (crossing == 0) return;
+    if (p.answer[k] == ShadowOcclusion::Transmissive) crossing |= 1u << k;
+  if (crossing == 0) return 0;
   const int first = std::countr_zero(crossing);
   for (int k = 0; k < RayLanes::kWidth; ++k) {
     // Lanes without a crossing ray repeat one: finite values, masked off.
-    const QueuedRay& r = *rays[crossing >> k & 1 ? k : first];
+    const int from = crossing >> k & 1 ? k : first;
     for (int a = 0; a < 3; ++a) {
-      lanes.o[a][k] = r.ray.origin[a];
-      lanes.d[a][k] = r.ray.dir[a];
-      weight[a][k] = r.weight[a];
+      lanes.o[a][k] = p.ray[from].origin[a];
+      lanes.d[a][k] = p.ray[from].dir[a];
+      weight[a][k] = p.weight[from][a];
     }
-    lanes.tmax[k] = r.tmax;
+    lanes.tmax[k] = p.tmax[from];
   }
   unsigned walks = 0;
   const unsigned reached = crossGlassSpheres(m_glassSpheres.data(), int(m_glassSpheres.size()), lanes, crossing,
@@ -173,9 +183,10 @@ void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats
   for (unsigned m = crossing; m; m &= m - 1) {
     const int k = std::countr_zero(m);
     const bool lit = reached >> k & 1;
-    rays[k]->shadowAnswer = std::int8_t(lit ? ShadowOcclusion::Clear : ShadowOcclusion::Opaque);
-    if (lit) rays[k]->weight = {weight[0][k], weight[1][k], weight[2][k]};
+    p.answer[k] = lit ? ShadowOcclusion::Clear : ShadowOcclusion::Opaque;
+    if (lit) p.weight[k] = {weight[0][k], weight[1][k], weight[2][k]};
   }
+  return crossing;
 }
 
 void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {
@@ -270,15 +281,23 @@ void Shader::finishShading(const QueuedRay& r, ShadingPoint& s, Color& pixelSum)
 }
 
 void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats& stats) const {
-  // Constructed as each is shaded: zeroing eight of them first cost more than the lanes saved.
+  // Constructed as each is shaded: zeroing sixteen of them first cost more than the lanes saved.
   union Points {
     Points() {}
-    ShadingPoint at[HitLanes::kWidth];
+    ShadingPoint at[kLaneBatch];
   } storage;
   ShadingPoint* points = storage.at;
-  HitLanes lanes;
-  int laneOf[HitLanes::kWidth];  // the lane of ray i's point, -1 if its lights go one by one
-  lanes.shadowRays = std::max(1, m_settings.shadowRaysPerLight);
+  // The points in lanes, group by group of HitLanes::kWidth; lane L is lane L % kWidth of group
+  // L / kWidth.
+  constexpr int kW = HitLanes::kWidth, kGroups = kLaneBatch / kW;
+  HitLanes lanes[kGroups];
+  int rayOf[kLaneBatch];  // the ray of lane L
+  int used = 0;
+  // The lanes whose shadow rays are answered here, not queued: those of a queue that is empty.
+  // Their rays would be the next popped, one after the other, each adding what it answers to
+  // the sum; added here, the sum gets the same additions in the same order.
+  unsigned inPlace = 0;
+  const int shadowRays = std::max(1, m_settings.shadowRaysPerLight);
   // The surface points first, in a loop of their own: their square roots and divisions then
   // overlap instead of each waiting behind the previous hit's shading.
   for (int i = 0; i < count; ++i)
@@ -287,7 +306,6 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
           ShadingPoint{m_world.surface(rays[i].ray->ray, *rays[i].hit, m_surfaceUv), nullptr, {}, false, {}};
   for (int i = 0; i < count; ++i) {
     const TracedRay& t = rays[i];
-    laneOf[i] = -1;
     ++stats.rays[int(t.ray->kind)];
     if (!t.hit) {
       *t.sum += t.ray->weight * m_world.background();
@@ -299,76 +317,84 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
       sampleLights(*t.ray, s, *t.queue);
       continue;
     }
-    const int k = lanes.count++;
-    laneOf[i] = k;
+    const int lane = used++;
+    HitLanes& g = lanes[lane / kW];
+    const int k = g.count++;
+    rayOf[lane] = i;
     for (int a = 0; a < 3; ++a) {
-      lanes.p[a][k] = s.sp.p[a];
-      lanes.ng[a][k] = s.sp.ng[a];
-      lanes.n[a][k] = s.phong.n[a];
-      lanes.v[a][k] = s.phong.v[a];
-      lanes.diffuse[a][k] = s.phong.diffuse[a];
-      lanes.specular[a][k] = s.phong.specular[a];
-      lanes.weight[a][k] = s.phong.weight[a];
+      g.p[a][k] = s.sp.p[a];
+      g.ng[a][k] = s.sp.ng[a];
+      g.n[a][k] = s.phong.n[a];
+      g.v[a][k] = s.phong.v[a];
+      g.diffuse[a][k] = s.phong.diffuse[a];
+      g.specular[a][k] = s.phong.specular[a];
+      g.weight[a][k] = s.phong.weight[a];
     }
-    lanes.offset[k] = rayOffsetMagnitude(s.sp.p, s.sp.offsetScale);
-    lanes.shininess[k] = std::int64_t(s.phong.shininess);
-    lanes.rngKey[k] = t.ray->rng.key;
-    if (s.phong.specularOn) lanes.specularOn |= 1u << k;
+    g.offset[k] = rayOffsetMagnitude(s.sp.p, s.sp.offsetScale);
+    g.shininess[k] = std::int64_t(s.phong.shininess);
+    g.rngKey[k] = t.ray->rng.key;
+    if (s.phong.specularOn) g.specularOn |= 1u << k;
+    if (m_answersFinal && t.queue->empty()) inPlace |= 1u << lane;
   }
-  if (lanes.count > 0) {
-    int rayOf[HitLanes::kWidth];
-    for (int i = 0; i < count; ++i)
-      if (laneOf[i] >= 0) rayOf[laneOf[i]] = i;
-    // Unused lanes repeat the first point: finite values, masked off.
-    for (int k = lanes.count; k < HitLanes::kWidth; ++k) {
-      for (int a = 0; a < 3; ++a) {
-        lanes.p[a][k] = lanes.p[a][0];
-        lanes.ng[a][k] = lanes.ng[a][0];
-        lanes.n[a][k] = lanes.n[a][0];
-        lanes.v[a][k] = lanes.v[a][0];
-        lanes.diffuse[a][k] = lanes.diffuse[a][0];
-        lanes.specular[a][k] = lanes.specular[a][0];
-        lanes.weight[a][k] = lanes.weight[a][0];
+  if (used > 0) {
+    const int groups = (used + kW - 1) / kW;
+    for (int gi = 0; gi < groups; ++gi) {
+      HitLanes& g = lanes[gi];
+      g.shadowRays = shadowRays;
+      // Unused lanes repeat the first point: finite values, masked off.
+      for (int k = g.count; k < kW; ++k) {
+        for (int a = 0; a < 3; ++a) {
+          g.p[a][k] = g.p[a][0];
+          g.ng[a][k] = g.ng[a][0];
+          g.n[a][k] = g.n[a][0];
+          g.v[a][k] = g.v[a][0];
+          g.diffuse[a][k] = g.diffuse[a][0];
+          g.specular[a][k] = g.specular[a][0];
+          g.weight[a][k] = g.weight[a][0];
+        }
+        g.offset[k] = g.offset[0];
+        g.shininess[k] = 0;
+        g.rngKey[k] = g.rngKey[0];
       }
-      lanes.offset[k] = lanes.offset[0];
-      lanes.shininess[k] = 0;
-      lanes.rngKey[k] = lanes.rngKey[0];
     }
     // Light by light, each light's rays in turn: every queue gets its rays in the order of
     // sampleLights' loop (the rays of one batch come from different queues).
-    LightLaneSamples samples[kMaxLaneShadowRays];
-    unsigned lit[kMaxLaneShadowRays];
-    const bool oneStratum = std::max(1, m_settings.spp) * lanes.shadowRays <= 1;
+    LaneSamples samples;
+    const bool oneStratum = std::max(1, m_settings.spp) * shadowRays <= 1;
     for (std::size_t light = 0; light < m_laneLights.size(); ++light) {
       const LaneLight& l = m_laneLights[light];
       unsigned any = 0;
-      for (int j = 0; j < lanes.shadowRays; ++j) {
-        // Drawn for every point of a sphere light; read only where the light can light it, and
-        // drawing them changes nothing else.
-        if (l.radius > 0 && oneStratum) {
-          // lightUniforms with one stratum: the stream's two numbers, in lanes.
-          const std::uint32_t dim =
-              kDimLight + 2 * std::uint32_t(light * std::size_t(lanes.shadowRays) + std::size_t(j));
-          uniformLanes(lanes.rngKey, dim, samples[j].u[0]);
-          uniformLanes(lanes.rngKey, dim + 1, samples[j].u[1]);
-        } else if (l.radius > 0) {
-          for (int k = 0; k < HitLanes::kWidth; ++k) {
-            // Unused lanes repeat the first point's numbers, as they repeat its point.
-            const Vec2 u = k < lanes.count ? lightUniforms(*rays[rayOf[k]].ray, light, j)
-                                           : Vec2{samples[j].u[0][0], samples[j].u[1][0]};
-            samples[j].u[0][k] = u.x;
-            samples[j].u[1][k] = u.y;
+      for (int gi = 0; gi < groups; ++gi) {
+        const HitLanes& g = lanes[gi];
+        for (int j = 0; j < shadowRays; ++j) {
+          LightLaneSamples& ls = samples.at[gi][j];
+          // Drawn for every point of a sphere light; read only where the light can light it, and
+          // drawing them changes nothing else.
+          if (l.radius > 0 && oneStratum) {
+            // lightUniforms with one stratum: the stream's two numbers, in lanes.
+            const std::uint32_t dim = kDimLight + 2 * std::uint32_t(light * std::size_t(shadowRays) + std::size_t(j));
+            uniformLanes(g.rngKey, dim, ls.u[0]);
+            uniformLanes(g.rngKey, dim + 1, ls.u[1]);
+          } else if (l.radius > 0) {
+            for (int k = 0; k < kW; ++k) {
+              // Unused lanes repeat the first point's numbers, as they repeat its point.
+              const Vec2 u =
+                  k < g.count ? lightUniforms(*rays[rayOf[gi * kW + k]].ray, light, j) : Vec2{ls.u[0][0], ls.u[1][0]};
+              ls.u[0][k] = u.x;
+              ls.u[1][k] = u.y;
+            }
           }
+          samples.lit[gi][j] = sampleLightLanes(l, g, ls);
+          any |= samples.lit[gi][j] << (gi * kW);
         }
-        lit[j] = sampleLightLanes(l, lanes, samples[j]);
-        any |= lit[j];
       }
-      for (; any; any &= any - 1) {
-        const int k = std::countr_zero(any);
-        const TracedRay& t = rays[rayOf[k]];
-        for (int j = 0; j < lanes.shadowRays; ++j) {
-          if (!(lit[j] >> k & 1)) continue;
-          const LightLaneSamples& ls = samples[j];
+      if (any & inPlace) answerInPlace(samples, shadowRays, any & inPlace, rays, rayOf, stats);
+      for (any &= ~inPlace; any; any &= any - 1) {
+        const int lane = std::countr_zero(any), gi = lane / kW, k = lane % kW;
+        const TracedRay& t = rays[rayOf[lane]];
+        for (int j = 0; j < shadowRays; ++j) {
+          if (!(samples.lit[gi][j] >> k & 1)) continue;
+          const LightLaneSamples& ls = samples.at[gi][j];
           const Ray ray{{ls.origin[0][k], ls.origin[1][k], ls.origin[2][k]},
                         {ls.dir[0][k], ls.dir[1][k], ls.dir[2][k]}};
           pushShadow(*t.ray, light, ray, ls.distance[k], {ls.carried[0][k], ls.carried[1][k], ls.carried[2][k]},
@@ -379,6 +405,63 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
   }
   for (int i = 0; i < count; ++i)
     if (rays[i].hit) pushChildren(*rays[i].ray, points[i], *rays[i].queue, rays[i].cutoff);
+}
+
+void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned lanes, const TracedRay* rays,
+                           const int* rayOf, RenderStats& stats) const {
+  constexpr int kW = HitLanes::kWidth;
+  // The rays, lane by lane and each lane's in order, with their direction octants: a packet
+  // walk takes one octant (BlockPackets groups its rays the same way).
+  constexpr int kMax = kLaneBatch * kMaxLaneShadowRays;
+  std::uint8_t laneOfRay[kMax], sampleOfRay[kMax], octantOfRay[kMax];
+  ShadowOcclusion answer[kMax];
+  union Reaching {
+    Reaching() {}
+    Color at[kMax];
+  } reaching;
+  int n = 0;
+  unsigned octants = 0;
+  for (unsigned m = lanes; m; m &= m - 1) {
+    const int lane = std::countr_zero(m), gi = lane / kW, k = lane % kW;
+    for (int j = 0; j < shadowRays; ++j) {
+      if (!(samples.lit[gi][j] >> k & 1)) continue;
+      const LightLaneSamples& ls = samples.at[gi][j];
+      const unsigned o = unsigned(ls.dir[0][k] < 0) | unsigned(ls.dir[1][k] < 0) << 1 | unsigned(ls.dir[2][k] < 0) << 2;
+      laneOfRay[n] = std::uint8_t(lane);
+      sampleOfRay[n] = std::uint8_t(j);
+      octantOfRay[n] = std::uint8_t(o);
+      octants |= 1u << o;
+      ++n;
+    }
+  }
+  ShadowPacket p;
+  int slot[Grid::kWidePacketSize];
+  for (; octants; octants &= octants - 1) {
+    const unsigned o = unsigned(std::countr_zero(octants));
+    int filled = 0;
+    for (int i = 0; i < n; ++i) {
+      if (octantOfRay[i] == o) {
+        const int lane = laneOfRay[i], k = lane % kW;
+        const LightLaneSamples& ls = samples.at[lane / kW][sampleOfRay[i]];
+        p.ray[filled] = {{ls.origin[0][k], ls.origin[1][k], ls.origin[2][k]},
+                         {ls.dir[0][k], ls.dir[1][k], ls.dir[2][k]}};
+        p.tmax[filled] = ls.distance[k];
+        p.weight[filled] = {ls.carried[0][k], ls.carried[1][k], ls.carried[2][k]};
+        slot[filled++] = i;
+      }
+      if (filled == Grid::kWidePacketSize || (filled > 0 && i == n - 1)) {
+        answerShadowPacket(p, filled, stats);
+        for (int f = 0; f < filled; ++f) {
+          answer[slot[f]] = p.answer[f];
+          reaching.at[slot[f]] = p.weight[f];
+        }
+        filled = 0;
+      }
+    }
+  }
+  stats.rays[int(RayKind::Shadow)] += std::uint64_t(n);
+  for (int i = 0; i < n; ++i)
+    if (answer[i] == ShadowOcclusion::Clear) *rays[rayOf[laneOfRay[i]]].sum += reaching.at[i];
 }
 
 void Shader::sampleLights(const QueuedRay& r, const ShadingPoint& s, RayQueue& q) const {

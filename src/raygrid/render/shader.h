@@ -34,10 +34,10 @@ class Shader {
     Color* sum;
     double cutoff;
   };
-  // processTraced for up to HitLanes::kWidth rays of different queues at once: their lights
+  // processTraced for up to kLaneBatch rays of different queues at once: their lights
   // sampled in lanes where the processor has them (light_lanes.h). Each queue and sum gets the
   // same rays and additions in the same order as from processTraced, so the image is the same.
-  static constexpr int kLaneBatch = HitLanes::kWidth;
+  static constexpr int kLaneBatch = 2 * HitLanes::kWidth;
   void processTracedInLanes(const TracedRay* rays, int count, RenderStats& stats) const;
   // Whether processTracedInLanes samples lights in lanes (else it is processTraced ray by ray).
   bool lightsInLanes() const { return !m_laneLights.empty(); }
@@ -81,8 +81,38 @@ class Shader {
   void pushShadow(const QueuedRay& r, std::size_t k, const Ray& ray, double distance, const Color& carried,
                   RayQueue& q) const;
 
+  // Up to Grid::kWidePacketSize shadow rays answered together: their rays and limits in, their
+  // answers out; the weights in and, where a ray crossed round glass, what reaches the light out.
+  struct ShadowPacket {
+    ShadowPacket() {}  // written lane by lane; zeroing all sixteen lanes first is a measurable cost
+    union {
+      Ray ray[Grid::kWidePacketSize];
+    };
+    double tmax[Grid::kWidePacketSize] = {};
+    union {
+      Color weight[Grid::kWidePacketSize];
+    };
+    ShadowOcclusion answer[Grid::kWidePacketSize];
+  };
+  // Answers lanes [0, n) of p (Clear or Opaque wherever round glass is walked in lanes, else
+  // Transmissive too); the lanes that crossed glass.
+  unsigned answerShadowPacket(ShadowPacket& p, int n, RenderStats& stats) const;
+
   // Rays per light and hit up to which lights are sampled in lanes.
   static constexpr int kMaxLaneShadowRays = 8;
+  // One light's samples from every lane group: samples.at[g][j] the j-th shadow rays of group g,
+  // lit[g][j] those traced. Written lane by lane, never zeroed.
+  struct LaneSamples {
+    LaneSamples() {}
+    union {
+      LightLaneSamples at[kLaneBatch / HitLanes::kWidth][kMaxLaneShadowRays];
+    };
+    unsigned lit[kLaneBatch / HitLanes::kWidth][kMaxLaneShadowRays];
+  };
+  // The shadow rays of the lanes in `lanes` (a bit per lane of the batch), answered in packets,
+  // and what reaches the light added to each lane's sum in order.
+  void answerInPlace(const LaneSamples& samples, int shadowRays, unsigned lanes, const TracedRay* rays,
+                     const int* rayOf, RenderStats& stats) const;
 
   const World& m_world;
   RenderSettings m_settings;
@@ -96,6 +126,7 @@ class Shader {
   std::vector<GlassSphere> m_glassSpheres;
   std::vector<LaneLight> m_laneLights;   // per light, for the lanes; empty: no lanes here
   std::vector<bool> m_lanesForMaterial;  // per material: its shininess allows the lanes
+  bool m_answersFinal = false;           // a shadow packet's answers need no walk after it
 };
 
 }  // namespace raygrid
