@@ -61,6 +61,7 @@ class BlockPackets {
     for (int k = 0; k < count; ++k) {
       for (QueuedRay* r = queues[k].unoffered(); r != queues[k].end(); ++r) {
         if (r->kind == RayKind::Shadow) {
+          if (r->shadowAnswer >= 0) continue;  // answered where it was sampled
           Packet& p = m_shadows[std::size_t(r->light) * kOctants + octant(r->ray.dir)];
           p.ray[p.n++] = r;
           if (p.n == kLanes) answerShadows(p, stats);

@@ -78,6 +78,9 @@ Shader::Shader(const World& world, const RenderSettings& settings, const PixelFo
   if (!glassInLanes) m_glassSpheres.clear();
   // A packet's answer is then final: clear (with what reaches the light) or opaque.
   m_answersFinal = !world.anyTransmissive() || (settings.anyHitShadows && !m_glassSpheres.empty());
+  m_answeredShadow.kind = RayKind::Shadow;
+  m_answeredShadow.shadowAnswer = std::int8_t(ShadowOcclusion::Clear);
+  m_answeredShadow.packetHit = QueuedRay::kTraceAlone;
   for (const auto& m : world.materials()) {
     double g = (settings.gloss >= 0 && m.hasReflection()) ? settings.gloss : m.gloss;
     if (!settings.glossy) g = 0;
@@ -293,10 +296,11 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
   HitLanes lanes[kGroups];
   int rayOf[kLaneBatch];  // the ray of lane L
   int used = 0;
-  // The lanes whose shadow rays are answered here, not queued: those of a queue that is empty.
-  // Their rays would be the next popped, one after the other, each adding what it answers to
-  // the sum; added here, the sum gets the same additions in the same order.
-  unsigned inPlace = 0;
+  // Shadow rays are answered here when a packet's answer is final (answerInPlace). The lanes
+  // whose queue is empty add the answers to their sums at once: their rays would be the next
+  // popped, one after the other, each adding what it answers, so the sum gets the same additions
+  // in the same order.
+  unsigned direct = 0;
   const int shadowRays = std::max(1, m_settings.shadowRaysPerLight);
   // The surface points first, in a loop of their own: their square roots and divisions then
   // overlap instead of each waiting behind the previous hit's shading.
@@ -334,7 +338,7 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
     g.shininess[k] = std::int64_t(s.phong.shininess);
     g.rngKey[k] = t.ray->rng.key;
     if (s.phong.specularOn) g.specularOn |= 1u << k;
-    if (m_answersFinal && t.queue->empty()) inPlace |= 1u << lane;
+    if (m_answersFinal && t.queue->empty()) direct |= 1u << lane;
   }
   if (used > 0) {
     const int groups = (used + kW - 1) / kW;
@@ -388,8 +392,11 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
           any |= samples.lit[gi][j] << (gi * kW);
         }
       }
-      if (any & inPlace) answerInPlace(samples, shadowRays, any & inPlace, rays, rayOf, stats);
-      for (any &= ~inPlace; any; any &= any - 1) {
+      if (m_answersFinal) {
+        if (any) answerInPlace(samples, shadowRays, any, direct, rays, rayOf, stats);
+        continue;
+      }
+      for (; any; any &= any - 1) {
         const int lane = std::countr_zero(any), gi = lane / kW, k = lane % kW;
         const TracedRay& t = rays[rayOf[lane]];
         for (int j = 0; j < shadowRays; ++j) {
@@ -407,8 +414,8 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
     if (rays[i].hit) pushChildren(*rays[i].ray, points[i], *rays[i].queue, rays[i].cutoff);
 }
 
-void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned lanes, const TracedRay* rays,
-                           const int* rayOf, RenderStats& stats) const {
+void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned lanes, unsigned direct,
+                           const TracedRay* rays, const int* rayOf, RenderStats& stats) const {
   constexpr int kW = HitLanes::kWidth;
   // The rays, lane by lane and each lane's in order, with their direction octants: a packet
   // walk takes one octant (BlockPackets groups its rays the same way).
@@ -459,9 +466,25 @@ void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned 
       }
     }
   }
-  stats.rays[int(RayKind::Shadow)] += std::uint64_t(n);
-  for (int i = 0; i < n; ++i)
-    if (answer[i] == ShadowOcclusion::Clear) *rays[rayOf[laneOfRay[i]]].sum += reaching.at[i];
+  // What reaches the light goes to the sum at once where the rays would have been popped next;
+  // elsewhere it is queued where the ray would have been, answered (an opaque answer adds nothing
+  // and is not queued). Each ray is counted here, or when its answer is popped.
+  std::uint64_t counted = 0;
+  for (int i = 0; i < n; ++i) {
+    const int lane = laneOfRay[i];
+    const TracedRay& t = rays[rayOf[lane]];
+    const bool clear = answer[i] == ShadowOcclusion::Clear;
+    if (direct >> lane & 1) {
+      ++counted;
+      if (clear) *t.sum += reaching.at[i];
+    } else if (clear) {
+      QueuedRay& r = t.queue->pushCopy(m_answeredShadow);
+      r.weight = reaching.at[i];
+    } else {
+      ++counted;
+    }
+  }
+  stats.rays[int(RayKind::Shadow)] += counted;
 }
 
 void Shader::sampleLights(const QueuedRay& r, const ShadingPoint& s, RayQueue& q) const {

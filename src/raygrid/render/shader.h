@@ -109,9 +109,10 @@ class Shader {
     };
     unsigned lit[kLaneBatch / HitLanes::kWidth][kMaxLaneShadowRays];
   };
-  // The shadow rays of the lanes in `lanes` (a bit per lane of the batch), answered in packets,
-  // and what reaches the light added to each lane's sum in order.
-  void answerInPlace(const LaneSamples& samples, int shadowRays, unsigned lanes, const TracedRay* rays,
+  // The shadow rays of the lanes in `lanes` (a bit per lane of the batch), answered in packets.
+  // Lanes in `direct` (their queue empty) add what reaches the light to their sums in order; the
+  // others queue it, answered, where the rays would have gone.
+  void answerInPlace(const LaneSamples& samples, int shadowRays, unsigned lanes, unsigned direct, const TracedRay* rays,
                      const int* rayOf, RenderStats& stats) const;
 
   const World& m_world;
@@ -127,6 +128,7 @@ class Shader {
   std::vector<LaneLight> m_laneLights;   // per light, for the lanes; empty: no lanes here
   std::vector<bool> m_lanesForMaterial;  // per material: its shininess allows the lanes
   bool m_answersFinal = false;           // a shadow packet's answers need no walk after it
+  QueuedRay m_answeredShadow;            // a shadow ray answered clear, but for its weight
 };
 
 }  // namespace raygrid
