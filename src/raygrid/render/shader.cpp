@@ -417,6 +417,54 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
 void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned lanes, unsigned direct,
                            const TracedRay* rays, const int* rayOf, RenderStats& stats) const {
   constexpr int kW = HitLanes::kWidth;
+  // What reaches the light goes to the sum at once where the rays would have been popped next;
+  // elsewhere it is queued where the ray would have been, answered (an opaque answer adds nothing
+  // and is not queued). Each ray is counted here, or when its answer is popped.
+  std::uint64_t counted = 0;
+  auto settle = [&](int lane, ShadowOcclusion answer, const Color& reaching) {
+    const TracedRay& t = rays[rayOf[lane]];
+    const bool clear = answer == ShadowOcclusion::Clear;
+    if (direct >> lane & 1) {
+      ++counted;
+      if (clear) *t.sum += reaching;
+    } else if (clear) {
+      QueuedRay& r = t.queue->pushCopy(m_answeredShadow);
+      r.weight = reaching;
+    } else {
+      ++counted;
+    }
+  };
+  ShadowPacket p;
+  auto fill = [&](int at, const LightLaneSamples& ls, int k) {
+    p.ray[at] = {{ls.origin[0][k], ls.origin[1][k], ls.origin[2][k]}, {ls.dir[0][k], ls.dir[1][k], ls.dir[2][k]}};
+    p.tmax[at] = ls.distance[k];
+    p.weight[at] = {ls.carried[0][k], ls.carried[1][k], ls.carried[2][k]};
+  };
+  auto octantOf = [](const LightLaneSamples& ls, int k) {
+    return unsigned(ls.dir[0][k] < 0) | unsigned(ls.dir[1][k] < 0) << 1 | unsigned(ls.dir[2][k] < 0) << 2;
+  };
+  if (shadowRays == 1) {
+    // A ray a lane: at most sixteen, one packet an octant, and each lane's answer settled as it comes.
+    unsigned byOctant[8] = {};
+    for (unsigned m = lanes; m; m &= m - 1) {
+      const int lane = std::countr_zero(m);
+      byOctant[octantOf(samples.at[lane / kW][0], lane % kW)] |= 1u << lane;
+    }
+    for (unsigned inOctant : byOctant) {
+      if (inOctant == 0) continue;
+      int laneOf[Grid::kWidePacketSize];
+      int filled = 0;
+      for (unsigned m = inOctant; m; m &= m - 1) {
+        const int lane = std::countr_zero(m);
+        fill(filled, samples.at[lane / kW][0], lane % kW);
+        laneOf[filled++] = lane;
+      }
+      answerShadowPacket(p, filled, stats);
+      for (int f = 0; f < filled; ++f) settle(laneOf[f], p.answer[f], p.weight[f]);
+    }
+    stats.rays[int(RayKind::Shadow)] += counted;
+    return;
+  }
   // The rays, lane by lane and each lane's in order, with their direction octants: a packet
   // walk takes one octant (BlockPackets groups its rays the same way).
   constexpr int kMax = kLaneBatch * kMaxLaneShadowRays;
@@ -433,7 +481,7 @@ void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned 
     for (int j = 0; j < shadowRays; ++j) {
       if (!(samples.lit[gi][j] >> k & 1)) continue;
       const LightLaneSamples& ls = samples.at[gi][j];
-      const unsigned o = unsigned(ls.dir[0][k] < 0) | unsigned(ls.dir[1][k] < 0) << 1 | unsigned(ls.dir[2][k] < 0) << 2;
+      const unsigned o = octantOf(ls, k);
       laneOfRay[n] = std::uint8_t(lane);
       sampleOfRay[n] = std::uint8_t(j);
       octantOfRay[n] = std::uint8_t(o);
@@ -441,7 +489,6 @@ void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned 
       ++n;
     }
   }
-  ShadowPacket p;
   int slot[Grid::kWidePacketSize];
   for (; octants; octants &= octants - 1) {
     const unsigned o = unsigned(std::countr_zero(octants));
@@ -449,11 +496,7 @@ void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned 
     for (int i = 0; i < n; ++i) {
       if (octantOfRay[i] == o) {
         const int lane = laneOfRay[i], k = lane % kW;
-        const LightLaneSamples& ls = samples.at[lane / kW][sampleOfRay[i]];
-        p.ray[filled] = {{ls.origin[0][k], ls.origin[1][k], ls.origin[2][k]},
-                         {ls.dir[0][k], ls.dir[1][k], ls.dir[2][k]}};
-        p.tmax[filled] = ls.distance[k];
-        p.weight[filled] = {ls.carried[0][k], ls.carried[1][k], ls.carried[2][k]};
+        fill(filled, samples.at[lane / kW][sampleOfRay[i]], k);
         slot[filled++] = i;
       }
       if (filled == Grid::kWidePacketSize || (filled > 0 && i == n - 1)) {
@@ -466,24 +509,8 @@ void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned 
       }
     }
   }
-  // What reaches the light goes to the sum at once where the rays would have been popped next;
-  // elsewhere it is queued where the ray would have been, answered (an opaque answer adds nothing
-  // and is not queued). Each ray is counted here, or when its answer is popped.
-  std::uint64_t counted = 0;
-  for (int i = 0; i < n; ++i) {
-    const int lane = laneOfRay[i];
-    const TracedRay& t = rays[rayOf[lane]];
-    const bool clear = answer[i] == ShadowOcclusion::Clear;
-    if (direct >> lane & 1) {
-      ++counted;
-      if (clear) *t.sum += reaching.at[i];
-    } else if (clear) {
-      QueuedRay& r = t.queue->pushCopy(m_answeredShadow);
-      r.weight = reaching.at[i];
-    } else {
-      ++counted;
-    }
-  }
+  // Each lane's rays settled in their order.
+  for (int i = 0; i < n; ++i) settle(laneOfRay[i], answer[i], reaching.at[i]);
   stats.rays[int(RayKind::Shadow)] += counted;
 }
 
