@@ -323,10 +323,12 @@ void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, Sh
   valid &= (1u << Width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
   RayLanes storage;
-  const bool inLanes = !m_opaquePlanes.empty() || !m_transmissivePlanes.empty() || !m_transmissiveSpheres.empty();
+  // Packed once for the planes, the glass and the grid's frustum kernel.
+  const bool inLanes = !m_opaquePlanes.empty() || !m_transmissivePlanes.empty() || !m_transmissiveSpheres.empty() ||
+                       Grid::frustumPackets();
   const RayLanes* lanes = inLanes ? packLanes(rays, tmax, valid, storage) : nullptr;
   unsigned blocked = raysMeetingPlanes(m_opaquePlanes, rays, tmax, valid, lanes);
-  blocked |= opaqueQuery(valid & ~blocked);
+  blocked |= opaqueQuery(valid & ~blocked, lanes);
   const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, lanes, stats);
   for (unsigned m = valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);
@@ -379,14 +381,16 @@ unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigne
 
 void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                              TraversalStats* stats) const {
-  shadowPacket<Grid::kPacketSize>(rays, tmax, valid, out, stats,
-                                  [&](unsigned v) { return opaqueGrid().occluded8(rays, tmax, v, stats); });
+  shadowPacket<Grid::kPacketSize>(rays, tmax, valid, out, stats, [&](unsigned v, const RayLanes* packed) {
+    return opaqueGrid().occluded8(rays, tmax, v, stats, packed);
+  });
 }
 
 void World::shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                               TraversalStats* stats) const {
-  shadowPacket<Grid::kWidePacketSize>(rays, tmax, valid, out, stats,
-                                      [&](unsigned v) { return opaqueGrid().occluded16(rays, tmax, v, stats); });
+  shadowPacket<Grid::kWidePacketSize>(rays, tmax, valid, out, stats, [&](unsigned v, const RayLanes* packed) {
+    return opaqueGrid().occluded16(rays, tmax, v, stats, packed);
+  });
 }
 
 bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
@@ -472,9 +476,10 @@ unsigned occludedWithPlanes(std::span<const Plane> planes, int width, const Ray*
   valid &= (1u << width) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
   RayLanes storage;
-  const unsigned byPlane =
-      raysMeetingPlanes(planes, rays, tmax, valid, planes.empty() ? nullptr : packLanes(rays, tmax, valid, storage));
-  return byPlane | grid(valid & ~byPlane);
+  // Packed once for the planes and the grid's frustum kernel.
+  const RayLanes* lanes = planes.empty() && !Grid::frustumPackets() ? nullptr : packLanes(rays, tmax, valid, storage);
+  const unsigned byPlane = raysMeetingPlanes(planes, rays, tmax, valid, lanes);
+  return byPlane | grid(valid & ~byPlane, lanes);
 }
 
 }  // namespace
@@ -486,8 +491,9 @@ unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, 
 }
 
 unsigned World::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
-  return occludedWithPlanes(m_planes, Grid::kPacketSize, rays, tmax, valid, stats,
-                            [&](unsigned v) { return m_grid.occluded8(rays, tmax, v, stats); });
+  return occludedWithPlanes(
+      m_planes, Grid::kPacketSize, rays, tmax, valid, stats,
+      [&](unsigned v, const RayLanes* packed) { return m_grid.occluded8(rays, tmax, v, stats, packed); });
 }
 
 unsigned World::intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
@@ -497,8 +503,9 @@ unsigned World::intersect16(const Ray* rays, const double* tmax, unsigned valid,
 }
 
 unsigned World::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
-  return occludedWithPlanes(m_planes, Grid::kWidePacketSize, rays, tmax, valid, stats,
-                            [&](unsigned v) { return m_grid.occluded16(rays, tmax, v, stats); });
+  return occludedWithPlanes(
+      m_planes, Grid::kWidePacketSize, rays, tmax, valid, stats,
+      [&](unsigned v, const RayLanes* packed) { return m_grid.occluded16(rays, tmax, v, stats, packed); });
 }
 
 std::optional<Hit> World::intersectBruteForce(const Ray& r, double tmax) const {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "raygrid/accel/traversal_stats.h"
+#include "raygrid/geometry/shape_lanes.h"
 #include "raygrid/geometry/sphere.h"
 #include "raygrid/geometry/triangle.h"
 #include "raygrid/geometry/triangle_quad.h"
@@ -127,11 +128,15 @@ class Grid {
   // share their direction signs is answered ray by ray.
   static constexpr int kPacketSize = 8;
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
-  unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
+  // `packed`, when given, holds the same rays coordinate by coordinate (packLanes' layout: each
+  // valid ray in its own lane), which spares the frustum kernel the rearranging.
+  unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
+                     const RayLanes* packed = nullptr) const;
   // The same for up to kWidePacketSize rays (a 4×4 block of pixels).
   static constexpr int kWidePacketSize = 16;
   unsigned intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
-  unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
+  unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
+                      const RayLanes* packed = nullptr) const;
   // Whether packets go through the frustum kernel on this processor (AVX-512, and not turned off
   // by RAYGRID_PACKETS=lanes or RAYGRID_SIMD=sse2): where packets beat single rays.
   static bool frustumPackets();
@@ -183,7 +188,7 @@ class Grid {
   // The frustum kernel's query (walk_frustum.h) over `width` rays, hits[k] written where found;
   // false when it cannot take the packet (then nothing is written).
   bool frustumPacket(bool any, int width, const Ray* rays, const double* tmax, unsigned todo, Hit* hits,
-                     unsigned& found, TraversalStats* stats) const;
+                     unsigned& found, TraversalStats* stats, const RayLanes* packed = nullptr) const;
   std::size_t topIndex(int x, int y, int z) const {
     return (std::size_t(z) * m_res.ny + std::size_t(y)) * m_res.nx + std::size_t(x);
   }

@@ -622,7 +622,7 @@ unsigned inHalves(unsigned valid, Query&& query) {
 }  // namespace
 
 bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tmax, unsigned todo, Hit* hits,
-                         unsigned& found, TraversalStats* stats) const {
+                         unsigned& found, TraversalStats* stats, const RayLanes* packed) const {
   if (!frustumKernel()) return false;
   const SphereLanes spheres{m_spheres.data(), rays};
   const frustum::View g{{m_bounds.lo.x, m_bounds.lo.y, m_bounds.lo.z},
@@ -649,7 +649,23 @@ bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tma
   frustum::Rays lanes;
   lanes.todo = todo;
   const int first = std::countr_zero(todo);
-  for (int k = 0; k < width; ++k) {
+  static_assert(sizeof lanes.o == sizeof packed->o && sizeof lanes.d == sizeof packed->d &&
+                sizeof lanes.tmax == sizeof packed->tmax);
+  if (packed) {
+    // The rays of todo are in their lanes already; the others take the first one's.
+    std::memcpy(lanes.o, packed->o, sizeof lanes.o);
+    std::memcpy(lanes.d, packed->d, sizeof lanes.d);
+    std::memcpy(lanes.tmax, packed->tmax, sizeof lanes.tmax);
+    for (unsigned m = ~todo & ((1u << frustum::kMaxRays) - 1); m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      for (int x = 0; x < 3; ++x) {
+        lanes.o[x][k] = lanes.o[x][first];
+        lanes.d[x][k] = lanes.d[x][first];
+      }
+      lanes.tmax[k] = lanes.tmax[first];
+    }
+  }
+  for (int k = 0; packed == nullptr && k < width; ++k) {
     const int j = todo >> k & 1 ? k : first;
     const Ray& r = rays[j];
     lanes.o[0][k] = r.origin.x;
@@ -660,7 +676,7 @@ bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tma
     lanes.d[2][k] = r.dir.z;
     lanes.tmax[k] = tmax[j];
   }
-  for (int k = width; k < frustum::kMaxRays; ++k) {
+  for (int k = width; packed == nullptr && k < frustum::kMaxRays; ++k) {
     for (int x = 0; x < 3; ++x) {
       lanes.o[x][k] = lanes.o[x][first];
       lanes.d[x][k] = lanes.d[x][first];
@@ -706,11 +722,12 @@ unsigned Grid::intersect8(const Ray* rays, const double* tmax, unsigned valid, H
       });
 }
 
-unsigned Grid::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
+unsigned Grid::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
+                         const RayLanes* packed) const {
   const unsigned todo = validRays(rays, tmax, valid);
   if (!todo) return 0;
   unsigned found = 0;
-  if (frustumPacket(true, kPacketSize, rays, tmax, todo, nullptr, found, stats)) return found;
+  if (frustumPacket(true, kPacketSize, rays, tmax, todo, nullptr, found, stats, packed)) return found;
   const PacketGrid g = packetGrid(m_bounds, m_cellSize, m_invCellSize, m_res, m_distance.data(), m_top.data(),
                                   m_triangles.data(), m_boxFrameGrowth, m_boxStep, rays[std::countr_zero(todo)].dir);
   return packetQuery<AnyVisitor>(
@@ -727,11 +744,12 @@ unsigned Grid::intersect16(const Ray* rays, const double* tmax, unsigned valid, 
   return inHalves(todo, [&](int k, unsigned v) { return intersect8(rays + k, tmax + k, v, hits + k, stats); });
 }
 
-unsigned Grid::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
+unsigned Grid::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
+                          const RayLanes* packed) const {
   const unsigned todo = validRays(rays, tmax, valid & 0xffu) | validRays(rays + 8, tmax + 8, valid >> 8 & 0xffu) << 8;
   if (!todo) return 0;
   unsigned found = 0;
-  if (frustumPacket(true, kWidePacketSize, rays, tmax, todo, nullptr, found, stats)) return found;
+  if (frustumPacket(true, kWidePacketSize, rays, tmax, todo, nullptr, found, stats, packed)) return found;
   return inHalves(todo, [&](int k, unsigned v) { return occluded8(rays + k, tmax + k, v, stats); });
 }
 
