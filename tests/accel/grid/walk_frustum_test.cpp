@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -338,6 +339,42 @@ TEST(GridFrustum, WorldWithPlanesAnswersAsSingleRays) {
       }
     }
   EXPECT_GT(planeHits, 0) << "some rays must end on a plane";
+}
+
+// World packs a shadow packet's rays into lanes once and hands them to the grid; rays in `valid`
+// that the grid leaves out (not finite, tmax not above 0) keep their own values in those lanes
+// (the grid overwrites them with a ray it walks). Each answer is still the single ray's.
+TEST(GridFrustum, WorldPacketsWithRaysLeftOutAnswerAsSingleRays) {
+  const SceneDesc desc = testing::meshSpheresAndPlanes();
+  const World world = World::build(desc);
+  const GridResolution r = world.grid().resolution();
+  const int n[3] = {r.nx, r.ny, r.nz};
+  GeneratedScene scene;
+  scene.triangles.assign(world.triangles().begin(), world.triangles().end());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int leftOut = 0;
+  for (const int width : {8, 16})
+    for (Packet p : hostilePackets(scene, world.grid().bounds(), n, width, 120, 33)) {
+      // Lanes 1 and width - 2 are left out: one not finite, one with no length to walk.
+      p.rays[1].dir.y = nan;
+      p.tmax[std::size_t(width - 2)] = 0;
+      leftOut += 2;
+      const unsigned valid = (1u << width) - 1;
+      const unsigned occluded = width == 8 ? world.occluded8(p.rays.data(), p.tmax.data(), valid)
+                                           : world.occluded16(p.rays.data(), p.tmax.data(), valid);
+      ShadowOcclusion answers[16];
+      if (width == 8)
+        world.shadowOcclusion8(p.rays.data(), p.tmax.data(), valid, answers);
+      else
+        world.shadowOcclusion16(p.rays.data(), p.tmax.data(), valid, answers);
+      for (int k = 0; k < width; ++k) {
+        const Ray& ray = p.rays[std::size_t(k)];
+        const double tmax = p.tmax[std::size_t(k)];
+        ASSERT_EQ(world.occluded(ray, tmax), (occluded >> k & 1) != 0) << width << " rays, ray " << k;
+        ASSERT_EQ(world.shadowOcclusion(ray, tmax), answers[k]) << width << " rays, ray " << k;
+      }
+    }
+  EXPECT_GT(leftOut, 0);
 }
 
 // SPD scenes as packet_bench traces them: 4×2 and 4×4 blocks of camera rays, and the shadow rays
