@@ -314,16 +314,21 @@ TEST(GridFrustum, LanesKernelStillAnswersAsSingleRays) {
   ::unsetenv("RAYGRID_PACKETS");
 }
 
-TEST(GridFrustum, WorldWithPlanesAnswersAsSingleRays) {
-  const SceneDesc desc = testing::meshSpheresAndPlanes();
-  const World world = World::build(desc);
+// Hostile packets of `width` rays over a World's grid (its triangles, its cell boundaries).
+std::vector<Packet> worldPackets(const World& world, int width, int count, std::uint64_t seed) {
   const GridResolution r = world.grid().resolution();
   const int n[3] = {r.nx, r.ny, r.nz};
   GeneratedScene scene;
   scene.triangles.assign(world.triangles().begin(), world.triangles().end());
+  return hostilePackets(scene, world.grid().bounds(), n, width, count, seed);
+}
+
+TEST(GridFrustum, WorldWithPlanesAnswersAsSingleRays) {
+  const SceneDesc desc = testing::meshSpheresAndPlanes();
+  const World world = World::build(desc);
   int planeHits = 0;
   for (const int width : {8, 16})
-    for (const Packet& p : hostilePackets(scene, world.grid().bounds(), n, width, 180, 21)) {
+    for (const Packet& p : worldPackets(world, width, 180, 21)) {
       const unsigned valid = width == 8 ? 0xb7u : 0xd7b5u;
       Hit got[16];
       const unsigned found = width == 8 ? world.intersect8(p.rays.data(), p.tmax.data(), valid, got)
@@ -347,14 +352,10 @@ TEST(GridFrustum, WorldWithPlanesAnswersAsSingleRays) {
 TEST(GridFrustum, WorldPacketsWithRaysLeftOutAnswerAsSingleRays) {
   const SceneDesc desc = testing::meshSpheresAndPlanes();
   const World world = World::build(desc);
-  const GridResolution r = world.grid().resolution();
-  const int n[3] = {r.nx, r.ny, r.nz};
-  GeneratedScene scene;
-  scene.triangles.assign(world.triangles().begin(), world.triangles().end());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   int leftOut = 0;
   for (const int width : {8, 16})
-    for (Packet p : hostilePackets(scene, world.grid().bounds(), n, width, 120, 33)) {
+    for (Packet p : worldPackets(world, width, 120, 33)) {
       // Lanes 1 and width - 2 are left out: one not finite, one with no length to walk.
       p.rays[1].dir.y = nan;
       p.tmax[std::size_t(width - 2)] = 0;
