@@ -56,43 +56,32 @@ void store3(double (*lanes)[HitLanes::kWidth], const V3& a) {
   _mm512_store_pd(lanes[2], a.z);
 }
 
-// shadingPower(x, n) for an integer n <= 2^20, the same exponent in every lane.
-V power(V x, std::uint32_t n) {
+// shadingPower(x, n) lane by lane, for integers n <= 2^20 and x in [0, 1]. Each step's masks
+// come from n alone, so the squarings are the only chain; a lane the scalar form would have
+// returned from (result · 0, its base about to fall below 1e-150) keeps that answer, and its base
+// stays at 1e-150, short of the subnormals (a hundred cycles a multiplication).
+V power(V x, __m512i n) {
+  const auto highest = std::uint64_t(_mm512_reduce_or_epi64(n));
+  const V floor = set(1e-150);
   V result = set(1.0), base = x, early = _mm512_setzero_pd();
   M done = 0;
-  while (n) {
-    if (n & 1) result = mul(result, base);
-    n >>= 1;
-    if (n) {
-      base = mul(base, base);
-      // The scalar form returns result · 0 here, before the subnormals.
-      const M small = M(lt(base, set(1e-150)) & ~done);
-      early = pick(small, mul(result, _mm512_setzero_pd()), early);
-      done |= small;
-      if (done == 0xff) break;
-    }
+  for (int i = 0; highest >> i; ++i) {
+    const M odd = M(_mm512_test_epi64_mask(n, _mm512_set1_epi64(1ll << i)) & ~done);
+    result = _mm512_mask_mul_pd(result, odd, result, base);
+    if (!(highest >> (i + 1))) break;
+    // The lanes with a higher bit left: where the scalar form squares its base.
+    const M more = _mm512_cmpge_epu64_mask(n, _mm512_set1_epi64(2ll << i));
+    const V squared = mul(base, base);
+    const M small = M(more & ~done & lt(squared, floor));
+    early = pick(small, mul(result, _mm512_setzero_pd()), early);
+    done |= small;
+    base = _mm512_max_pd(squared, floor);
   }
   return pick(done, early, result);
 }
 
-// shadingPower(x, n) lane by lane, for integers n <= 2^20.
-V power(V x, __m512i n) {
-  const __m512i zeroes = _mm512_setzero_si512(), ones = _mm512_set1_epi64(1);
-  V result = set(1.0), base = x, early = _mm512_setzero_pd();
-  M done = 0, live = _mm512_cmpneq_epi64_mask(n, zeroes);
-  while (live) {
-    const M odd = M(live & _mm512_test_epi64_mask(n, ones));
-    result = _mm512_mask_mul_pd(result, odd, result, base);
-    n = _mm512_srli_epi64(n, 1);
-    const M more = M(live & _mm512_cmpneq_epi64_mask(n, zeroes));
-    base = _mm512_mask_mul_pd(base, more, base, base);
-    const M small = M(more & lt(base, set(1e-150)));
-    early = pick(small, mul(result, _mm512_setzero_pd()), early);
-    done |= small;
-    live = M(more & ~small);
-  }
-  return pick(done, early, result);
-}
+// The same exponent in every lane.
+V power(V x, std::uint32_t n) { return power(x, _mm512_set1_epi64(n)); }
 
 // sinCos2Pi, lane by lane: the quarter turn by truncation, the series by Horner's scheme.
 void sinCos2Pi(V u, V& cosine, V& sine) {
