@@ -14,6 +14,7 @@
 #include "../render/scene_builders.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/geometry/ray_offset.h"
+#include "raygrid/geometry/shape_lanes.h"
 
 using namespace raygrid;
 using namespace raygrid::test;
@@ -302,7 +303,8 @@ TEST(WorldShadow, OpaqueWithinAnOffsetOfGlassBlocks) {
 
 // Packets: 4×2 and 4×4 blocks of points on a floor toward one light point (coherent), and
 // scattered rays (answered lane by lane), each lane as the single ray answers, invalid lanes
-// left as they were.
+// left as they were; the opaque walk alone (occludedOpaque8/16) likewise, its packed lanes
+// holding the rays.
 TEST(WorldShadow, PacketsAnswerAsSingleRays) {
   struct Case {
     SceneDesc desc;
@@ -335,6 +337,11 @@ TEST(WorldShadow, PacketsAnswerAsSingleRays) {
         w.shadowOcclusion16(rays, tmax, valid, out);
       else
         w.shadowOcclusion8(rays, tmax, valid, out);
+      // The opaque walk alone, with the rays it packs.
+      RayLanes lanes;
+      const unsigned blocked =
+          wide ? w.occludedOpaque16(rays, tmax, valid, lanes) : w.occludedOpaque8(rays, tmax, valid, lanes);
+      ASSERT_EQ(blocked & ~valid, 0u) << "packet " << p;
       for (int k = 0; k < width; ++k) {
         if (!(valid >> k & 1)) {
           ASSERT_EQ(int(out[k]), 7) << "packet " << p << " lane " << k;
@@ -342,6 +349,15 @@ TEST(WorldShadow, PacketsAnswerAsSingleRays) {
         }
         const ShadowOcclusion single = w.shadowOcclusion(rays[k], tmax[k]);
         ASSERT_EQ(int(out[k]), int(single)) << "packet " << p << " lane " << k;
+        ASSERT_EQ(bool(blocked >> k & 1), w.occludedOpaque(rays[k], tmax[k])) << "packet " << p << " lane " << k;
+        ASSERT_EQ(bool(blocked >> k & 1), single == ShadowOcclusion::Opaque) << "packet " << p << " lane " << k;
+        if (shapeLanesAvailable()) {
+          for (int a = 0; a < 3; ++a) {
+            ASSERT_EQ(lanes.o[a][k], rays[k].origin[a]) << "packet " << p << " lane " << k;
+            ASSERT_EQ(lanes.d[a][k], rays[k].dir[a]) << "packet " << p << " lane " << k;
+          }
+          ASSERT_EQ(lanes.tmax[k], tmax[k]) << "packet " << p << " lane " << k;
+        }
         ++seen[int(single)];
       }
     }

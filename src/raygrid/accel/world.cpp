@@ -306,29 +306,56 @@ bool World::occluded(const Ray& r, double tmax, TraversalStats* stats) const {
   return m_grid.occluded(r, tmax, stats);
 }
 
-ShadowOcclusion World::shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats) const {
-  // Opaque first: most shadow rays that meet anything meet an opaque surface, and one ends the
-  // answer whatever transmits in front of it.
+bool World::occludedOpaque(const Ray& r, double tmax, TraversalStats* stats) const {
   if (stats) ++stats->rays;
   double t;
   for (const auto& p : m_opaquePlanes)
-    if (intersectPlane(p, r, 0, tmax, t)) return ShadowOcclusion::Opaque;
-  if (opaqueGrid().occluded(r, tmax, stats)) return ShadowOcclusion::Opaque;
+    if (intersectPlane(p, r, 0, tmax, t)) return true;
+  return opaqueGrid().occluded(r, tmax, stats);
+}
+
+ShadowOcclusion World::shadowOcclusion(const Ray& r, double tmax, TraversalStats* stats) const {
+  // Opaque first: most shadow rays that meet anything meet an opaque surface, and one ends the
+  // answer whatever transmits in front of it.
+  if (occludedOpaque(r, tmax, stats)) return ShadowOcclusion::Opaque;
   return crossesTransmissive(r, tmax, stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Clear;
+}
+
+template <class OccludedQuery>
+unsigned World::blockedInPacket(const Ray* rays, const double* tmax, unsigned valid, bool pack, TraversalStats* stats,
+                                RayLanes& storage, const RayLanes*& lanes, OccludedQuery&& opaqueQuery) const {
+  if (stats) stats->rays += unsigned(std::popcount(valid));
+  // Packed once for the planes, the glass and the grid's frustum kernel.
+  const bool inLanes = pack || !m_opaquePlanes.empty() || !m_transmissivePlanes.empty() ||
+                       !m_transmissiveSpheres.empty() || Grid::frustumPackets();
+  lanes = inLanes ? packLanes(rays, tmax, valid, storage) : nullptr;
+  const unsigned blocked = raysMeetingPlanes(m_opaquePlanes, rays, tmax, valid, lanes);
+  return blocked | opaqueQuery(valid & ~blocked, lanes);
+}
+
+unsigned World::occludedOpaque8(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
+                                TraversalStats* stats) const {
+  const RayLanes* packed = nullptr;
+  return blockedInPacket(rays, tmax, valid & 0xffu, true, stats, lanes, packed, [&](unsigned v, const RayLanes* p) {
+    return opaqueGrid().occluded8(rays, tmax, v, stats, p);
+  });
+}
+
+unsigned World::occludedOpaque16(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
+                                 TraversalStats* stats) const {
+  const RayLanes* packed = nullptr;
+  return blockedInPacket(rays, tmax, valid & 0xffffu, true, stats, lanes, packed, [&](unsigned v, const RayLanes* p) {
+    return opaqueGrid().occluded16(rays, tmax, v, stats, p);
+  });
 }
 
 template <int Width, class OccludedQuery>
 void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                          TraversalStats* stats, OccludedQuery&& opaqueQuery) const {
   valid &= (1u << Width) - 1;
-  if (stats) stats->rays += unsigned(std::popcount(valid));
   RayLanes storage;
-  // Packed once for the planes, the glass and the grid's frustum kernel.
-  const bool inLanes = !m_opaquePlanes.empty() || !m_transmissivePlanes.empty() || !m_transmissiveSpheres.empty() ||
-                       Grid::frustumPackets();
-  const RayLanes* lanes = inLanes ? packLanes(rays, tmax, valid, storage) : nullptr;
-  unsigned blocked = raysMeetingPlanes(m_opaquePlanes, rays, tmax, valid, lanes);
-  blocked |= opaqueQuery(valid & ~blocked, lanes);
+  const RayLanes* lanes = nullptr;
+  const unsigned blocked = blockedInPacket(rays, tmax, valid, false, stats, storage, lanes, opaqueQuery);
   const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, lanes, stats);
   for (unsigned m = valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);

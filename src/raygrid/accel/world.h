@@ -87,6 +87,15 @@ class World {
                         TraversalStats* stats = nullptr) const;
   void shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                          TraversalStats* stats = nullptr) const;
+  // shadowOcclusion's first walk alone, for a caller that walks the glass itself (roundGlass()):
+  // whether an opaque primitive lies on (0, tmax). The packet forms answer bit k of `valid` as
+  // the single ray does, and leave the rays packed in `lanes` where shapeLanesAvailable() (lanes
+  // outside valid repeat one of it; only the first eight are written when valid has no higher bit).
+  [[nodiscard]] bool occludedOpaque(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
+  unsigned occludedOpaque8(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
+                           TraversalStats* stats = nullptr) const;
+  unsigned occludedOpaque16(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
+                            TraversalStats* stats = nullptr) const;
   // Whether a transmissive triangle, sphere or plane is hit with t in (0, tmax).
   [[nodiscard]] bool crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   // The nearest transmissive triangle, sphere or plane with t in (0, tmax), the Hit intersect
@@ -152,6 +161,12 @@ class World {
 
  private:
   void buildShadowGrids(const GridSettings& settings);
+  // The rays of `valid` an opaque primitive blocks: the opaque planes, then the grid query
+  // `opaqueQuery`. `lanes` points at the rays packed in `storage` (always where `pack`, else
+  // where a lane test or the frustum kernel reads them), or is null.
+  template <class OccludedQuery>
+  unsigned blockedInPacket(const Ray* rays, const double* tmax, unsigned valid, bool pack, TraversalStats* stats,
+                           RayLanes& storage, const RayLanes*& lanes, OccludedQuery&& opaqueQuery) const;
   template <int Width, class OccludedQuery>
   void shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out, TraversalStats* stats,
                     OccludedQuery&& opaqueQuery) const;

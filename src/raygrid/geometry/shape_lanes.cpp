@@ -90,9 +90,10 @@ unsigned planeHits(double px, double py, double pz, double nx, double ny, double
 }
 
 unsigned crossGlassSpheres(const GlassSphere* spheres, int count, const RayLanes& rays, unsigned todo, int maxCrossings,
-                           double (*weight)[RayLanes::kWidth], unsigned& walks) {
+                           double (*weight)[RayLanes::kWidth], unsigned& walks, unsigned& crossed) {
   using L = Lanes;
   walks = 0;
+  crossed = 0;
   return inHalves(todo, [&](int k) {
     V o[3] = {at(rays.o[0], k), at(rays.o[1], k), at(rays.o[2], k)};
     const V d[3] = {at(rays.d[0], k), at(rays.d[1], k), at(rays.d[2], k)};
@@ -120,6 +121,7 @@ unsigned crossGlassSpheres(const GlassSphere* spheres, int count, const RayLanes
         hit |= m;
       }
       reached |= __mmask8(active & ~hit);
+      if (crossing == 0) crossed |= unsigned(hit) << k;
       active = hit;
       if (!active) break;
       // w *= transmission; a ray left with no light in any channel ends dark.
@@ -178,8 +180,9 @@ bool shapeLanesAvailable() { return false; }
 unsigned roundSphereHits(double, double, double, double, const RayLanes&, unsigned) { return 0; }
 unsigned planeHits(double, double, double, double, double, double, const RayLanes&, unsigned) { return 0; }
 unsigned crossGlassSpheres(const GlassSphere*, int, const RayLanes&, unsigned, int, double (*)[RayLanes::kWidth],
-                           unsigned& walks) {
+                           unsigned& walks, unsigned& crossed) {
   walks = 0;
+  crossed = 0;
   return 0;
 }
 

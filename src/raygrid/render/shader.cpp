@@ -147,49 +147,68 @@ void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats
 unsigned Shader::answerShadowPacket(ShadowPacket& p, int n, RenderStats& stats) const {
   const unsigned valid = (1u << n) - 1;
   // Eight rays or fewer take the narrow walk: half a wide packet's lanes would go empty.
-  const bool wide = n > Grid::kPacketSize;
-  if (m_world.anyTransmissive()) {
-    if (wide)
-      m_world.shadowOcclusion16(p.ray, p.tmax, valid, p.answer, &stats.traversal);
-    else
-      m_world.shadowOcclusion8(p.ray, p.tmax, valid, p.answer, &stats.traversal);
-  } else {
-    const unsigned occluded = wide ? m_world.occluded16(p.ray, p.tmax, valid, &stats.traversal)
-                                   : m_world.occluded8(p.ray, p.tmax, valid, &stats.traversal);
-    for (int k = 0; k < n; ++k) p.answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+  const bool wide = n > Grid::kPacketSize, single = n <= kSingleShadowRays;
+  if (m_glassSpheres.empty()) {
+    if (single) {
+      for (int k = 0; k < n; ++k)
+        p.answer[k] = m_world.anyTransmissive() ? m_world.shadowOcclusion(p.ray[k], p.tmax[k], &stats.traversal)
+                      : m_world.occluded(p.ray[k], p.tmax[k], &stats.traversal) ? ShadowOcclusion::Opaque
+                                                                                : ShadowOcclusion::Clear;
+    } else if (m_world.anyTransmissive()) {
+      if (wide)
+        m_world.shadowOcclusion16(p.ray, p.tmax, valid, p.answer, &stats.traversal);
+      else
+        m_world.shadowOcclusion8(p.ray, p.tmax, valid, p.answer, &stats.traversal);
+    } else {
+      const unsigned occluded = wide ? m_world.occluded16(p.ray, p.tmax, valid, &stats.traversal)
+                                     : m_world.occluded8(p.ray, p.tmax, valid, &stats.traversal);
+      for (int k = 0; k < n; ++k) p.answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+    }
+    return 0;
   }
-  if (m_glassSpheres.empty()) return 0;
-  // The rays that cross only glass walk it here, in lanes, as traceShadow would one by one: each
-  // then carries what reaches the light (answered clear) or nothing (answered opaque).
-  unsigned crossing = 0;
+  // Round glass: the opaque walk first, then every ray it leaves walks the glass here, in lanes,
+  // as traceShadow would one by one (a ray that meets none reaches the light as it was): each then
+  // carries what reaches the light (answered clear) or nothing (answered opaque).
   RayLanes lanes;
+  unsigned blocked = 0;
+  if (single) {
+    for (int k = 0; k < n; ++k)
+      if (m_world.occludedOpaque(p.ray[k], p.tmax[k], &stats.traversal)) blocked |= 1u << k;
+  } else {
+    blocked = wide ? m_world.occludedOpaque16(p.ray, p.tmax, valid, lanes, &stats.traversal)
+                   : m_world.occludedOpaque8(p.ray, p.tmax, valid, lanes, &stats.traversal);
+  }
+  for (int k = 0; k < n; ++k) p.answer[k] = ShadowOcclusion::Opaque;
+  const unsigned open = valid & ~blocked;
+  if (open == 0) return 0;
+  // The lanes the glass walk reads: all sixteen, or the first eight (World packs as many).
+  const int width = valid >> 8 ? RayLanes::kWidth : RayLanes::kWidth / 2, first = std::countr_zero(open);
   alignas(64) double weight[3][RayLanes::kWidth];
-  for (int k = 0; k < n; ++k)
-    if (p.answer[k] == ShadowOcclusion::Transmissive) crossing |= 1u << k;
-  if (crossing == 0) return 0;
-  const int first = std::countr_zero(crossing);
-  for (int k = 0; k < RayLanes::kWidth; ++k) {
-    // Lanes without a crossing ray repeat one: finite values, masked off.
-    const int from = crossing >> k & 1 ? k : first;
+  for (int k = 0; k < width; ++k) {
+    // Lanes without an open ray repeat one: finite values, masked off.
+    const int from = open >> k & 1 ? k : first;
+    for (int a = 0; a < 3; ++a) weight[a][k] = p.weight[from][a];
+    if (!single) continue;
     for (int a = 0; a < 3; ++a) {
       lanes.o[a][k] = p.ray[from].origin[a];
       lanes.d[a][k] = p.ray[from].dir[a];
-      weight[a][k] = p.weight[from][a];
     }
     lanes.tmax[k] = p.tmax[from];
   }
-  unsigned walks = 0;
-  const unsigned reached = crossGlassSpheres(m_glassSpheres.data(), int(m_glassSpheres.size()), lanes, crossing,
-                                             kMaxShadowCrossings, weight, walks);
-  stats.traversal.rays += walks;
+  unsigned walks = 0, crossed = 0;
+  const unsigned reached = crossGlassSpheres(m_glassSpheres.data(), int(m_glassSpheres.size()), lanes, open,
+                                             kMaxShadowCrossings, weight, walks, crossed);
+  // A ray's first glass test counts as the test for any glass on it (World::shadowOcclusion's),
+  // its later ones as walks (intersectTransmissive's).
+  stats.traversal.rays += walks - unsigned(std::popcount(open));
   stats.traversal.primTests += walks * m_world.transmissiveTestsPerWalk();
-  for (unsigned m = crossing; m; m &= m - 1) {
+  for (unsigned m = open; m; m &= m - 1) {
     const int k = std::countr_zero(m);
-    const bool lit = reached >> k & 1;
-    p.answer[k] = lit ? ShadowOcclusion::Clear : ShadowOcclusion::Opaque;
-    if (lit) p.weight[k] = {weight[0][k], weight[1][k], weight[2][k]};
+    if (!(reached >> k & 1)) continue;
+    p.answer[k] = ShadowOcclusion::Clear;
+    if (crossed >> k & 1) p.weight[k] = {weight[0][k], weight[1][k], weight[2][k]};
   }
-  return crossing;
+  return crossed;
 }
 
 void Shader::traceShadow(const QueuedRay& r, Color& pixelSum, RenderStats& stats) const {

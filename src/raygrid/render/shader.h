@@ -83,6 +83,7 @@ class Shader {
 
   // Up to Grid::kWidePacketSize shadow rays answered together: their rays and limits in, their
   // answers out; the weights in and, where a ray crossed round glass, what reaches the light out.
+  static constexpr int kSingleShadowRays = 4;
   struct ShadowPacket {
     ShadowPacket() {}  // written lane by lane; zeroing all sixteen lanes first is a measurable cost
     union {
@@ -95,7 +96,8 @@ class Shader {
     ShadowOcclusion answer[Grid::kWidePacketSize];
   };
   // Answers lanes [0, n) of p (Clear or Opaque wherever round glass is walked in lanes, else
-  // Transmissive too); the lanes that crossed glass.
+  // Transmissive too); the lanes that crossed glass. Up to kSingleShadowRays rays go one by one:
+  // a packet walk's set-up costs more than that many single walks (docs/performance.md).
   unsigned answerShadowPacket(ShadowPacket& p, int n, RenderStats& stats) const;
 
   // Rays per light and hit up to which lights are sampled in lanes.
