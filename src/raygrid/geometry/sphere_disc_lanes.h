@@ -30,6 +30,12 @@ inline auto roundSphereHitLanes(V ox, V oy, V oz, V dx, V dy, V dz, double cx, d
   const V disc = L::sub(r2, L::add(L::add(L::mul(px, px), L::mul(py, py)), L::mul(pz, pz)));
   // The scalar test returns at a == 0 and at disc < 0 (a NaN goes on, as here).
   const auto open = L::andMask(L::neq(a, zero), L::nlt(disc, zero));
+  // Every lane's line misses the sphere (most rays, most spheres): the square root and the two
+  // divisions would answer nothing. The masks are AVX-512's, integers.
+  if (!open) {
+    t = zero;
+    return open;
+  }
   const V c = L::sub(L::add(L::add(L::mul(ox, ox), L::mul(oy, oy)), L::mul(oz, oz)), r2);
   const V q = L::sub(L::neg(b), L::copySign(L::sqrt(L::mul(a, disc)), b));
   const auto qZero = L::eq(q, zero);
