@@ -28,15 +28,17 @@ inline auto roundSphereHitLanes(V ox, V oy, V oz, V dx, V dy, V dz, double cx, d
   const V q0 = L::div(b, a);
   const V px = L::sub(ox, L::mul(dx, q0)), py = L::sub(oy, L::mul(dy, q0)), pz = L::sub(oz, L::mul(dz, q0));
   const V disc = L::sub(r2, L::add(L::add(L::mul(px, px), L::mul(py, py)), L::mul(pz, pz)));
-  // The scalar test returns at a == 0 and at disc < 0 (a NaN goes on, as here).
-  const auto open = L::andMask(L::neq(a, zero), L::nlt(disc, zero));
-  // Every lane's line misses the sphere (most rays, most spheres): the square root and the two
-  // divisions would answer nothing. The masks are AVX-512's, integers.
+  const V c = L::sub(L::add(L::add(L::mul(ox, ox), L::mul(oy, oy)), L::mul(oz, oz)), r2);
+  // The scalar test returns at a == 0 and at disc < 0 (a NaN goes on, as here). From outside
+  // (c > 0) going away (b > 0) it goes on, but q < 0 then makes both roots negative: no hit.
+  // Where no lane is left (most rays, most spheres) the square root and the two divisions would
+  // answer nothing. The masks are AVX-512's, integers.
+  const auto leaving = L::andMask(L::gt(c, zero), L::gt(b, zero));
+  const auto open = decltype(leaving)(L::andMask(L::neq(a, zero), L::nlt(disc, zero)) & ~leaving);
   if (!open) {
     t = zero;
     return open;
   }
-  const V c = L::sub(L::add(L::add(L::mul(ox, ox), L::mul(oy, oy)), L::mul(oz, oz)), r2);
   const V q = L::sub(L::neg(b), L::copySign(L::sqrt(L::mul(a, disc)), b));
   const auto qZero = L::eq(q, zero);
   const V t0 = L::select(qZero, zero, L::div(c, q)), t1 = L::select(qZero, zero, L::div(q, a));
