@@ -46,12 +46,13 @@ struct View {
 
 constexpr int kMaxRays = 16;
 
-// The packet's rays lane by lane; lanes outside `todo` repeat a ray of it (their answers are
-// not written). Every ray of todo is finite with tmax > 0.
+// The packet's rays lane by lane: each row kMaxRays doubles, 64-byte aligned. Every ray of `todo`
+// is finite with tmax > 0; lanes outside it hold anything (the walk masks them; their answers
+// are not written).
 struct Rays {
-  alignas(64) double o[3][kMaxRays];
-  alignas(64) double d[3][kMaxRays];
-  alignas(64) double tmax[kMaxRays];
+  const double* o[3];
+  const double* d[3];
+  const double* tmax;
   unsigned todo = 0;
 };
 

@@ -624,6 +624,9 @@ unsigned inHalves(unsigned valid, Query&& query) {
 bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tmax, unsigned todo, Hit* hits,
                          unsigned& found, TraversalStats* stats, const RayLanes* packed) const {
   if (!frustumKernel()) return false;
+  // A wide packet with no ray in its upper half walks as a narrow one (which reads only the lanes
+  // World packs for it): the same answers.
+  if (!(todo >> kPacketSize)) width = std::min(width, int(kPacketSize));
   const SphereLanes spheres{m_spheres.data(), rays};
   const frustum::View g{{m_bounds.lo.x, m_bounds.lo.y, m_bounds.lo.z},
                         {m_bounds.hi.x, m_bounds.hi.y, m_bounds.hi.z},
@@ -646,43 +649,24 @@ bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tma
                         &spheres,
                         m_spheres.empty() ? nullptr : &m_spheres.data()->center.x,
                         sizeof(Sphere) / sizeof(double)};
-  frustum::Rays lanes;
-  lanes.todo = todo;
-  const int first = std::countr_zero(todo);
-  static_assert(sizeof lanes.o == sizeof packed->o && sizeof lanes.d == sizeof packed->d &&
-                sizeof lanes.tmax == sizeof packed->tmax);
-  if (packed) {
-    // The rays of todo are in their lanes already; the others take the first one's.
-    std::memcpy(lanes.o, packed->o, sizeof lanes.o);
-    std::memcpy(lanes.d, packed->d, sizeof lanes.d);
-    std::memcpy(lanes.tmax, packed->tmax, sizeof lanes.tmax);
-    for (unsigned m = ~todo & ((1u << frustum::kMaxRays) - 1); m; m &= m - 1) {
-      const int k = std::countr_zero(m);
+  // Read in place where World packed them (lanes outside todo hold other rays or repeat one,
+  // masked off in the walk); else gathered here, lanes outside todo repeating its first ray.
+  const RayLanes* in = packed;
+  RayLanes gathered;
+  if (!in) {
+    const int first = std::countr_zero(todo);
+    for (int k = 0; k < width; ++k) {
+      const Ray& r = rays[todo >> k & 1 ? k : first];
       for (int x = 0; x < 3; ++x) {
-        lanes.o[x][k] = lanes.o[x][first];
-        lanes.d[x][k] = lanes.d[x][first];
+        gathered.o[x][k] = r.origin[x];
+        gathered.d[x][k] = r.dir[x];
       }
-      lanes.tmax[k] = lanes.tmax[first];
+      gathered.tmax[k] = tmax[todo >> k & 1 ? k : first];
     }
+    in = &gathered;
   }
-  for (int k = 0; packed == nullptr && k < width; ++k) {
-    const int j = todo >> k & 1 ? k : first;
-    const Ray& r = rays[j];
-    lanes.o[0][k] = r.origin.x;
-    lanes.o[1][k] = r.origin.y;
-    lanes.o[2][k] = r.origin.z;
-    lanes.d[0][k] = r.dir.x;
-    lanes.d[1][k] = r.dir.y;
-    lanes.d[2][k] = r.dir.z;
-    lanes.tmax[k] = tmax[j];
-  }
-  for (int k = width; packed == nullptr && k < frustum::kMaxRays; ++k) {
-    for (int x = 0; x < 3; ++x) {
-      lanes.o[x][k] = lanes.o[x][first];
-      lanes.d[x][k] = lanes.d[x][first];
-    }
-    lanes.tmax[k] = lanes.tmax[first];
-  }
+  static_assert(RayLanes::kWidth == frustum::kMaxRays && alignof(RayLanes) == 64 && sizeof(RayLanes::o[0]) % 64 == 0);
+  const frustum::Rays lanes{{in->o[0], in->o[1], in->o[2]}, {in->d[0], in->d[1], in->d[2]}, in->tmax, todo};
   frustum::Answers out;
   if (!(any ? frustum::occluded(g, width, lanes, out) : frustum::intersect(g, width, lanes, out))) return false;
   found = out.found;
