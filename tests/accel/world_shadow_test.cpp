@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -303,8 +304,8 @@ TEST(WorldShadow, OpaqueWithinAnOffsetOfGlassBlocks) {
 
 // Packets: 4×2 and 4×4 blocks of points on a floor toward one light point (coherent), and
 // scattered rays (answered lane by lane), each lane as the single ray answers, invalid lanes
-// left as they were; the opaque walk alone (occludedOpaque8/16) likewise, its packed lanes
-// holding the rays.
+// left as they were; the same rays in lanes (shadowOcclusionLanes, the opaque walk alone and
+// occludedLanes) likewise, whatever the other lanes hold.
 TEST(WorldShadow, PacketsAnswerAsSingleRays) {
   struct Case {
     SceneDesc desc;
@@ -337,11 +338,23 @@ TEST(WorldShadow, PacketsAnswerAsSingleRays) {
         w.shadowOcclusion16(rays, tmax, valid, out);
       else
         w.shadowOcclusion8(rays, tmax, valid, out);
-      // The opaque walk alone, with the rays it packs.
+      // The same rays in lanes, read in place: the other lanes hold NaNs where a packet of this
+      // width reads them, else nothing written.
       RayLanes lanes;
-      const unsigned blocked =
-          wide ? w.occludedOpaque16(rays, tmax, valid, lanes) : w.occludedOpaque8(rays, tmax, valid, lanes);
+      for (int k = 0; k < width; ++k) {
+        const bool in = valid >> k & 1;
+        for (int a = 0; a < 3; ++a) {
+          lanes.o[a][k] = in ? rays[k].origin[a] : std::nan("");
+          lanes.d[a][k] = in ? rays[k].dir[a] : std::nan("");
+        }
+        lanes.tmax[k] = in ? tmax[k] : std::nan("");
+      }
+      ShadowOcclusion inLanes[Grid::kWidePacketSize];
+      w.shadowOcclusionLanes(lanes, valid, inLanes);
+      const unsigned blocked = w.occludedOpaqueLanes(lanes, valid);
+      const unsigned occluded = w.occludedLanes(lanes, valid);
       ASSERT_EQ(blocked & ~valid, 0u) << "packet " << p;
+      ASSERT_EQ(occluded & ~valid, 0u) << "packet " << p;
       for (int k = 0; k < width; ++k) {
         if (!(valid >> k & 1)) {
           ASSERT_EQ(int(out[k]), 7) << "packet " << p << " lane " << k;
@@ -349,15 +362,10 @@ TEST(WorldShadow, PacketsAnswerAsSingleRays) {
         }
         const ShadowOcclusion single = w.shadowOcclusion(rays[k], tmax[k]);
         ASSERT_EQ(int(out[k]), int(single)) << "packet " << p << " lane " << k;
+        ASSERT_EQ(int(inLanes[k]), int(single)) << "packet " << p << " lane " << k;
         ASSERT_EQ(bool(blocked >> k & 1), w.occludedOpaque(rays[k], tmax[k])) << "packet " << p << " lane " << k;
         ASSERT_EQ(bool(blocked >> k & 1), single == ShadowOcclusion::Opaque) << "packet " << p << " lane " << k;
-        if (shapeLanesAvailable()) {
-          for (int a = 0; a < 3; ++a) {
-            ASSERT_EQ(lanes.o[a][k], rays[k].origin[a]) << "packet " << p << " lane " << k;
-            ASSERT_EQ(lanes.d[a][k], rays[k].dir[a]) << "packet " << p << " lane " << k;
-          }
-          ASSERT_EQ(lanes.tmax[k], tmax[k]) << "packet " << p << " lane " << k;
-        }
+        ASSERT_EQ(bool(occluded >> k & 1), w.occluded(rays[k], tmax[k])) << "packet " << p << " lane " << k;
         ++seen[int(single)];
       }
     }

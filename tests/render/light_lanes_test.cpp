@@ -3,6 +3,7 @@
 // images rendered with the lanes are the bytes of those rendered without.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstring>
 #include <random>
 
@@ -62,6 +63,8 @@ TEST(LightLanes, EveryLaneIsTheScalarSample) {
     Vec3 p[HitLanes::kWidth], ng[HitLanes::kWidth];
     double offsetScale[HitLanes::kWidth];
     LightLaneSamples samples;
+    // Either group of the sixteen lanes.
+    const int group = round % 2, first = group * HitLanes::kWidth;
     for (int k = 0; k < HitLanes::kWidth; ++k) {
       // Points near and far from the light, one of them at its centre now and then.
       p[k] = round % 97 == 0 && k == 0 ? desc.position : Vec3{u(rng) * 10 - 5, u(rng) * 4 - 1, u(rng) * 10 - 5};
@@ -90,17 +93,32 @@ TEST(LightLanes, EveryLaneIsTheScalarSample) {
       if (s.specularOn) hits.specularOn |= 1u << k;
       // Uniform numbers over [0, 1), the quarter turns of the angle's series and its ends included.
       const double ends[] = {0.0, 0.25, 0.5, 0.75, 0.125, 0.999999999};
-      samples.u[0][k] = u(rng);
-      samples.u[1][k] = round % 11 == 0 ? ends[k % 6] : u(rng);
+      samples.u[0][first + k] = u(rng);
+      samples.u[1][first + k] = round % 11 == 0 ? ends[k % 6] : u(rng);
     }
-    const unsigned mask = sampleLightLanes(light.lanes(), hits, samples);
+    // Every lane of the group's rays is written, traced or not: a sentinel's bits never remain.
+    const double sentinel = std::bit_cast<double>(std::uint64_t(0x7ff4dead0000beefull));
+    for (int k = first; k < first + HitLanes::kWidth; ++k) {
+      for (int a = 0; a < 3; ++a) samples.ray.o[a][k] = samples.ray.d[a][k] = samples.carried[a][k] = sentinel;
+      samples.ray.tmax[k] = sentinel;
+    }
+    const unsigned mask = sampleLightLanes(light.lanes(), hits, samples, group);
+    for (int k = first; k < first + HitLanes::kWidth; ++k) {
+      for (int a = 0; a < 3; ++a) {
+        ASSERT_FALSE(sameBits(sentinel, samples.ray.o[a][k])) << "round " << round << " lane " << k;
+        ASSERT_FALSE(sameBits(sentinel, samples.ray.d[a][k])) << "round " << round << " lane " << k;
+        ASSERT_FALSE(sameBits(sentinel, samples.carried[a][k])) << "round " << round << " lane " << k;
+      }
+      ASSERT_FALSE(sameBits(sentinel, samples.ray.tmax[k])) << "round " << round << " lane " << k;
+    }
     for (int k = 0; k < HitLanes::kWidth; ++k) {
+      const int lane = first + k;
       bool expected = false;
       LightSample ls;
       Color carried;
       const LightView view = viewLight(light, p[k]);
       if (k < hits.count && view.valid && !view.below(phong[k].n)) {
-        ls = sampleLight(light, view, {samples.u[0][k], samples.u[1][k]});
+        ls = sampleLight(light, view, {samples.u[0][lane], samples.u[1][lane]});
         expected = litSample(ls, phong[k], hits.shadowRays, 1.0, carried);
       }
       ASSERT_EQ(expected, bool(mask >> k & 1)) << "round " << round << " lane " << k;
@@ -112,11 +130,11 @@ TEST(LightLanes, EveryLaneIsTheScalarSample) {
       ++lit;
       const Vec3 origin = offsetRayOrigin(p[k], ng[k], ls.dir, offsetScale[k]);
       for (int a = 0; a < 3; ++a) {
-        ASSERT_TRUE(sameBits(ls.dir[a], samples.dir[a][k])) << "round " << round << " lane " << k;
-        ASSERT_TRUE(sameBits(origin[a], samples.origin[a][k])) << "round " << round << " lane " << k;
-        ASSERT_TRUE(sameBits(carried[a], samples.carried[a][k])) << "round " << round << " lane " << k;
+        ASSERT_TRUE(sameBits(ls.dir[a], samples.ray.d[a][lane])) << "round " << round << " lane " << k;
+        ASSERT_TRUE(sameBits(origin[a], samples.ray.o[a][lane])) << "round " << round << " lane " << k;
+        ASSERT_TRUE(sameBits(carried[a], samples.carried[a][lane])) << "round " << round << " lane " << k;
       }
-      ASSERT_TRUE(sameBits(ls.distance, samples.distance[k])) << "round " << round << " lane " << k;
+      ASSERT_TRUE(sameBits(ls.distance, samples.ray.tmax[lane])) << "round " << round << " lane " << k;
     }
   }
   // Both answers were seen often, so the comparison covered lit and unlit lanes.

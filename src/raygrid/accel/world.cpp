@@ -18,10 +18,9 @@ double maxAbs(const Vec3& v) { return maxComponent(vabs(v)); }
 
 int resolveMaterial(int m, int count) { return (m < 0 || m >= count) ? count : m; }
 
-// A packet's rays (up to 16) in lanes for the lane forms of the plane and sphere tests, or null
-// where they do not run; lanes outside `todo` repeat a ray of it.
-const RayLanes* packLanes(const Ray* rays, const double* tmax, unsigned todo, RayLanes& lanes) {
-  if (todo == 0 || !shapeLanesAvailable()) return nullptr;
+// A packet's rays (up to 16, `todo` not empty) in lanes: all sixteen, or the first eight when
+// todo has no higher bit; lanes outside todo repeat a ray of it.
+const RayLanes& packLanes(const Ray* rays, const double* tmax, unsigned todo, RayLanes& lanes) {
   const int first = std::countr_zero(todo), width = todo >> 8 ? RayLanes::kWidth : RayLanes::kWidth / 2;
   for (int k = 0; k < width; ++k) {
     const int j = todo >> k & 1 ? k : first;
@@ -31,24 +30,29 @@ const RayLanes* packLanes(const Ray* rays, const double* tmax, unsigned todo, Ra
     }
     lanes.tmax[k] = tmax[j];
   }
-  return &lanes;
+  return lanes;
 }
 
-// The rays of `todo` that meet any of the planes on (0, tmax): a packet's plane tests, in lanes
-// where `lanes` holds them (the same answers), else ray by ray.
-unsigned raysMeetingPlanes(std::span<const Plane> planes, const Ray* rays, const double* tmax, unsigned todo,
-                           const RayLanes* lanes) {
+Ray rayOf(const RayLanes& lanes, int k) {
+  return Ray{{lanes.o[0][k], lanes.o[1][k], lanes.o[2][k]}, {lanes.d[0][k], lanes.d[1][k], lanes.d[2][k]}};
+}
+
+// The rays of `todo` that meet any of the planes on (0, tmax): in lanes where the processor has
+// them (the same answers), else ray by ray.
+unsigned raysMeetingPlanes(std::span<const Plane> planes, const RayLanes& lanes, unsigned todo) {
   unsigned met = 0;
-  if (lanes) {
+  if (planes.empty() || todo == 0) return 0;
+  if (shapeLanesAvailable()) {
     for (const Plane& p : planes)
-      met |= planeHits(p.point.x, p.point.y, p.point.z, p.normal.x, p.normal.y, p.normal.z, *lanes, todo & ~met);
+      met |= planeHits(p.point.x, p.point.y, p.point.z, p.normal.x, p.normal.y, p.normal.z, lanes, todo & ~met);
     return met;
   }
   double t;
-  for (unsigned m = planes.empty() ? 0 : todo; m; m &= m - 1) {
+  for (unsigned m = todo; m; m &= m - 1) {
     const int k = std::countr_zero(m);
+    const Ray r = rayOf(lanes, k);
     for (const auto& p : planes)
-      if (intersectPlane(p, rays[k], 0, tmax[k], t)) {
+      if (intersectPlane(p, r, 0, lanes.tmax[k], t)) {
         met |= 1u << k;
         break;
       }
@@ -321,42 +325,18 @@ ShadowOcclusion World::shadowOcclusion(const Ray& r, double tmax, TraversalStats
   return crossesTransmissive(r, tmax, stats) ? ShadowOcclusion::Transmissive : ShadowOcclusion::Clear;
 }
 
-template <class OccludedQuery>
-unsigned World::blockedInPacket(const Ray* rays, const double* tmax, unsigned valid, bool pack, TraversalStats* stats,
-                                RayLanes& storage, const RayLanes*& lanes, OccludedQuery&& opaqueQuery) const {
+unsigned World::occludedOpaqueLanes(const RayLanes& rays, unsigned valid, TraversalStats* stats) const {
+  valid &= (1u << Grid::kWidePacketSize) - 1;
   if (stats) stats->rays += unsigned(std::popcount(valid));
-  // Packed once for the planes, the glass and the grid's frustum kernel.
-  const bool inLanes = pack || !m_opaquePlanes.empty() || !m_transmissivePlanes.empty() ||
-                       !m_transmissiveSpheres.empty() || Grid::frustumPackets();
-  lanes = inLanes ? packLanes(rays, tmax, valid, storage) : nullptr;
-  const unsigned blocked = raysMeetingPlanes(m_opaquePlanes, rays, tmax, valid, lanes);
-  return blocked | opaqueQuery(valid & ~blocked, lanes);
+  const unsigned byPlane = raysMeetingPlanes(m_opaquePlanes, rays, valid);
+  return byPlane | opaqueGrid().occludedLanes(rays, valid & ~byPlane, stats);
 }
 
-unsigned World::occludedOpaque8(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
-                                TraversalStats* stats) const {
-  const RayLanes* packed = nullptr;
-  return blockedInPacket(rays, tmax, valid & 0xffu, true, stats, lanes, packed, [&](unsigned v, const RayLanes* p) {
-    return opaqueGrid().occluded8(rays, tmax, v, stats, p);
-  });
-}
-
-unsigned World::occludedOpaque16(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
+void World::shadowOcclusionLanes(const RayLanes& rays, unsigned valid, ShadowOcclusion* out,
                                  TraversalStats* stats) const {
-  const RayLanes* packed = nullptr;
-  return blockedInPacket(rays, tmax, valid & 0xffffu, true, stats, lanes, packed, [&](unsigned v, const RayLanes* p) {
-    return opaqueGrid().occluded16(rays, tmax, v, stats, p);
-  });
-}
-
-template <int Width, class OccludedQuery>
-void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
-                         TraversalStats* stats, OccludedQuery&& opaqueQuery) const {
-  valid &= (1u << Width) - 1;
-  RayLanes storage;
-  const RayLanes* lanes = nullptr;
-  const unsigned blocked = blockedInPacket(rays, tmax, valid, false, stats, storage, lanes, opaqueQuery);
-  const unsigned crossing = crossesTransmissive(rays, tmax, valid & ~blocked, lanes, stats);
+  valid &= (1u << Grid::kWidePacketSize) - 1;
+  const unsigned blocked = occludedOpaqueLanes(rays, valid, stats);
+  const unsigned crossing = crossesTransmissive(rays, valid & ~blocked, stats);
   for (unsigned m = valid; m; m &= m - 1) {
     const int k = std::countr_zero(m);
     out[k] = blocked >> k & 1    ? ShadowOcclusion::Opaque
@@ -365,40 +345,41 @@ void World::shadowPacket(const Ray* rays, const double* tmax, unsigned valid, Sh
   }
 }
 
-unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, const RayLanes* lanes,
-                                    TraversalStats* stats) const {
+unsigned World::crossesTransmissive(const RayLanes& rays, unsigned todo, TraversalStats* stats) const {
   if (!m_anyTransmissive || todo == 0) return 0;
   unsigned crossing = 0;
   if (m_transmissiveGridBuilt) {
     for (unsigned m = todo; m; m &= m - 1) {
       const int k = std::countr_zero(m);
-      if (crossesTransmissive(rays[k], tmax[k], stats)) crossing |= 1u << k;
+      if (crossesTransmissive(rayOf(rays, k), rays.tmax[k], stats)) crossing |= 1u << k;
     }
     return crossing;
   }
   // The single ray's tests, primitive by primitive across the rays still open; an answer is
-  // "any", so the order changes nothing. Planes and round spheres go in lanes where `lanes` holds
-  // the rays (the same answers, shape_lanes.h).
+  // "any", so the order changes nothing. Planes and round spheres go in lanes where the processor
+  // has them (the same answers, shape_lanes.h).
   double t, u, v;
-  crossing = raysMeetingPlanes(m_transmissivePlanes, rays, tmax, todo, lanes);
+  crossing = raysMeetingPlanes(m_transmissivePlanes, rays, todo);
   unsigned open = todo & ~crossing;
   if (stats) stats->primTests += (m_transmissiveTriangles.size() + m_transmissiveSpheres.size()) * std::popcount(open);
+  const bool lanes = shapeLanesAvailable();
   for (const Sphere& s : m_transmissiveSpheres) {
     if (open == 0) return crossing;
     if (lanes && !s.cone && !s.ellipsoid) {
-      crossing |= roundSphereHits(s.center.x, s.center.y, s.center.z, s.radius, *lanes, open);
+      crossing |= roundSphereHits(s.center.x, s.center.y, s.center.z, s.radius, rays, open);
     } else {
       for (unsigned m = open; m; m &= m - 1) {
         const int k = std::countr_zero(m);
-        if (intersectSphere(s, rays[k], 0, tmax[k], t)) crossing |= 1u << k;
+        if (intersectSphere(s, rayOf(rays, k), 0, rays.tmax[k], t)) crossing |= 1u << k;
       }
     }
     open &= ~crossing;
   }
   for (unsigned m = open; m; m &= m - 1) {
     const int k = std::countr_zero(m);
+    const Ray r = rayOf(rays, k);
     for (const Triangle& tri : m_transmissiveTriangles)
-      if (intersectTriangle(tri, rays[k], 0, tmax[k], t, u, v)) {
+      if (intersectTriangle(tri, r, 0, rays.tmax[k], t, u, v)) {
         crossing |= 1u << k;
         break;
       }
@@ -408,16 +389,15 @@ unsigned World::crossesTransmissive(const Ray* rays, const double* tmax, unsigne
 
 void World::shadowOcclusion8(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                              TraversalStats* stats) const {
-  shadowPacket<Grid::kPacketSize>(rays, tmax, valid, out, stats, [&](unsigned v, const RayLanes* packed) {
-    return opaqueGrid().occluded8(rays, tmax, v, stats, packed);
-  });
+  shadowOcclusion16(rays, tmax, valid & 0xffu, out, stats);
 }
 
 void World::shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                               TraversalStats* stats) const {
-  shadowPacket<Grid::kWidePacketSize>(rays, tmax, valid, out, stats, [&](unsigned v, const RayLanes* packed) {
-    return opaqueGrid().occluded16(rays, tmax, v, stats, packed);
-  });
+  valid &= (1u << Grid::kWidePacketSize) - 1;
+  if (valid == 0) return;
+  RayLanes lanes;
+  shadowOcclusionLanes(packLanes(rays, tmax, valid, lanes), valid, out, stats);
 }
 
 bool World::crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats) const {
@@ -496,19 +476,6 @@ unsigned packetWithPlanes(std::span<const Plane> planes, int width, const Ray* r
   return found;
 }
 
-// The shadow form: the planes first, then the grid's query for the rays they leave.
-template <class GridQuery>
-unsigned occludedWithPlanes(std::span<const Plane> planes, int width, const Ray* rays, const double* tmax,
-                            unsigned valid, TraversalStats* stats, GridQuery&& grid) {
-  valid &= (1u << width) - 1;
-  if (stats) stats->rays += unsigned(std::popcount(valid));
-  RayLanes storage;
-  // Packed once for the planes and the grid's frustum kernel.
-  const RayLanes* lanes = planes.empty() && !Grid::frustumPackets() ? nullptr : packLanes(rays, tmax, valid, storage);
-  const unsigned byPlane = raysMeetingPlanes(planes, rays, tmax, valid, lanes);
-  return byPlane | grid(valid & ~byPlane, lanes);
-}
-
 }  // namespace
 
 unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
@@ -518,9 +485,7 @@ unsigned World::intersect8(const Ray* rays, const double* tmax, unsigned valid, 
 }
 
 unsigned World::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
-  return occludedWithPlanes(
-      m_planes, Grid::kPacketSize, rays, tmax, valid, stats,
-      [&](unsigned v, const RayLanes* packed) { return m_grid.occluded8(rays, tmax, v, stats, packed); });
+  return occluded16(rays, tmax, valid & 0xffu, stats);
 }
 
 unsigned World::intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
@@ -530,9 +495,19 @@ unsigned World::intersect16(const Ray* rays, const double* tmax, unsigned valid,
 }
 
 unsigned World::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
-  return occludedWithPlanes(
-      m_planes, Grid::kWidePacketSize, rays, tmax, valid, stats,
-      [&](unsigned v, const RayLanes* packed) { return m_grid.occluded16(rays, tmax, v, stats, packed); });
+  valid &= (1u << Grid::kWidePacketSize) - 1;
+  if (valid == 0) {
+    return 0;
+  }
+  RayLanes lanes;
+  return occludedLanes(packLanes(rays, tmax, valid, lanes), valid, stats);
+}
+
+unsigned World::occludedLanes(const RayLanes& rays, unsigned valid, TraversalStats* stats) const {
+  valid &= (1u << Grid::kWidePacketSize) - 1;
+  if (stats) stats->rays += unsigned(std::popcount(valid));
+  const unsigned byPlane = raysMeetingPlanes(m_planes, rays, valid);
+  return byPlane | m_grid.occludedLanes(rays, valid & ~byPlane, stats);
 }
 
 std::optional<Hit> World::intersectBruteForce(const Ray& r, double tmax) const {

@@ -88,14 +88,8 @@ class World {
   void shadowOcclusion16(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out,
                          TraversalStats* stats = nullptr) const;
   // shadowOcclusion's first walk alone, for a caller that walks the glass itself (roundGlass()):
-  // whether an opaque primitive lies on (0, tmax). The packet forms answer bit k of `valid` as
-  // the single ray does, and leave the rays packed in `lanes` where shapeLanesAvailable() (lanes
-  // outside valid repeat one of it; only the first eight are written when valid has no higher bit).
+  // whether an opaque primitive lies on (0, tmax).
   [[nodiscard]] bool occludedOpaque(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
-  unsigned occludedOpaque8(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
-                           TraversalStats* stats = nullptr) const;
-  unsigned occludedOpaque16(const Ray* rays, const double* tmax, unsigned valid, RayLanes& lanes,
-                            TraversalStats* stats = nullptr) const;
   // Whether a transmissive triangle, sphere or plane is hit with t in (0, tmax).
   [[nodiscard]] bool crossesTransmissive(const Ray& r, double tmax, TraversalStats* stats = nullptr) const;
   // The nearest transmissive triangle, sphere or plane with t in (0, tmax), the Hit intersect
@@ -111,6 +105,14 @@ class World {
   unsigned intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits,
                        TraversalStats* stats = nullptr) const;
   unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats = nullptr) const;
+  // occluded16, shadowOcclusion16 and the packet form of occludedOpaque for up to 16 rays given
+  // coordinate by coordinate (Grid::occludedLanes' layout: ray k in lane k where bit k of `valid`
+  // is set, other lanes holding anything; lanes 0–7 written whenever 8–15 hold a ray), read in
+  // place: the same answers ray by ray.
+  unsigned occludedLanes(const RayLanes& rays, unsigned valid, TraversalStats* stats = nullptr) const;
+  void shadowOcclusionLanes(const RayLanes& rays, unsigned valid, ShadowOcclusion* out,
+                            TraversalStats* stats = nullptr) const;
+  unsigned occludedOpaqueLanes(const RayLanes& rays, unsigned valid, TraversalStats* stats = nullptr) const;
   // Independent oracle: every primitive tested, no acceleration.
   [[nodiscard]] std::optional<Hit> intersectBruteForce(const Ray& r, double tmax) const;
 
@@ -161,21 +163,10 @@ class World {
 
  private:
   void buildShadowGrids(const GridSettings& settings);
-  // The rays of `valid` an opaque primitive blocks: the opaque planes, then the grid query
-  // `opaqueQuery`. `lanes` points at the rays packed in `storage` (always where `pack`, else
-  // where a lane test or the frustum kernel reads them), or is null.
-  template <class OccludedQuery>
-  unsigned blockedInPacket(const Ray* rays, const double* tmax, unsigned valid, bool pack, TraversalStats* stats,
-                           RayLanes& storage, const RayLanes*& lanes, OccludedQuery&& opaqueQuery) const;
-  template <int Width, class OccludedQuery>
-  void shadowPacket(const Ray* rays, const double* tmax, unsigned valid, ShadowOcclusion* out, TraversalStats* stats,
-                    OccludedQuery&& opaqueQuery) const;
   bool textured(int material) const;
   // crossesTransmissive for the rays of `todo` (up to 16) that no opaque surface blocks: the
   // mask of those that meet a transmissive one.
-  // `lanes`: the same rays packed for the lane tests (shape_lanes.h), or null to test ray by ray.
-  unsigned crossesTransmissive(const Ray* rays, const double* tmax, unsigned todo, const RayLanes* lanes,
-                               TraversalStats* stats) const;
+  unsigned crossesTransmissive(const RayLanes& rays, unsigned todo, TraversalStats* stats) const;
 
   template <class T>
   using Bulk = std::vector<T, BulkAllocator<T>>;

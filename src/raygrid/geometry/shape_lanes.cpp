@@ -90,7 +90,8 @@ unsigned planeHits(double px, double py, double pz, double nx, double ny, double
 }
 
 unsigned crossGlassSpheres(const GlassSphere* spheres, int count, const RayLanes& rays, unsigned todo, int maxCrossings,
-                           double (*weight)[RayLanes::kWidth], unsigned& walks, unsigned& crossed) {
+                           const double (*weight)[RayLanes::kWidth], double (*reaching)[RayLanes::kWidth],
+                           unsigned& walks, unsigned& crossed) {
   using L = Lanes;
   walks = 0;
   crossed = 0;
@@ -169,7 +170,10 @@ unsigned crossGlassSpheres(const GlassSphere* spheres, int count, const RayLanes
                             L::mul(L::sub(target[2], o[2]), d[2]));
       tmax = L::select(finite, left, tmax);
     }
-    for (int a = 0; a < 3; ++a) _mm512_store_pd(weight[a] + k, w[a]);
+    // Only the lanes that crossed: the others may be another packet's.
+    const auto met = __mmask8(crossed >> k);
+    if (met)
+      for (int a = 0; a < 3; ++a) _mm512_mask_store_pd(reaching[a] + k, met, w[a]);
     return unsigned(reached);
   });
 }
@@ -179,8 +183,8 @@ unsigned crossGlassSpheres(const GlassSphere* spheres, int count, const RayLanes
 bool shapeLanesAvailable() { return false; }
 unsigned roundSphereHits(double, double, double, double, const RayLanes&, unsigned) { return 0; }
 unsigned planeHits(double, double, double, double, double, double, const RayLanes&, unsigned) { return 0; }
-unsigned crossGlassSpheres(const GlassSphere*, int, const RayLanes&, unsigned, int, double (*)[RayLanes::kWidth],
-                           unsigned& walks, unsigned& crossed) {
+unsigned crossGlassSpheres(const GlassSphere*, int, const RayLanes&, unsigned, int, const double (*)[RayLanes::kWidth],
+                           double (*)[RayLanes::kWidth], unsigned& walks, unsigned& crossed) {
   walks = 0;
   crossed = 0;
   return 0;

@@ -40,10 +40,13 @@ struct GlassSphere {
 // else: nearest crossing first (ties to the earlier sphere), the weight times the sphere's
 // transmission, the origin moved past the point (projected onto the sphere, offset along its
 // normal), the limit kept at the same point of the light, at most `maxCrossings` crossings. The
-// lanes of `todo` that reach the light, with their weights in `weight` (a lane that meets no
-// sphere reaches it with its weight as it was); walks: how many nearest-hit tests the rays made;
-// crossed: the lanes that met a sphere. Each lane the scalar walk's operations, so the same bits.
+// lanes of `todo` that reach the light; walks: how many nearest-hit tests the rays made; crossed:
+// the lanes that met a sphere, with the weights that reach the light in `reaching` (the weights
+// `weight` times the crossings' transmission; a lane that meets no sphere reaches it with its
+// weight as it was, and `reaching` is not written for it, nor for any lane outside `crossed`).
+// Each lane the scalar walk's operations, so the same bits.
 unsigned crossGlassSpheres(const GlassSphere* spheres, int count, const RayLanes& rays, unsigned todo, int maxCrossings,
-                           double (*weight)[RayLanes::kWidth], unsigned& walks, unsigned& crossed);
+                           const double (*weight)[RayLanes::kWidth], double (*reaching)[RayLanes::kWidth],
+                           unsigned& walks, unsigned& crossed);
 
 }  // namespace raygrid

@@ -50,10 +50,10 @@ V dot(const V3& a, const V3& b) { return add(add(mul(a.x, b.x), mul(a.y, b.y)), 
 V3 mul3(const V3& a, const V3& b) { return {mul(a.x, b.x), mul(a.y, b.y), mul(a.z, b.z)}; }
 V3 scale(const V3& a, V s) { return {mul(a.x, s), mul(a.y, s), mul(a.z, s)}; }
 V3 pick3(M m, const V3& a, const V3& b) { return {pick(m, a.x, b.x), pick(m, a.y, b.y), pick(m, a.z, b.z)}; }
-void store3(double (*lanes)[HitLanes::kWidth], const V3& a) {
-  _mm512_store_pd(lanes[0], a.x);
-  _mm512_store_pd(lanes[1], a.y);
-  _mm512_store_pd(lanes[2], a.z);
+void store3(double (*lanes)[LightLaneSamples::kWidth], int first, const V3& a) {
+  _mm512_store_pd(lanes[0] + first, a.x);
+  _mm512_store_pd(lanes[1] + first, a.y);
+  _mm512_store_pd(lanes[2] + first, a.z);
 }
 
 // shadingPower(x, n) lane by lane, for integers n <= 2^20 and x in [0, 1]. Each step's masks
@@ -116,7 +116,8 @@ void uniformLanes(const std::uint64_t* keys, std::uint32_t dimension, double* ou
   _mm512_storeu_pd(out, _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(z, 11)), set(0x1.0p-53)));
 }
 
-unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLaneSamples& samples) {
+unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLaneSamples& samples, int group) {
+  const int first = group * HitLanes::kWidth;
   const M live = M((1u << hits.count) - 1);
   const V zero = _mm512_setzero_pd(), one = set(1.0);
   const V3 p = load3(hits.p), n = load3(hits.n);
@@ -163,13 +164,20 @@ unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLan
   const M cone = gt(sinAlpha, zero);
   const M below = M((cone & lt(nw, sub(neg(sinAlpha), set(light.belowSlack)))) | (~cone & le(nw, zero)));
   const M candidates = M(valid & ~below);
-  if (!candidates) return 0;
+  if (!candidates) {
+    // Rays no lane traces, finite: a packet reads the group's lanes beside the other group's rays.
+    store3(samples.ray.o, first, p);
+    store3(samples.ray.d, first, n);
+    _mm512_store_pd(samples.ray.tmax + first, one);
+    store3(samples.carried, first, {zero, zero, zero});
+    return 0;
+  }
 
   // sampleLight: a sphere light's direction over its cone (sampleConeUniform in Frame::fromZ(w)).
   V3 dir = w;
   V along = distance;
   if (M(candidates & cone)) {
-    const V u1 = load(samples.u[0]), u2 = load(samples.u[1]);
+    const V u1 = load(samples.u[0] + first), u2 = load(samples.u[1] + first);
     const V cosT = add(sub(one, u1), mul(u1, cosAlpha));
     const V sinT = sqrt(maxZero(sub(one, mul(cosT, cosT))));
     V cs, sn;
@@ -225,17 +233,17 @@ unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLan
   const V3 push = scale(ng, load(hits.offset));
   const V3 origin{pick(out, add(p.x, push.x), sub(p.x, push.x)), pick(out, add(p.y, push.y), sub(p.y, push.y)),
                   pick(out, add(p.z, push.z), sub(p.z, push.z))};
-  store3(samples.origin, origin);
-  store3(samples.dir, dir);
-  _mm512_store_pd(samples.distance, along);
-  store3(samples.carried, carried);
+  store3(samples.ray.o, first, origin);
+  store3(samples.ray.d, first, dir);
+  _mm512_store_pd(samples.ray.tmax + first, along);
+  store3(samples.carried, first, carried);
   return lit;
 }
 
 #else  // not built for AVX-512 (another processor family): never called
 
 bool lightLanesAvailable() { return false; }
-unsigned sampleLightLanes(const LaneLight&, const HitLanes&, LightLaneSamples&) { return 0; }
+unsigned sampleLightLanes(const LaneLight&, const HitLanes&, LightLaneSamples&, int) { return 0; }
 void uniformLanes(const std::uint64_t*, std::uint32_t, double*) {}
 
 #endif

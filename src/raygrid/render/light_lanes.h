@@ -4,6 +4,8 @@
 
 #include <cstdint>
 
+#include "raygrid/geometry/shape_lanes.h"
+
 namespace raygrid {
 
 // Compiled for AVX-512 in light_lanes.cpp, so it includes nothing with inline functions (an
@@ -37,13 +39,14 @@ struct alignas(64) HitLanes {
   int shadowRays = 1;              // the light's rays per hit: what each carries is divided by it
 };
 
-// One sample of the light from each point: its two uniform numbers in (read for a sphere light),
-// the shadow ray and what it carries out.
+// One sample of the light from each point of two groups of HitLanes (group g in lanes 8g to
+// 8g + 7): its two uniform numbers in (read for a sphere light), the shadow ray out (origin, direction
+// and the distance to the light, as a packet's rays), and what it carries.
 struct alignas(64) LightLaneSamples {
-  double u[2][HitLanes::kWidth];
-  double origin[3][HitLanes::kWidth], dir[3][HitLanes::kWidth];
-  double distance[HitLanes::kWidth];
-  double carried[3][HitLanes::kWidth];
+  static constexpr int kWidth = 2 * HitLanes::kWidth;
+  RayLanes ray;
+  double u[2][kWidth];
+  double carried[3][kWidth];
 };
 
 // Whether the functions below run in lanes here (AVX-512 F and DQ). Without it, they must not be called.
@@ -53,7 +56,8 @@ bool lightLanesAvailable();
 void uniformLanes(const std::uint64_t* keys, std::uint32_t dimension, double* out);
 
 // The lanes whose shadow ray is traced: those where the light can light the point (viewLight
-// valid, not below the normal) and litSample is true, with offsetRayOrigin's origin.
-unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLaneSamples& samples);
+// valid, not below the normal) and litSample is true, with offsetRayOrigin's origin. The points
+// are group `group` (0 or 1) of `samples`; all eight of its lanes are written, traced or not.
+unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLaneSamples& samples, int group);
 
 }  // namespace raygrid

@@ -128,86 +128,86 @@ void Shader::processTraced(const QueuedRay& r, const Hit* hit, RayQueue& q, Colo
 void Shader::answerShadows(QueuedRay* const* rays, int count, RenderStats& stats) const {
   // Without any-hit shadows a scene with glass walks every shadow ray nearest first: nothing to answer.
   if (m_world.anyTransmissive() && !m_settings.anyHitShadows) return;
-  ShadowPacket p;
   const int n = std::min(count, Grid::kWidePacketSize);
+  RayLanes lanes;
+  alignas(64) double weight[3][RayLanes::kWidth], reaching[3][RayLanes::kWidth];
   for (int k = 0; k < n; ++k) {
-    p.ray[k] = rays[k]->ray;
-    p.tmax[k] = rays[k]->tmax;
+    const QueuedRay& r = *rays[k];
+    for (int a = 0; a < 3; ++a) {
+      lanes.o[a][k] = r.ray.origin[a];
+      lanes.d[a][k] = r.ray.dir[a];
+      weight[a][k] = r.weight[a];
+    }
+    lanes.tmax[k] = r.tmax;
   }
-  if (!m_glassSpheres.empty())
-    for (int k = 0; k < n; ++k) p.weight[k] = rays[k]->weight;
-  const unsigned crossed = answerShadowPacket(p, n, stats);
-  for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(p.answer[k]);
+  // The rest of the lanes a packet of n reads repeat the first ray: finite values, masked off.
+  for (int k = n; k < (n > Grid::kPacketSize ? Grid::kWidePacketSize : Grid::kPacketSize); ++k) {
+    for (int a = 0; a < 3; ++a) {
+      lanes.o[a][k] = lanes.o[a][0];
+      lanes.d[a][k] = lanes.d[a][0];
+      weight[a][k] = weight[a][0];
+    }
+    lanes.tmax[k] = lanes.tmax[0];
+  }
+  ShadowOcclusion answer[Grid::kWidePacketSize];
+  const unsigned crossed = answerShadowPacket({&lanes, weight, (1u << n) - 1, answer, reaching}, stats);
+  for (int k = 0; k < n; ++k) rays[k]->shadowAnswer = std::int8_t(answer[k]);
   for (unsigned m = crossed; m; m &= m - 1) {
     const int k = std::countr_zero(m);
-    if (p.answer[k] == ShadowOcclusion::Clear) rays[k]->weight = p.weight[k];
+    if (answer[k] == ShadowOcclusion::Clear) rays[k]->weight = {reaching[0][k], reaching[1][k], reaching[2][k]};
   }
 }
 
-unsigned Shader::answerShadowPacket(ShadowPacket& p, int n, RenderStats& stats) const {
-  const unsigned valid = (1u << n) - 1;
-  // Eight rays or fewer take the narrow walk: half a wide packet's lanes would go empty.
-  const bool wide = n > Grid::kPacketSize, single = n <= kSingleShadowRays;
+unsigned Shader::answerShadowPacket(const ShadowPacket& p, RenderStats& stats) const {
+  const RayLanes& rays = *p.rays;
+  const unsigned todo = p.todo;
+  const bool single = std::popcount(todo) <= kSingleShadowRays;
+  const auto rayAt = [&](int k) {
+    return Ray{{rays.o[0][k], rays.o[1][k], rays.o[2][k]}, {rays.d[0][k], rays.d[1][k], rays.d[2][k]}};
+  };
   if (m_glassSpheres.empty()) {
     if (single) {
-      for (int k = 0; k < n; ++k)
-        p.answer[k] = m_world.anyTransmissive() ? m_world.shadowOcclusion(p.ray[k], p.tmax[k], &stats.traversal)
-                      : m_world.occluded(p.ray[k], p.tmax[k], &stats.traversal) ? ShadowOcclusion::Opaque
-                                                                                : ShadowOcclusion::Clear;
+      for (unsigned m = todo; m; m &= m - 1) {
+        const int k = std::countr_zero(m);
+        const Ray r = rayAt(k);
+        p.answer[k] = m_world.anyTransmissive() ? m_world.shadowOcclusion(r, rays.tmax[k], &stats.traversal)
+                      : m_world.occluded(r, rays.tmax[k], &stats.traversal) ? ShadowOcclusion::Opaque
+                                                                            : ShadowOcclusion::Clear;
+      }
     } else if (m_world.anyTransmissive()) {
-      if (wide)
-        m_world.shadowOcclusion16(p.ray, p.tmax, valid, p.answer, &stats.traversal);
-      else
-        m_world.shadowOcclusion8(p.ray, p.tmax, valid, p.answer, &stats.traversal);
+      m_world.shadowOcclusionLanes(rays, todo, p.answer, &stats.traversal);
     } else {
-      const unsigned occluded = wide ? m_world.occluded16(p.ray, p.tmax, valid, &stats.traversal)
-                                     : m_world.occluded8(p.ray, p.tmax, valid, &stats.traversal);
-      for (int k = 0; k < n; ++k) p.answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+      const unsigned occluded = m_world.occludedLanes(rays, todo, &stats.traversal);
+      for (unsigned m = todo; m; m &= m - 1) {
+        const int k = std::countr_zero(m);
+        p.answer[k] = occluded >> k & 1 ? ShadowOcclusion::Opaque : ShadowOcclusion::Clear;
+      }
     }
     return 0;
   }
   // Round glass: the opaque walk first, then every ray it leaves walks the glass here, in lanes,
   // as traceShadow would one by one (a ray that meets none reaches the light as it was): each then
   // carries what reaches the light (answered clear) or nothing (answered opaque).
-  RayLanes lanes;
   unsigned blocked = 0;
   if (single) {
-    for (int k = 0; k < n; ++k)
-      if (m_world.occludedOpaque(p.ray[k], p.tmax[k], &stats.traversal)) blocked |= 1u << k;
-  } else {
-    blocked = wide ? m_world.occludedOpaque16(p.ray, p.tmax, valid, lanes, &stats.traversal)
-                   : m_world.occludedOpaque8(p.ray, p.tmax, valid, lanes, &stats.traversal);
-  }
-  for (int k = 0; k < n; ++k) p.answer[k] = ShadowOcclusion::Opaque;
-  const unsigned open = valid & ~blocked;
-  if (open == 0) return 0;
-  // The lanes the glass walk reads: all sixteen, or the first eight (World packs as many).
-  const int width = valid >> 8 ? RayLanes::kWidth : RayLanes::kWidth / 2, first = std::countr_zero(open);
-  alignas(64) double weight[3][RayLanes::kWidth];
-  for (int k = 0; k < width; ++k) {
-    // Lanes without an open ray repeat one: finite values, masked off.
-    const int from = open >> k & 1 ? k : first;
-    for (int a = 0; a < 3; ++a) weight[a][k] = p.weight[from][a];
-    if (!single) continue;
-    for (int a = 0; a < 3; ++a) {
-      lanes.o[a][k] = p.ray[from].origin[a];
-      lanes.d[a][k] = p.ray[from].dir[a];
+    for (unsigned m = todo; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      if (m_world.occludedOpaque(rayAt(k), rays.tmax[k], &stats.traversal)) blocked |= 1u << k;
     }
-    lanes.tmax[k] = p.tmax[from];
+  } else {
+    blocked = m_world.occludedOpaqueLanes(rays, todo, &stats.traversal);
   }
+  for (unsigned m = todo; m; m &= m - 1) p.answer[std::countr_zero(m)] = ShadowOcclusion::Opaque;
+  const unsigned open = todo & ~blocked;
+  if (open == 0) return 0;
   unsigned walks = 0, crossed = 0;
-  const unsigned reached = crossGlassSpheres(m_glassSpheres.data(), int(m_glassSpheres.size()), lanes, open,
-                                             kMaxShadowCrossings, weight, walks, crossed);
+  const unsigned reached = crossGlassSpheres(m_glassSpheres.data(), int(m_glassSpheres.size()), rays, open,
+                                             kMaxShadowCrossings, p.weight, p.reaching, walks, crossed);
   // A ray's first glass test counts as the test for any glass on it (World::shadowOcclusion's),
   // its later ones as walks (intersectTransmissive's).
   stats.traversal.rays += walks - unsigned(std::popcount(open));
   stats.traversal.primTests += walks * m_world.transmissiveTestsPerWalk();
-  for (unsigned m = open; m; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    if (!(reached >> k & 1)) continue;
-    p.answer[k] = ShadowOcclusion::Clear;
-    if (crossed >> k & 1) p.weight[k] = {weight[0][k], weight[1][k], weight[2][k]};
-  }
+  for (unsigned m = reached & open; m; m &= m - 1) p.answer[std::countr_zero(m)] = ShadowOcclusion::Clear;
   return crossed;
 }
 
@@ -389,25 +389,26 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
       unsigned any = 0;
       for (int gi = 0; gi < groups; ++gi) {
         const HitLanes& g = lanes[gi];
+        const int first = gi * kW;
         for (int j = 0; j < shadowRays; ++j) {
-          LightLaneSamples& ls = samples.at[gi][j];
+          LightLaneSamples& ls = samples.at[j];
           // Drawn for every point of a sphere light; read only where the light can light it, and
           // drawing them changes nothing else.
           if (l.radius > 0 && oneStratum) {
             // lightUniforms with one stratum: the stream's two numbers, in lanes.
             const std::uint32_t dim = kDimLight + 2 * std::uint32_t(light * std::size_t(shadowRays) + std::size_t(j));
-            uniformLanes(g.rngKey, dim, ls.u[0]);
-            uniformLanes(g.rngKey, dim + 1, ls.u[1]);
+            uniformLanes(g.rngKey, dim, ls.u[0] + first);
+            uniformLanes(g.rngKey, dim + 1, ls.u[1] + first);
           } else if (l.radius > 0) {
             for (int k = 0; k < kW; ++k) {
               // Unused lanes repeat the first point's numbers, as they repeat its point.
-              const Vec2 u =
-                  k < g.count ? lightUniforms(*rays[rayOf[gi * kW + k]].ray, light, j) : Vec2{ls.u[0][0], ls.u[1][0]};
-              ls.u[0][k] = u.x;
-              ls.u[1][k] = u.y;
+              const Vec2 u = k < g.count ? lightUniforms(*rays[rayOf[first + k]].ray, light, j)
+                                         : Vec2{ls.u[0][first], ls.u[1][first]};
+              ls.u[0][first + k] = u.x;
+              ls.u[1][first + k] = u.y;
             }
           }
-          samples.lit[gi][j] = sampleLightLanes(l, g, ls);
+          samples.lit[gi][j] = sampleLightLanes(l, g, ls, gi);
           any |= samples.lit[gi][j] << (gi * kW);
         }
       }
@@ -420,10 +421,10 @@ void Shader::processTracedInLanes(const TracedRay* rays, int count, RenderStats&
         const TracedRay& t = rays[rayOf[lane]];
         for (int j = 0; j < shadowRays; ++j) {
           if (!(samples.lit[gi][j] >> k & 1)) continue;
-          const LightLaneSamples& ls = samples.at[gi][j];
-          const Ray ray{{ls.origin[0][k], ls.origin[1][k], ls.origin[2][k]},
-                        {ls.dir[0][k], ls.dir[1][k], ls.dir[2][k]}};
-          pushShadow(*t.ray, light, ray, ls.distance[k], {ls.carried[0][k], ls.carried[1][k], ls.carried[2][k]},
+          const LightLaneSamples& ls = samples.at[j];
+          const RayLanes& r = ls.ray;
+          const Ray ray{{r.o[0][lane], r.o[1][lane], r.o[2][lane]}, {r.d[0][lane], r.d[1][lane], r.d[2][lane]}};
+          pushShadow(*t.ray, light, ray, r.tmax[lane], {ls.carried[0][lane], ls.carried[1][lane], ls.carried[2][lane]},
                      *t.queue);
         }
       }
@@ -453,83 +454,36 @@ void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned 
       ++counted;
     }
   };
-  ShadowPacket p;
-  auto fill = [&](int at, const LightLaneSamples& ls, int k) {
-    p.ray[at] = {{ls.origin[0][k], ls.origin[1][k], ls.origin[2][k]}, {ls.dir[0][k], ls.dir[1][k], ls.dir[2][k]}};
-    p.tmax[at] = ls.distance[k];
-    p.weight[at] = {ls.carried[0][k], ls.carried[1][k], ls.carried[2][k]};
-  };
-  auto octantOf = [](const LightLaneSamples& ls, int k) {
-    return unsigned(ls.dir[0][k] < 0) | unsigned(ls.dir[1][k] < 0) << 1 | unsigned(ls.dir[2][k] < 0) << 2;
-  };
-  if (shadowRays == 1) {
-    // A ray a lane: at most sixteen, one packet an octant, and each lane's answer settled as it comes.
-    unsigned byOctant[8] = {};
-    for (unsigned m = lanes; m; m &= m - 1) {
-      const int lane = std::countr_zero(m);
-      byOctant[octantOf(samples.at[lane / kW][0], lane % kW)] |= 1u << lane;
-    }
-    for (unsigned inOctant : byOctant) {
-      if (inOctant == 0) continue;
-      int laneOf[Grid::kWidePacketSize];
-      int filled = 0;
-      for (unsigned m = inOctant; m; m &= m - 1) {
-        const int lane = std::countr_zero(m);
-        fill(filled, samples.at[lane / kW][0], lane % kW);
-        laneOf[filled++] = lane;
-      }
-      answerShadowPacket(p, filled, stats);
-      for (int f = 0; f < filled; ++f) settle(laneOf[f], p.answer[f], p.weight[f]);
-    }
-    stats.rays[int(RayKind::Shadow)] += counted;
-    return;
-  }
-  // The rays, lane by lane and each lane's in order, with their direction octants: a packet
-  // walk takes one octant (BlockPackets groups its rays the same way).
-  constexpr int kMax = kLaneBatch * kMaxLaneShadowRays;
-  std::uint8_t laneOfRay[kMax], sampleOfRay[kMax], octantOfRay[kMax];
-  ShadowOcclusion answer[kMax];
+  // Each sample's rays are walked where sampleLightLanes left them, a packet per direction octant
+  // (a packet walk takes one octant; BlockPackets groups its rays the same way), then each lane's
+  // rays are settled in their order.
+  ShadowOcclusion answer[kMaxLaneShadowRays][kLaneBatch];
   union Reaching {
     Reaching() {}
-    Color at[kMax];
+    alignas(64) double at[kMaxLaneShadowRays][3][kLaneBatch];
   } reaching;
-  int n = 0;
-  unsigned octants = 0;
+  unsigned crossed[kMaxLaneShadowRays] = {}, lit[kMaxLaneShadowRays] = {};
+  for (int j = 0; j < shadowRays; ++j) {
+    for (int gi = 0; gi * kW < kLaneBatch; ++gi) lit[j] |= samples.lit[gi][j] << (gi * kW);
+    lit[j] &= lanes;
+    const RayLanes& r = samples.at[j].ray;
+    unsigned byOctant[8] = {};
+    for (unsigned m = lit[j]; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      byOctant[unsigned(r.d[0][k] < 0) | unsigned(r.d[1][k] < 0) << 1 | unsigned(r.d[2][k] < 0) << 2] |= 1u << k;
+    }
+    for (const unsigned inOctant : byOctant)
+      if (inOctant)
+        crossed[j] |= answerShadowPacket({&r, samples.at[j].carried, inOctant, answer[j], reaching.at[j]}, stats);
+  }
   for (unsigned m = lanes; m; m &= m - 1) {
-    const int lane = std::countr_zero(m), gi = lane / kW, k = lane % kW;
+    const int lane = std::countr_zero(m);
     for (int j = 0; j < shadowRays; ++j) {
-      if (!(samples.lit[gi][j] >> k & 1)) continue;
-      const LightLaneSamples& ls = samples.at[gi][j];
-      const unsigned o = octantOf(ls, k);
-      laneOfRay[n] = std::uint8_t(lane);
-      sampleOfRay[n] = std::uint8_t(j);
-      octantOfRay[n] = std::uint8_t(o);
-      octants |= 1u << o;
-      ++n;
+      if (!(lit[j] >> lane & 1)) continue;
+      const double(*w)[kLaneBatch] = crossed[j] >> lane & 1 ? reaching.at[j] : samples.at[j].carried;
+      settle(lane, answer[j][lane], {w[0][lane], w[1][lane], w[2][lane]});
     }
   }
-  int slot[Grid::kWidePacketSize];
-  for (; octants; octants &= octants - 1) {
-    const unsigned o = unsigned(std::countr_zero(octants));
-    int filled = 0;
-    for (int i = 0; i < n; ++i) {
-      if (octantOfRay[i] == o) {
-        const int lane = laneOfRay[i], k = lane % kW;
-        fill(filled, samples.at[lane / kW][sampleOfRay[i]], k);
-        slot[filled++] = i;
-      }
-      if (filled == Grid::kWidePacketSize || (filled > 0 && i == n - 1)) {
-        answerShadowPacket(p, filled, stats);
-        for (int f = 0; f < filled; ++f) {
-          answer[slot[f]] = p.answer[f];
-          reaching.at[slot[f]] = p.weight[f];
-        }
-        filled = 0;
-      }
-    }
-  }
-  // Each lane's rays settled in their order.
-  for (int i = 0; i < n; ++i) settle(laneOfRay[i], answer[i], reaching.at[i]);
   stats.rays[int(RayKind::Shadow)] += counted;
 }
 

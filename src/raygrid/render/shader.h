@@ -81,33 +81,33 @@ class Shader {
   void pushShadow(const QueuedRay& r, std::size_t k, const Ray& ray, double distance, const Color& carried,
                   RayQueue& q) const;
 
-  // Up to Grid::kWidePacketSize shadow rays answered together: their rays and limits in, their
-  // answers out; the weights in and, where a ray crossed round glass, what reaches the light out.
+  // Up to Grid::kWidePacketSize shadow rays answered together, read where they lie: ray k in lane k
+  // of `rays` (origin, direction, the distance to the light) where bit k of `todo` is set, other
+  // lanes holding anything (lanes 0–7 written whenever 8–15 hold a ray), with the weight it
+  // carries in weight[a][k]. answerShadowPacket writes answer[k] for the lanes of todo and, for the
+  // lanes that crossed round glass, reaching[a][k]: the weight that reaches the light.
   static constexpr int kSingleShadowRays = 4;
   struct ShadowPacket {
-    ShadowPacket() {}  // written lane by lane; zeroing all sixteen lanes first is a measurable cost
-    union {
-      Ray ray[Grid::kWidePacketSize];
-    };
-    double tmax[Grid::kWidePacketSize] = {};
-    union {
-      Color weight[Grid::kWidePacketSize];
-    };
-    ShadowOcclusion answer[Grid::kWidePacketSize];
+    const RayLanes* rays;
+    const double (*weight)[RayLanes::kWidth];
+    unsigned todo;
+    ShadowOcclusion* answer;
+    double (*reaching)[RayLanes::kWidth];  // 64-byte aligned rows
   };
-  // Answers lanes [0, n) of p (Clear or Opaque wherever round glass is walked in lanes, else
-  // Transmissive too); the lanes that crossed glass. Up to kSingleShadowRays rays go one by one:
-  // a packet walk's set-up costs more than that many single walks (docs/performance.md).
-  unsigned answerShadowPacket(ShadowPacket& p, int n, RenderStats& stats) const;
+  // Answers p (Clear or Opaque wherever round glass is walked in lanes, else Transmissive too);
+  // returns the lanes that crossed glass. Up to kSingleShadowRays rays go one by one: a packet
+  // walk's set-up costs more than that many single walks (docs/performance.md).
+  unsigned answerShadowPacket(const ShadowPacket& p, RenderStats& stats) const;
 
   // Rays per light and hit up to which lights are sampled in lanes.
   static constexpr int kMaxLaneShadowRays = 8;
-  // One light's samples from every lane group: samples.at[g][j] the j-th shadow rays of group g,
-  // lit[g][j] those traced. Written lane by lane, never zeroed.
+  // One light's samples from every lane group: samples.at[j] the j-th shadow rays of the batch's
+  // lanes (group g in lanes 8g to 8g + 7), lit[g][j] those of group g traced. Never zeroed.
+  static_assert(kLaneBatch == LightLaneSamples::kWidth);
   struct LaneSamples {
     LaneSamples() {}
     union {
-      LightLaneSamples at[kLaneBatch / HitLanes::kWidth][kMaxLaneShadowRays];
+      LightLaneSamples at[kMaxLaneShadowRays];
     };
     unsigned lit[kLaneBatch / HitLanes::kWidth][kMaxLaneShadowRays];
   };

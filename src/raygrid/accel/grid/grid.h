@@ -128,15 +128,16 @@ class Grid {
   // share their direction signs is answered ray by ray.
   static constexpr int kPacketSize = 8;
   unsigned intersect8(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
-  // `packed`, when given, holds the same rays coordinate by coordinate (packLanes' layout: each
-  // valid ray in its own lane), which spares the frustum kernel the rearranging.
-  unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
-                     const RayLanes* packed = nullptr) const;
+  unsigned occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
   // The same for up to kWidePacketSize rays (a 4×4 block of pixels).
   static constexpr int kWidePacketSize = 16;
   unsigned intersect16(const Ray* rays, const double* tmax, unsigned valid, Hit* hits, TraversalStats* stats) const;
-  unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
-                      const RayLanes* packed = nullptr) const;
+  unsigned occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const;
+  // occluded16 for rays given coordinate by coordinate (shape_lanes.h): ray k in lane k where bit
+  // k of `valid` is set, other lanes holding anything finite or not; lanes 0–7 hold something
+  // written whenever lanes 8–15 hold a ray. The frustum kernel reads them in place; elsewhere they
+  // are unpacked and answered as occluded16 answers them.
+  unsigned occludedLanes(const RayLanes& rays, unsigned valid, TraversalStats* stats) const;
   // Whether packets go through the frustum kernel on this processor (AVX-512, and not turned off
   // by RAYGRID_PACKETS=lanes or RAYGRID_SIMD=sse2): where packets beat single rays.
   static bool frustumPackets();
@@ -186,7 +187,8 @@ class Grid {
   template <class Visitor>
   void walk(const Ray& r, double tmax, Visitor& visit) const;
   // The frustum kernel's query (walk_frustum.h) over `width` rays, hits[k] written where found;
-  // false when it cannot take the packet (then nothing is written).
+  // false when it cannot take the packet (then nothing is written). The rays are `packed` where
+  // given (occludedLanes), else rays and tmax.
   bool frustumPacket(bool any, int width, const Ray* rays, const double* tmax, unsigned todo, Hit* hits,
                      unsigned& found, TraversalStats* stats, const RayLanes* packed = nullptr) const;
   std::size_t topIndex(int x, int y, int z) const {

@@ -481,17 +481,21 @@ void loadLanes(Packet<Visitor>& p, const Ray* rays, unsigned todo) {
 }
 
 // Rays that the single-ray queries turn away at once give no hit; they are left out of `todo`.
+// One test a ray, not six branches: x·0 is 0 for a finite x and NaN for an infinity or a NaN,
+// so the sum of the six products is 0 exactly when all six are finite.
+bool validRay(double ox, double oy, double oz, double dx, double dy, double dz, double tmax) {
+  const double zero = (ox * 0 + oy * 0) + (oz * 0 + dx * 0) + (dy * 0 + dz * 0);
+  return (tmax > 0) & (zero == 0);
+}
+
 unsigned validRays(const Ray* rays, const double* tmax, unsigned valid) {
-  // One test a ray, not six branches: x·0 is 0 for a finite x and NaN for an infinity or a NaN,
-  // so the sum of the six products is 0 exactly when all six are finite. Lanes not in `valid`
-  // are not read (callers may leave them unset).
+  // Lanes not in `valid` are not read (callers may leave them unset).
   unsigned todo = 0;
   for (int k = 0; k < kN; ++k) {
     if (!(valid >> k & 1)) continue;
     const Vec3& o = rays[k].origin;
     const Vec3& d = rays[k].dir;
-    const double zero = (o.x * 0 + o.y * 0) + (o.z * 0 + d.x * 0) + (d.y * 0 + d.z * 0);
-    todo |= unsigned((tmax[k] > 0) & (zero == 0)) << k;
+    todo |= unsigned(validRay(o.x, o.y, o.z, d.x, d.y, d.z, tmax[k])) << k;
   }
   return todo;
 }
@@ -603,13 +607,19 @@ static_assert(offsetof(Sphere, center) == 0 && offsetof(Sphere, radius) == 3 * s
                   sizeof(bool) == 1,
               "the frustum kernel reads a sphere's centre, radius and kind as Sphere lays them out");
 
+// Ray k of a packet given as rays or as lanes.
+Ray rayOf(const RayLanes& lanes, int k) {
+  return Ray{{lanes.o[0][k], lanes.o[1][k], lanes.o[2][k]}, {lanes.d[0][k], lanes.d[1][k], lanes.d[2][k]}};
+}
 struct SphereLanes {
   const Sphere* spheres;
   const Ray* rays;
+  const RayLanes* lanes;  // where rays is null: the walk's lane k is lane k + shift
+  int shift;
 };
 bool sphereLane(const void* context, std::uint32_t index, int k, double limit, double& t) {
   const auto& c = *static_cast<const SphereLanes*>(context);
-  return intersectSphere(c.spheres[index], c.rays[k], 0, limit, t);
+  return intersectSphere(c.spheres[index], c.rays ? c.rays[k] : rayOf(*c.lanes, k + c.shift), 0, limit, t);
 }
 
 // Rays 0–7 and 8–15 of a wide packet as two packets of eight: what intersect16 and occluded16 do
@@ -624,10 +634,15 @@ unsigned inHalves(unsigned valid, Query&& query) {
 bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tmax, unsigned todo, Hit* hits,
                          unsigned& found, TraversalStats* stats, const RayLanes* packed) const {
   if (!frustumKernel()) return false;
-  // A wide packet with no ray in its upper half walks as a narrow one (which reads only the lanes
-  // World packs for it): the same answers.
+  // A wide packet with its rays in one half walks as a narrow one: the same answers. Given packed,
+  // the upper half is read in place (shift).
   if (!(todo >> kPacketSize)) width = std::min(width, int(kPacketSize));
-  const SphereLanes spheres{m_spheres.data(), rays};
+  const int shift = packed && !(todo & ((1u << kPacketSize) - 1)) ? kPacketSize : 0;
+  if (shift) {
+    todo >>= shift;
+    width = kPacketSize;
+  }
+  const SphereLanes spheres{m_spheres.data(), packed ? nullptr : rays, packed, shift};
   const frustum::View g{{m_bounds.lo.x, m_bounds.lo.y, m_bounds.lo.z},
                         {m_bounds.hi.x, m_bounds.hi.y, m_bounds.hi.z},
                         {m_cellSize.x, m_cellSize.y, m_cellSize.z},
@@ -649,8 +664,8 @@ bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tma
                         &spheres,
                         m_spheres.empty() ? nullptr : &m_spheres.data()->center.x,
                         sizeof(Sphere) / sizeof(double)};
-  // Read in place where World packed them (lanes outside todo hold other rays or repeat one,
-  // masked off in the walk); else gathered here, lanes outside todo repeating its first ray.
+  // Read in place where given packed (lanes outside todo hold anything, masked off in the walk);
+  // else gathered here, lanes outside todo repeating its first ray.
   const RayLanes* in = packed;
   RayLanes gathered;
   if (!in) {
@@ -666,10 +681,14 @@ bool Grid::frustumPacket(bool any, int width, const Ray* rays, const double* tma
     in = &gathered;
   }
   static_assert(RayLanes::kWidth == frustum::kMaxRays && alignof(RayLanes) == 64 && sizeof(RayLanes::o[0]) % 64 == 0);
-  const frustum::Rays lanes{{in->o[0], in->o[1], in->o[2]}, {in->d[0], in->d[1], in->d[2]}, in->tmax, todo};
+  const frustum::Rays lanes{{in->o[0] + shift, in->o[1] + shift, in->o[2] + shift},
+                            {in->d[0] + shift, in->d[1] + shift, in->d[2] + shift},
+                            in->tmax + shift,
+                            todo};
   frustum::Answers out;
   if (!(any ? frustum::occluded(g, width, lanes, out) : frustum::intersect(g, width, lanes, out))) return false;
-  found = out.found;
+  // Packed packets are any-hit queries only (occludedLanes): no hits to move with the shift.
+  found = out.found << shift;
   if (!any)
     for (unsigned m = found; m; m &= m - 1) {
       const int k = std::countr_zero(m);
@@ -706,12 +725,11 @@ unsigned Grid::intersect8(const Ray* rays, const double* tmax, unsigned valid, H
       });
 }
 
-unsigned Grid::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
-                         const RayLanes* packed) const {
+unsigned Grid::occluded8(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
   const unsigned todo = validRays(rays, tmax, valid);
   if (!todo) return 0;
   unsigned found = 0;
-  if (frustumPacket(true, kPacketSize, rays, tmax, todo, nullptr, found, stats, packed)) return found;
+  if (frustumPacket(true, kPacketSize, rays, tmax, todo, nullptr, found, stats)) return found;
   const PacketGrid g = packetGrid(m_bounds, m_cellSize, m_invCellSize, m_res, m_distance.data(), m_top.data(),
                                   m_triangles.data(), m_boxFrameGrowth, m_boxStep, rays[std::countr_zero(todo)].dir);
   return packetQuery<AnyVisitor>(
@@ -728,13 +746,31 @@ unsigned Grid::intersect16(const Ray* rays, const double* tmax, unsigned valid, 
   return inHalves(todo, [&](int k, unsigned v) { return intersect8(rays + k, tmax + k, v, hits + k, stats); });
 }
 
-unsigned Grid::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats,
-                          const RayLanes* packed) const {
+unsigned Grid::occluded16(const Ray* rays, const double* tmax, unsigned valid, TraversalStats* stats) const {
   const unsigned todo = validRays(rays, tmax, valid & 0xffu) | validRays(rays + 8, tmax + 8, valid >> 8 & 0xffu) << 8;
   if (!todo) return 0;
   unsigned found = 0;
-  if (frustumPacket(true, kWidePacketSize, rays, tmax, todo, nullptr, found, stats, packed)) return found;
+  if (frustumPacket(true, kWidePacketSize, rays, tmax, todo, nullptr, found, stats)) return found;
   return inHalves(todo, [&](int k, unsigned v) { return occluded8(rays + k, tmax + k, v, stats); });
+}
+
+unsigned Grid::occludedLanes(const RayLanes& lanes, unsigned valid, TraversalStats* stats) const {
+  unsigned todo = 0;
+  for (unsigned m = valid & ((1u << kWidePacketSize) - 1); m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    todo |= unsigned(validRay(lanes.o[0][k], lanes.o[1][k], lanes.o[2][k], lanes.d[0][k], lanes.d[1][k], lanes.d[2][k],
+                              lanes.tmax[k]))
+            << k;
+  }
+  if (!todo) return 0;
+  unsigned found = 0;
+  if (frustumPacket(true, kWidePacketSize, nullptr, nullptr, todo, nullptr, found, stats, &lanes)) return found;
+  Ray rays[kWidePacketSize];
+  for (unsigned m = todo; m; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    rays[k] = rayOf(lanes, k);
+  }
+  return inHalves(todo, [&](int k, unsigned v) { return occluded8(rays + k, lanes.tmax + k, v, stats); });
 }
 
 }  // namespace raygrid
