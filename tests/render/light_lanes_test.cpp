@@ -110,6 +110,13 @@ TEST(LightLanes, EveryLaneIsTheScalarSample) {
         ASSERT_FALSE(sameBits(sentinel, samples.carried[a][k])) << "round " << round << " lane " << k;
       }
       ASSERT_FALSE(sameBits(sentinel, samples.ray.tmax[k])) << "round " << round << " lane " << k;
+      // The direction's signs, where a ray is traced (a packet's octant).
+      if (mask >> (k - first) & 1) {
+        for (int a = 0; a < 3; ++a) {
+          ASSERT_EQ(bool(samples.negative[group][a] >> (k - first) & 1), samples.ray.d[a][k] < 0)
+              << "round " << round << " lane " << k;
+        }
+      }
     }
     for (int k = 0; k < HitLanes::kWidth; ++k) {
       const int lane = first + k;

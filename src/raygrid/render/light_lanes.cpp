@@ -170,6 +170,7 @@ unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLan
     store3(samples.ray.d, first, n);
     _mm512_store_pd(samples.ray.tmax + first, one);
     store3(samples.carried, first, {zero, zero, zero});
+    for (int a = 0; a < 3; ++a) samples.negative[group][a] = 0;
     return 0;
   }
 
@@ -237,6 +238,9 @@ unsigned sampleLightLanes(const LaneLight& light, const HitLanes& hits, LightLan
   store3(samples.ray.d, first, dir);
   _mm512_store_pd(samples.ray.tmax + first, along);
   store3(samples.carried, first, carried);
+  samples.negative[group][0] = lt(dir.x, zero);
+  samples.negative[group][1] = lt(dir.y, zero);
+  samples.negative[group][2] = lt(dir.z, zero);
   return lit;
 }
 

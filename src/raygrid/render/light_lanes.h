@@ -47,6 +47,7 @@ struct alignas(64) LightLaneSamples {
   RayLanes ray;
   double u[2][kWidth];
   double carried[3][kWidth];
+  std::uint8_t negative[2][3];  // group g, axis a: bit k set where ray.d[a][8g + k] < 0
 };
 
 // Whether the functions below run in lanes here (AVX-512 F and DQ). Without it, they must not be called.

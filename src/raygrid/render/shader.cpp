@@ -466,15 +466,19 @@ void Shader::answerInPlace(const LaneSamples& samples, int shadowRays, unsigned 
   for (int j = 0; j < shadowRays; ++j) {
     for (int gi = 0; gi * kW < kLaneBatch; ++gi) lit[j] |= samples.lit[gi][j] << (gi * kW);
     lit[j] &= lanes;
-    const RayLanes& r = samples.at[j].ray;
-    unsigned byOctant[8] = {};
-    for (unsigned m = lit[j]; m; m &= m - 1) {
-      const int k = std::countr_zero(m);
-      byOctant[unsigned(r.d[0][k] < 0) | unsigned(r.d[1][k] < 0) << 1 | unsigned(r.d[2][k] < 0) << 2] |= 1u << k;
+    if (!lit[j]) continue;
+    const LightLaneSamples& ls = samples.at[j];
+    // The octants from the directions' sign masks (a group's are read where it has a lit lane:
+    // only then was it sampled).
+    unsigned negative[3] = {};
+    for (int gi = 0; gi * kW < kLaneBatch; ++gi)
+      if (lit[j] >> (gi * kW) & ((1u << kW) - 1))
+        for (int a = 0; a < 3; ++a) negative[a] |= unsigned(ls.negative[gi][a]) << (gi * kW);
+    for (unsigned o = 0; o < 8; ++o) {
+      const unsigned inOctant = lit[j] & (o & 1 ? negative[0] : ~negative[0]) & (o & 2 ? negative[1] : ~negative[1]) &
+                                (o & 4 ? negative[2] : ~negative[2]);
+      if (inOctant) crossed[j] |= answerShadowPacket({&ls.ray, ls.carried, inOctant, answer[j], reaching.at[j]}, stats);
     }
-    for (const unsigned inOctant : byOctant)
-      if (inOctant)
-        crossed[j] |= answerShadowPacket({&r, samples.at[j].carried, inOctant, answer[j], reaching.at[j]}, stats);
   }
   for (unsigned m = lanes; m; m &= m - 1) {
     const int lane = std::countr_zero(m);
