@@ -143,9 +143,9 @@ struct Packet {
   alignas(64) double stop[N];   // the best t, tmax while there is none: the ray is done past it
   alignas(64) double t[N], u[N], v[N];
   std::uint32_t ref[N];
-  // The per-packet mailbox: the rays that have tested each of the last multi-cell triangles met
-  // (direct mapped by the reference's low bits). Testing a ray against a triangle again cannot
-  // change its answer (its limit only fell since), so those rays skip it.
+  // The per-packet mailbox: the rays that have tested each of the last multi-cell triangles and
+  // spheres met (direct mapped by the reference's low bits). Testing a ray against one again
+  // cannot change its answer (its limit only fell since), so those rays skip it.
   static constexpr int kMailSlots = 64;
   std::uint32_t mailRef[kMailSlots];
   unsigned mailRays[kMailSlots];
@@ -181,18 +181,8 @@ struct Walk {
       if (ref & kSphereBit) break;
       if (ref == previous) continue;
       previous = ref;
-      unsigned rays = mask;
-      if (ref & kMultiCellBit) {
-        const int slot = int(ref & (Packet<N>::kMailSlots - 1));
-        if (p.mailRef[slot] == ref) {
-          rays &= ~p.mailRays[slot];
-          if (!rays) continue;
-          p.mailRays[slot] |= rays;
-        } else {
-          p.mailRef[slot] = ref;
-          p.mailRays[slot] = rays;
-        }
-      }
+      const unsigned rays = mailed(ref, mask);
+      if (!rays) continue;
       const double* tri = g.triangles + std::size_t(ref & kIndexMask) * 9;
       const V p0x = set(tri[0]), p0y = set(tri[1]), p0z = set(tri[2]);
       const V e1x = set(tri[3]), e1y = set(tri[4]), e1z = set(tri[5]);
@@ -214,11 +204,14 @@ struct Walk {
     }
     for (; i < n; ++i) {
       const std::uint32_t ref = refs[i];
-      p.tests += std::uint64_t(count(mask));
+      // A sphere in several cells through the mailbox, as a triangle.
+      const unsigned rays = mailed(ref, mask);
+      if (!rays) continue;
+      p.tests += std::uint64_t(count(rays));
       if (const double* s = roundSphere(ref & kIndexMask)) {
         // In lanes, with intersectSphere's operations: the same hits and t.
         for (int b = 0; b < Packet<N>::kBlocks; ++b) {
-          const unsigned mb = mask >> (8 * b) & 0xffu;
+          const unsigned mb = rays >> (8 * b) & 0xffu;
           if (!mb) continue;
           const int k0 = 8 * b;
           V t;
@@ -231,7 +224,7 @@ struct Walk {
         if (kAny && !mask) return 0;
         continue;
       }
-      for (unsigned m = mask; m; m &= m - 1) {
+      for (unsigned m = rays; m; m &= m - 1) {
         const int k = lowest(m);
         double t;
         if (!g.sphere(g.sphereContext, ref & kIndexMask, k, p.limit[k], t)) continue;
@@ -247,6 +240,21 @@ struct Walk {
       if (kAny && !mask) return 0;
     }
     return mask;
+  }
+
+  // The rays of mask still to test reference `ref`: a reference in several cells goes through the
+  // per-packet mailbox, which then holds them.
+  unsigned mailed(std::uint32_t ref, unsigned mask) {
+    if (!(ref & kMultiCellBit)) return mask;
+    const int slot = int(ref & (Packet<N>::kMailSlots - 1));
+    if (p.mailRef[slot] != ref) {
+      p.mailRef[slot] = ref;
+      p.mailRays[slot] = mask;
+      return mask;
+    }
+    const unsigned rays = mask & ~p.mailRays[slot];
+    p.mailRays[slot] |= rays;
+    return rays;
   }
 
   // testRefs' triangles for the few rays of mask: four triangles a test, a ray in every lane of a
@@ -730,7 +738,7 @@ struct Walk {
     p.alive &= todo;
     // The outliers first, as the single queries test them, for every ray (they lie outside the
     // grid box).
-    for (int i = 0; i < Packet<N>::kMailSlots; ++i) p.mailRef[i] = kSphereBit;  // no triangle's
+    for (int i = 0; i < Packet<N>::kMailSlots; ++i) p.mailRef[i] = kSphereBit;  // no multi-cell reference's
     unsigned open = todo;
     if (g.outlierCount) open = testRefs(g.outliers, std::uint32_t(g.outlierCount), todo);
     p.alive &= open;
