@@ -6,6 +6,7 @@
 // then the lanes kernel, still selectable.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "raygrid/accel/grid/grid.h"
 #include "raygrid/accel/world.h"
 #include "raygrid/geometry/ray_offset.h"
+#include "raygrid/geometry/shape_lanes.h"
 #include "raygrid/io/scene_loader.h"
 #include "raygrid/render/camera.h"
 #include "test_scenes.h"
@@ -115,24 +117,39 @@ unsigned occludedN(const Grid& g, int width, const Ray* r, const double* tmax, u
   return width == 8 ? g.occluded8(r, tmax, valid, stats) : g.occluded16(r, tmax, valid, stats);
 }
 
-// Every packet against its rays one by one, full mask and a random part of it; returns how many
-// were walked together (their counters differ from their rays' own).
+// Every packet against its rays one by one, full mask, a random part of it and (16 rays) its
+// upper half alone; the any-hit answers also from the rays given in lanes (Grid::occludedLanes),
+// NaNs in the others. Returns how many were walked together (their counters differ from their
+// rays' own).
 int expectAsSingleRays(const Grid& grid, const std::vector<Packet>& packets, int width, const std::string& what) {
   Draw d(3);
   int together = 0, hits = 0;
   const unsigned full = (1u << width) - 1;
   for (std::size_t i = 0; i < packets.size(); ++i) {
     const Packet& p = packets[i];
-    for (const unsigned valid : {full, unsigned(d.uniform() * double(full + 1))}) {
+    for (const unsigned valid : {full, unsigned(d.uniform() * double(full + 1)), full & 0xff00u}) {
       Hit got[16];
       TraversalStats packet, single;
       const unsigned found = intersectN(grid, width, p.rays.data(), p.tmax.data(), valid, got, &packet);
       const unsigned occluded = occludedN(grid, width, p.rays.data(), p.tmax.data(), valid, nullptr);
+      RayLanes lanes;
+      for (int k = 0; k < RayLanes::kWidth; ++k) {
+        const bool in = k < width && (valid >> k & 1);
+        for (int a = 0; a < 3; ++a) {
+          lanes.o[a][k] = in ? p.rays[std::size_t(k)].origin[a] : std::nan("");
+          lanes.d[a][k] = in ? p.rays[std::size_t(k)].dir[a] : std::nan("");
+        }
+        lanes.tmax[k] = in ? p.tmax[std::size_t(k)] : std::nan("");
+      }
+      const unsigned occludedInLanes = grid.occludedLanes(lanes, valid, nullptr);
+      EXPECT_EQ(occludedInLanes & ~valid, 0u) << what << ": an invalid lane answered";
       for (int k = 0; k < width; ++k) {
         if (!(valid >> k & 1)) {
           EXPECT_FALSE((found | occluded) >> k & 1) << what << ": an invalid lane answered";
           continue;
         }
+        EXPECT_EQ((occludedInLanes >> k & 1) != 0, (occluded >> k & 1) != 0)
+            << what << ": packet " << i << " ray " << k << " mask " << valid << " in lanes";
         const auto expected = grid.intersect(p.rays[std::size_t(k)], p.tmax[std::size_t(k)], &single);
         hits += expected.has_value();
         const bool same = sameHit(expected, found >> k & 1, got[k]);
